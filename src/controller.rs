@@ -1,0 +1,302 @@
+//! The attitude controller (spec §5): one PID per axis, the collective, and how the
+//! controller is timed.
+//!
+//! Per axis k ∈ {roll, pitch, yaw}, with angle error e_k = reference_k − angle_k (rad)
+//! and output the moment command u_{k+1} (N·m):
+//! - derivative on measurement (flight-controller practice, no set-point kick):
+//!   u = K_p e + K_i ∫e dt − K_d ω_k, with ω_k the body rate (p, q, r);
+//! - derivative on error, filtered (Simulink's PID block, filter coefficient N):
+//!   u = K_p e + K_i ∫e dt + K_d N (e − x_f), ẋ_f = N (e − x_f), x_f(0) = 0.
+//!
+//! Collective: u1 = m g (the paper's "throttle control"), or a tilt-compensated
+//! altitude hold u1 = m (g + k_p (z_ref − z) − k_d ż) / max(cφ cθ, [`MIN_TILT_COS`]).
+//!
+//! Timing: continuous (the integral and filter states are part of the ODE, as in a
+//! Simulink model) or sampled at a fixed rate with a zero-order hold, as a flight
+//! controller runs: at each sample the output is computed from the state, then the
+//! integral is advanced by forward Euler (I += e T_s) and the filter by its exact
+//! discretisation (x_f ← e + (x_f − e) e^{−N T_s}).
+
+use crate::error::{Error, Result, ensure_positive};
+use crate::params::{Gains, Params};
+use nalgebra::Vector3;
+use std::fmt;
+use std::str::FromStr;
+
+/// Tilt compensation of the altitude hold stops growing beyond this cos φ cos θ.
+pub const MIN_TILT_COS: f64 = 0.5;
+
+/// Derivative filter coefficient of Simulink's PID block, 1/s.
+pub const DEFAULT_FILTER_N: f64 = 100.0;
+
+/// Where the derivative term acts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DerivativeMode {
+    /// −K_d ω_k.
+    Measurement,
+    /// K_d N (e − x_f).
+    Error,
+}
+
+impl DerivativeMode {
+    /// Both modes.
+    pub const ALL: [DerivativeMode; 2] = [DerivativeMode::Measurement, DerivativeMode::Error];
+    /// CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            DerivativeMode::Measurement => "measurement",
+            DerivativeMode::Error => "error",
+        }
+    }
+}
+crate::error::name_enum!(DerivativeMode, "derivative mode");
+
+/// How the collective thrust u1 is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Collective {
+    /// u1 = the trim value given (m g at hover).
+    Constant,
+    /// Tilt-compensated altitude hold about the initial altitude, gains in 1/s², 1/s.
+    AltitudeHold {
+        /// Position gain, 1/s².
+        kp: f64,
+        /// Velocity gain, 1/s.
+        kd: f64,
+    },
+}
+
+impl Collective {
+    /// Default altitude-hold gains (ω_n = 2 rad/s, ζ = 0.75; not in the paper).
+    pub const ALTITUDE_HOLD: Collective = Collective::AltitudeHold { kp: 4.0, kd: 3.0 };
+}
+
+/// Continuous or sampled controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Timing {
+    /// States in the ODE.
+    Continuous,
+    /// Zero-order hold at `rate_hz`.
+    Sampled {
+        /// Sample rate, Hz.
+        rate_hz: f64,
+    },
+}
+
+/// The controller's options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerOptions {
+    /// Derivative on measurement or on error.
+    pub derivative: DerivativeMode,
+    /// Filter coefficient N of derivative on error, 1/s.
+    pub filter_n: f64,
+    /// Collective law.
+    pub collective: Collective,
+    /// Continuous or sampled.
+    pub timing: Timing,
+}
+
+impl Default for ControllerOptions {
+    /// Derivative on measurement, N = 100, constant collective, continuous.
+    fn default() -> Self {
+        ControllerOptions {
+            derivative: DerivativeMode::Measurement,
+            filter_n: DEFAULT_FILTER_N,
+            collective: Collective::Constant,
+            timing: Timing::Continuous,
+        }
+    }
+}
+
+impl ControllerOptions {
+    /// Checks N and the rates.
+    pub fn validate(&self) -> Result<()> {
+        ensure_positive("filter_n", self.filter_n)?;
+        if let Timing::Sampled { rate_hz } = self.timing {
+            ensure_positive("sample_rate_hz", rate_hz)?;
+        }
+        if let Collective::AltitudeHold { kp, kd } = self.collective {
+            ensure_positive("altitude_kp", kp)?;
+            ensure_positive("altitude_kd", kd)?;
+        }
+        Ok(())
+    }
+}
+
+/// The controller's output and the derivative of its states.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeOutput {
+    /// (u2, u3, u4), N·m.
+    pub moments: Vector3<f64>,
+    /// d/dt of ∫e.
+    pub d_integral: Vector3<f64>,
+    /// d/dt of x_f.
+    pub d_filter: Vector3<f64>,
+}
+
+/// The attitude PID of all three axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Controller {
+    gains: Gains,
+    options: ControllerOptions,
+}
+
+impl Controller {
+    /// A controller with the gains of `params` and `options`.
+    pub fn new(params: &Params, options: ControllerOptions) -> Result<Self> {
+        options.validate()?;
+        Ok(Controller {
+            gains: params.gains,
+            options,
+        })
+    }
+
+    /// The options.
+    pub fn options(&self) -> &ControllerOptions {
+        &self.options
+    }
+
+    /// The continuous-time law: output and state derivative at one instant.
+    pub fn attitude(
+        &self,
+        setpoint: &Vector3<f64>,
+        euler: &Vector3<f64>,
+        rates: &Vector3<f64>,
+        integral: &Vector3<f64>,
+        filter: &Vector3<f64>,
+    ) -> AttitudeOutput {
+        let e = setpoint - euler;
+        let n = self.options.filter_n;
+        let mut moments = Vector3::zeros();
+        let mut d_filter = Vector3::zeros();
+        for k in 0..3 {
+            let g = self.gains.axis(k);
+            let d = match self.options.derivative {
+                DerivativeMode::Measurement => -g.kd * rates[k],
+                DerivativeMode::Error => {
+                    d_filter[k] = n * (e[k] - filter[k]);
+                    g.kd * d_filter[k]
+                }
+            };
+            moments[k] = g.kp * e[k] + g.ki * integral[k] + d;
+        }
+        AttitudeOutput {
+            moments,
+            d_integral: e,
+            d_filter,
+        }
+    }
+
+    /// One sample of the sampled controller: the held output, and the integral and
+    /// filter states advanced over `ts` seconds (see the module docs).
+    pub fn sample(
+        &self,
+        setpoint: &Vector3<f64>,
+        euler: &Vector3<f64>,
+        rates: &Vector3<f64>,
+        integral: &mut Vector3<f64>,
+        filter: &mut Vector3<f64>,
+        ts: f64,
+    ) -> Vector3<f64> {
+        let out = self.attitude(setpoint, euler, rates, integral, filter);
+        let e = out.d_integral;
+        *integral += e * ts;
+        if self.options.derivative == DerivativeMode::Error {
+            let decay = (-self.options.filter_n * ts).exp();
+            *filter = e + (*filter - e) * decay;
+        }
+        out.moments
+    }
+
+    /// The collective u1, N, at attitude `euler`, altitude `z` and climb rate `vz`.
+    pub fn collective(
+        &self,
+        params: &Params,
+        trim: &CollectiveTrim,
+        euler: &Vector3<f64>,
+        z: f64,
+        vz: f64,
+    ) -> f64 {
+        match self.options.collective {
+            Collective::Constant => trim.u1,
+            Collective::AltitudeHold { kp, kd } => {
+                let tilt = (euler.x.cos() * euler.y.cos()).max(MIN_TILT_COS);
+                (trim.vertical + params.mass * (kp * (trim.z_ref - z) - kd * vz)) / tilt
+            }
+        }
+    }
+}
+
+/// The trim the collective law works about.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollectiveTrim {
+    /// Trim collective, N (m g at hover).
+    pub u1: f64,
+    /// Its vertical component u1 cos φ cos θ at the trim attitude, N.
+    pub vertical: f64,
+    /// Altitude to hold, m.
+    pub z_ref: f64,
+}
+
+impl CollectiveTrim {
+    /// Hover at altitude `z_ref`: u1 = m g.
+    pub fn hover(params: &Params, z_ref: f64) -> Self {
+        CollectiveTrim {
+            u1: params.weight(),
+            vertical: params.weight(),
+            z_ref,
+        }
+    }
+}
+
+impl fmt::Display for Timing {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Timing::Continuous => f.write_str("continuous"),
+            Timing::Sampled { rate_hz } => write!(f, "{rate_hz}"),
+        }
+    }
+}
+
+impl FromStr for Timing {
+    type Err = Error;
+    /// `continuous`, or a sample rate in Hz.
+    fn from_str(s: &str) -> Result<Timing> {
+        if s.trim().eq_ignore_ascii_case("continuous") {
+            return Ok(Timing::Continuous);
+        }
+        let rate: f64 = s.trim().parse().map_err(|_| {
+            Error::invalid("sample_rate_hz", s, "must be `continuous` or a rate in Hz")
+        })?;
+        ensure_positive("sample_rate_hz", rate)?;
+        Ok(Timing::Sampled { rate_hz: rate })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positive_roll_error_gives_positive_roll_moment() {
+        let p = Params::paper_plus();
+        let c = Controller::new(&p, ControllerOptions::default()).unwrap();
+        let z = Vector3::zeros();
+        let out = c.attitude(&Vector3::new(0.5, 0.0, 0.0), &z, &z, &z, &z);
+        assert!(out.moments.x > 0.0 && out.moments.y == 0.0 && out.moments.z == 0.0);
+    }
+
+    #[test]
+    fn derivative_on_error_kicks() {
+        let p = Params::paper_plus();
+        let opts = ControllerOptions {
+            derivative: DerivativeMode::Error,
+            ..Default::default()
+        };
+        let c = Controller::new(&p, opts).unwrap();
+        let z = Vector3::zeros();
+        let out = c.attitude(&Vector3::new(0.5, 0.0, 0.0), &z, &z, &z, &z);
+        let g = p.gains.roll;
+        let want = g.kp * 0.5 + g.kd * DEFAULT_FILTER_N * 0.5;
+        assert!((out.moments.x - want).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,432 @@
+//! Integrators, generic over the system they step.
+//!
+//! A [`System`] gives the derivative ẋ = f(t, x) of a state that implements
+//! [`OdeState`], and may project the state after each step (the reference model
+//! renormalises its quaternion there, which keeps it unit to round-off).
+//!
+//! - [`Integrator::Euler`]: x ← x + h f(t, x) (order 1).
+//! - [`Integrator::SemiImplicitEuler`]: the dynamic components (velocities, rates,
+//!   everything that is not a kinematic coordinate) first, x⁺_d = x_d + h f_d(t, x),
+//!   then the kinematic coordinates (position, attitude) from the updated state,
+//!   x⁺_k = x_k + h f_k(t, x⁺) (symplectic Euler, order 1).
+//! - [`Integrator::Rk4`]: the classic fourth-order Runge–Kutta (order 4).
+//! - [`Integrator::Dopri5`]: the embedded Dormand–Prince 5(4) pair with FSAL, local
+//!   extrapolation and error control in the max norm
+//!   |e_i| / (atol + rtol max(|x_i|, |x⁺_i|)) ≤ 1; used for reference solutions. One
+//!   call of [`Stepper::step`] advances over the full interval h with as many adaptive
+//!   sub-steps as the tolerance needs.
+
+use crate::dynamics::State;
+use crate::error::{Error, Result};
+use nalgebra::SVector;
+
+/// A state the integrators can combine linearly.
+pub trait OdeState: Copy {
+    /// self + a · d.
+    fn axpy(&self, a: f64, d: &Self) -> Self;
+    /// The components that are kinematic coordinates (position, attitude) kept, the
+    /// others zeroed; used by the semi-implicit Euler method.
+    fn kinematic_part(&self) -> Self;
+    /// The complement of [`OdeState::kinematic_part`].
+    fn dynamic_part(&self) -> Self;
+    /// max_i |err_i| / (atol + rtol max(|a_i|, |b_i|)).
+    fn error_norm(err: &Self, a: &Self, b: &Self, atol: f64, rtol: f64) -> f64;
+}
+
+/// An ODE ẋ = f(t, x).
+pub trait System {
+    /// The state type.
+    type State: OdeState;
+    /// f(t, x).
+    fn derivative(&self, t: f64, x: &Self::State) -> Self::State;
+    /// Applied after every completed step (default: nothing).
+    fn project(&self, _t: f64, _x: &mut Self::State) {}
+}
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Integrator {
+    /// Explicit Euler.
+    Euler,
+    /// Semi-implicit (symplectic) Euler.
+    SemiImplicitEuler,
+    /// Classic RK4.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4).
+    Dopri5,
+}
+
+impl Integrator {
+    /// Every method.
+    pub const ALL: [Integrator; 4] = [
+        Integrator::Euler,
+        Integrator::SemiImplicitEuler,
+        Integrator::Rk4,
+        Integrator::Dopri5,
+    ];
+
+    /// CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Euler => "euler",
+            Integrator::SemiImplicitEuler => "semi-implicit",
+            Integrator::Rk4 => "rk4",
+            Integrator::Dopri5 => "dopri5",
+        }
+    }
+}
+
+crate::error::name_enum!(Integrator, "integrator");
+
+/// Tolerances of the adaptive method.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Relative tolerance.
+    pub rtol: f64,
+}
+
+impl Default for Tolerances {
+    /// atol = rtol = 1e−9.
+    fn default() -> Self {
+        Tolerances {
+            atol: 1e-9,
+            rtol: 1e-9,
+        }
+    }
+}
+
+/// One explicit Euler step.
+pub fn euler<S: System>(sys: &S, t: f64, x: &S::State, h: f64) -> S::State {
+    x.axpy(h, &sys.derivative(t, x))
+}
+
+/// One semi-implicit Euler step (see the module docs).
+pub fn semi_implicit_euler<S: System>(sys: &S, t: f64, x: &S::State, h: f64) -> S::State {
+    let x1 = x.axpy(h, &sys.derivative(t, x).dynamic_part());
+    x1.axpy(h, &sys.derivative(t, &x1).kinematic_part())
+}
+
+/// One classic RK4 step.
+pub fn rk4<S: System>(sys: &S, t: f64, x: &S::State, h: f64) -> S::State {
+    let k1 = sys.derivative(t, x);
+    let k2 = sys.derivative(t + h / 2.0, &x.axpy(h / 2.0, &k1));
+    let k3 = sys.derivative(t + h / 2.0, &x.axpy(h / 2.0, &k2));
+    let k4 = sys.derivative(t + h, &x.axpy(h, &k3));
+    x.axpy(h / 6.0, &k1)
+        .axpy(h / 3.0, &k2)
+        .axpy(h / 3.0, &k3)
+        .axpy(h / 6.0, &k4)
+}
+
+// Dormand–Prince 5(4) tableau.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const B1: f64 = 35.0 / 384.0;
+const B3: f64 = 500.0 / 1113.0;
+const B4: f64 = 125.0 / 192.0;
+const B5: f64 = -2187.0 / 6784.0;
+const B6: f64 = 11.0 / 84.0;
+// Error coefficients: b − b̂.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+/// Counters of the adaptive method.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Dopri5Stats {
+    /// Accepted sub-steps.
+    pub accepted: u64,
+    /// Rejected sub-steps.
+    pub rejected: u64,
+}
+
+/// Integrates from `t0` to `t1` with adaptive Dormand–Prince 5(4), starting with step
+/// `h0` (or a guess when `None`). Returns the state at `t1` and the last accepted step
+/// size, for the next call.
+pub fn dopri5<S: System>(
+    sys: &S,
+    t0: f64,
+    x0: &S::State,
+    t1: f64,
+    h0: Option<f64>,
+    tol: Tolerances,
+    stats: &mut Dopri5Stats,
+) -> Result<(S::State, f64)> {
+    let span = t1 - t0;
+    if span == 0.0 {
+        return Ok((*x0, h0.unwrap_or(0.0)));
+    }
+    let min_step = span.abs() * 1e-12;
+    let mut h = h0.unwrap_or(span / 10.0).min(span);
+    let mut t = t0;
+    let mut x = *x0;
+    let mut k1 = sys.derivative(t, &x);
+    let mut last_h = h;
+    let mut guard = 0u64;
+    while t < t1 {
+        guard += 1;
+        if guard > 10_000_000 {
+            return Err(Error::Integration {
+                integrator: "dopri5",
+                time: t,
+                reason: "more than 10^7 sub-steps in one interval".into(),
+            });
+        }
+        let last = t + h >= t1;
+        let hh = if last { t1 - t } else { h };
+        let k2 = sys.derivative(t + C2 * hh, &x.axpy(hh * A21, &k1));
+        let k3 = sys.derivative(t + C3 * hh, &x.axpy(hh * A31, &k1).axpy(hh * A32, &k2));
+        let k4 = sys.derivative(
+            t + C4 * hh,
+            &x.axpy(hh * A41, &k1)
+                .axpy(hh * A42, &k2)
+                .axpy(hh * A43, &k3),
+        );
+        let k5 = sys.derivative(
+            t + C5 * hh,
+            &x.axpy(hh * A51, &k1)
+                .axpy(hh * A52, &k2)
+                .axpy(hh * A53, &k3)
+                .axpy(hh * A54, &k4),
+        );
+        let k6 = sys.derivative(
+            t + hh,
+            &x.axpy(hh * A61, &k1)
+                .axpy(hh * A62, &k2)
+                .axpy(hh * A63, &k3)
+                .axpy(hh * A64, &k4)
+                .axpy(hh * A65, &k5),
+        );
+        let xn = x
+            .axpy(hh * B1, &k1)
+            .axpy(hh * B3, &k3)
+            .axpy(hh * B4, &k4)
+            .axpy(hh * B5, &k5)
+            .axpy(hh * B6, &k6);
+        let k7 = sys.derivative(t + hh, &xn);
+        let zero = x.axpy(-1.0, &x);
+        let err = zero
+            .axpy(hh * E1, &k1)
+            .axpy(hh * E3, &k3)
+            .axpy(hh * E4, &k4)
+            .axpy(hh * E5, &k5)
+            .axpy(hh * E6, &k6)
+            .axpy(hh * E7, &k7);
+        let en = S::State::error_norm(&err, &x, &xn, tol.atol, tol.rtol);
+        if !en.is_finite() {
+            return Err(Error::Integration {
+                integrator: "dopri5",
+                time: t,
+                reason: "non-finite error estimate".into(),
+            });
+        }
+        let factor = if en == 0.0 {
+            5.0
+        } else {
+            (0.9 * en.powf(-0.2)).clamp(0.2, 5.0)
+        };
+        if en <= 1.0 {
+            t = if last { t1 } else { t + hh };
+            x = xn;
+            sys.project(t, &mut x);
+            k1 = sys.derivative(t, &x);
+            stats.accepted += 1;
+            last_h = hh;
+            h = hh * factor;
+        } else {
+            stats.rejected += 1;
+            h = hh * factor.min(1.0);
+            if h < min_step {
+                return Err(Error::Integration {
+                    integrator: "dopri5",
+                    time: t,
+                    reason: format!("step size {h:e} s below the floor {min_step:e} s"),
+                });
+            }
+        }
+    }
+    Ok((x, last_h.max(h.min(span))))
+}
+
+/// A stepping object: fixed-step methods are stateless, the adaptive one remembers its
+/// step size between calls.
+#[derive(Debug, Clone, Copy)]
+pub struct Stepper {
+    /// The method.
+    pub integrator: Integrator,
+    /// Tolerances of the adaptive method.
+    pub tolerances: Tolerances,
+    h: Option<f64>,
+    /// Counters of the adaptive method.
+    pub stats: Dopri5Stats,
+}
+
+impl Stepper {
+    /// A stepper for `integrator` with default tolerances.
+    pub fn new(integrator: Integrator) -> Self {
+        Stepper {
+            integrator,
+            tolerances: Tolerances::default(),
+            h: None,
+            stats: Dopri5Stats::default(),
+        }
+    }
+
+    /// A stepper with given tolerances.
+    pub fn with_tolerances(integrator: Integrator, tolerances: Tolerances) -> Self {
+        Stepper {
+            tolerances,
+            ..Stepper::new(integrator)
+        }
+    }
+
+    /// Advances `x` from `t` to `t + h` and projects it.
+    pub fn step<S: System>(&mut self, sys: &S, t: f64, x: &S::State, h: f64) -> Result<S::State> {
+        let mut next = match self.integrator {
+            Integrator::Euler => euler(sys, t, x, h),
+            Integrator::SemiImplicitEuler => semi_implicit_euler(sys, t, x, h),
+            Integrator::Rk4 => rk4(sys, t, x, h),
+            Integrator::Dopri5 => {
+                let (xn, hn) = dopri5(sys, t, x, t + h, self.h, self.tolerances, &mut self.stats)?;
+                self.h = Some(hn);
+                xn
+            }
+        };
+        sys.project(t + h, &mut next);
+        Ok(next)
+    }
+}
+
+impl<const N: usize> OdeState for SVector<f64, N> {
+    fn axpy(&self, a: f64, d: &Self) -> Self {
+        self + d * a
+    }
+    /// A plain vector has no kinematic coordinates: semi-implicit Euler on it is
+    /// explicit Euler.
+    fn kinematic_part(&self) -> Self {
+        SVector::zeros()
+    }
+    fn dynamic_part(&self) -> Self {
+        *self
+    }
+    fn error_norm(err: &Self, a: &Self, b: &Self, atol: f64, rtol: f64) -> f64 {
+        let mut m: f64 = 0.0;
+        for i in 0..N {
+            m = m.max(err[i].abs() / (atol + rtol * a[i].abs().max(b[i].abs())));
+        }
+        m
+    }
+}
+
+impl<const R: usize> OdeState for State<R> {
+    fn axpy(&self, a: f64, d: &Self) -> Self {
+        State {
+            position: self.position + d.position * a,
+            velocity: self.velocity + d.velocity * a,
+            euler: self.euler + d.euler * a,
+            quaternion: self.quaternion + d.quaternion * a,
+            body_rates: self.body_rates + d.body_rates * a,
+            rotor_speeds: self.rotor_speeds + d.rotor_speeds * a,
+            energy: self.energy + d.energy * a,
+            integral: self.integral + d.integral * a,
+            filter: self.filter + d.filter * a,
+        }
+    }
+    fn kinematic_part(&self) -> Self {
+        State {
+            position: self.position,
+            euler: self.euler,
+            quaternion: self.quaternion,
+            ..State::zeros()
+        }
+    }
+    fn dynamic_part(&self) -> Self {
+        State {
+            position: nalgebra::Vector3::zeros(),
+            euler: nalgebra::Vector3::zeros(),
+            quaternion: nalgebra::Vector4::zeros(),
+            ..*self
+        }
+    }
+    fn error_norm(err: &Self, a: &Self, b: &Self, atol: f64, rtol: f64) -> f64 {
+        let mut m: f64 = 0.0;
+        for ((e, a), b) in err.fields().iter().zip(a.fields()).zip(b.fields()) {
+            for ((e, a), b) in e.iter().zip(a).zip(b) {
+                m = m.max(e.abs() / (atol + rtol * a.abs().max(b.abs())));
+            }
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// ẍ = −x: a harmonic oscillator.
+    struct Oscillator;
+    impl System for Oscillator {
+        type State = Vector2<f64>;
+        fn derivative(&self, _t: f64, x: &Vector2<f64>) -> Vector2<f64> {
+            Vector2::new(x.y, -x.x)
+        }
+    }
+
+    #[test]
+    fn rk4_is_fourth_order_on_the_oscillator() {
+        let err = |h: f64| {
+            let n = (1.0 / h).round() as usize;
+            let mut x = Vector2::new(1.0, 0.0);
+            for i in 0..n {
+                x = rk4(&Oscillator, i as f64 * h, &x, h);
+            }
+            (x.x - 1f64.cos()).abs()
+        };
+        let ratio = err(0.02) / err(0.01);
+        assert!((ratio - 16.0).abs() < 1.0, "ratio {ratio}");
+    }
+
+    #[test]
+    fn dopri5_meets_its_tolerance() {
+        let mut stats = Dopri5Stats::default();
+        let tol = Tolerances {
+            atol: 1e-11,
+            rtol: 1e-11,
+        };
+        let (x, _) = dopri5(
+            &Oscillator,
+            0.0,
+            &Vector2::new(1.0, 0.0),
+            3.0,
+            None,
+            tol,
+            &mut stats,
+        )
+        .unwrap();
+        assert!((x.x - 3f64.cos()).abs() < 1e-9, "{}", x.x - 3f64.cos());
+        assert!(stats.accepted > 5);
+    }
+}

@@ -1,0 +1,256 @@
+//! The mixer: from a wrench command u = (u1, u2, u3, u4) to squared rotor speeds, and
+//! the motor limits.
+//!
+//! The mixer matrix is the Moore–Penrose pseudo-inverse B⁺ = Bᵀ (B Bᵀ)⁻¹ of the
+//! effectiveness matrix B of [`crate::frame`] (for four rotors, B⁻¹), so that
+//! B · B⁺ = I: every wrench is delivered exactly while no limit is hit, and for more
+//! than four rotors B⁺ u is the command of least Σ Ω_i⁴.
+//!
+//! Rank is judged on B with each row scaled to unit norm (its rows carry different
+//! units: N, N·m, N·m, N·m): a frame whose scaled B has a condition number above
+//! [`MAX_CONDITION`] (for example all rotors spinning one way, so that yaw is tied to
+//! thrust) is rejected with a typed error.
+//!
+//! # Motor limits
+//! With limits on, each Ω_i² is clipped to [Ω_min², Ω_max²], where Ω_max² comes from the
+//! thrust-to-weight ratio: n K_f Ω_max² = ratio · m g (spec §3). Clipping is never
+//! silent: [`Mix`] carries the requested and the applied command, whether a limit was
+//! active and by how much. With limits off the command is applied as it is, negative
+//! values included: an idealised reversible rotor with Ω_i = sign(w_i) √|w_i|, so that
+//! the wrench of the linear mixer is delivered exactly (this is what "no limits" means
+//! in the audit).
+
+use crate::error::{Error, Result};
+use crate::frame::Geometry;
+use crate::params::{Params, UpperLimit};
+use nalgebra::{Matrix4, SMatrix, SVector, Vector4};
+
+/// Condition number of the row-scaled B above which a frame is rejected.
+pub const MAX_CONDITION: f64 = 1e8;
+
+/// Motor limits on Ω², rad²/s².
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Ω_min².
+    pub w_min: f64,
+    /// Ω_max² (infinite when there is no upper limit).
+    pub w_max: f64,
+}
+
+/// One mixer evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mix<const R: usize> {
+    /// B⁺ u, before the limits.
+    pub requested: SVector<f64, R>,
+    /// What the motors are asked for, after the limits (equal to `requested` with
+    /// limits off).
+    pub applied: SVector<f64, R>,
+    /// True when any rotor was clipped.
+    pub saturated: bool,
+    /// The largest |requested − applied| over the rotors, rad²/s².
+    pub clipped: f64,
+}
+
+impl<const R: usize> Mix<R> {
+    /// Commanded rotor speeds Ω_i = sign(w_i) √|w_i|, rad/s.
+    pub fn speeds(&self) -> SVector<f64, R> {
+        self.applied.map(signed_sqrt)
+    }
+}
+
+/// sign(w) √|w|: the rotor speed whose signed square Ω|Ω| is w.
+pub fn signed_sqrt(w: f64) -> f64 {
+    w.signum() * w.abs().sqrt()
+}
+
+/// A frame's mixer with its limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mixer<const R: usize> {
+    b: SMatrix<f64, 4, R>,
+    m: SMatrix<f64, R, 4>,
+    condition: f64,
+    limits: Limits,
+    hover: SVector<f64, R>,
+}
+
+impl<const R: usize> Mixer<R> {
+    /// Builds B from the geometry and the parameters, inverts it and checks that the
+    /// vehicle can hover inside its limits.
+    pub fn new(geometry: &Geometry<R>, params: &Params) -> Result<Self> {
+        let frame = geometry.name().to_string();
+        let b = geometry.effectiveness(params.kf, params.kh);
+        let names = [
+            "collective thrust",
+            "roll moment",
+            "pitch moment",
+            "yaw moment",
+        ];
+        let mut scale = Matrix4::<f64>::zeros();
+        for k in 0..4 {
+            let n = b.row(k).norm();
+            if n <= 0.0 || !n.is_finite() {
+                return Err(Error::Geometry {
+                    frame,
+                    reason: format!("no rotor produces a {}: rank below 4", names[k]),
+                });
+            }
+            scale[(k, k)] = 1.0 / n;
+        }
+        let bs = scale * b;
+        let gram = bs * bs.transpose();
+        let eig = gram.symmetric_eigen().eigenvalues;
+        let (lo, hi) = (eig.min(), eig.max());
+        let condition = if lo > 0.0 {
+            (hi / lo).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        if condition.is_nan() || condition > MAX_CONDITION {
+            return Err(Error::Geometry {
+                frame,
+                reason: format!(
+                    "effectiveness matrix is rank-deficient or badly conditioned (condition number {condition:.3e} > {MAX_CONDITION:e}): thrust, roll, pitch and yaw cannot all be commanded independently"
+                ),
+            });
+        }
+        let gram_inv = gram.try_inverse().ok_or_else(|| Error::Geometry {
+            frame: frame.clone(),
+            reason: "effectiveness matrix is singular".into(),
+        })?;
+        let m = bs.transpose() * gram_inv * scale;
+        let w_max = match params.thrust_to_weight {
+            UpperLimit::ThrustToWeight(r) => r * params.weight() / (R as f64 * params.kf),
+            UpperLimit::None => f64::INFINITY,
+        };
+        let limits = Limits {
+            w_min: params.omega_min * params.omega_min,
+            w_max,
+        };
+        let hover = m * Vector4::new(params.weight(), 0.0, 0.0, 0.0);
+        for (i, &w) in hover.iter().enumerate() {
+            if w < limits.w_min || w > limits.w_max {
+                return Err(Error::Geometry {
+                    frame,
+                    reason: format!(
+                        "cannot hover inside the motor limits: rotor {} needs Ω² = {w:.6e} outside [{:.6e}, {:.6e}] rad²/s²",
+                        i + 1,
+                        limits.w_min,
+                        limits.w_max
+                    ),
+                });
+            }
+        }
+        Ok(Mixer {
+            b,
+            m,
+            condition,
+            limits,
+            hover,
+        })
+    }
+
+    /// The effectiveness matrix B (4 × R).
+    pub fn effectiveness(&self) -> &SMatrix<f64, 4, R> {
+        &self.b
+    }
+
+    /// The mixer matrix B⁺ (R × 4).
+    pub fn matrix(&self) -> &SMatrix<f64, R, 4> {
+        &self.m
+    }
+
+    /// Condition number of B with unit-norm rows.
+    pub fn condition_number(&self) -> f64 {
+        self.condition
+    }
+
+    /// The motor limits.
+    pub fn limits(&self) -> Limits {
+        self.limits
+    }
+
+    /// Ω² at hover: B⁺ (m g, 0, 0, 0). For the regular presets every entry is
+    /// m g / (n K_f).
+    pub fn hover(&self) -> SVector<f64, R> {
+        self.hover
+    }
+
+    /// The wrench B w of squared speeds w.
+    pub fn wrench(&self, w: &SVector<f64, R>) -> Vector4<f64> {
+        self.b * w
+    }
+
+    /// B⁺ u, clipped to the limits when `limits_on`.
+    pub fn mix(&self, u: &Vector4<f64>, limits_on: bool) -> Mix<R> {
+        let requested = self.m * u;
+        if !limits_on {
+            return Mix {
+                requested,
+                applied: requested,
+                saturated: false,
+                clipped: 0.0,
+            };
+        }
+        let applied = requested.map(|w| w.clamp(self.limits.w_min, self.limits.w_max));
+        let clipped = (requested - applied).amax();
+        Mix {
+            requested,
+            applied,
+            saturated: clipped > 0.0,
+            clipped,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frame::{Frame, Rotor, Spin};
+
+    #[test]
+    fn quad_mixer_inverts_b() {
+        for frame in Frame::QUADS {
+            let p = frame.paper_params();
+            let mx = Mixer::new(&frame.geometry::<4>(p.arm_length).unwrap(), &p).unwrap();
+            let err = (mx.effectiveness() * mx.matrix() - Matrix4::identity()).amax();
+            assert!(err < 1e-12, "{frame}: {err}");
+            let w = SVector::<f64, 4>::new(1.0e5, 1.2e5, 1.4e5, 1.6e5);
+            let back = mx.matrix() * mx.wrench(&w);
+            assert!((back - w).amax() < 1e-12 * w.amax() * mx.condition_number());
+        }
+    }
+
+    #[test]
+    fn hover_is_uniform_for_regular_frames() {
+        let p = Params::paper_plus();
+        let mx = Mixer::new(&Frame::HexaX.geometry::<6>(p.arm_length).unwrap(), &p).unwrap();
+        let want = p.weight() / (6.0 * p.kf);
+        for w in mx.hover().iter() {
+            assert!((w - want).abs() < 1e-9 * want);
+        }
+    }
+
+    #[test]
+    fn all_rotors_one_way_is_rank_deficient() {
+        let p = Params::paper_plus();
+        let cw = Spin::Clockwise;
+        let r = |x, y| Rotor { x, y, spin: cw };
+        let g = Geometry::new(
+            "same-spin",
+            [r(0.3, 0.0), r(0.0, -0.3), r(-0.3, 0.0), r(0.0, 0.3)],
+        )
+        .unwrap();
+        let e = Mixer::new(&g, &p).unwrap_err();
+        assert!(e.to_string().contains("rank-deficient"), "{e}");
+    }
+
+    #[test]
+    fn clipping_is_reported() {
+        let p = Params::paper_plus();
+        let mx = Mixer::new(&Frame::Plus.geometry::<4>(p.arm_length).unwrap(), &p).unwrap();
+        let m = mx.mix(&Vector4::new(p.weight(), 10.0, 0.0, 0.0), true);
+        assert!(m.saturated && m.clipped > 0.0);
+        let free = mx.mix(&Vector4::new(p.weight(), 10.0, 0.0, 0.0), false);
+        assert!(!free.saturated && free.applied == free.requested);
+    }
+}
