@@ -163,7 +163,7 @@ pub struct Dopri5Stats {
 }
 
 /// Integrates from `t0` to `t1` with adaptive Dormand–Prince 5(4), starting with step
-/// `h0` (or a guess when `None`). Returns the state at `t1` and the last accepted step
+/// `h0` (or a guess when `None`). Returns the state at `t1` and the proposed next step
 /// size, for the next call.
 pub fn dopri5<S: System>(
     sys: &S,
@@ -183,7 +183,6 @@ pub fn dopri5<S: System>(
     let mut t = t0;
     let mut x = *x0;
     let mut k1 = sys.derivative(t, &x);
-    let mut last_h = h;
     let mut guard = 0u64;
     while t < t1 {
         guard += 1;
@@ -253,8 +252,8 @@ pub fn dopri5<S: System>(
             sys.project(t, &mut x);
             k1 = sys.derivative(t, &x);
             stats.accepted += 1;
-            last_h = hh;
-            h = hh * factor;
+            // A step cut short to land on t1 does not shrink the proposal.
+            h = if last { h.max(hh * factor) } else { hh * factor };
         } else {
             stats.rejected += 1;
             h = hh * factor.min(1.0);
@@ -267,7 +266,7 @@ pub fn dopri5<S: System>(
             }
         }
     }
-    Ok((x, last_h.max(h.min(span))))
+    Ok((x, h))
 }
 
 /// A stepping object: fixed-step methods are stateless, the adaptive one remembers its

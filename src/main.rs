@@ -60,7 +60,7 @@ struct SimulateArgs {
     #[arg(long)]
     derivative: Option<String>,
     /// Derivative filter coefficient N, 1/s [default: 100].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     filter_n: Option<f64>,
     /// Collective: `constant` (u1 = m g) or `altitude-hold` (tilt-compensated) [default: constant].
     #[arg(long)]
@@ -90,19 +90,19 @@ struct SimulateArgs {
     #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none")]
     thrust_to_weight: Option<UpperLimit>,
     /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
-    #[arg(long, value_name = "KG_M2")]
+    #[arg(long, allow_negative_numbers = true, value_name = "KG_M2")]
     jr: Option<f64>,
     /// Motor time constant τ_m, s (0 = instantaneous) [default: 0].
-    #[arg(long, value_name = "S")]
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
     tau_m: Option<f64>,
     /// Speed of the forward scenarios, m/s [default: 5].
-    #[arg(long, value_name = "M_S")]
+    #[arg(long, allow_negative_numbers = true, value_name = "M_S")]
     speed: Option<f64>,
     /// Duration, s [default: 10].
-    #[arg(long, value_name = "S")]
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
     duration: Option<f64>,
     /// Step, s (output interval for dopri5) [default: 0.001].
-    #[arg(long, value_name = "S")]
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
     dt: Option<f64>,
     /// Integrator: euler, semi-implicit, rk4, dopri5 [default: rk4].
     #[arg(long)]

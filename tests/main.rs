@@ -1,1 +1,4 @@
+//! Integration tests: the model through its public API, and the `quadspec` binary.
 
+mod cli;
+mod model;

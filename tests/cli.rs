@@ -1,0 +1,100 @@
+//! The `quadspec` binary: the summary's field names, the CSV, and one-line errors with
+//! exit status 2 for bad input.
+
+use std::process::{Command, Output};
+
+fn quadspec(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_quadspec"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("quadspec-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name)
+}
+
+#[test]
+fn simulate_json_has_the_documented_fields() {
+    let out = quadspec(&[
+        "simulate", "--frame", "plus", "--scenario", "roll45", "--derivative", "error", "--duration", "3", "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    let mut keys: Vec<&str> = v.as_object().expect("object").keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    let mut want = vec![
+        "frame",
+        "model",
+        "options",
+        "duration_s",
+        "dt_s",
+        "integrator",
+        "final_state",
+        "max_abs_roll_deg",
+        "max_abs_pitch_deg",
+        "max_abs_yaw_deg",
+        "max_abs_omega_r",
+        "energy_j",
+        "mean_power_w",
+        "saturated_fraction",
+    ];
+    want.sort_unstable();
+    assert_eq!(keys, want);
+    assert_eq!(v["frame"], "plus");
+    assert_eq!(v["options"]["derivative"], "error");
+    assert!(v["max_abs_roll_deg"].as_f64().expect("number") > 10.0);
+}
+
+#[test]
+fn simulate_writes_a_csv_with_units_in_the_header() {
+    let path = tmp("hover.csv");
+    let p = path.to_str().expect("utf-8 path");
+    let out = quadspec(&["simulate", "--frame", "cross", "--duration", "0.01", "--csv", p]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = std::fs::read_to_string(&path).expect("csv written");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    assert!(header.starts_with("t_s,x_m,y_m,z_m"), "{header}");
+    let columns = header.split(',').count();
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 11, "t = 0 and 10 steps");
+    for row in rows {
+        assert_eq!(row.split(',').count(), columns);
+    }
+}
+
+fn assert_bad_input(args: &[&str], needle: &str) {
+    let out = quadspec(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    assert_bad_input(&["simulate", "--frame", "triangle"], "unknown frame `triangle`");
+    assert_bad_input(&["simulate", "--scenario", "loop"], "unknown scenario `loop`");
+    assert_bad_input(&["simulate", "--dt", "0"], "`dt` = 0");
+    assert_bad_input(&["simulate", "--dt", "2", "--duration", "1"], "must not exceed the duration");
+    assert_bad_input(&["simulate", "--jr", "-1"], "`jr` = -1");
+    assert_bad_input(&["simulate", "--jr", "NaN"], "finite");
+    assert_bad_input(&["simulate", "--thrust-to-weight", "0.5"], "cannot hover");
+    assert_bad_input(&["simulate", "--c9", "maybe"], "expected on or off");
+}
+
+#[test]
+fn bad_config_files_exit_2_with_one_line() {
+    let typo = tmp("typo.toml");
+    std::fs::write(&typo, "frame = \"plus\"\n[params]\nmas = 1.0\n").expect("write");
+    assert_bad_input(&["simulate", "--config", typo.to_str().expect("path")], "mas");
+    let zero = tmp("zero.toml");
+    std::fs::write(&zero, "[params]\nmass = 0.0\n").expect("write");
+    assert_bad_input(&["simulate", "--config", zero.to_str().expect("path")], "`mass` = 0");
+    let missing = tmp("missing.toml");
+    assert_bad_input(&["simulate", "--config", missing.to_str().expect("path")], "missing.toml");
+}
