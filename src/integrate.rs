@@ -253,7 +253,11 @@ pub fn dopri5<S: System>(
             k1 = sys.derivative(t, &x);
             stats.accepted += 1;
             // A step cut short to land on t1 does not shrink the proposal.
-            h = if last { h.max(hh * factor) } else { hh * factor };
+            h = if last {
+                h.max(hh * factor)
+            } else {
+                hh * factor
+            };
         } else {
             stats.rejected += 1;
             h = hh * factor.min(1.0);

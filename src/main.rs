@@ -161,29 +161,34 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         None => simulate_any(&cfg, None)?,
     };
     if args.json {
-        println!("{}", summary.to_json());
+        emit(&summary.to_json());
     } else {
-        println!(
-            "{} / {} / {}: {} s at dt = {} s ({})",
+        emit(&format!(
+            "{} / {} / {}: {} s at dt = {} s ({})\n  max |roll|  {:10.4} deg\n  max |pitch| {:10.4} deg\n  max |yaw|   {:10.4} deg\n  max |Ω_r|   {:10.4} rad/s\n  energy      {:10.4} J\n  mean power  {:10.4} W\n  saturated   {:10.4} (fraction of samples)",
             summary.frame,
             summary.model,
             summary.options.scenario,
             summary.duration_s,
             summary.dt_s,
-            summary.integrator
-        );
-        println!("  max |roll|  {:10.4} deg", summary.max_abs_roll_deg);
-        println!("  max |pitch| {:10.4} deg", summary.max_abs_pitch_deg);
-        println!("  max |yaw|   {:10.4} deg", summary.max_abs_yaw_deg);
-        println!("  max |Ω_r|   {:10.4} rad/s", summary.max_abs_omega_r);
-        println!("  energy      {:10.4} J", summary.energy_j);
-        println!("  mean power  {:10.4} W", summary.mean_power_w);
-        println!(
-            "  saturated   {:10.4} (fraction of samples)",
+            summary.integrator,
+            summary.max_abs_roll_deg,
+            summary.max_abs_pitch_deg,
+            summary.max_abs_yaw_deg,
+            summary.max_abs_omega_r,
+            summary.energy_j,
+            summary.mean_power_w,
             summary.saturated_fraction
-        );
+        ));
     }
     Ok(())
+}
+
+/// Writes `text` and a newline to stdout; a closed pipe (`quadspec ... | head`) is not
+/// an error worth a panic.
+fn emit(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{text}").and_then(|()| out.flush());
 }
 
 fn main() -> ExitCode {

@@ -25,7 +25,7 @@ use crate::controller::{CollectiveTrim, Controller, ControllerOptions, Timing};
 use crate::dynamics::{Model, ModelOptions, Plant, State};
 use crate::error::{Error, Result, ensure_positive};
 use crate::frame::Frame;
-use crate::integrate::{Integrator, Stepper};
+use crate::integrate::{Integrator, Stepper, System};
 use crate::mixer::Mixer;
 use crate::params::Params;
 use nalgebra::{SVector, Vector3, Vector4};
@@ -617,6 +617,7 @@ pub fn simulate<const R: usize>(
     let mut t = 0.0;
     if stride.is_some() {
         sys.sample(&mut x);
+        sys.project(t, &mut x);
     }
     let mut out = sys.outputs(&x);
     maxima.add(&out);
@@ -634,6 +635,8 @@ pub fn simulate<const R: usize>(
             && (i + 1) % k == 0
         {
             sys.sample(&mut x);
+            // The new held command sets the (instantaneous) rotor speeds now.
+            sys.project(t, &mut x);
         }
         out = sys.outputs(&x);
         maxima.add(&out);

@@ -19,11 +19,29 @@ fn tmp(name: &str) -> std::path::PathBuf {
 #[test]
 fn simulate_json_has_the_documented_fields() {
     let out = quadspec(&[
-        "simulate", "--frame", "plus", "--scenario", "roll45", "--derivative", "error", "--duration", "3", "--json",
+        "simulate",
+        "--frame",
+        "plus",
+        "--scenario",
+        "roll45",
+        "--derivative",
+        "error",
+        "--duration",
+        "3",
+        "--json",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
-    let mut keys: Vec<&str> = v.as_object().expect("object").keys().map(String::as_str).collect();
+    let mut keys: Vec<&str> = v
+        .as_object()
+        .expect("object")
+        .keys()
+        .map(String::as_str)
+        .collect();
     keys.sort_unstable();
     let mut want = vec![
         "frame",
@@ -52,8 +70,20 @@ fn simulate_json_has_the_documented_fields() {
 fn simulate_writes_a_csv_with_units_in_the_header() {
     let path = tmp("hover.csv");
     let p = path.to_str().expect("utf-8 path");
-    let out = quadspec(&["simulate", "--frame", "cross", "--duration", "0.01", "--csv", p]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = quadspec(&[
+        "simulate",
+        "--frame",
+        "cross",
+        "--duration",
+        "0.01",
+        "--csv",
+        p,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&path).expect("csv written");
     let mut lines = text.lines();
     let header = lines.next().expect("header");
@@ -77,10 +107,19 @@ fn assert_bad_input(args: &[&str], needle: &str) {
 
 #[test]
 fn bad_input_exits_2_with_one_line() {
-    assert_bad_input(&["simulate", "--frame", "triangle"], "unknown frame `triangle`");
-    assert_bad_input(&["simulate", "--scenario", "loop"], "unknown scenario `loop`");
+    assert_bad_input(
+        &["simulate", "--frame", "triangle"],
+        "unknown frame `triangle`",
+    );
+    assert_bad_input(
+        &["simulate", "--scenario", "loop"],
+        "unknown scenario `loop`",
+    );
     assert_bad_input(&["simulate", "--dt", "0"], "`dt` = 0");
-    assert_bad_input(&["simulate", "--dt", "2", "--duration", "1"], "must not exceed the duration");
+    assert_bad_input(
+        &["simulate", "--dt", "2", "--duration", "1"],
+        "must not exceed the duration",
+    );
     assert_bad_input(&["simulate", "--jr", "-1"], "`jr` = -1");
     assert_bad_input(&["simulate", "--jr", "NaN"], "finite");
     assert_bad_input(&["simulate", "--thrust-to-weight", "0.5"], "cannot hover");
@@ -91,10 +130,19 @@ fn bad_input_exits_2_with_one_line() {
 fn bad_config_files_exit_2_with_one_line() {
     let typo = tmp("typo.toml");
     std::fs::write(&typo, "frame = \"plus\"\n[params]\nmas = 1.0\n").expect("write");
-    assert_bad_input(&["simulate", "--config", typo.to_str().expect("path")], "mas");
+    assert_bad_input(
+        &["simulate", "--config", typo.to_str().expect("path")],
+        "mas",
+    );
     let zero = tmp("zero.toml");
     std::fs::write(&zero, "[params]\nmass = 0.0\n").expect("write");
-    assert_bad_input(&["simulate", "--config", zero.to_str().expect("path")], "`mass` = 0");
+    assert_bad_input(
+        &["simulate", "--config", zero.to_str().expect("path")],
+        "`mass` = 0",
+    );
     let missing = tmp("missing.toml");
-    assert_bad_input(&["simulate", "--config", missing.to_str().expect("path")], "missing.toml");
+    assert_bad_input(
+        &["simulate", "--config", missing.to_str().expect("path")],
+        "missing.toml",
+    );
 }

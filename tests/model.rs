@@ -44,13 +44,20 @@ fn hover_trim_is_an_equilibrium_in_every_frame_and_model() {
 }
 
 /// World position of the body point `p` after a closed-loop step towards `setpoint`.
-fn point_after_step(frame: Frame, model: Model, setpoint: Vector3<f64>, p: Vector3<f64>) -> Vector3<f64> {
+fn point_after_step(
+    frame: Frame,
+    model: Model,
+    setpoint: Vector3<f64>,
+    p: Vector3<f64>,
+) -> Vector3<f64> {
     let cfg = SimConfig::new(frame, model, ScenarioKind::Hover);
     let (mut sys, mut x) = build::<4>(&cfg).expect("builds");
     sys.set_setpoint(setpoint);
     let mut stepper = Stepper::new(Integrator::Rk4);
     for i in 0..300 {
-        x = stepper.step(&sys, i as f64 * 1e-3, &x, 1e-3).expect("steps");
+        x = stepper
+            .step(&sys, i as f64 * 1e-3, &x, 1e-3)
+            .expect("steps");
     }
     sys.plant().rotation(&x) * p
 }
@@ -60,8 +67,17 @@ fn a_roll_command_lowers_the_right_side() {
     let l = 0.3;
     for frame in Frame::QUADS {
         for model in Model::ALL {
-            let right = point_after_step(frame, model, Vector3::new(0.2, 0.0, 0.0), Vector3::new(0.0, -l, 0.0));
-            assert!(right.z < -1e-4, "{frame} {model}: right side at z = {}", right.z);
+            let right = point_after_step(
+                frame,
+                model,
+                Vector3::new(0.2, 0.0, 0.0),
+                Vector3::new(0.0, -l, 0.0),
+            );
+            assert!(
+                right.z < -1e-4,
+                "{frame} {model}: right side at z = {}",
+                right.z
+            );
         }
     }
 }
@@ -70,7 +86,12 @@ fn a_roll_command_lowers_the_right_side() {
 fn a_pitch_command_lowers_the_nose() {
     for frame in Frame::QUADS {
         for model in Model::ALL {
-            let nose = point_after_step(frame, model, Vector3::new(0.0, 0.2, 0.0), Vector3::new(0.3, 0.0, 0.0));
+            let nose = point_after_step(
+                frame,
+                model,
+                Vector3::new(0.0, 0.2, 0.0),
+                Vector3::new(0.3, 0.0, 0.0),
+            );
             assert!(nose.z < -1e-4, "{frame} {model}: nose at z = {}", nose.z);
         }
     }
@@ -80,7 +101,12 @@ fn a_pitch_command_lowers_the_nose() {
 fn a_yaw_command_turns_the_nose_left() {
     for frame in Frame::QUADS {
         for model in Model::ALL {
-            let nose = point_after_step(frame, model, Vector3::new(0.0, 0.0, 0.2), Vector3::new(0.3, 0.0, 0.0));
+            let nose = point_after_step(
+                frame,
+                model,
+                Vector3::new(0.0, 0.0, 0.2),
+                Vector3::new(0.3, 0.0, 0.0),
+            );
             // Left is +y in the world frame at yaw 0.
             assert!(nose.y > 1e-6, "{frame} {model}: nose at y = {}", nose.y);
         }
