@@ -24,6 +24,39 @@ struct Cli {
 enum Command {
     /// Run one scenario and print its summary (spec §6).
     Simulate(SimulateArgs),
+    /// Print a frame's built-in parameters (the paper's Tables 1–3 and the stated
+    /// assumptions) as a TOML config file, to edit and pass back with `--config`.
+    Params(ParamsArgs),
+}
+
+#[derive(Debug, Args)]
+struct ParamsArgs {
+    /// Frame preset whose paper values to print [default: plus].
+    #[arg(long, default_value = "plus")]
+    frame: String,
+}
+
+/// `quadspec params`: the frame's parameters as a config file.
+fn params(args: &ParamsArgs) -> Result<()> {
+    #[derive(serde::Serialize)]
+    struct File {
+        frame: String,
+        params: quadspec::params::ParamsSpec,
+    }
+    let frame: quadspec::frame::Frame = args.frame.parse()?;
+    let file = File {
+        frame: frame.name().into(),
+        params: frame.paper_params().spec(),
+    };
+    let body = toml::to_string(&file).map_err(|e| Error::Config {
+        path: "<stdout>".into(),
+        message: e.to_string(),
+    })?;
+    emit(&format!(
+        "# quadspec parameters of the {frame} frame (paper Tables 1-3 and stated assumptions), SI units\n{}",
+        body.trim_end()
+    ));
+    Ok(())
 }
 
 /// An on/off switch.
@@ -212,6 +245,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Simulate(args) => simulate(args),
+        Command::Params(args) => params(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -146,3 +146,29 @@ fn bad_config_files_exit_2_with_one_line() {
         "missing.toml",
     );
 }
+
+#[test]
+fn params_prints_a_config_that_loads_back() {
+    let out = quadspec(&["params", "--frame", "cross"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(text.contains("[params.gains.roll]"), "{text}");
+    let path = tmp("cross.toml");
+    std::fs::write(&path, text.replace("jr = 0.0045", "jr = 0.00125")).expect("write");
+    let run = quadspec(&[
+        "simulate",
+        "--config",
+        path.to_str().expect("path"),
+        "--duration",
+        "0.01",
+        "--json",
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
+    assert_eq!(v["frame"], "cross");
+    assert_eq!(v["options"]["jr"], 0.00125);
+}
