@@ -23,7 +23,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run one scenario and print its summary (spec §6).
-    Simulate(SimulateArgs),
+    Simulate(Box<SimulateArgs>),
     /// Print a frame's built-in parameters (the paper's Tables 1–3 and the stated
     /// assumptions) as a TOML config file, to edit and pass back with `--config`.
     Params(ParamsArgs),
