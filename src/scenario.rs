@@ -25,7 +25,7 @@ use crate::controller::{CollectiveTrim, Controller, ControllerOptions, Timing};
 use crate::dynamics::{Model, ModelOptions, Plant, State};
 use crate::error::{Error, Result, ensure_positive};
 use crate::frame::Frame;
-use crate::integrate::{Integrator, Stepper};
+use crate::integrate::{Integrator, Stepper, System};
 use crate::mixer::Mixer;
 use crate::params::Params;
 use nalgebra::{SVector, Vector3, Vector4};
@@ -564,20 +564,34 @@ impl Summary {
 }
 
 /// Folds the samples into the summary's maxima.
-#[derive(Debug, Clone, Copy, Default)]
-struct Maxima {
-    euler: Vector3<f64>,
-    omega_r: f64,
-    saturated: u64,
-    samples: u64,
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Maxima {
+    /// max |φ|, |θ|, |ψ|, rad.
+    pub euler: Vector3<f64>,
+    /// max |Ω_r|, rad/s.
+    pub omega_r: f64,
+    /// Samples with a motor limit active.
+    pub saturated: u64,
+    /// Samples seen.
+    pub samples: u64,
 }
 
 impl Maxima {
-    fn add<const R: usize>(&mut self, out: &Outputs<R>) {
+    /// Adds one sample.
+    pub fn add<const R: usize>(&mut self, out: &Outputs<R>) {
         self.euler = self.euler.zip_map(&out.euler, |m, e| m.max(e.abs()));
         self.omega_r = self.omega_r.max(out.omega_r.abs());
         self.saturated += u64::from(out.mix.saturated);
         self.samples += 1;
+    }
+
+    /// The fraction of samples with a motor limit active (0 before any sample).
+    pub fn saturated_fraction(&self) -> f64 {
+        if self.samples == 0 {
+            0.0
+        } else {
+            self.saturated as f64 / self.samples as f64
+        }
     }
 }
 
@@ -605,40 +619,106 @@ pub fn check_state<const R: usize>(t: f64, x: &State<R>) -> Result<()> {
     Ok(())
 }
 
+/// A [`System`] over [`State`] that reports its signals: what the run loop needs.
+/// [`ClosedLoop`] is one; an open-loop replay (`crate::replay`) is another.
+pub trait Instrumented<const R: usize>: System<State = State<R>> {
+    /// The signals at (t, x).
+    fn signals(&self, t: f64, x: &State<R>) -> Outputs<R>;
+    /// Called before each step from `t0` to `t1` (systems whose input depends on
+    /// which step is being taken, e.g. a zero-order hold, note it here).
+    fn begin_step(&mut self, _t0: f64, _t1: f64) {}
+}
+
+impl<const R: usize> Instrumented<R> for ClosedLoop<R> {
+    fn signals(&self, _t: f64, x: &State<R>) -> Outputs<R> {
+        self.outputs(x)
+    }
+}
+
+/// The end of a run: the last state, its signals and the maxima over the samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunEnd<const R: usize> {
+    /// The state at the end.
+    pub state: State<R>,
+    /// Its signals.
+    pub outputs: Outputs<R>,
+    /// The maxima over every sample.
+    pub maxima: Maxima,
+}
+
+/// The run loop shared by every [`Instrumented`] system: `n` steps of `dt` (the last
+/// one ending exactly at `duration`) with `integrator`, [`check_state`] after each
+/// step, `after(sys, i, t, x)` after step i at time t (i = 0 at the start, before the
+/// first sample: a sampled controller samples there), and every sample passed to
+/// `observer`.
+#[allow(clippy::too_many_arguments)]
+pub fn run_loop<const R: usize, S: Instrumented<R>>(
+    sys: &mut S,
+    x0: State<R>,
+    n: u64,
+    dt: f64,
+    duration: f64,
+    integrator: Integrator,
+    mut after: impl FnMut(&mut S, u64, f64, &mut State<R>),
+    observer: &mut impl Observer<R>,
+) -> Result<RunEnd<R>> {
+    let mut x = x0;
+    let mut stepper = Stepper::new(integrator);
+    let mut maxima = Maxima::default();
+    let mut t = 0.0;
+    after(sys, 0, t, &mut x);
+    let mut out = sys.signals(t, &x);
+    maxima.add(&out);
+    observer.observe(t, &x, &out)?;
+    for i in 0..n {
+        let t_next = if i + 1 == n {
+            duration
+        } else {
+            (i + 1) as f64 * dt
+        };
+        sys.begin_step(t, t_next);
+        x = stepper.step(sys, t, &x, t_next - t)?;
+        t = t_next;
+        check_state(t, &x)?;
+        after(sys, i + 1, t, &mut x);
+        out = sys.signals(t, &x);
+        maxima.add(&out);
+        observer.observe(t, &x, &out)?;
+    }
+    Ok(RunEnd {
+        state: x,
+        outputs: out,
+        maxima,
+    })
+}
+
 /// Runs `cfg` with `R` rotors, passing every sample to `observer`.
 pub fn simulate<const R: usize>(
     cfg: &SimConfig,
     observer: &mut impl Observer<R>,
 ) -> Result<Summary> {
     let (n, stride) = cfg.steps()?;
-    let (mut sys, mut x) = build::<R>(cfg)?;
-    let mut stepper = Stepper::new(cfg.integrator);
-    let mut maxima = Maxima::default();
-    let mut t = 0.0;
-    if stride.is_some() {
-        sys.sample(&mut x);
-    }
-    let mut out = sys.outputs(&x);
-    maxima.add(&out);
-    observer.observe(t, &x, &out)?;
-    for i in 0..n {
-        let t_next = if i + 1 == n {
-            cfg.duration
-        } else {
-            (i + 1) as f64 * cfg.dt
-        };
-        x = stepper.step(&sys, t, &x, t_next - t)?;
-        t = t_next;
-        check_state(t, &x)?;
+    let (mut sys, x0) = build::<R>(cfg)?;
+    let sample = |sys: &mut ClosedLoop<R>, i: u64, t: f64, x: &mut State<R>| {
         if let Some(k) = stride
-            && (i + 1) % k == 0
+            && i % k == 0
         {
-            sys.sample(&mut x);
+            sys.sample(x);
+            // The new held command sets the (instantaneous) rotor speeds now.
+            sys.project(t, x);
         }
-        out = sys.outputs(&x);
-        maxima.add(&out);
-        observer.observe(t, &x, &out)?;
-    }
+    };
+    let end = run_loop(
+        &mut sys,
+        x0,
+        n,
+        cfg.dt,
+        cfg.duration,
+        cfg.integrator,
+        sample,
+        observer,
+    )?;
+    let (x, out, maxima) = (end.state, end.outputs, end.maxima);
     let deg = maxima.euler.map(f64::to_degrees);
     Ok(Summary {
         frame: cfg.frame.name().into(),
@@ -654,7 +734,7 @@ pub fn simulate<const R: usize>(
         max_abs_omega_r: maxima.omega_r,
         energy_j: x.energy,
         mean_power_w: x.energy / cfg.duration,
-        saturated_fraction: maxima.saturated as f64 / maxima.samples as f64,
+        saturated_fraction: maxima.saturated_fraction(),
     })
 }
 
