@@ -236,7 +236,7 @@ struct ReplayArgs {
     input: Option<String>,
     /// What the CSV columns are: rotor-speeds (omega_i_rad_s), omega-squared
     /// (omega_sq_i_rad2_s2) or wrench (u1_n, u2_nm, u3_nm, u4_nm) [default: rotor-speeds].
-    #[arg(long, value_name = "KIND")]
+    #[arg(long, value_name = "KIND", conflicts_with_all = ["rotor_speeds", "omega_squared", "wrench"])]
     input_kind: Option<String>,
     /// Between CSV rows: zoh (zero-order hold) or linear (interpolation) [default: zoh].
     #[arg(long, value_name = "zoh|linear")]
@@ -336,6 +336,8 @@ impl ReplayArgs {
         }
         if self.input.is_some() {
             s.input.file = self.input.clone();
+        }
+        if self.input_kind.is_some() {
             s.input.kind = self.input_kind.clone();
         }
         s.input.hold = self.hold.clone();

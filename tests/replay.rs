@@ -451,3 +451,100 @@ fn bad_replay_flags_exit_2() {
         );
     }
 }
+
+#[test]
+fn rotor_speed_commands_pass_through_the_first_order_motor() {
+    // Ω̇ = (Ω_cmd − Ω)/τ_m from the hover trim Ω_h: Ω(t) = Ω_cmd + (Ω_h − Ω_cmd) e^{−t/τ_m}.
+    let tau = 0.05;
+    let cmd = 400.0;
+    for frame in QUADS {
+        let mut cfg = ReplayConfig::new(
+            frame,
+            Model::Reference,
+            constant(InputKind::RotorSpeeds, vec![cmd; 4]),
+        );
+        cfg.params = cfg.params.with(|s| s.tau_m = tau).unwrap();
+        cfg.duration = 0.2;
+        let p = &cfg.params;
+        let hover = (p.weight() / (4.0 * p.kf)).sqrt();
+        let mut traj = Trajectory::every(1);
+        replay::replay::<4>(&cfg, &mut traj).unwrap();
+        for s in &traj.samples {
+            let want = cmd + (hover - cmd) * (-s.t / tau).exp();
+            // RK4 on a linear ODE: local error (h/τ)⁵/120 |ΔΩ| ≈ 2e-10 rad/s per step
+            // for h = 1 ms, below 1e-7 rad/s over 200 steps; 1e-6 leaves margin.
+            for w in s.state.rotor_speeds.iter() {
+                assert!((w - want).abs() < 1e-6, "{frame} t={}: {w} vs {want}", s.t);
+            }
+            assert_eq!(s.outputs.speeds, s.state.rotor_speeds);
+            // Equal speeds on every rotor: no moment, the attitude stays level.
+            assert!(
+                s.outputs.euler.amax() < 1e-12,
+                "{frame}: {}",
+                s.outputs.euler
+            );
+        }
+    }
+}
+
+#[test]
+fn commands_beyond_the_motor_limits_are_clipped_and_reported() {
+    let p = Frame::Plus.paper_params();
+    // Thrust-to-weight 2: 4 Kf Ω_max² = 2 m g.
+    let w_max = 2.0 * p.weight() / (4.0 * p.kf);
+    for (limits, speed) in [(true, w_max.sqrt()), (false, 1000.0)] {
+        let mut cfg = ReplayConfig::new(
+            Frame::Plus,
+            Model::Paper,
+            constant(InputKind::RotorSpeeds, vec![1000.0; 4]),
+        );
+        cfg.model.limits = limits;
+        cfg.duration = 0.05;
+        let s = replay::replay::<4>(&cfg, &mut ()).unwrap();
+        assert_eq!(s.saturated_fraction, if limits { 1.0 } else { 0.0 });
+        for w in &s.final_state.rotor_speeds {
+            assert!((w - speed).abs() < 1e-12 * speed, "limits {limits}: {w}");
+        }
+    }
+}
+
+#[test]
+fn a_settings_file_sets_input_and_initial_state_and_flags_override_it() {
+    let path = tmp("replay.toml");
+    std::fs::write(
+        &path,
+        "frame = \"cross\"\nmodel = \"reference\"\nduration = 0.01\n[params]\ntau_m = 0.02\n\
+         [input]\nkind = \"omega-squared\"\nvalues = [160000, 150000, 160000, 150000]\n\
+         [initial]\nposition = [0, 0, 10]\neuler_deg = [0, 0, 30]\nrotor_speeds = [390, 390, 390, 390]\n",
+    )
+    .unwrap();
+    let file = replay::ReplaySettings::from_file(path.to_str().unwrap()).unwrap();
+    let cfg = file.resolve().unwrap();
+    assert_eq!(cfg.frame, Frame::Cross);
+    assert_eq!(cfg.params.tau_m, 0.02);
+    assert_eq!(cfg.input.kind, InputKind::OmegaSquared);
+    assert_eq!(cfg.initial.position, Vector3::new(0.0, 0.0, 10.0));
+    let (_, x0, _) = build::<4>(&cfg).unwrap();
+    assert!((x0.euler.z - 30f64.to_radians()).abs() < 1e-15);
+    assert_eq!(x0.rotor_speeds.as_slice(), &[390.0; 4]);
+    let flags = replay::ReplaySettings {
+        input: replay::InputPatch {
+            kind: Some("wrench".into()),
+            values: Some(vec![8.0, 0.0, 0.0, 0.0]),
+            ..Default::default()
+        },
+        initial: replay::InitialPatch {
+            quaternion: Some(vec![1.0, 0.0, 0.0, 0.0]),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let cfg = file.overridden_by(&flags).resolve().unwrap();
+    assert_eq!(cfg.input.kind, InputKind::Wrench);
+    assert_eq!(cfg.input.source, Source::Constant(vec![8.0, 0.0, 0.0, 0.0]));
+    assert!(matches!(
+        cfg.initial.attitude,
+        replay::Attitude::Quaternion(_)
+    ));
+    assert_eq!(cfg.initial.position, Vector3::new(0.0, 0.0, 10.0));
+}
