@@ -1,0 +1,232 @@
+//! `quadspec replay`: the flags of the open-loop run (see `quadspec::replay`) and its
+//! report.
+
+use crate::{parse_switch, parse_upper_limit};
+use clap::Args;
+use quadspec::error::{Error, Result};
+use quadspec::params::UpperLimit;
+use quadspec::replay::{ReplaySettings, replay_any};
+use std::io::Write;
+
+/// A comma-separated list of numbers.
+#[derive(Debug, Clone)]
+pub struct List(Vec<f64>);
+
+fn parse_list(s: &str) -> std::result::Result<List, String> {
+    s.split(',')
+        .map(|x| {
+            x.trim().parse::<f64>().map_err(|_| {
+                format!(
+                    "`{}` is not a number (expected a comma-separated list)",
+                    x.trim()
+                )
+            })
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map(List)
+}
+
+#[derive(Debug, Args)]
+#[command(group = clap::ArgGroup::new("source").args(["rotor_speeds", "omega_squared", "wrench", "input"]))]
+#[command(group = clap::ArgGroup::new("attitude").args(["euler_deg", "quaternion"]))]
+pub struct ReplayArgs {
+    /// TOML file with any of the settings below (flags override it); see the
+    /// `quadspec::replay` docs for the keys ([input], [initial]).
+    #[arg(long, value_name = "PATH")]
+    config: Option<String>,
+    /// Frame preset: plus, cross, hexa-plus, hexa-x, octa-plus, octa-x [default: plus].
+    #[arg(long)]
+    frame: Option<String>,
+    /// Dynamics model: paper or reference [default: paper].
+    #[arg(long)]
+    model: Option<String>,
+    /// Constant rotor-speed commands, rad/s, one per rotor (into the motor model).
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "A,B,C,D")]
+    rotor_speeds: Option<List>,
+    /// Constant Ω² commands, rad²/s², one per rotor.
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "A,B,C,D")]
+    omega_squared: Option<List>,
+    /// Constant body wrench u1 (N), u2, u3, u4 (N·m), through the mixer and the limits.
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "U1,U2,U3,U4")]
+    wrench: Option<List>,
+    /// A CSV time series: `t_s` and one column per input (see --input-kind).
+    #[arg(long, value_name = "FILE.csv")]
+    input: Option<String>,
+    /// What the CSV columns are: rotor-speeds (omega_i_rad_s), omega-squared
+    /// (omega_sq_i_rad2_s2) or wrench (u1_n, u2_nm, u3_nm, u4_nm) [default: rotor-speeds].
+    #[arg(long, value_name = "KIND", conflicts_with_all = ["rotor_speeds", "omega_squared", "wrench"])]
+    input_kind: Option<String>,
+    /// Between CSV rows: zoh (zero-order hold) or linear (interpolation) [default: zoh].
+    #[arg(long, value_name = "zoh|linear")]
+    hold: Option<String>,
+    /// Initial position in the world frame, m [default: 0,0,0].
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "X,Y,Z")]
+    position: Option<List>,
+    /// Initial velocity in the world frame, m/s [default: 0,0,0].
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "VX,VY,VZ")]
+    velocity: Option<List>,
+    /// Initial attitude as Z-Y-X Euler angles, degrees [default: 0,0,0].
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "ROLL,PITCH,YAW")]
+    euler_deg: Option<List>,
+    /// Initial attitude as a unit quaternion, body→world.
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "W,X,Y,Z")]
+    quaternion: Option<List>,
+    /// Initial body rates, rad/s [default: 0,0,0].
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "P,Q,R")]
+    body_rates: Option<List>,
+    /// Initial rotor speeds, rad/s (states only when --tau-m > 0) [default: hover trim].
+    #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "A,B,C,D")]
+    initial_rotor_speeds: Option<List>,
+    /// The yaw row of Eq 9 as printed: on or off [default: off].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    c9: Option<bool>,
+    /// Gyroscopic moment: on or off [default: on].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    gyroscopic: Option<bool>,
+    /// Rotor reaction torque (needs --tau-m > 0): on or off [default: off for paper, on for reference].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    reaction: Option<bool>,
+    /// Motor limits: on or off [default: on].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    limits: Option<bool>,
+    /// Paper model only: η̇ = T(φ, θ) ω: on or off [default: off].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    exact_euler_rates: Option<bool>,
+    /// Drag law: none, linear, quadratic, quadratic-per-axis [default: linear for paper, quadratic for reference].
+    #[arg(long)]
+    drag: Option<String>,
+    /// Upper motor limit as thrust-to-weight ratio, or `none` [default: 2].
+    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none")]
+    thrust_to_weight: Option<UpperLimit>,
+    /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
+    #[arg(long, allow_negative_numbers = true, value_name = "KG_M2")]
+    jr: Option<f64>,
+    /// Motor time constant τ_m, s (0 = instantaneous) [default: 0].
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
+    tau_m: Option<f64>,
+    /// Duration, s [default: the last CSV row, else 10].
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
+    duration: Option<f64>,
+    /// Step, s (output interval for dopri5) [default: 0.001].
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
+    dt: Option<f64>,
+    /// Integrator: euler, semi-implicit, rk4, dopri5 [default: rk4].
+    #[arg(long)]
+    integrator: Option<String>,
+    /// Write the trajectory as CSV (the columns of `simulate`) to this file.
+    #[arg(long, value_name = "PATH")]
+    csv: Option<String>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+}
+
+impl ReplayArgs {
+    fn settings(&self) -> ReplaySettings {
+        let list = |l: &Option<List>| l.as_ref().map(|l| l.0.clone());
+        let mut s = ReplaySettings {
+            frame: self.frame.clone(),
+            model: self.model.clone(),
+            duration: self.duration,
+            dt: self.dt,
+            integrator: self.integrator.clone(),
+            ..Default::default()
+        };
+        s.options.drag = self.drag.clone();
+        s.options.c9 = self.c9;
+        s.options.gyroscopic = self.gyroscopic;
+        s.options.reaction = self.reaction;
+        s.options.limits = self.limits;
+        s.options.exact_euler_rates = self.exact_euler_rates;
+        s.params.jr = self.jr;
+        s.params.tau_m = self.tau_m;
+        s.params.thrust_to_weight = self.thrust_to_weight;
+        let constant = [
+            ("rotor-speeds", &self.rotor_speeds),
+            ("omega-squared", &self.omega_squared),
+            ("wrench", &self.wrench),
+        ];
+        for (kind, values) in constant {
+            if let Some(v) = values {
+                s.input.kind = Some(kind.into());
+                s.input.values = Some(v.0.clone());
+            }
+        }
+        if self.input.is_some() {
+            s.input.file = self.input.clone();
+        }
+        if self.input_kind.is_some() {
+            s.input.kind = self.input_kind.clone();
+        }
+        s.input.hold = self.hold.clone();
+        s.initial.position = list(&self.position);
+        s.initial.velocity = list(&self.velocity);
+        s.initial.euler_deg = list(&self.euler_deg);
+        s.initial.quaternion = list(&self.quaternion);
+        s.initial.body_rates = list(&self.body_rates);
+        s.initial.rotor_speeds = list(&self.initial_rotor_speeds);
+        s
+    }
+}
+
+pub fn replay(args: &ReplayArgs) -> Result<()> {
+    let file = match &args.config {
+        Some(path) => ReplaySettings::from_file(path)?,
+        None => ReplaySettings::default(),
+    };
+    let cfg = file.overridden_by(&args.settings()).resolve()?;
+    let summary = match &args.csv {
+        Some(path) => {
+            let mut f = std::fs::File::create(path).map_err(|e| Error::Io {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            replay_any(&cfg, Some((&mut f, path)))?
+        }
+        None => replay_any(&cfg, None)?,
+    };
+    let a = &summary.initial.attitude;
+    if let (true, Some(n)) = (a.quaternion_normalised, a.quaternion_input_norm) {
+        eprintln!("note: the initial quaternion had norm {n}; it was normalised");
+    }
+    let text = if args.json {
+        summary.to_json()
+    } else {
+        let f = &summary.final_state;
+        let v = |x: &[f64]| {
+            x.iter()
+                .map(|v| format!("{v:.6}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        [
+            format!(
+                "{} / {} / replay of {} ({}, {}): {} s at dt = {} s ({})",
+                summary.frame,
+                summary.model,
+                summary.input.kind,
+                summary.input.source,
+                summary.input.hold,
+                summary.duration_s,
+                summary.dt_s,
+                summary.integrator
+            ),
+            format!("  final position     {} m", v(&f.position)),
+            format!("  final velocity     {} m/s", v(&f.velocity)),
+            format!("  final euler        {} deg", v(&f.euler_deg)),
+            format!("  final body rates   {} rad/s", v(&f.body_rates)),
+            format!("  final rotor speeds {} rad/s", v(&f.rotor_speeds)),
+            format!("  max |Ω_r|   {:10.4} rad/s", summary.max_abs_omega_r),
+            format!("  energy      {:10.4} J", summary.energy_j),
+            format!(
+                "  saturated   {:10.4} (fraction of samples)",
+                summary.saturated_fraction
+            ),
+        ]
+        .join("\n")
+    };
+    // A closed pipe (`quadspec replay ... | head`) is not an error worth a panic.
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{text}").and_then(|()| out.flush());
+    Ok(())
+}
