@@ -18,6 +18,16 @@
 //! wrench the input asks for before the limits (for `wrench`, u itself; for the other
 //! kinds B · Ω|Ω| of the requested values). With τ_m > 0 the commanded speeds drive
 //! Ω̇_i = (Ω_cmd,i − Ω_i)/τ_m; with τ_m = 0 the rotors follow the command at once.
+//! (The `omega_i_rad_s` columns of a `simulate` trajectory are the actual speeds: to
+//! replay them as they were flown, replay with τ_m = 0, or they pass through the lag a
+//! second time.)
+//!
+//! # Replaying a closed-loop run
+//! A `simulate` run with a sampled controller (`--timing <Hz>`, a whole multiple of dt)
+//! holds its rotor commands between samples, exactly as the zero-order hold does, so
+//! `replay --input <its CSV> --tau-m 0` reproduces its trajectory to round-off. A
+//! continuous controller's speeds are smooth: `--hold linear` reproduces that run to
+//! O(dt²) (the interpolation error dt²/8 · max|Ω̈|), the zero-order hold only to O(dt).
 //!
 //! # Sources and hold modes
 //! A source is either constant values (`--rotor-speeds 390,390,397,397`) or a CSV time
