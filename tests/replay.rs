@@ -202,12 +202,14 @@ fn replaying_a_sampled_closed_loop_run_reproduces_it() {
 }
 
 #[test]
-fn linear_replay_of_a_continuous_run_converges_at_second_order() {
+fn replays_of_a_continuous_run_converge_at_the_order_of_their_hold() {
     // A continuous controller makes the rotor speeds smooth in t; the CSV samples them
-    // every dt and linear interpolation errs by at most dt²/8 max|Ω̈|, so the replayed
+    // every dt. Linear interpolation errs by at most dt²/8 max|Ω̈|, so the replayed
     // trajectory differs by O(dt²) (RK4's own O(dt⁴) is far smaller): halving dt
-    // divides the difference by about 4 (measured 4.005). Checked as a ratio in [3, 5].
-    let diff = |dt: f64| {
+    // divides the difference by about 4 (measured 4.005). The zero-order hold errs by
+    // O(dt) max|Ω̇|: halving dt halves the difference (measured 2.02). Checked as ratios
+    // in [3, 5] and [1.5, 2.5].
+    let diff = |dt: f64, hold: Hold| {
         let mut cfg = SimConfig::new(Frame::Cross, Model::Reference, ScenarioKind::Roll45);
         cfg.duration = 1.0;
         cfg.dt = dt;
@@ -217,14 +219,16 @@ fn linear_replay_of_a_continuous_run_converges_at_second_order() {
         let (w, closed) = obs;
         w.finish().unwrap();
         let csv = String::from_utf8(buf).unwrap();
-        max_difference(&closed, &replay_of(&cfg, &csv, Hold::Linear))
+        max_difference(&closed, &replay_of(&cfg, &csv, hold))
     };
-    let (coarse, fine) = (diff(2e-3), diff(1e-3));
-    let ratio = coarse / fine;
-    assert!(
-        (3.0..=5.0).contains(&ratio),
-        "differences {coarse:e} at 2 ms, {fine:e} at 1 ms: ratio {ratio}"
-    );
+    for (hold, range) in [(Hold::Linear, 3.0..=5.0), (Hold::Zoh, 1.5..=2.5)] {
+        let (coarse, fine) = (diff(2e-3, hold), diff(1e-3, hold));
+        let ratio = coarse / fine;
+        assert!(
+            range.contains(&ratio),
+            "{hold}: differences {coarse:e} at 2 ms, {fine:e} at 1 ms: ratio {ratio}"
+        );
+    }
 }
 
 #[test]
