@@ -11,6 +11,8 @@ use quadspec::params::UpperLimit;
 use quadspec::scenario::simulate_any;
 use std::process::ExitCode;
 
+mod replay_cli;
+
 /// Executable reference model of plus- and cross-configuration quadcopters, and an
 /// audit of Ali & Jaber's comparison paper.
 #[derive(Debug, Parser)]
@@ -24,6 +26,9 @@ struct Cli {
 enum Command {
     /// Run one scenario and print its summary (spec §6).
     Simulate(Box<SimulateArgs>),
+    /// Drive the model open-loop (no PID) with rotor speeds, Ω², a body wrench or a
+    /// logged CSV, and print the summary with the final state.
+    Replay(Box<replay_cli::ReplayArgs>),
     /// Print a frame's built-in parameters (the paper's Tables 1–3 and the stated
     /// assumptions) as a TOML config file, to edit and pass back with `--config`.
     Params(ParamsArgs),
@@ -246,6 +251,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Simulate(args) => simulate(args),
         Command::Params(args) => params(args),
+        Command::Replay(args) => replay_cli::replay(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
