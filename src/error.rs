@@ -80,6 +80,14 @@ pub enum Error {
         /// Why.
         reason: String,
     },
+    /// A numerical routine (eigen-decomposition, SVD) did not converge.
+    #[error("{routine} failed: {reason}")]
+    Numerical {
+        /// The routine, e.g. `eigen-decomposition`.
+        routine: &'static str,
+        /// Why.
+        reason: String,
+    },
 }
 
 impl Error {
@@ -88,7 +96,10 @@ impl Error {
     pub fn is_bad_input(&self) -> bool {
         !matches!(
             self,
-            Error::Diverged { .. } | Error::Integration { .. } | Error::Io { .. }
+            Error::Diverged { .. }
+                | Error::Integration { .. }
+                | Error::Io { .. }
+                | Error::Numerical { .. }
         )
     }
 
