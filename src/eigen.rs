@@ -118,6 +118,30 @@ pub fn singular_values(m: &DMatrix<f64>) -> Result<Vec<f64>> {
     Ok(s)
 }
 
+/// The full SVD of `m`: the left singular vectors U (rows × rows, orthogonal) and the
+/// singular values, largest first (faer's order, which is non-increasing).
+pub fn svd_left(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>)> {
+    check_finite("M", m)?;
+    let (r, c) = m.shape();
+    if r == 0 || c == 0 {
+        return Ok((DMatrix::identity(r, r), Vec::new()));
+    }
+    let svd = to_faer(m).svd().map_err(|e| Error::Numerical {
+        routine: "singular value decomposition",
+        reason: format!("{e:?}"),
+    })?;
+    let u = svd.U();
+    let s = svd.S().column_vector();
+    let sv: Vec<f64> = (0..r.min(c)).map(|k| s[k]).collect();
+    if sv.windows(2).any(|w| w[0] < w[1]) {
+        return Err(Error::Numerical {
+            routine: "singular value decomposition",
+            reason: "singular values not in non-increasing order".into(),
+        });
+    }
+    Ok((DMatrix::from_fn(r, r, |i, j| u[(i, j)]), sv))
+}
+
 /// The rank tolerance for an `rows` × `cols` matrix with largest singular value
 /// `sigma_max`: max(rows, cols) · ε · σ_1 (LAPACK/NumPy's `matrix_rank` default).
 pub fn rank_tolerance(rows: usize, cols: usize, sigma_max: f64) -> f64 {
@@ -155,6 +179,13 @@ mod tests {
         let z = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
         let s = singular_values(&z).unwrap();
         assert_eq!(rank(&s, rank_tolerance(2, 2, s[0])), 1);
+        let (u, sv) = svd_left(&m).unwrap();
+        let only = singular_values(&m).unwrap();
+        assert!(sv.iter().zip(&only).all(|(a, b)| (a - b).abs() < 1e-14));
+        let ortho = (u.transpose() * &u - DMatrix::identity(3, 3)).amax();
+        assert!(ortho < 1e-14 && u.nrows() == 3);
+        // column 0 of U is ±e_2 (σ = 5 comes from row 1)
+        assert!((u[(1, 0)].abs() - 1.0).abs() < 1e-14);
     }
 
     #[test]

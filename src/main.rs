@@ -24,6 +24,8 @@ struct Cli {
 enum Command {
     /// Run one scenario and print its summary (spec §6).
     Simulate(SimulateArgs),
+    /// Linearise about hover or straight flight: trim, named A and B, poles, ranks.
+    Linearise(LineariseArgs),
 }
 
 /// An on/off switch.
@@ -186,6 +188,108 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
     Ok(())
 }
 
+#[derive(Debug, Args)]
+struct LineariseArgs {
+    /// Frame preset: plus or cross (hexa-plus, hexa-x, octa-plus, octa-x also work).
+    #[arg(long, default_value = "plus")]
+    frame: String,
+    /// Dynamics model: paper or reference (linearised in Euler angles).
+    #[arg(long, default_value = "paper")]
+    model: String,
+    /// Trim: `hover`, `forward:<speed m/s>` or `forward:<speed m/s>:<heading deg>`.
+    #[arg(long, default_value = "hover")]
+    trim: String,
+    /// Append the PID states; the inputs become the attitude set-points.
+    #[arg(long)]
+    closed_loop: bool,
+    /// Open-loop inputs: `wrench` (u1..u4) or `rotor-squared` (Ω_i²).
+    #[arg(long, default_value = "wrench")]
+    inputs: String,
+    /// Comma-separated outputs for C, D and observability: state names or `omega_r`
+    /// [default: position.x,position.y,position.z,euler.roll,euler.pitch,euler.yaw].
+    #[arg(long, value_delimiter = ',')]
+    outputs: Option<Vec<String>>,
+    /// PID derivative on `measurement` or on `error` (adds the filter states).
+    #[arg(long, default_value = "measurement")]
+    derivative: String,
+    /// Print everything as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write A.csv, B.csv, C.csv, D.csv (named rows and columns) into this directory
+    /// instead of printing A and B.
+    #[arg(long, value_name = "DIR")]
+    csv_dir: Option<String>,
+}
+
+fn linearise(args: &LineariseArgs) -> Result<()> {
+    use quadspec::dynamics::{Model, ModelOptions};
+    use quadspec::frame::Frame;
+    use quadspec::linearise as lin;
+    let frame: Frame = args.frame.parse()?;
+    let model: Model = args.model.parse()?;
+    let mut spec = lin::LinSpec::new(frame, model);
+    spec.model = ModelOptions::defaults(model);
+    spec.trim = args.trim.parse()?;
+    spec.closed_loop = args.closed_loop;
+    spec.inputs = args.inputs.parse()?;
+    spec.controller.derivative = args.derivative.parse()?;
+    if let Some(outputs) = &args.outputs {
+        spec.outputs = outputs.iter().map(|s| s.trim().to_string()).collect();
+    }
+    let l = lin::linearise(&spec)?;
+    let table = lin::PoleTable::new(&l, &spec)?;
+    if let Some(dir) = &args.csv_dir {
+        let io = |path: &std::path::Path, e: std::io::Error| Error::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        };
+        let dir = std::path::Path::new(dir);
+        std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+        for (name, m, rows, cols) in [
+            ("A.csv", &l.a, &l.states, &l.states),
+            ("B.csv", &l.b, &l.states, &l.inputs),
+            ("C.csv", &l.c, &l.outputs, &l.states),
+            ("D.csv", &l.d, &l.outputs, &l.inputs),
+        ] {
+            let path = dir.join(name);
+            std::fs::write(&path, lin::matrix_csv(m, rows, cols)).map_err(|e| io(&path, e))?;
+        }
+    }
+    if args.json {
+        println!("{}", lin::LinearisationReport::new(&l, table).to_json());
+        return Ok(());
+    }
+    let t = &l.trim;
+    // angles below 1e−12 deg are round-off of an exact 0
+    let deg = |v: f64| if v.abs() < 1e-14 { 0.0 } else { v.to_degrees() };
+    println!("trim {}: roll {:.6} deg, pitch {:.6} deg, yaw {:.6} deg", t.kind, deg(t.euler[0]), deg(t.euler[1]), deg(t.euler[2]));
+    println!("  velocity ({:.6}, {:.6}, {:.6}) m/s, u1 {:.6} N, Ω_r {:.6} rad/s", t.velocity[0], t.velocity[1], t.velocity[2], t.u1, t.omega_r);
+    let speeds: Vec<String> = t.rotor_speeds.iter().map(|w| format!("{w:.4}")).collect();
+    println!("  rotor speeds [{}] rad/s", speeds.join(", "));
+    println!("  residual ‖(v̇, η̇, ω̇)‖ = {:.3e} after {} Newton steps", t.residual, t.iterations);
+    if args.csv_dir.is_none() {
+        println!("\nA ({} × {})", l.a.nrows(), l.a.ncols());
+        print!("{}", lin::render_matrix(&l.a, &l.states, &l.states));
+        println!("\nB ({} × {})", l.b.nrows(), l.b.ncols());
+        print!("{}", lin::render_matrix(&l.b, &l.states, &l.inputs));
+    }
+    println!();
+    print!("{}", table.render());
+    println!("  measured max eigenpair residual {:.2e}", table.max_residual);
+    if let Some(m) = table.attitude_mismatch {
+        println!("  measured attitude pole mismatch {m:.2e}");
+    }
+    for (name, r) in [("controllability", &table.controllability), ("observability", &table.observability)] {
+        let steps: Vec<String> = r
+            .steps
+            .iter()
+            .map(|s| s.iter().map(|v| format!("{v:.3e}")).collect::<Vec<_>>().join(" "))
+            .collect();
+        println!("  {name} σ per step (tolerance {:.2e}): [{}]", r.tolerance, steps.join("] ["));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -207,6 +311,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Simulate(args) => simulate(args),
+        Command::Linearise(args) => linearise(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
