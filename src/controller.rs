@@ -164,7 +164,10 @@ impl Controller {
         integral: &Vector3<f64>,
         filter: &Vector3<f64>,
     ) -> AttitudeOutput {
-        let e = setpoint - euler;
+        let mut e = setpoint - euler;
+        // The yaw error is an angle: wrap it to [−π, π), so that a yaw read back from
+        // the quaternion (which jumps from π to −π) does not turn into a 2π error.
+        e.z = wrap_angle(e.z);
         let n = self.options.filter_n;
         let mut moments = Vector3::zeros();
         let mut d_filter = Vector3::zeros();
@@ -226,6 +229,12 @@ impl Controller {
     }
 }
 
+/// `a` wrapped to [−π, π).
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
 /// The trim the collective law works about.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CollectiveTrim {
@@ -283,6 +292,20 @@ mod tests {
         let z = Vector3::zeros();
         let out = c.attitude(&Vector3::new(0.5, 0.0, 0.0), &z, &z, &z, &z);
         assert!(out.moments.x > 0.0 && out.moments.y == 0.0 && out.moments.z == 0.0);
+    }
+
+    #[test]
+    fn yaw_error_is_wrapped_across_pi() {
+        // heading 179° with the quaternion read-back at −179° is a 2° error, not 358°
+        let p = Params::paper_plus();
+        let c = Controller::new(&p, ControllerOptions::default()).unwrap();
+        let z = Vector3::zeros();
+        let sp = Vector3::new(0.0, 0.0, 179f64.to_radians());
+        let yaw = Vector3::new(0.0, 0.0, -179f64.to_radians());
+        let out = c.attitude(&sp, &yaw, &z, &z, &z);
+        let want = -2f64.to_radians();
+        assert!((out.d_integral.z - want).abs() < 1e-12, "{}", out.d_integral.z);
+        assert!((out.moments.z - p.gains.yaw.kp * want).abs() < 1e-12);
     }
 
     #[test]
