@@ -428,7 +428,16 @@ fn check_closed(spec: &LinSpec, offset: &[f64], sp_off: &[f64; 3]) -> Result<(),
     let mut z: Vec<f64> = x.iter().copied().collect();
     z.extend(sp.iter());
     let ad = ad_jacobian(|zd| closed(&k, &zd[..n], &zd[n..]), &z);
-    let sc = vec![1.0; n + 3];
+    // With derivative on error the angles, filter states and set-points reach the
+    // command with gain K_d N ≈ 79 N·m/rad, so w moves ~1e7 rad²/s² per rad and the
+    // O(h²) truncation of a unit-scaled step is ~1e−6 relative: scale their steps
+    // by 0.1 (truncation ×0.01, round-off ε |f| / h still below 1e−8).
+    let mut sc = vec![1.0; n + 3];
+    if n > 15 {
+        for j in (6..9).chain(15..18).chain(n..n + 3) {
+            sc[j] = 0.1;
+        }
+    }
     let fd = fd_jacobian(
         |zz| {
             let xs = DVector::from_row_slice(&zz[..n]);
