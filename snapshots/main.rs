@@ -4,6 +4,7 @@
 //! --test snapshots` and `git diff snapshots/`).
 
 mod mixers;
+mod poles;
 
 /// insta settings shared by every snapshot: files under `snapshots/`, named by the
 /// snapshot name alone.

@@ -72,8 +72,10 @@ use std::str::FromStr;
 pub const N: usize = 12;
 
 /// A pole with |λ| below this (rad/s) is a zero pole: an integrator (position, or a
-/// velocity without drag). The eigenvalues of a 2×2 Jordan block at 0 come out
-/// O(√(ε ‖A‖)) ≈ 1e−7 from 0, so a tighter threshold would show round-off.
+/// velocity without drag). At hover the integrator chains (x → v → θ → q) are
+/// nilpotent and faer returns exact zeros for them; off hover a Jordan block of size
+/// k can come out O(ε^{1/k} ‖A‖) from 0 (≈ 1e−7 for k = 2), which this threshold
+/// absorbs. No physical pole of these models is this slow (τ > 11 days).
 pub const ZERO_POLE: f64 = 1e-6;
 
 /// An eigenpair passes when ‖A v − λ v‖ / ‖A‖_F is below this (backward-stable
@@ -1152,10 +1154,10 @@ pub fn render_poles(poles: &[Pole]) -> String {
             s,
             "{:>3} {:>14.6} {:>14.6} {:>12.6} {} {}",
             k + 1,
-            p.real + 0.0,
-            p.imag + 0.0,
+            snap6(p.real),
+            snap6(p.imag),
             p.natural_frequency,
-            opt(p.damping.map(|d| d + 0.0), 10),
+            opt(p.damping.map(snap6), 10),
             opt(p.time_constant, 12)
         );
     }
@@ -1186,20 +1188,59 @@ pub fn omega_r_sensitivity(frame: Frame) -> Result<[f64; 3]> {
     Ok([lin.d[(0, 1)], lin.d[(0, 2)], lin.d[(0, 3)]])
 }
 
-/// Plus against cross: each plus pole with its nearest unused cross pole.
+/// Steps of the parameter path from the plus to the cross frame in [`compare_frames`].
+pub const PATH_STEPS: usize = 200;
+
+/// Plus against cross: each plus pole paired with the cross pole it becomes when the
+/// parameters move from the plus frame's to the cross frame's along a straight line
+/// (inertia, drag and every other number of [`Params`]), tracking each pole by linear
+/// prediction and nearest match over [`PATH_STEPS`] steps. Sorting both lists and
+/// pairing by index would pair different modes where they cross (the plus frame's
+/// drag poles at −0.174 lie among the attitude poles at −0.176).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FrameComparison {
     /// The plus frame's table.
     pub plus: PoleTable,
     /// The cross frame's table.
     pub cross: PoleTable,
-    /// Pairs (index into plus.poles, index into cross.poles).
+    /// Pairs (index into plus.poles, index into cross.poles), in plus order.
     pub pairs: Vec<(usize, usize)>,
+    /// The largest distance from a tracked pole at the path's end to its cross pole
+    /// (round-off when the tracking succeeded), 1/s.
+    pub path_error: f64,
+}
+
+fn snap6(v: f64) -> f64 {
+    // below half a unit of the 6th decimal: print 0, not −0.000000
+    if v.abs() < 5e-7 { 0.0 } else { v }
+}
+
+/// The index in `candidates` of the nearest unused value to `target`.
+fn nearest_unused(target: Complex<f64>, candidates: &[Complex<f64>], used: &mut [bool]) -> Option<usize> {
+    let best = candidates
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| !used[*j])
+        .min_by(|(_, a), (_, b)| (*a - target).norm().total_cmp(&(*b - target).norm()))
+        .map(|(j, _)| j);
+    if let Some(j) = best {
+        used[j] = true;
+    }
+    best
 }
 
 impl FrameComparison {
-    /// Pairs two tables of the same size.
-    pub fn new(plus: PoleTable, cross: PoleTable) -> Result<Self> {
+    /// Compares the plus and cross frames of `spec` (its frame and parameters are
+    /// replaced by each frame's paper parameters).
+    pub fn new(spec: &LinSpec) -> Result<Self> {
+        let mut plus_spec = spec.clone();
+        plus_spec.frame = Frame::Plus;
+        plus_spec.params = Frame::Plus.paper_params();
+        let mut cross_spec = spec.clone();
+        cross_spec.frame = Frame::Cross;
+        cross_spec.params = Frame::Cross.paper_params();
+        let plus = pole_table(&plus_spec)?;
+        let cross = pole_table(&cross_spec)?;
         if plus.poles.len() != cross.poles.len() {
             return Err(Error::invalid(
                 "frames",
@@ -1207,26 +1248,67 @@ impl FrameComparison {
                 "pole tables to compare must have the same size",
             ));
         }
-        let mut used = vec![false; cross.poles.len()];
+        let (pa, pb) = (plus_spec.params.spec(), cross_spec.params.spec());
+        let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
+        let mut track: Vec<Complex<f64>> = plus.poles.iter().map(|p| p.value()).collect();
+        let mut previous = track.clone();
+        for k in 1..=PATH_STEPS {
+            let t = k as f64 / PATH_STEPS as f64;
+            let mut step = plus_spec.clone();
+            step.params = plus_spec.params.with(|s| {
+                s.mass = lerp(pa.mass, pb.mass, t);
+                s.gravity = lerp(pa.gravity, pb.gravity, t);
+                s.arm_length = lerp(pa.arm_length, pb.arm_length, t);
+                s.kf = lerp(pa.kf, pb.kf, t);
+                s.kh = lerp(pa.kh, pb.kh, t);
+                s.jr = lerp(pa.jr, pb.jr, t);
+                for i in 0..3 {
+                    s.inertia[i] = lerp(pa.inertia[i], pb.inertia[i], t);
+                    s.drag[i] = lerp(pa.drag[i], pb.drag[i], t);
+                }
+                for (g, (ga, gb)) in [
+                    (&mut s.gains.roll, (pa.gains.roll, pb.gains.roll)),
+                    (&mut s.gains.pitch, (pa.gains.pitch, pb.gains.pitch)),
+                    (&mut s.gains.yaw, (pa.gains.yaw, pb.gains.yaw)),
+                ] {
+                    g.kp = lerp(ga.kp, gb.kp, t);
+                    g.ki = lerp(ga.ki, gb.ki, t);
+                    g.kd = lerp(ga.kd, gb.kd, t);
+                }
+            })?;
+            // the last step is the cross frame itself (geometry included)
+            let now = if k == PATH_STEPS {
+                cross.poles.iter().map(|p| p.value()).collect::<Vec<_>>()
+            } else {
+                poles(&linearise(&step)?.a)?.iter().map(|p| p.value()).collect()
+            };
+            let mut used = vec![false; now.len()];
+            let mut next = track.clone();
+            for (i, z) in track.iter().enumerate() {
+                let predicted = z * 2.0 - previous[i];
+                if let Some(j) = nearest_unused(predicted, &now, &mut used) {
+                    next[i] = now[j];
+                }
+            }
+            previous = track;
+            track = next;
+        }
+        let targets: Vec<Complex<f64>> = cross.poles.iter().map(|p| p.value()).collect();
+        let mut used = vec![false; targets.len()];
         let mut pairs = Vec::new();
-        for (i, p) in plus.poles.iter().enumerate() {
-            let best = cross
-                .poles
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| !used[*j])
-                .min_by(|(_, a), (_, b)| {
-                    (a.value() - p.value())
-                        .norm()
-                        .total_cmp(&(b.value() - p.value()).norm())
-                })
-                .map(|(j, _)| j);
-            if let Some(j) = best {
-                used[j] = true;
+        let mut path_error: f64 = 0.0;
+        for (i, z) in track.iter().enumerate() {
+            if let Some(j) = nearest_unused(*z, &targets, &mut used) {
+                path_error = path_error.max((targets[j] - z).norm());
                 pairs.push((i, j));
             }
         }
-        Ok(FrameComparison { plus, cross, pairs })
+        Ok(FrameComparison {
+            plus,
+            cross,
+            pairs,
+            path_error,
+        })
     }
 
     /// Fixed-precision plain text: plus λ, cross λ and cross − plus.
@@ -1242,24 +1324,28 @@ impl FrameComparison {
                 s,
                 "{:>3} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6} {:>12.6}",
                 k + 1,
-                p.real + 0.0,
-                p.imag + 0.0,
-                c.real + 0.0,
-                c.imag + 0.0,
-                c.real - p.real + 0.0,
-                c.imag - p.imag + 0.0
+                snap6(p.real),
+                snap6(p.imag),
+                snap6(c.real),
+                snap6(c.imag),
+                snap6(c.real - p.real),
+                snap6(c.imag - p.imag)
             );
         }
+        let _ = writeln!(
+            s,
+            "pairs by tracking along the parameter path ({PATH_STEPS} steps): end error {} 1e-9 1/s",
+            if self.path_error <= 1e-9 { "≤" } else { ">" }
+        );
         s
     }
 }
 
-/// Plus against cross at hover for `model`.
+/// Plus against cross at hover for `model` (paper parameters of each frame).
 pub fn compare_frames(model: Model, closed_loop: bool) -> Result<FrameComparison> {
-    FrameComparison::new(
-        hover_pole_table(Frame::Plus, model, closed_loop)?,
-        hover_pole_table(Frame::Cross, model, closed_loop)?,
-    )
+    let mut spec = LinSpec::new(Frame::Plus, model);
+    spec.closed_loop = closed_loop;
+    FrameComparison::new(&spec)
 }
 
 /// Entries below this fraction of a matrix's largest entry print as `0` in
