@@ -132,7 +132,8 @@ fn open<D: DualNum<Primitive = f64> + Copy>(k: &Cfg, x: &[D], w: &[D]) -> Vec<D>
     let (p, q, r) = (x[9], x[10], x[11]);
     let rm = rot(eta);
     let force: [D; 3] = if k.reference {
-        let vb: [D; 3] = std::array::from_fn(|i| rm[0][i] * v[0] + rm[1][i] * v[1] + rm[2][i] * v[2]);
+        let vb: [D; 3] =
+            std::array::from_fn(|i| rm[0][i] * v[0] + rm[1][i] * v[1] + rm[2][i] * v[2]);
         let mut fb = drag(k.drag, k.kd, vb);
         fb[2] += u[0];
         std::array::from_fn(|i| rm[i][0] * fb[0] + rm[i][1] * fb[1] + rm[i][2] * fb[2])
@@ -149,7 +150,11 @@ fn open<D: DualNum<Primitive = f64> + Copy>(k: &Cfg, x: &[D], w: &[D]) -> Vec<D>
     let eta_dot = if k.reference || k.exact {
         let (sf, cf) = eta[0].sin_cos();
         let (st, ct) = eta[1].sin_cos();
-        [p + (q * sf + r * cf) * st / ct, q * cf - r * sf, (q * sf + r * cf) / ct]
+        [
+            p + (q * sf + r * cf) * st / ct,
+            q * cf - r * sf,
+            (q * sf + r * cf) / ct,
+        ]
     } else {
         [p, q, r]
     };
@@ -229,7 +234,10 @@ fn fd_jacobian(f: impl Fn(&[f64]) -> Vec<f64>, z: &[f64], scale: &[f64]) -> DMat
             zp[j] += h;
             zm[j] -= h;
             let (fp, fm) = (f(&zp), f(&zm));
-            fp.iter().zip(&fm).map(|(a, b)| (a - b) / (2.0 * h)).collect()
+            fp.iter()
+                .zip(&fm)
+                .map(|(a, b)| (a - b) / (2.0 * h))
+                .collect()
         })
         .collect();
     DMatrix::from_fn(cols[0].len(), z.len(), |i, j| cols[j][i])
@@ -263,7 +271,10 @@ fn scaled_error(a: &DMatrix<f64>, b: &DMatrix<f64>, scale: &[f64], tol: f64, ext
 /// scaled by ‖v‖². Every other column keeps the plain tolerance.
 fn kink_allowance(spec: &LinSpec, columns: usize, speed: f64) -> Vec<f64> {
     let kd = spec.params.drag.iter().copied().fold(0.0, f64::max);
-    let quadratic = matches!(spec.model.drag, DragLaw::Quadratic | DragLaw::QuadraticPerAxis);
+    let quadratic = matches!(
+        spec.model.drag,
+        DragLaw::Quadratic | DragLaw::QuadraticPerAxis
+    );
     let base = 2.0 * kd * FD_STEP / spec.params.mass;
     let reference = spec.model.model == Model::Reference;
     (0..columns)
@@ -331,10 +342,19 @@ fn check_open(spec: &LinSpec, x: &[f64; N], w_rel: &[f64; 4]) -> Result<(), Test
     let mine = open::<f64>(&k, x, w.as_slice());
     for i in 0..N {
         // both evaluate the same ~30 flops: round-off relative to the terms summed
-        prop_assert!((prod[i] - mine[i]).abs() <= 1e-11 * (1.0 + prod[i].abs()), "row {i}: {} vs {}", prod[i], mine[i]);
+        prop_assert!(
+            (prod[i] - mine[i]).abs() <= 1e-11 * (1.0 + prod[i].abs()),
+            "row {i}: {} vs {}",
+            prod[i],
+            mine[i]
+        );
     }
     let (a, bw) = lm.open_jacobians(&xs, &w);
-    let analytic = DMatrix::from_fn(N, N + 4, |i, j| if j < N { a[(i, j)] } else { bw[(i, j - N)] });
+    let analytic = DMatrix::from_fn(
+        N,
+        N + 4,
+        |i, j| if j < N { a[(i, j)] } else { bw[(i, j - N)] },
+    );
     let mut z = x.to_vec();
     z.extend(w.iter());
     let ad = ad_jacobian(|zd| open(&k, &zd[..N], &zd[N..]), &z);
@@ -349,13 +369,23 @@ fn check_open(spec: &LinSpec, x: &[f64; N], w_rel: &[f64; 4]) -> Result<(), Test
     );
     let sc = scales(N, w0.as_slice());
     let none = vec![0.0; sc.len()];
-    let kink = kink_allowance(spec, sc.len(), (z[3] * z[3] + z[4] * z[4] + z[5] * z[5]).sqrt());
+    let kink = kink_allowance(
+        spec,
+        sc.len(),
+        (z[3] * z[3] + z[4] * z[4] + z[5] * z[5]).sqrt(),
+    );
     let e_ad = scaled_error(&analytic, &ad, &sc, AD_TOL, &none);
     prop_assert!(e_ad <= 1.0, "analytic vs AD {e_ad:e} of the tolerance");
     let e_fd = scaled_error(&analytic, &fd, &sc, FD_TOL, &kink);
-    prop_assert!(e_fd <= 1.0, "analytic vs central differences {e_fd:e} of the tolerance");
+    prop_assert!(
+        e_fd <= 1.0,
+        "analytic vs central differences {e_fd:e} of the tolerance"
+    );
     let e_adfd = scaled_error(&ad, &fd, &sc, FD_TOL, &kink);
-    prop_assert!(e_adfd <= 1.0, "AD vs central differences {e_adfd:e} of the tolerance");
+    prop_assert!(
+        e_adfd <= 1.0,
+        "AD vs central differences {e_adfd:e} of the tolerance"
+    );
     Ok(())
 }
 
@@ -409,7 +439,9 @@ fn check_closed(spec: &LinSpec, offset: &[f64], sp_off: &[f64; 3]) -> Result<(),
     let n = lm.closed_len();
     let mut x = lm.closed_trim_state();
     let sp = lm.trim_setpoint() + Vector3::from_row_slice(sp_off);
-    let amp = [5.0, 5.0, 0.2, 2.0, 2.0, 0.2, 0.3, 0.3, 0.3, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5];
+    let amp = [
+        5.0, 5.0, 0.2, 2.0, 2.0, 0.2, 0.3, 0.3, 0.3, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5,
+    ];
     for i in 0..15 {
         x[i] += offset[i] * amp[i];
     }
@@ -421,10 +453,19 @@ fn check_closed(spec: &LinSpec, offset: &[f64], sp_off: &[f64; 3]) -> Result<(),
     let prod = lm.closed_rhs(&x, &sp);
     let mine = closed::<f64>(&k, x.as_slice(), sp.as_slice());
     for i in 0..n {
-        prop_assert!((prod[i] - mine[i]).abs() <= 1e-10 * (1.0 + prod[i].abs()), "row {i}: {} vs {}", prod[i], mine[i]);
+        prop_assert!(
+            (prod[i] - mine[i]).abs() <= 1e-10 * (1.0 + prod[i].abs()),
+            "row {i}: {} vs {}",
+            prod[i],
+            mine[i]
+        );
     }
     let (a, b) = lm.closed_jacobians(&x, &sp);
-    let analytic = DMatrix::from_fn(n, n + 3, |i, j| if j < n { a[(i, j)] } else { b[(i, j - n)] });
+    let analytic = DMatrix::from_fn(
+        n,
+        n + 3,
+        |i, j| if j < n { a[(i, j)] } else { b[(i, j - n)] },
+    );
     let mut z: Vec<f64> = x.iter().copied().collect();
     z.extend(sp.iter());
     let ad = ad_jacobian(|zd| closed(&k, &zd[..n], &zd[n..]), &z);
@@ -448,20 +489,38 @@ fn check_closed(spec: &LinSpec, offset: &[f64], sp_off: &[f64; 3]) -> Result<(),
         &sc,
     );
     let none = vec![0.0; sc.len()];
-    let kink = kink_allowance(spec, sc.len(), (z[3] * z[3] + z[4] * z[4] + z[5] * z[5]).sqrt());
+    let kink = kink_allowance(
+        spec,
+        sc.len(),
+        (z[3] * z[3] + z[4] * z[4] + z[5] * z[5]).sqrt(),
+    );
     let e_ad = scaled_error(&analytic, &ad, &sc, AD_TOL, &none);
     prop_assert!(e_ad <= 1.0, "analytic vs AD {e_ad:e} of the tolerance");
     let e_fd = scaled_error(&analytic, &fd, &sc, FD_TOL, &kink);
-    prop_assert!(e_fd <= 1.0, "analytic vs central differences {e_fd:e} of the tolerance");
+    prop_assert!(
+        e_fd <= 1.0,
+        "analytic vs central differences {e_fd:e} of the tolerance"
+    );
     let e_adfd = scaled_error(&ad, &fd, &sc, FD_TOL, &kink);
-    prop_assert!(e_adfd <= 1.0, "AD vs central differences {e_adfd:e} of the tolerance");
+    prop_assert!(
+        e_adfd <= 1.0,
+        "AD vs central differences {e_adfd:e} of the tolerance"
+    );
     Ok(())
 }
 
 fn arb_controller() -> impl Strategy<Value = ControllerOptions> {
     (any::<bool>(), any::<bool>()).prop_map(|(error, alt)| ControllerOptions {
-        derivative: if error { DerivativeMode::Error } else { DerivativeMode::Measurement },
-        collective: if alt { Collective::ALTITUDE_HOLD } else { Collective::Constant },
+        derivative: if error {
+            DerivativeMode::Error
+        } else {
+            DerivativeMode::Measurement
+        },
+        collective: if alt {
+            Collective::ALTITUDE_HOLD
+        } else {
+            Collective::Constant
+        },
         ..ControllerOptions::default()
     })
 }
@@ -533,9 +592,16 @@ fn omega_r_sensitivity_at_hover() {
         let lm = LinearModel::<4>::new(&LinSpec::new(frame, Model::Paper)).unwrap();
         let omega_h = lm.trim().rotor_speeds[0];
         let yaw = -1.0 / (2.0 * omega_h * p.kh);
-        assert!((s[2] - yaw).abs() <= 1e-12 * yaw.abs(), "{frame}: {} vs {yaw}", s[2]);
+        assert!(
+            (s[2] - yaw).abs() <= 1e-12 * yaw.abs(),
+            "{frame}: {} vs {yaw}",
+            s[2]
+        );
         // exact zeros up to the round-off of B⁺ (1e−16 relative)
-        assert!(s[0].abs() <= 1e-12 * yaw.abs() && s[1].abs() <= 1e-12 * yaw.abs(), "{frame}: {s:?}");
+        assert!(
+            s[0].abs() <= 1e-12 * yaw.abs() && s[1].abs() <= 1e-12 * yaw.abs(),
+            "{frame}: {s:?}"
+        );
         let u0 = nalgebra::Vector4::new(p.weight(), 0.0, 0.0, 0.0);
         for k in 0..3 {
             let h = 1e-4; // N·m; Ω_r is quadratic in u for roll/pitch: FD error O(h²)
@@ -546,7 +612,11 @@ fn omega_r_sensitivity_at_hover() {
                 lm.plant().omega_r(&sp)
             };
             let fd = (omega_r(h) - omega_r(-h)) / (2.0 * h);
-            assert!((fd - s[k]).abs() <= 1e-6 * yaw.abs(), "{frame} axis {k}: {fd} vs {}", s[k]);
+            assert!(
+                (fd - s[k]).abs() <= 1e-6 * yaw.abs(),
+                "{frame} axis {k}: {fd} vs {}",
+                s[k]
+            );
         }
     }
 }

@@ -67,7 +67,9 @@ fn cli_linearise_prints_the_table_and_rejects_bad_input() {
         .unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    let table = hover_pole_table(Frame::Cross, Model::Paper, true).unwrap().render();
+    let table = hover_pole_table(Frame::Cross, Model::Paper, true)
+        .unwrap()
+        .render();
     assert!(text.contains(&table), "{text}");
     assert!(text.contains("euler_ref.roll") && text.contains("body_rates.p"));
     for bad in [

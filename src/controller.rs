@@ -304,7 +304,11 @@ mod tests {
         let yaw = Vector3::new(0.0, 0.0, -179f64.to_radians());
         let out = c.attitude(&sp, &yaw, &z, &z, &z);
         let want = -2f64.to_radians();
-        assert!((out.d_integral.z - want).abs() < 1e-12, "{}", out.d_integral.z);
+        assert!(
+            (out.d_integral.z - want).abs() < 1e-12,
+            "{}",
+            out.d_integral.z
+        );
         assert!((out.moments.z - p.gains.yaw.kp * want).abs() < 1e-12);
     }
 

@@ -79,17 +79,20 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
     let ac = a.map(|v| Complex::new(v, 0.0));
     let scale = a.norm();
     let mut residuals = Vec::with_capacity(n);
-    for k in 0..n {
+    for (k, lambda) in values.iter().enumerate() {
         let norm = vectors.column(k).norm();
         if norm > 0.0 {
             let mut col = vectors.column_mut(k);
             col /= Complex::new(norm, 0.0);
         }
         let v: DVector<Complex<f64>> = vectors.column(k).into_owned();
-        let r = (&ac * &v - &v * values[k]).norm();
+        let r = (&ac * &v - &v * *lambda).norm();
         residuals.push(if scale > 0.0 { r / scale } else { r });
     }
-    if values.iter().any(|z| !z.re.is_finite() || !z.im.is_finite()) {
+    if values
+        .iter()
+        .any(|z| !z.re.is_finite() || !z.im.is_finite())
+    {
         return Err(Error::Numerical {
             routine: "eigen-decomposition",
             reason: "non-finite eigenvalue".into(),
@@ -108,12 +111,10 @@ pub fn singular_values(m: &DMatrix<f64>) -> Result<Vec<f64>> {
     if m.nrows() == 0 || m.ncols() == 0 {
         return Ok(Vec::new());
     }
-    let mut s = to_faer(m)
-        .singular_values()
-        .map_err(|e| Error::Numerical {
-            routine: "singular value decomposition",
-            reason: format!("{e:?}"),
-        })?;
+    let mut s = to_faer(m).singular_values().map_err(|e| Error::Numerical {
+        routine: "singular value decomposition",
+        reason: format!("{e:?}"),
+    })?;
     s.sort_by(|a, b| b.total_cmp(a));
     Ok(s)
 }

@@ -30,7 +30,7 @@
 //! - J ω̇ = M − ω × (J ω) − g_G J_r Ω_r (q, −p, 0) − c9 J_r Ω_r e_z, M = rows 2–4 of B w
 //!
 //! with the derivatives ∂(R e_z)/∂η, ∂R/∂η, ∂T/∂η, ∂d/∂v written out below,
-//! −∂(ω × Jω)/∂ω = [Jω]× − [ω]× J and ∂Ω_r/∂w_i = s_i / (2 |Ω_i|). Closed loop,
+//! −∂(ω × Jω)/∂ω = \[Jω\]× − \[ω\]× J and ∂Ω_r/∂w_i = s_i / (2 |Ω_i|). Closed loop,
 //! derivative on measurement: u_{k+1} = K_p e_k + K_i I_k − K_d ω_k, e = η_ref − η,
 //! İ = e; on error: u_{k+1} = K_p e_k + K_i I_k + K_d N (e_k − x_f,k), ẋ_f = N (e − x_f);
 //! collective constant u1 = trim, or the altitude hold of [`crate::controller`]. Then
@@ -52,7 +52,9 @@
 //! reported. Tolerance: [`crate::eigen::rank_tolerance`] of the pencil's size and norm.
 
 use crate::closed_loop::ClosedLoop;
-use crate::controller::{Collective, CollectiveTrim, Controller, ControllerOptions, DerivativeMode, Timing, MIN_TILT_COS};
+use crate::controller::{
+    Collective, CollectiveTrim, Controller, ControllerOptions, DerivativeMode, MIN_TILT_COS, Timing,
+};
 use crate::dynamics::{
     DragLaw, Model, ModelOptions, Plant, State, component_name, euler_rate_matrix,
     quaternion_from_euler, rotation_from_euler,
@@ -140,13 +142,16 @@ impl FromStr for TrimKind {
             match p {
                 None => Ok(None),
                 Some(v) => {
-                    let x: f64 = v.trim().parse().map_err(|_| Error::invalid(field, v, rule))?;
+                    let x: f64 = v
+                        .trim()
+                        .parse()
+                        .map_err(|_| Error::invalid(field, v, rule))?;
                     ensure_finite(field, x).map(Some)
                 }
             }
         };
-        let speed = number(parts.next(), "trim speed")?
-            .ok_or_else(|| Error::invalid("trim", s, rule))?;
+        let speed =
+            number(parts.next(), "trim speed")?.ok_or_else(|| Error::invalid("trim", s, rule))?;
         ensure_non_negative("trim speed", speed)?;
         let heading = number(parts.next(), "trim heading")?.unwrap_or(0.0);
         if parts.next().is_some() {
@@ -235,7 +240,7 @@ impl LinSpec {
 /// The operating point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrimPoint {
-    /// "hover" or "forward:<speed>:<heading deg>".
+    /// `hover` or `forward:<speed>:<heading deg>`.
     pub kind: String,
     /// (φ, θ, ψ), rad.
     pub euler: [f64; 3],
@@ -321,8 +326,28 @@ pub fn euler_rate_partials(euler: &Vector3<f64>) -> [Matrix3<f64>; 2] {
     let tt = st / ct;
     let c2 = ct * ct;
     [
-        Matrix3::new(0.0, cf * tt, -sf * tt, 0.0, -sf, -cf, 0.0, cf / ct, -sf / ct),
-        Matrix3::new(0.0, sf / c2, cf / c2, 0.0, 0.0, 0.0, 0.0, sf * st / c2, cf * st / c2),
+        Matrix3::new(
+            0.0,
+            cf * tt,
+            -sf * tt,
+            0.0,
+            -sf,
+            -cf,
+            0.0,
+            cf / ct,
+            -sf / ct,
+        ),
+        Matrix3::new(
+            0.0,
+            sf / c2,
+            cf / c2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            sf * st / c2,
+            cf * st / c2,
+        ),
     ]
 }
 
@@ -402,7 +427,11 @@ impl<const R: usize> LinearModel<R> {
             return Err(Error::invalid(
                 "trim",
                 spec.trim,
-                format!("rotor {} stops at the trim (Ω² = {:e}): ∂Ω/∂Ω² is unbounded", i + 1, w0[i]),
+                format!(
+                    "rotor {} stops at the trim (Ω² = {:e}): ∂Ω/∂Ω² is unbounded",
+                    i + 1,
+                    w0[i]
+                ),
             ));
         }
         let mix = mixer.mix(&Vector4::new(u1, 0.0, 0.0, 0.0), spec.model.limits);
@@ -410,7 +439,10 @@ impl<const R: usize> LinearModel<R> {
             return Err(Error::invalid(
                 "trim",
                 spec.trim,
-                format!("a motor limit is active at the trim (clipped by {:e} rad²/s²): the model is not differentiable there", mix.clipped),
+                format!(
+                    "a motor limit is active at the trim (clipped by {:e} rad²/s²): the model is not differentiable there",
+                    mix.clipped
+                ),
             ));
         }
         let collective = CollectiveTrim {
@@ -445,7 +477,11 @@ impl<const R: usize> LinearModel<R> {
         let f = lm.open_rhs(&x0, &w0);
         lm.trim.residual = f.rows(3, N - 3).norm();
         if !lm.trim.residual.is_finite() {
-            return Err(Error::invalid("trim", spec.trim, "the derivative at the trim is not finite"));
+            return Err(Error::invalid(
+                "trim",
+                spec.trim,
+                "the derivative at the trim is not finite",
+            ));
         }
         Ok(lm)
     }
@@ -500,7 +536,9 @@ impl<const R: usize> LinearModel<R> {
     /// model), with η̇ = T(η) ω ([`euler_rate_matrix`]) for the reference model.
     pub fn open_rhs(&self, x: &SVector<f64, N>, w: &SVector<f64, R>) -> SVector<f64, N> {
         let s = production_state(x.as_slice(), w);
-        let d = self.plant.rigid_body(&s, &s.rotor_speeds, &SVector::zeros());
+        let d = self
+            .plant
+            .rigid_body(&s, &s.rotor_speeds, &SVector::zeros());
         self.pack(&s, &d)
     }
 
@@ -564,7 +602,8 @@ impl<const R: usize> LinearModel<R> {
         let mut a = SMatrix::<f64, N, N>::zeros();
         let mut bw = SMatrix::<f64, N, R>::zeros();
         // ṙ = v
-        a.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+        a.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&Matrix3::identity());
         // v̇ = (u1/m) R e_z + F/m − g e_z
         let (df_dv, df_deta) = if reference {
             let vb = rot.transpose() * v;
@@ -583,7 +622,8 @@ impl<const R: usize> LinearModel<R> {
         }
         let thrust_dir = rot.column(2) / m;
         for i in 0..R {
-            bw.fixed_view_mut::<3, 1>(3, i).copy_from(&(thrust_dir * b[(0, i)]));
+            bw.fixed_view_mut::<3, 1>(3, i)
+                .copy_from(&(thrust_dir * b[(0, i)]));
         }
         // η̇
         if reference || o.exact_euler_rates {
@@ -593,7 +633,8 @@ impl<const R: usize> LinearModel<R> {
             a.fixed_view_mut::<3, 1>(6, 6).copy_from(&(dt[0] * om));
             a.fixed_view_mut::<3, 1>(6, 7).copy_from(&(dt[1] * om));
         } else {
-            a.fixed_view_mut::<3, 3>(6, 9).copy_from(&Matrix3::identity());
+            a.fixed_view_mut::<3, 3>(6, 9)
+                .copy_from(&Matrix3::identity());
         }
         // J ω̇ = M − ω × Jω − g_G J_r Ω_r (q, −p, 0) − c9 J_r Ω_r e_z
         let j = Matrix3::from_diagonal(&Vector3::from(p.inertia));
@@ -815,7 +856,9 @@ fn forward_trim<const R: usize>(
         let mut s = State::at_rest(eta, w.map(signed_sqrt));
         s.quaternion = quaternion_from_euler(&eta);
         s.velocity = velocity;
-        plant.rigid_body(&s, &s.rotor_speeds, &SVector::zeros()).velocity
+        plant
+            .rigid_body(&s, &s.rotor_speeds, &SVector::zeros())
+            .velocity
     };
     let g = plant.params().gravity;
     let mut iterations = 0;
@@ -840,7 +883,9 @@ fn forward_trim<const R: usize>(
         return Err(Error::invalid(
             "trim speed",
             speed,
-            format!("no straight-flight trim found (acceleration residual {residual:e} m/s² after {iterations} Newton steps)"),
+            format!(
+                "no straight-flight trim found (acceleration residual {residual:e} m/s² after {iterations} Newton steps)"
+            ),
         ));
     }
     Ok((Vector3::new(z.x, z.y, heading), velocity, z.z, iterations))
@@ -1112,7 +1157,11 @@ impl PoleTable {
         let _ = writeln!(
             s,
             "eigenpairs: max ‖Av − λv‖/‖A‖_F {} {:.0e}",
-            if self.max_residual <= EIGEN_RESIDUAL_TOL { "≤" } else { ">" },
+            if self.max_residual <= EIGEN_RESIDUAL_TOL {
+                "≤"
+            } else {
+                ">"
+            },
             EIGEN_RESIDUAL_TOL
         );
         if let Some(m) = self.attitude_mismatch {
@@ -1122,13 +1171,17 @@ impl PoleTable {
                 if m <= 1e-9 { "≤" } else { ">" }
             );
         }
-        for (name, r) in [("controllable", &self.controllability), ("observable", &self.observability)] {
+        for (name, r) in [
+            ("controllable", &self.controllability),
+            ("observable", &self.observability),
+        ] {
             let _ = writeln!(
                 s,
                 "{name}: rank {} of {} (smallest accepted σ {}, {} staircase steps)",
                 r.rank,
                 r.states,
-                r.smallest_accepted().map_or("-".into(), |v| format!("{v:.4e}")),
+                r.smallest_accepted()
+                    .map_or("-".into(), |v| format!("{v:.4e}")),
                 r.steps.len()
             );
         }
@@ -1216,7 +1269,11 @@ fn snap6(v: f64) -> f64 {
 }
 
 /// The index in `candidates` of the nearest unused value to `target`.
-fn nearest_unused(target: Complex<f64>, candidates: &[Complex<f64>], used: &mut [bool]) -> Option<usize> {
+fn nearest_unused(
+    target: Complex<f64>,
+    candidates: &[Complex<f64>],
+    used: &mut [bool],
+) -> Option<usize> {
     let best = candidates
         .iter()
         .enumerate()
@@ -1280,7 +1337,10 @@ impl FrameComparison {
             let now = if k == PATH_STEPS {
                 cross.poles.iter().map(|p| p.value()).collect::<Vec<_>>()
             } else {
-                poles(&linearise(&step)?.a)?.iter().map(|p| p.value()).collect()
+                poles(&linearise(&step)?.a)?
+                    .iter()
+                    .map(|p| p.value())
+                    .collect()
             };
             let mut used = vec![false; now.len()];
             let mut next = track.clone();
@@ -1357,7 +1417,12 @@ pub const RENDER_ZERO: f64 = 1e-12;
 pub fn render_matrix(m: &DMatrix<f64>, rows: &[String], cols: &[String]) -> String {
     let floor = RENDER_ZERO * m.amax();
     let label = rows.iter().map(|r| r.len()).max().unwrap_or(0).max(1);
-    let width = cols.iter().map(|c| c.chars().count()).max().unwrap_or(0).max(11);
+    let width = cols
+        .iter()
+        .map(|c| c.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(11);
     let mut s = format!("{:label$}", "");
     for c in cols {
         let _ = write!(s, " {c:>width$}");
@@ -1423,7 +1488,9 @@ pub struct LinearisationReport {
 }
 
 fn rows_of(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect()
+    (0..m.nrows())
+        .map(|i| m.row(i).iter().copied().collect())
+        .collect()
 }
 
 impl LinearisationReport {
@@ -1473,20 +1540,41 @@ mod tests {
 
     #[test]
     fn cubic_roots_solve_the_cubic() {
-        for (a, b, c) in [(6.0, 11.0, 6.0), (1.0, 1.0, 1.0), (71.7, 18.8, 1.1), (0.0, 0.0, -8.0)] {
+        for (a, b, c) in [
+            (6.0, 11.0, 6.0),
+            (1.0, 1.0, 1.0),
+            (71.7, 18.8, 1.1),
+            (0.0, 0.0, -8.0),
+        ] {
             for r in cubic_roots(a, b, c) {
                 let v = ((r + a) * r + b) * r + c;
-                assert!(v.norm() < 1e-9 * (1.0 + a.abs() + b.abs() + c.abs()), "{a} {b} {c}: {r}");
+                assert!(
+                    v.norm() < 1e-9 * (1.0 + a.abs() + b.abs() + c.abs()),
+                    "{a} {b} {c}: {r}"
+                );
             }
         }
     }
 
     #[test]
     fn bad_trim_strings_are_typed_errors() {
-        for bad in ["forward", "forward:x", "forward:-1", "forward:1:2:3", "fly", "forward:nan"] {
+        for bad in [
+            "forward",
+            "forward:x",
+            "forward:-1",
+            "forward:1:2:3",
+            "fly",
+            "forward:nan",
+        ] {
             let e = bad.parse::<TrimKind>().unwrap_err();
             assert!(e.is_bad_input(), "{bad}: {e}");
         }
-        assert_eq!("forward:5".parse::<TrimKind>().unwrap(), TrimKind::Forward { speed: 5.0, heading: 0.0 });
+        assert_eq!(
+            "forward:5".parse::<TrimKind>().unwrap(),
+            TrimKind::Forward {
+                speed: 5.0,
+                heading: 0.0
+            }
+        );
     }
 }

@@ -262,11 +262,23 @@ fn linearise(args: &LineariseArgs) -> Result<()> {
     let t = &l.trim;
     // angles below 1e−12 deg are round-off of an exact 0
     let deg = |v: f64| if v.abs() < 1e-14 { 0.0 } else { v.to_degrees() };
-    println!("trim {}: roll {:.6} deg, pitch {:.6} deg, yaw {:.6} deg", t.kind, deg(t.euler[0]), deg(t.euler[1]), deg(t.euler[2]));
-    println!("  velocity ({:.6}, {:.6}, {:.6}) m/s, u1 {:.6} N, Ω_r {:.6} rad/s", t.velocity[0], t.velocity[1], t.velocity[2], t.u1, t.omega_r);
+    println!(
+        "trim {}: roll {:.6} deg, pitch {:.6} deg, yaw {:.6} deg",
+        t.kind,
+        deg(t.euler[0]),
+        deg(t.euler[1]),
+        deg(t.euler[2])
+    );
+    println!(
+        "  velocity ({:.6}, {:.6}, {:.6}) m/s, u1 {:.6} N, Ω_r {:.6} rad/s",
+        t.velocity[0], t.velocity[1], t.velocity[2], t.u1, t.omega_r
+    );
     let speeds: Vec<String> = t.rotor_speeds.iter().map(|w| format!("{w:.4}")).collect();
     println!("  rotor speeds [{}] rad/s", speeds.join(", "));
-    println!("  residual ‖(v̇, η̇, ω̇)‖ = {:.3e} after {} Newton steps", t.residual, t.iterations);
+    println!(
+        "  residual ‖(v̇, η̇, ω̇)‖ = {:.3e} after {} Newton steps",
+        t.residual, t.iterations
+    );
     if args.csv_dir.is_none() {
         println!("\nA ({} × {})", l.a.nrows(), l.a.ncols());
         print!("{}", lin::render_matrix(&l.a, &l.states, &l.states));
@@ -275,17 +287,32 @@ fn linearise(args: &LineariseArgs) -> Result<()> {
     }
     println!();
     print!("{}", table.render());
-    println!("  measured max eigenpair residual {:.2e}", table.max_residual);
+    println!(
+        "  measured max eigenpair residual {:.2e}",
+        table.max_residual
+    );
     if let Some(m) = table.attitude_mismatch {
         println!("  measured attitude pole mismatch {m:.2e}");
     }
-    for (name, r) in [("controllability", &table.controllability), ("observability", &table.observability)] {
+    for (name, r) in [
+        ("controllability", &table.controllability),
+        ("observability", &table.observability),
+    ] {
         let steps: Vec<String> = r
             .steps
             .iter()
-            .map(|s| s.iter().map(|v| format!("{v:.3e}")).collect::<Vec<_>>().join(" "))
+            .map(|s| {
+                s.iter()
+                    .map(|v| format!("{v:.3e}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
             .collect();
-        println!("  {name} σ per step (tolerance {:.2e}): [{}]", r.tolerance, steps.join("] ["));
+        println!(
+            "  {name} σ per step (tolerance {:.2e}): [{}]",
+            r.tolerance,
+            steps.join("] [")
+        );
     }
     Ok(())
 }
