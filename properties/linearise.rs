@@ -620,3 +620,84 @@ fn omega_r_sensitivity_at_hover() {
         }
     }
 }
+
+fn arb_matrix(n: usize) -> impl Strategy<Value = DMatrix<f64>> {
+    prop::collection::vec(-10.0..10.0f64, n * n).prop_map(move |v| DMatrix::from_vec(n, n, v))
+}
+
+proptest! {
+    /// The eigen-decomposition of any real matrix: every pair has a residual of
+    /// round-off size, Σ λ = trace A and Π λ = det A (relative 1e−10: the sums and
+    /// products of 6 values of size ≤ 60 lose a few hundred ε).
+    #[test]
+    fn eigenpairs_satisfy_trace_and_determinant(a in arb_matrix(6)) {
+        let e = quadspec::eigen::eigen(&a).unwrap();
+        prop_assert!(e.residuals.iter().all(|r| *r <= linearise::EIGEN_RESIDUAL_TOL), "{:?}", e.residuals);
+        let sum: nalgebra::Complex<f64> = e.values.iter().sum();
+        let prod: nalgebra::Complex<f64> = e.values.iter().product();
+        let scale = a.norm();
+        prop_assert!((sum.re - a.trace()).abs() <= 1e-10 * scale && sum.im.abs() <= 1e-10 * scale);
+        let det = a.determinant();
+        prop_assert!((prod.re - det).abs() <= 1e-10 * scale.powi(6) && prod.im.abs() <= 1e-10 * scale.powi(6));
+    }
+
+    /// The staircase rank of a system built with a known uncontrollable part:
+    /// A = T blockdiag(A1, A2) T⁻¹ and B = T (B1; 0) with (A1, B1) a controllable pair
+    /// of size k (its Kalman matrix, well conditioned for k ≤ 3, has |det| > 1e−2) and
+    /// A2 arbitrary, T well conditioned: the rank is exactly k. Observability is the
+    /// same law for (Aᵀ, Bᵀ).
+    #[test]
+    fn staircase_rank_finds_the_uncontrollable_part(
+        k in 1usize..4, a1 in prop::collection::vec(-2.0..2.0f64, 9), b1 in prop::collection::vec(0.5..2.0f64, 3),
+        a2 in prop::collection::vec(-2.0..2.0f64, 9), t in prop::collection::vec(-0.5..0.5f64, 36),
+    ) {
+        let n = 6;
+        let mut a = DMatrix::zeros(n, n);
+        for i in 0..k { for j in 0..k { a[(i, j)] = a1[3 * i + j]; } }
+        for i in k..n { for j in k..n { a[(i, j)] = a2[(3 * (i - k) + (j - k)) % 9]; } }
+        let mut b = DMatrix::zeros(n, 1);
+        for i in 0..k { b[(i, 0)] = b1[i]; }
+        // the small pair is controllable: det of its Kalman matrix well away from 0
+        let ak = a.view((0, 0), (k, k)).into_owned();
+        let bk = b.view((0, 0), (k, 1)).into_owned();
+        let mut kal = DMatrix::zeros(k, k);
+        let mut col = bk.clone();
+        for j in 0..k { kal.set_column(j, &col.column(0)); col = &ak * col; }
+        prop_assume!(kal.determinant().abs() > 1e-2);
+        // T = I + small random, well conditioned
+        let tm = DMatrix::identity(n, n) + DMatrix::from_vec(n, n, t) * 0.3;
+        let tinv = tm.clone().try_inverse().unwrap();
+        let a = &tm * a * &tinv;
+        let b = &tm * b;
+        let r = linearise::controllability(&a, &b).unwrap();
+        prop_assert_eq!(r.rank, k, "{:?}", r);
+        let o = linearise::observability(&a.transpose(), &b.transpose()).unwrap();
+        prop_assert_eq!(o.rank, k);
+    }
+}
+
+/// Straight flight with unequal drag constants (K_dx ≠ K_dy) at a heading of 30°:
+/// for the paper model's world drag the scenarios' fixed-point trim (ψ = 0, solved in
+/// the heading frame) is then only a guess, and Newton on the production force balance
+/// must finish the job; both models end at an equilibrium.
+#[test]
+fn forward_trim_with_anisotropic_drag_needs_newton() {
+    for model in Model::ALL {
+        let mut spec = LinSpec::new(Frame::Plus, model);
+        spec.params = spec.params.with(|s| s.drag = [0.05, 0.3, 0.4]).unwrap();
+        spec.trim = TrimKind::Forward {
+            speed: 6.0,
+            heading: 30f64.to_radians(),
+        };
+        let lm = LinearModel::<4>::new(&spec).unwrap();
+        let t = lm.trim();
+        // the reference model's body drag does not see the heading: its guess is exact
+        assert!(
+            model == Model::Reference || t.iterations > 0,
+            "{model}: {t:?}"
+        );
+        // Newton stops at 1e−13 g on v̇; the full residual adds round-off only
+        assert!(t.residual <= 1e-9, "{model}: {t:?}");
+        assert!((t.euler[2] - 30f64.to_radians()).abs() < 1e-15);
+    }
+}

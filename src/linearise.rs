@@ -49,7 +49,8 @@
 //! pole (ζ and τ undefined). Controllability and observability ranks come from the
 //! orthogonal staircase (Kalman decomposition by SVDs, as MATLAB's `ctrbf`), which does
 //! not form the ill-conditioned matrix [B, AB, …]; the singular values of each step are
-//! reported. Tolerance: [`crate::eigen::rank_tolerance`] of the pencil's size and norm.
+//! reported. Tolerance: [`STAIRCASE_TOL_FACTOR`] × [`crate::eigen::rank_tolerance`] of
+//! the pencil's size and norm.
 
 use crate::closed_loop::ClosedLoop;
 use crate::controller::{
@@ -960,6 +961,15 @@ pub fn poles(a: &DMatrix<f64>) -> Result<Vec<Pole>> {
     Ok(p)
 }
 
+/// The staircase's singular-value threshold is this many times
+/// [`eigen::rank_tolerance`] of (A, B): each of up to n steps rotates A once more, and a
+/// subspace that is invariant in exact arithmetic is so only to a few ε ‖A‖ cond(T) after
+/// the model's own evaluation (B B⁺ = I to 1e−16, similarity transforms), so coupling
+/// blocks that are zero in exact arithmetic come out at up to ~100 ε ‖A‖. The quad
+/// models' smallest accepted singular values are above 1e−5 ‖A‖, far from the
+/// resulting ~1e−11 ‖A‖.
+pub const STAIRCASE_TOL_FACTOR: f64 = 1e3;
+
 /// A rank from the orthogonal staircase, with the singular values of every step.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RankReport {
@@ -992,7 +1002,8 @@ impl RankReport {
 pub fn controllability(a: &DMatrix<f64>, b: &DMatrix<f64>) -> Result<RankReport> {
     let n = a.nrows();
     let scale = a.norm().max(b.norm());
-    let tol = eigen::rank_tolerance(n, n + b.ncols(), scale.max(f64::MIN_POSITIVE));
+    let tol = STAIRCASE_TOL_FACTOR
+        * eigen::rank_tolerance(n, n + b.ncols(), scale.max(f64::MIN_POSITIVE));
     let mut a = a.clone();
     let mut block = b.clone();
     let mut start = 0;
