@@ -37,6 +37,10 @@ fn plus_against_cross() {
             ));
             text.push_str(&c.render());
             text.push('\n');
+            if closed {
+                text.push_str(&c.render_markdown());
+                text.push('\n');
+            }
         }
         for frame in Frame::QUADS {
             let s = omega_r_sensitivity(frame).unwrap();

@@ -1412,6 +1412,48 @@ impl FrameComparison {
     }
 }
 
+fn complex6(re: f64, im: f64) -> String {
+    let (re, im) = (snap6(re), snap6(im));
+    if im == 0.0 {
+        format!("{re:.6}")
+    } else {
+        format!(
+            "{re:.6} {} {:.6}i",
+            if im < 0.0 { "−" } else { "+" },
+            im.abs()
+        )
+    }
+}
+
+impl FrameComparison {
+    /// The comparison as a markdown table: λ, ω_n, ζ and τ per frame, and Δλ.
+    pub fn render_markdown(&self) -> String {
+        let mut s = String::from(
+            "| # | plus λ (1/s) | plus ω_n (rad/s) | plus ζ | plus τ (s) | cross λ (1/s) | cross ω_n (rad/s) | cross ζ | cross τ (s) | Δλ = cross − plus |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        );
+        let cell = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.6}", snap6(x)));
+        for (k, (i, j)) in self.pairs.iter().enumerate() {
+            let p = self.plus.poles[*i];
+            let c = self.cross.poles[*j];
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.6} | {} | {} | {} | {:.6} | {} | {} | {} |",
+                k + 1,
+                complex6(p.real, p.imag),
+                p.natural_frequency,
+                cell(p.damping),
+                cell(p.time_constant),
+                complex6(c.real, c.imag),
+                c.natural_frequency,
+                cell(c.damping),
+                cell(c.time_constant),
+                complex6(c.real - p.real, c.imag - p.imag)
+            );
+        }
+        s
+    }
+}
+
 /// Plus against cross at hover for `model` (paper parameters of each frame).
 pub fn compare_frames(model: Model, closed_loop: bool) -> Result<FrameComparison> {
     let mut spec = LinSpec::new(Frame::Plus, model);
