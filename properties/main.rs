@@ -1,1 +1,5 @@
+//! The executable spec (draft).
 
+mod harness;
+mod mixer;
+mod strategies;

@@ -1,8 +1,8 @@
 //! The mixer: from a wrench command u = (u1, u2, u3, u4) to squared rotor speeds, and
 //! the motor limits.
 //!
-//! The mixer matrix is the Moore–Penrose pseudo-inverse B⁺ = Bᵀ (B Bᵀ)⁻¹ of the
-//! effectiveness matrix B of [`crate::frame`] (for four rotors, B⁻¹), so that
+//! The mixer matrix is the Moore–Penrose pseudo-inverse B⁺ = Bᵀ (B Bᵀ)⁻¹ (computed
+//! through the SVD of the row-scaled B) of the effectiveness matrix B of [`crate::frame`] (for four rotors, B⁻¹), so that
 //! B · B⁺ = I: every wrench is delivered exactly while no limit is hit, and for more
 //! than four rotors B⁺ u is the command of least Σ Ω_i⁴.
 //!
@@ -96,15 +96,22 @@ impl<const R: usize> Mixer<R> {
             }
             scale[(k, k)] = 1.0 / n;
         }
+        if R < 4 {
+            return Err(Error::Geometry {
+                frame,
+                reason: format!(
+                    "{R} rotors give rank below 4: thrust, roll, pitch and yaw cannot all be commanded independently"
+                ),
+            });
+        }
+        // Condition number and pseudo-inverse from the SVD of the row-scaled B. (Through
+        // the Gram matrix B Bᵀ the condition number is squared, so that round-off alone
+        // puts it near 1e8 = MAX_CONDITION for an exactly rank-deficient B, and such a
+        // frame could be accepted with a meaningless mixer.)
         let bs = scale * b;
-        let gram = bs * bs.transpose();
-        let eig = gram.symmetric_eigen().eigenvalues;
-        let (lo, hi) = (eig.min(), eig.max());
-        let condition = if lo > 0.0 {
-            (hi / lo).sqrt()
-        } else {
-            f64::INFINITY
-        };
+        let svd = nalgebra::DMatrix::from_column_slice(4, R, bs.as_slice()).svd(true, true);
+        let (lo, hi) = (svd.singular_values.min(), svd.singular_values.max());
+        let condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
         if condition.is_nan() || condition > MAX_CONDITION {
             return Err(Error::Geometry {
                 frame,
@@ -113,11 +120,11 @@ impl<const R: usize> Mixer<R> {
                 ),
             });
         }
-        let gram_inv = gram.try_inverse().ok_or_else(|| Error::Geometry {
+        let pinv = svd.pseudo_inverse(0.0).map_err(|e| Error::Geometry {
             frame: frame.clone(),
-            reason: "effectiveness matrix is singular".into(),
+            reason: format!("effectiveness matrix is rank-deficient: {e}"),
         })?;
-        let m = bs.transpose() * gram_inv * scale;
+        let m = SMatrix::<f64, R, 4>::from_column_slice(pinv.as_slice()) * scale;
         let w_max = match params.thrust_to_weight {
             UpperLimit::ThrustToWeight(r) => r * params.weight() / (R as f64 * params.kf),
             UpperLimit::None => f64::INFINITY,
@@ -242,6 +249,34 @@ mod tests {
         .unwrap();
         let e = Mixer::new(&g, &p).unwrap_err();
         assert!(e.to_string().contains("rank-deficient"), "{e}");
+    }
+
+    #[test]
+    fn adjacent_pairs_spinning_alike_are_rejected_at_every_heading() {
+        // Spins (cw, cw, ccw, ccw) on a regular quad make the yaw row an affine function
+        // of the positions: rank 3. Through the Gram matrix the condition number of this
+        // exactly singular B came out near 1e8 from round-off, and some headings were
+        // accepted (found by properties/mixer.rs::rank_deficient_layouts_are_rejected).
+        let p = Params::paper_plus();
+        let spins = [
+            Spin::Clockwise,
+            Spin::Clockwise,
+            Spin::CounterClockwise,
+            Spin::CounterClockwise,
+        ];
+        for k in 0..2000 {
+            let heading = k as f64 * 0.00314;
+            let rotors: [Rotor; 4] = std::array::from_fn(|i| {
+                let a = heading - i as f64 * std::f64::consts::FRAC_PI_2;
+                Rotor {
+                    x: 0.3 * a.cos(),
+                    y: 0.3 * a.sin(),
+                    spin: spins[i],
+                }
+            });
+            let g = Geometry::new("pairs", rotors).unwrap();
+            assert!(Mixer::new(&g, &p).is_err(), "heading {heading} accepted");
+        }
     }
 
     #[test]
