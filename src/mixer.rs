@@ -124,7 +124,11 @@ impl<const R: usize> Mixer<R> {
             frame: frame.clone(),
             reason: format!("effectiveness matrix is rank-deficient: {e}"),
         })?;
-        let m = SMatrix::<f64, R, 4>::from_column_slice(pinv.as_slice()) * scale;
+        let ms = SMatrix::<f64, R, 4>::from_column_slice(pinv.as_slice());
+        // One Newton–Schulz step X ← X (2I − B X) removes the SVD's iteration error
+        // (≈ 100 ε): the residual I − B X is then at the round-off of one product.
+        let ms = ms + ms * (Matrix4::identity() - bs * ms);
+        let m = ms * scale;
         let w_max = match params.thrust_to_weight {
             UpperLimit::ThrustToWeight(r) => r * params.weight() / (R as f64 * params.kf),
             UpperLimit::None => f64::INFINITY,
