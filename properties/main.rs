@@ -3,3 +3,4 @@
 mod harness;
 mod mixer;
 mod strategies;
+mod symmetry;
