@@ -1,5 +1,6 @@
 //! The executable spec (draft).
 
+mod decoupling;
 mod harness;
 mod mixer;
 mod strategies;
