@@ -1,6 +1,7 @@
 //! The executable spec (draft).
 
 mod decoupling;
+mod energy;
 mod harness;
 mod mixer;
 mod strategies;
