@@ -6,3 +6,4 @@ mod harness;
 mod mixer;
 mod strategies;
 mod symmetry;
+mod integrators;
