@@ -31,59 +31,185 @@ use quadspec::scenario::{ScenarioKind, SimConfig, Trajectory, build, simulate};
 /// One fixed-step method, as a function (so a test can pass a mutated one).
 pub type Step<S> = fn(&S, f64, &<S as System>::State, f64) -> <S as System>::State;
 
-/// Global errors at `t_end` of `step` over the ladder `hs` against `reference`.
-pub fn ladder_errors<const R: usize, S: System<State = State<R>>>(sys: &S, x0: &State<R>, t_end: f64, hs: &[f64], step: Step<S>, reference: &State<R>) -> Vec<f64> {
+/// Sample interval of the error measure, s: every ladder step divides it.
+const SAMPLE: f64 = 0.064;
+
+/// Global errors of `step` over the ladder `hs`: the largest distance to `reference`
+/// (the states at k·[`SAMPLE`], k = 0..) over the samples up to `t_end`. The maximum over
+/// the run, not the end state alone: a damped run forgets its early errors, and its end
+/// error then falls faster than hᵖ before the asymptotic range.
+pub fn ladder_errors<const R: usize, S: System<State = State<R>>>(
+    sys: &S,
+    x0: &State<R>,
+    t_end: f64,
+    hs: &[f64],
+    step: Step<S>,
+    reference: &[State<R>],
+) -> Vec<f64> {
     hs.iter()
         .map(|&h| {
             let n = (t_end / h).round() as usize;
+            let stride = (SAMPLE / h).round() as usize;
             let xs = run(sys, *x0, h, n, step);
-            mechanical_distance(&xs[n], reference)
+            reference
+                .iter()
+                .enumerate()
+                .map(|(k, r)| {
+                    let d = mechanical_distance(&xs[k * stride], r);
+                    if d.is_nan() { f64::INFINITY } else { d }
+                })
+                .fold(0.0, f64::max)
         })
         .collect()
 }
 
 /// The closed loop of a step scenario with the gyroscopic term on and limits off, over
 /// `t_end`, and its Dormand–Prince reference end state.
-fn step_scenario(frame: Frame, model: Model, scenario: ScenarioKind, t_end: f64) -> (ClosedLoop<4>, State<4>, State<4>) {
+fn step_scenario(
+    frame: Frame,
+    model: Model,
+    scenario: ScenarioKind,
+    t_end: f64,
+) -> (ClosedLoop<4>, State<4>, Vec<State<4>>) {
     let mut cfg = SimConfig::new(frame, model, scenario);
     cfg.model.limits = false;
     cfg.model.gyroscopic = true;
     let (sys, x0) = valid(build::<4>(&cfg), "scenario");
     let mut stats = Dopri5Stats::default();
-    let tol = Tolerances { atol: 1e-13, rtol: 1e-13 };
-    let (reference, _) = valid(dopri5(&sys, 0.0, &x0, t_end, None, tol, &mut stats), "reference");
+    let tol = Tolerances {
+        atol: 1e-13,
+        rtol: 1e-13,
+    };
+    let mut reference = vec![x0];
+    let (mut x, mut h) = (x0, None);
+    for k in 0..(t_end / SAMPLE).round() as usize {
+        let (xn, hn) = valid(
+            dopri5(
+                &sys,
+                k as f64 * SAMPLE,
+                &x,
+                (k + 1) as f64 * SAMPLE,
+                h,
+                tol,
+                &mut stats,
+            ),
+            "reference",
+        );
+        (x, h) = (xn, Some(hn));
+        reference.push(x);
+    }
     (sys, x0, reference)
 }
 
 /// Checks that the fitted order of `step` on the ladder lies in `range`.
-pub fn check_order<const R: usize, S: System<State = State<R>>>(sys: &S, x0: &State<R>, t_end: f64, hs: &[f64], step: Step<S>, reference: &State<R>, range: std::ops::RangeInclusive<f64>) -> Result<f64, String> {
+pub fn check_order<const R: usize, S: System<State = State<R>>>(
+    sys: &S,
+    x0: &State<R>,
+    t_end: f64,
+    hs: &[f64],
+    step: Step<S>,
+    reference: &[State<R>],
+    range: std::ops::RangeInclusive<f64>,
+) -> Result<f64, String> {
     let errs = ladder_errors(sys, x0, t_end, hs, step, reference);
+    // The reference (tolerance 1e−13) must not limit the smallest error.
+    if errs.iter().any(|&e| e < REFERENCE_FLOOR) {
+        return Err(format!(
+            "ladder too fine for the reference: errors {errs:?}"
+        ));
+    }
     let slope = log_slope(hs, &errs);
-    if range.contains(&slope) { Ok(slope) } else { Err(format!("slope {slope:.3} outside {range:?}; errors {errs:?}")) }
+    if range.contains(&slope) {
+        Ok(slope)
+    } else {
+        Err(format!(
+            "slope {slope:.3} outside {range:?}; errors {errs:?}"
+        ))
+    }
 }
 
-/// RK4's ladder: the fastest closed-loop pole is K_d/I_x ≈ 72 1/s, so h λ runs from 0.58
-/// down to 0.07 (inside the asymptotic range); the smallest errors (≈ 1e−9) stay four
-/// orders above the reference's 1e−13.
-const RK4_LADDER: [f64; 4] = [8e-3, 4e-3, 2e-3, 1e-3];
+/// Errors below this are not trusted (100 times the reference's tolerance).
+const REFERENCE_FLOOR: f64 = 1e-11;
+
+/// Duration of the order runs, s: a whole number of steps of every ladder.
+const T_ORDER: f64 = 1.024;
+
+/// RK4's ladder of the roll step (the four smallest steps of the full ladder).
+const RK4_LADDER: [f64; 4] = [4e-3, 2e-3, 1e-3, 5e-4];
 /// Euler's ladder: h λ from 0.14 to 0.018.
 const EULER_LADDER: [f64; 4] = [2e-3, 1e-3, 5e-4, 2.5e-4];
 
 #[test]
-fn rk4_is_fourth_order_and_euler_first_order_on_the_plus_roll_step() {
-    let (sys, x0, reference) = step_scenario(Frame::Plus, Model::Paper, ScenarioKind::Roll45, 1.0);
-    let s4 = check_order(&sys, &x0, 1.0, &RK4_LADDER, rk4, &reference, 3.7..=4.3).unwrap();
-    let s1 = check_order(&sys, &x0, 1.0, &EULER_LADDER, euler, &reference, 0.9..=1.1).unwrap();
+fn euler_is_first_order_on_the_plus_roll_step() {
+    let (sys, x0, reference) =
+        step_scenario(Frame::Plus, Model::Paper, ScenarioKind::Roll45, T_ORDER);
+    let s4 = check_order(&sys, &x0, T_ORDER, &RK4_LADDER, rk4, &reference, 3.7..=4.3).unwrap();
+    let s1 = check_order(
+        &sys,
+        &x0,
+        T_ORDER,
+        &EULER_LADDER,
+        euler,
+        &reference,
+        0.9..=1.1,
+    )
+    .unwrap();
     eprintln!("plus roll45 (paper model): RK4 slope {s4:.3}, Euler slope {s1:.3}");
 }
 
-proptest! {
-    #![proptest_config(cases(4))]
+/// The full doubling ladder, 64 ms down to 0.5 ms (64 ms is unstable for the roll
+/// loop, K_d/I_x ≈ 72 1/s; the fit uses the four smallest steps with errors above the
+/// floor, h λ ≤ 0.29 for roll and pitch, ≤ 0.14 for yaw, K_d/I_z ≈ 8.9 1/s).
+const FULL_LADDER: [f64; 8] = [64e-3, 32e-3, 16e-3, 8e-3, 4e-3, 2e-3, 1e-3, 5e-4];
 
-    #[test]
-    fn rk4_is_fourth_order_on_any_step_scenario(frame in strategies::quad(), model in prop::sample::select(Model::ALL.to_vec()), scenario in prop::sample::select(vec![ScenarioKind::Roll45, ScenarioKind::Pitch45, ScenarioKind::Yaw45, ScenarioKind::Diag45])) {
-        let (sys, x0, reference) = step_scenario(frame, model, scenario, 1.0);
-        check_order(&sys, &x0, 1.0, &RK4_LADDER, rk4, &reference, 3.7..=4.3).map_err(TestCaseError::fail)?;
+/// The four consecutive ladder steps with the smallest h whose errors all lie above
+/// [`REFERENCE_FLOOR`] (smallest h: deepest in the asymptotic range), and the slope
+/// fitted over them.
+pub fn asymptotic_slope<const R: usize, S: System<State = State<R>>>(
+    sys: &S,
+    x0: &State<R>,
+    t_end: f64,
+    step: Step<S>,
+    reference: &[State<R>],
+) -> Result<(f64, Vec<f64>, Vec<f64>), String> {
+    let errs = ladder_errors(sys, x0, t_end, &FULL_LADDER, step, reference);
+    let last = errs
+        .iter()
+        .rposition(|&e| e >= REFERENCE_FLOOR)
+        .ok_or("every error below the floor")?;
+    if last < 3 {
+        return Err(format!("fewer than four errors above the floor: {errs:?}"));
+    }
+    let (hs, es) = (
+        FULL_LADDER[last - 3..=last].to_vec(),
+        errs[last - 3..=last].to_vec(),
+    );
+    Ok((log_slope(&hs, &es), hs, es))
+}
+
+#[test]
+fn rk4_is_fourth_order_on_every_step_scenario() {
+    // Every quad, model and attitude step: 16 nonlinear closed-loop runs.
+    for frame in Frame::QUADS {
+        for model in Model::ALL {
+            for scenario in [
+                ScenarioKind::Roll45,
+                ScenarioKind::Pitch45,
+                ScenarioKind::Yaw45,
+                ScenarioKind::Diag45,
+            ] {
+                let (sys, x0, reference) = step_scenario(frame, model, scenario, T_ORDER);
+                let (slope, hs, es) =
+                    asymptotic_slope(&sys, &x0, T_ORDER, rk4, &reference).unwrap();
+                eprintln!(
+                    "{frame} {model:?} {scenario:?}: RK4 slope {slope:.3} over h = {hs:?} (errors {es:.2?})"
+                );
+                assert!(
+                    (3.7..=4.3).contains(&slope),
+                    "{frame} {model:?} {scenario:?}: slope {slope} over {hs:?}, errors {es:?}"
+                );
+            }
+        }
     }
 }
 
@@ -116,8 +242,11 @@ proptest! {
             let t = i as f64 * h;
             let scale = (v0 - exact.terminal_velocity()).abs();
             let bound = if tau.is_finite() { rk4_linear_bound(t, h, tau) * scale } else { 0.0 };
-            // Round-off: ≤ n steps of a few ε of the largest magnitude.
-            let ro = 1e-13 * (1.0 + x.position.z.abs() + x.velocity.z.abs()) * (1.0 + i as f64).sqrt();
+            // Round-off: a few hundred ε of the largest magnitude in play (the closed form
+            // cancels v_∞ against v_∞ e^{−t/τ}; v_∞ reaches ≈ 1e3 m/s for weak drag), growing
+            // like √n over n steps.
+            let vinf = if tau.is_finite() { exact.terminal_velocity().abs() * (1.0 + t + tau) } else { 0.0 };
+            let ro = 1e-13 * (1.0 + x.position.z.abs() + x.velocity.z.abs() + vinf) * (1.0 + i as f64).sqrt();
             let (dv, dz) = ((x.velocity.z - exact.velocity(t)).abs(), (x.position.z - exact.position(t)).abs());
             prop_assert!(dv <= bound + ro, "{model:?} t = {t}: ż off by {dv:e} > {:e}", bound + ro);
             let zb = if tau.is_finite() { bound * (1.0 + tau) } else { 0.0 };
@@ -129,10 +258,20 @@ proptest! {
 
 /// The torque-free body of a random axisymmetric vehicle.
 fn spin_case() -> impl Strategy<Value = (Params, Vector3<f64>, Vector3<f64>)> {
-    (strategies::params(), strategies::ranges::INERTIA, 0.1..1.0f64, prop::array::uniform3(-5.0..5.0f64), (-1.2..1.2f64, -1.2..1.2f64, -3.1..3.1f64)).prop_map(|(p, it, f, w, (a, b, c))| {
-        let p = valid(p.with(|s| s.inertia = [it, it, 2.0 * f * it]), "axisymmetric");
-        (p, Vector3::from(w), Vector3::new(a, b, c))
-    })
+    (
+        strategies::params(),
+        strategies::ranges::INERTIA,
+        0.1..1.0f64,
+        prop::array::uniform3(-5.0..5.0f64),
+        (-1.2..1.2f64, -1.2..1.2f64, -3.1..3.1f64),
+    )
+        .prop_map(|(p, it, f, w, (a, b, c))| {
+            let p = valid(
+                p.with(|s| s.inertia = [it, it, 2.0 * f * it]),
+                "axisymmetric",
+            );
+            (p, Vector3::from(w), Vector3::new(a, b, c))
+        })
 }
 
 /// RK4's error bound for a rotation at rate Ω over t: 10 t Ω⁵ h⁴ / 120 (phase error of
@@ -148,11 +287,19 @@ fn round_off_floor(n: usize) -> f64 {
 
 /// Checks a torque-free run against the closed form; returns the worst relative errors
 /// (body rates, energy, angular momentum, symmetry axis).
-pub fn check_torque_free(xs: &[State<4>], exact: &AxisymmetricSpin, h: f64) -> Result<[f64; 4], String> {
+pub fn check_torque_free(
+    xs: &[State<4>],
+    exact: &AxisymmetricSpin,
+    h: f64,
+) -> Result<[f64; 4], String> {
     let [it, _, iz] = [exact.it, exact.it, exact.iz];
     let e0 = exact.kinetic_energy();
     let l0 = exact.angular_momentum();
-    let omega = exact.omega0.norm().max(exact.body_precession_rate().abs()).max(exact.space_precession_rate());
+    let omega = exact
+        .omega0
+        .norm()
+        .max(exact.body_precession_rate().abs())
+        .max(exact.space_precession_rate());
     let mut worst = [0.0f64; 4];
     for (i, x) in xs.iter().enumerate() {
         let t = i as f64 * h;
@@ -166,7 +313,15 @@ pub fn check_torque_free(xs: &[State<4>], exact: &AxisymmetricSpin, h: f64) -> R
         let l = r * Vector3::new(it * w.x, it * w.y, iz * w.z);
         let d_momentum = (l - l0).norm() / l0.norm();
         let d_axis = (r.column(2) - exact.symmetry_axis(t)).norm();
-        for (k, (d, name)) in [(d_rates, "body rates"), (d_energy, "kinetic energy"), (d_momentum, "angular momentum"), (d_axis, "symmetry axis")].into_iter().enumerate() {
+        for (k, (d, name)) in [
+            (d_rates, "body rates"),
+            (d_energy, "kinetic energy"),
+            (d_momentum, "angular momentum"),
+            (d_axis, "symmetry axis"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
             if d > bound {
                 return Err(format!("t = {t}: {name} off by {d:e} > {bound:e}"));
             }
@@ -220,16 +375,43 @@ fn hover_stays_hover_for_60_s() {
             cfg.duration = 60.0;
             let mut traj = Trajectory::<4>::every(1000);
             valid(simulate(&cfg, &mut traj), "hover");
-            let hover = valid(Mixer::new(&valid(frame.geometry::<4>(cfg.params.arm_length), "g"), &cfg.params), "mixer").hover().map(f64::sqrt);
+            let hover = valid(
+                Mixer::new(
+                    &valid(frame.geometry::<4>(cfg.params.arm_length), "g"),
+                    &cfg.params,
+                ),
+                "mixer",
+            )
+            .hover()
+            .map(f64::sqrt);
             for s in &traj.samples {
                 let x = &s.state;
                 // Round-off forces (≈ ε m g) over 60 s move the vehicle by ≲ 1e−11 m;
                 // angles and rates stay at round-off.
-                assert!(x.position.norm() <= 1e-9, "{frame} {model:?} t = {}: drifted to {:?}", s.t, x.position);
-                assert!(x.velocity.norm() <= 1e-10 && x.body_rates.norm() <= 1e-12 && x.euler.norm() <= 1e-12, "{frame} {model:?} t = {}: {x:?}", s.t);
-                assert!((x.rotor_speeds - hover).amax() <= 1e-9 * hover[0], "{frame} {model:?}: rotor speeds {:?}", x.rotor_speeds);
+                assert!(
+                    x.position.norm() <= 1e-9,
+                    "{frame} {model:?} t = {}: drifted to {:?}",
+                    s.t,
+                    x.position
+                );
+                assert!(
+                    x.velocity.norm() <= 1e-10
+                        && x.body_rates.norm() <= 1e-12
+                        && x.euler.norm() <= 1e-12,
+                    "{frame} {model:?} t = {}: {x:?}",
+                    s.t
+                );
+                assert!(
+                    (x.rotor_speeds - hover).amax() <= 1e-9 * hover[0],
+                    "{frame} {model:?}: rotor speeds {:?}",
+                    x.rotor_speeds
+                );
             }
-            assert!(traj.samples.last().is_some_and(|s| (s.t - 60.0).abs() < 1e-9));
+            assert!(
+                traj.samples
+                    .last()
+                    .is_some_and(|s| (s.t - 60.0).abs() < 1e-9)
+            );
         }
     }
 }
@@ -247,16 +429,40 @@ mod mutations {
         let k2 = sys.derivative(t + h / 2.0, &x.axpy(h / 2.0, &k1));
         let k3 = sys.derivative(t + h / 2.0, &x.axpy(h / 2.0, &k2));
         let k4 = sys.derivative(t + h, &x.axpy(h, &k3));
-        x.axpy(h / 3.0, &k1).axpy(h / 6.0, &k2).axpy(h / 6.0, &k3).axpy(h / 3.0, &k4)
+        x.axpy(h / 3.0, &k1)
+            .axpy(h / 6.0, &k2)
+            .axpy(h / 6.0, &k3)
+            .axpy(h / 3.0, &k4)
     }
 
     #[test]
     fn a_wrong_runge_kutta_weight_fails_the_order_check() {
-        let (sys, x0, reference) = step_scenario(Frame::Plus, Model::Paper, ScenarioKind::Roll45, 1.0);
-        let r = check_order(&sys, &x0, 1.0, &RK4_LADDER, bad_rk4, &reference, 3.7..=4.3);
-        assert!(r.is_err(), "{r:?}");
+        let (sys, x0, reference) =
+            step_scenario(Frame::Plus, Model::Paper, ScenarioKind::Roll45, T_ORDER);
+        let r = check_order(
+            &sys,
+            &x0,
+            T_ORDER,
+            &RK4_LADDER,
+            bad_rk4,
+            &reference,
+            3.7..=4.3,
+        );
+        assert!(r.as_ref().is_err_and(|e| e.contains("slope")), "{r:?}");
+        eprintln!("RK4 with swapped weights: {}", r.unwrap_err());
         // Euler passed off as RK4 fails too.
-        assert!(check_order(&sys, &x0, 1.0, &RK4_LADDER, euler, &reference, 3.7..=4.3).is_err());
+        assert!(
+            check_order(
+                &sys,
+                &x0,
+                T_ORDER,
+                &RK4_LADDER,
+                euler,
+                &reference,
+                3.7..=4.3
+            )
+            .is_err()
+        );
     }
 
     /// The plant without its gyroscopic ω × Jω term (a dropped term) as a system.
@@ -264,11 +470,19 @@ mod mutations {
     impl System for NoInertiaCoupling<'_> {
         type State = State<4>;
         fn derivative(&self, t: f64, x: &State<4>) -> State<4> {
-            let mut d = Hold { plant: self.0, speeds: SVector::zeros() }.derivative(t, x);
+            let mut d = Hold {
+                plant: self.0,
+                speeds: SVector::zeros(),
+            }
+            .derivative(t, x);
             let [ix, iy, iz] = self.0.params().inertia;
             let w = x.body_rates;
             // Add back ω × Jω / J: the rates then stay constant.
-            d.body_rates += Vector3::new((iy - iz) * w.y * w.z / ix * -1.0, (iz - ix) * w.x * w.z / iy * -1.0, (ix - iy) * w.x * w.y / iz * -1.0);
+            d.body_rates += Vector3::new(
+                (iy - iz) * w.y * w.z / ix * -1.0,
+                (iz - ix) * w.x * w.z / iy * -1.0,
+                (ix - iy) * w.x * w.y / iz * -1.0,
+            );
             d
         }
         fn project(&self, _t: f64, x: &mut State<4>) {
@@ -281,27 +495,55 @@ mod mutations {
     impl System for NoProjection<'_> {
         type State = State<4>;
         fn derivative(&self, t: f64, x: &State<4>) -> State<4> {
-            Hold { plant: self.0, speeds: SVector::zeros() }.derivative(t, x)
+            Hold {
+                plant: self.0,
+                speeds: SVector::zeros(),
+            }
+            .derivative(t, x)
         }
     }
 
     #[test]
     fn a_dropped_euler_term_or_a_missing_normalisation_fails_the_torque_free_check() {
-        let p = valid(Params::paper_cross().with(|s| s.inertia = [0.011, 0.011, 0.02]), "axisymmetric");
+        let p = valid(
+            Params::paper_cross().with(|s| s.inertia = [0.011, 0.011, 0.02]),
+            "axisymmetric",
+        );
         let g = valid(Frame::Cross.geometry::<4>(p.arm_length), "cross");
         let plant = Plant::new(p, &g, ModelOptions::REFERENCE);
         let w0 = Vector3::new(1.0, -2.0, 4.0);
         let mut x0 = State::<4>::at_rest(Vector3::new(0.2, -0.3, 0.5), SVector::zeros());
         x0.body_rates = w0;
-        let exact = AxisymmetricSpin::new(0.011, 0.02, w0, rotation_from_quaternion(&x0.quaternion)).unwrap();
+        let exact =
+            AxisymmetricSpin::new(0.011, 0.02, w0, rotation_from_quaternion(&x0.quaternion))
+                .unwrap();
         let (h, n) = (1e-3, 2000);
-        let good = check_torque_free(&run(&Hold { plant: &plant, speeds: SVector::zeros() }, x0, h, n, rk4), &exact, h);
+        let good = check_torque_free(
+            &run(
+                &Hold {
+                    plant: &plant,
+                    speeds: SVector::zeros(),
+                },
+                x0,
+                h,
+                n,
+                rk4,
+            ),
+            &exact,
+            h,
+        );
         assert!(good.is_ok(), "{good:?}");
-        eprintln!("torque-free worst relative errors (rates, energy, momentum, axis): {:?}", good.unwrap());
+        eprintln!(
+            "torque-free worst relative errors (rates, energy, momentum, axis): {:?}",
+            good.unwrap()
+        );
         let bad = check_torque_free(&run(&NoInertiaCoupling(&plant), x0, h, n, rk4), &exact, h);
         assert!(bad.is_err());
         let xs = run(&NoProjection(&plant), x0, h, n, rk4);
-        let drift = xs.iter().map(|x| (x.quaternion.norm() - 1.0).abs()).fold(0.0, f64::max);
+        let drift = xs
+            .iter()
+            .map(|x| (x.quaternion.norm() - 1.0).abs())
+            .fold(0.0, f64::max);
         assert!(drift > 4.0 * f64::EPSILON, "drift {drift:e}");
     }
 }

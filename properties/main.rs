@@ -3,7 +3,7 @@
 mod decoupling;
 mod energy;
 mod harness;
+mod integrators;
 mod mixer;
 mod strategies;
 mod symmetry;
-mod integrators;
