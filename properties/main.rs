@@ -1,5 +1,6 @@
 //! The executable spec (draft).
 
+mod conventions;
 mod decoupling;
 mod energy;
 mod harness;
