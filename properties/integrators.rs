@@ -292,11 +292,11 @@ pub fn check_torque_free(
     exact: &AxisymmetricSpin,
     h: f64,
 ) -> Result<[f64; 4], String> {
-    let [it, _, iz] = [exact.it, exact.it, exact.iz];
+    let (it, iz) = (exact.it(), exact.iz());
     let e0 = exact.kinetic_energy();
     let l0 = exact.angular_momentum();
     let omega = exact
-        .omega0
+        .omega0()
         .norm()
         .max(exact.body_precession_rate().abs())
         .max(exact.space_precession_rate());
@@ -305,7 +305,7 @@ pub fn check_torque_free(
         let t = i as f64 * h;
         let bound = rk4_rotation_bound(t, h, omega) + round_off_floor(i);
         let w = x.body_rates;
-        let scale = exact.omega0.norm();
+        let scale = exact.omega0().norm();
         let d_rates = (w - exact.body_rates(t)).norm() / scale;
         let e = 0.5 * (it * (w.x * w.x + w.y * w.y) + iz * w.z * w.z);
         let d_energy = (e - e0).abs() / e0;

@@ -6,5 +6,6 @@ mod energy;
 mod harness;
 mod integrators;
 mod mixer;
+mod robustness;
 mod strategies;
 mod symmetry;

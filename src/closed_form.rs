@@ -54,30 +54,43 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3, Vector4};
 /// vertical drag: m ż_v = T − m g − K_dz v, z' = v.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VerticalDrag {
-    /// m, kg.
-    pub mass: f64,
-    /// g, m/s².
-    pub gravity: f64,
-    /// K_dz, kg/s (linear law, Eq 42); 0 gives uniform acceleration.
-    pub kdz: f64,
-    /// Collective T = u1, N.
-    pub thrust: f64,
-    /// z(0), m.
-    pub z0: f64,
-    /// ż(0), m/s.
-    pub v0: f64,
+    mass: f64,
+    gravity: f64,
+    kdz: f64,
+    thrust: f64,
+    z0: f64,
+    v0: f64,
 }
 
 impl VerticalDrag {
-    /// Validates the inputs (positive mass and gravity, non-negative drag, finite
-    /// thrust and initial state).
+    /// Validates the inputs: mass m at least [`crate::params::MIN_SIZE`] kg, positive
+    /// gravity g (m/s²); linear vertical
+    /// drag K_dz (kg/s, Eq 42) either 0 (uniform acceleration) or large enough that the
+    /// time constant m/K_dz and the terminal speed |T − m g|/K_dz stay below 1e12 (s,
+    /// m/s; a smaller drag is indistinguishable from none over any flight); finite
+    /// collective T = u1 (N), z(0) (m) and ż(0) (m/s).
     pub fn new(mass: f64, gravity: f64, kdz: f64, thrust: f64, z0: f64, v0: f64) -> Result<Self> {
         ensure_positive("mass", mass)?;
+        if mass < crate::params::MIN_SIZE {
+            return Err(Error::invalid(
+                "mass",
+                mass,
+                format!("must be at least {:e} kg", crate::params::MIN_SIZE),
+            ));
+        }
         ensure_positive("gravity", gravity)?;
         ensure_non_negative("kdz", kdz)?;
         ensure_finite("thrust", thrust)?;
         ensure_finite("z0", z0)?;
         ensure_finite("v0", v0)?;
+        let excess = (thrust - mass * gravity).abs();
+        if kdz > 0.0 && !(mass / kdz <= 1e12 && excess / kdz <= 1e12) {
+            return Err(Error::invalid(
+                "kdz",
+                kdz,
+                "must be 0 or at least 1e-12 times the mass and the net force (time constant and terminal speed below 1e12), else give 0",
+            ));
+        }
         Ok(VerticalDrag {
             mass,
             gravity,
@@ -138,14 +151,10 @@ impl VerticalDrag {
 /// at attitude `r0` (body→world) with body rates `omega0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisymmetricSpin {
-    /// Transverse inertia I_t = I_x = I_y, kg·m².
-    pub it: f64,
-    /// Axial inertia I_z, kg·m².
-    pub iz: f64,
-    /// Body rates (p, q, r) at t = 0, rad/s.
-    pub omega0: Vector3<f64>,
-    /// Attitude at t = 0, body→world.
-    pub r0: Matrix3<f64>,
+    it: f64,
+    iz: f64,
+    omega0: Vector3<f64>,
+    r0: Matrix3<f64>,
 }
 
 impl AxisymmetricSpin {
@@ -165,6 +174,21 @@ impl AxisymmetricSpin {
             ensure_finite("omega0/r0", *v)?;
         }
         Ok(AxisymmetricSpin { it, iz, omega0, r0 })
+    }
+
+    /// Transverse inertia I_t = I_x = I_y, kg·m².
+    pub fn it(&self) -> f64 {
+        self.it
+    }
+
+    /// Axial inertia I_z, kg·m².
+    pub fn iz(&self) -> f64 {
+        self.iz
+    }
+
+    /// Body rates (p, q, r) at t = 0, rad/s.
+    pub fn omega0(&self) -> Vector3<f64> {
+        self.omega0
     }
 
     /// λ = (I_z − I_t) r / I_t, rad/s: the rate at which (p, q) turns about z_B
@@ -237,34 +261,63 @@ pub enum Quad {
 /// it to rotor speeds: K_f and L.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QuadCommand {
-    /// K_f, N·s².
-    pub kf: f64,
-    /// K_h, N·m·s².
-    pub kh: f64,
-    /// L, m.
-    pub arm_length: f64,
-    /// u1, N.
-    pub u1: f64,
-    /// u2 (roll), N·m.
-    pub u2: f64,
-    /// u3 (pitch), N·m.
-    pub u3: f64,
+    kf: f64,
+    kh: f64,
+    arm_length: f64,
+    u1: f64,
+    u2: f64,
+    u3: f64,
 }
 
 impl QuadCommand {
-    /// The command (u1, u2, u3, 0) for a vehicle with `params`.
+    /// The command (u1, u2, u3, 0) (N, N·m, N·m) for a vehicle with `params`; an error
+    /// when either frame would need a negative Ω² for it (the closed forms assume real
+    /// rotor speeds).
     pub fn new(params: &Params, u1: f64, u2: f64, u3: f64) -> Result<Self> {
         ensure_positive("u1", u1)?;
         ensure_finite("u2", u2)?;
         ensure_finite("u3", u3)?;
-        Ok(QuadCommand {
+        let c = QuadCommand {
             kf: params.kf,
             kh: params.kh,
             arm_length: params.arm_length,
             u1,
             u2,
             u3,
-        })
+        };
+        for quad in [Quad::Plus, Quad::Cross] {
+            let w = c.squared_speeds(quad);
+            if !w.iter().all(|v| v.is_finite() && *v >= 0.0) {
+                return Err(Error::invalid(
+                    "u2, u3",
+                    format!("({u2}, {u3})"),
+                    format!(
+                        "too large for u1 = {u1}: the {quad:?} frame would need Ω² = {:?} (every Ω² must be ≥ 0)",
+                        w.as_slice()
+                    ),
+                ));
+            }
+        }
+        let outputs = [Quad::Plus, Quad::Cross].map(|q| {
+            [
+                c.omega_r_change(q),
+                c.omega_r_change_second_order(q),
+                c.omega_r_remainder_bound(q),
+                c.power(q),
+            ]
+        });
+        let more = [
+            c.power_change_second_order(),
+            c.power_difference_fourth_order(),
+        ];
+        if !outputs.iter().flatten().chain(&more).all(|v| v.is_finite()) {
+            return Err(Error::invalid(
+                "u1",
+                u1,
+                "too small or too large for the closed forms: w_0 = u1/(4 K_f) raised to the powers they need leaves the floating-point range",
+            ));
+        }
+        Ok(c)
     }
 
     /// w_0 = u1 / (4 K_f), rad²/s².
@@ -303,7 +356,7 @@ impl QuadCommand {
     }
 
     /// Exact change of Ω_r from its trim value 0: −Ω1 + Ω2 − Ω3 + Ω4 of
-    /// [`QuadCommand::squared_speeds`], rad/s (NaN outside Ω² ≥ 0).
+    /// [`QuadCommand::squared_speeds`], rad/s.
     pub fn omega_r_change(&self, quad: Quad) -> f64 {
         let w = self.squared_speeds(quad).map(f64::sqrt);
         -w[0] + w[1] - w[2] + w[3]
@@ -330,7 +383,7 @@ impl QuadCommand {
         2.0 * 5.0 / 64.0 * (cw.powi(4) + ccw.powi(4)) / w0.powf(3.5)
     }
 
-    /// Shaft power K_h Σ Ω_i³ at the command, W (NaN outside Ω² ≥ 0).
+    /// Shaft power K_h Σ Ω_i³ at the command, W.
     pub fn power(&self, quad: Quad) -> f64 {
         self.kh * self.squared_speeds(quad).map(|w| w.powf(1.5)).sum()
     }

@@ -204,8 +204,8 @@ impl ParamsSpec {
     };
 }
 
-/// Validated parameters. Every value is finite; mass, gravity, arm length, K_f, K_h and
-/// the inertias are positive; J_r, drag, τ_m and Ω_min are not negative; the inertias
+/// Validated parameters. Every value is finite; gravity is positive; mass, arm length,
+/// K_f, K_h and the inertias are at least [`MIN_SIZE`]; J_r, drag, τ_m and Ω_min are not negative; the inertias
 /// obey the triangle inequality (a physical body); the thrust-to-weight ratio exceeds 1.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
@@ -221,17 +221,17 @@ impl Deref for Params {
 impl Params {
     /// Validates `spec`; the error names the first field that breaks a rule.
     pub fn new(spec: ParamsSpec) -> Result<Params> {
-        ensure_positive("mass", spec.mass)?;
+        ensure_sizeable("mass", spec.mass)?;
         ensure_positive("gravity", spec.gravity)?;
-        ensure_positive("arm_length", spec.arm_length)?;
-        ensure_positive("kf", spec.kf)?;
-        ensure_positive("kh", spec.kh)?;
+        ensure_sizeable("arm_length", spec.arm_length)?;
+        ensure_sizeable("kf", spec.kf)?;
+        ensure_sizeable("kh", spec.kh)?;
         ensure_non_negative("jr", spec.jr)?;
         for (name, v) in ["inertia[0] (Ix)", "inertia[1] (Iy)", "inertia[2] (Iz)"]
             .iter()
             .zip(spec.inertia)
         {
-            ensure_positive(name, v)?;
+            ensure_sizeable(name, v)?;
         }
         let [ix, iy, iz] = spec.inertia;
         for (name, a, b, c) in [("Iz", ix, iy, iz), ("Ix", iy, iz, ix), ("Iy", iz, ix, iy)] {
@@ -314,6 +314,27 @@ impl Params {
     pub fn to_toml_string(&self) -> String {
         // Serialising plain numbers and tables cannot fail.
         toml::to_string(&self.0).unwrap_or_default()
+    }
+}
+
+/// The smallest value accepted for the quantities the model divides by or scales
+/// rotor speeds with (mass, arm length, K_f, K_h, inertias), SI units: far below any
+/// vehicle (a 1 g drone has I ≈ 1e−7 kg·m², K_f ≈ 1e−8 N·s²), and far enough above 0
+/// that the divisions stay finite (with m = 1e−300 kg, F/m overflowed to infinity for
+/// finite states: found by properties/robustness.rs).
+pub const MIN_SIZE: f64 = 1e-9;
+
+/// Checks that `value` is finite and at least [`MIN_SIZE`].
+fn ensure_sizeable(field: &str, value: f64) -> Result<f64> {
+    ensure_positive(field, value)?;
+    if value >= MIN_SIZE {
+        Ok(value)
+    } else {
+        Err(Error::invalid(
+            field,
+            value,
+            format!("must be at least {MIN_SIZE:e} (SI units): smaller is not a vehicle"),
+        ))
     }
 }
 
