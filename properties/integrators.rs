@@ -479,9 +479,9 @@ mod mutations {
             let w = x.body_rates;
             // Add back ω × Jω / J: the rates then stay constant.
             d.body_rates += Vector3::new(
-                (iy - iz) * w.y * w.z / ix * -1.0,
-                (iz - ix) * w.x * w.z / iy * -1.0,
-                (ix - iy) * w.x * w.y / iz * -1.0,
+                -((iy - iz) * w.y * w.z / ix),
+                -((iz - ix) * w.x * w.z / iy),
+                -((ix - iy) * w.x * w.y / iz),
             );
             d
         }

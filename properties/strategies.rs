@@ -193,7 +193,7 @@ pub fn rank_deficient() -> impl Strategy<Value = (Geometry<4>, Deficiency)> {
             Deficiency::AdjacentPairs,
         ]),
         ranges::ARM,
-        -3.14..3.14f64,
+        -std::f64::consts::PI..std::f64::consts::PI,
         prop::array::uniform4(any::<bool>()),
     )
         .prop_map(move |(kind, arm, heading, cw)| {
@@ -236,7 +236,11 @@ pub fn state<const R: usize>() -> impl Strategy<Value = quadspec::dynamics::Stat
     (
         prop::array::uniform3(-100.0..100.0f64),
         prop::array::uniform3(ranges::SPEED),
-        (ranges::TILT, ranges::TILT, -3.14..3.14f64),
+        (
+            ranges::TILT,
+            ranges::TILT,
+            -std::f64::consts::PI..std::f64::consts::PI,
+        ),
         prop::array::uniform3(ranges::RATE),
     )
         .prop_map(|(pos, vel, (phi, theta, psi), rates)| {
