@@ -202,7 +202,7 @@ fn rk4_is_fourth_order_on_every_step_scenario() {
                 let (slope, hs, es) =
                     asymptotic_slope(&sys, &x0, T_ORDER, rk4, &reference).unwrap();
                 eprintln!(
-                    "{frame} {model:?} {scenario:?}: RK4 slope {slope:.3} over h = {hs:?} (errors {es:.2?})"
+                    "{frame} {model:?} {scenario:?}: RK4 slope {slope:.3} over h = {hs:?} (errors {es:?})"
                 );
                 assert!(
                     (3.7..=4.3).contains(&slope),
