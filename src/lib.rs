@@ -27,6 +27,7 @@ pub mod integrate;
 pub mod misprints;
 pub mod mixer;
 pub mod params;
+pub mod plot;
 pub mod scenario;
 pub mod units;
 
