@@ -17,6 +17,7 @@
 //! the nose, positive yaw turns the nose left; rotors 1 and 3 spin clockwise seen from
 //! above, Ω_r = −Ω1 + Ω2 − Ω3 + Ω4.
 
+pub mod audit;
 pub mod closed_loop;
 pub mod config;
 pub mod controller;

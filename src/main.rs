@@ -24,6 +24,55 @@ struct Cli {
 enum Command {
     /// Run one scenario and print its summary (spec §6).
     Simulate(SimulateArgs),
+    /// Audit the paper: claims C1–C7, hover power, sensitivity, misprints, units;
+    /// writes OUT/audit.md, OUT/audit.json and OUT/figures/*.svg.
+    Audit(AuditArgs),
+}
+
+#[derive(Debug, Args)]
+struct AuditArgs {
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "report")]
+    out: String,
+    /// Short scenarios (2 s at 2 ms) and small sweeps, for a smoke test; the
+    /// verdicts are then those of the short runs, not the paper's.
+    #[arg(long)]
+    quick: bool,
+}
+
+fn audit(args: &AuditArgs) -> Result<()> {
+    use quadspec::audit::{AuditConfig, run_audit, write_outputs};
+    use std::io::Write as _;
+    let cfg = if args.quick {
+        AuditConfig::quick()
+    } else {
+        AuditConfig::paper()
+    };
+    let start = std::time::Instant::now();
+    let last = std::sync::atomic::AtomicUsize::new(0);
+    let progress = |done: usize, total: usize| {
+        // About a hundred updates per audit, whichever thread gets there.
+        let step = (total / 100).max(1);
+        if done % step == 0 || done == total {
+            let prev = last.fetch_max(done, std::sync::atomic::Ordering::Relaxed);
+            if done > prev {
+                let mut err = std::io::stderr().lock();
+                let _ = write!(err, "\raudit: {done}/{total} simulations");
+                let _ = err.flush();
+            }
+        }
+    };
+    let report = run_audit(&cfg, &progress)?;
+    eprintln!();
+    let written = write_outputs(&report, std::path::Path::new(&args.out))?;
+    eprintln!(
+        "audit: {} simulations in {:.1} s; wrote {} files under {}/ (audit.md, audit.json, figures/)",
+        report.runs,
+        start.elapsed().as_secs_f64(),
+        written.len(),
+        args.out
+    );
+    Ok(())
 }
 
 /// An on/off switch.
@@ -207,6 +256,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Command::Simulate(args) => simulate(args),
+        Command::Audit(args) => audit(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
