@@ -3,6 +3,7 @@
 //! Review a change with `cargo insta review` (or `INSTA_UPDATE=always cargo test
 //! --test snapshots` and `git diff snapshots/`).
 
+mod audit;
 mod mixers;
 
 /// insta settings shared by every snapshot: files under `snapshots/`, named by the

@@ -1,6 +1,6 @@
 //! The audit of the paper: its claims C1–C7 (spec §8) decided by simulation, its hover
 //! power, a sensitivity sweep, and the misprint and unit checks of
-//! [`crate::misprints`] and [`crate::units`], gathered into one [`Report`].
+//! [`crate::misprints`] and [`crate::units`], gathered into one [`AuditReport`].
 //!
 //! # Modelling choices ("variants")
 //! Every claim is decided for both frames and for every combination ([`Variant`]) of
@@ -1174,7 +1174,10 @@ fn list_or_none(v: &[&str]) -> String {
 /// candidate covering most uncovered combinations (ties: fewer literals, then the
 /// enumeration order), so the result is deterministic and exact (it matches `set`
 /// and nothing else).
-fn cover(settings: &[[String; 6]], set: &[usize]) -> Vec<Vec<(usize, String)>> {
+/// A conjunction of choice values: (index into [`CHOICES`], value).
+type Term = Vec<(usize, String)>;
+
+fn cover(settings: &[[String; 6]], set: &[usize]) -> Vec<Term> {
     let n = settings.len();
     let inside: Vec<bool> = (0..n).map(|i| set.contains(&i)).collect();
     let mut values: Vec<Vec<String>> = vec![Vec::new(); CHOICES.len()];
@@ -1186,10 +1189,10 @@ fn cover(settings: &[[String; 6]], set: &[usize]) -> Vec<Vec<(usize, String)>> {
         }
     }
     // Every conjunction: per choice, no literal or one of its values.
-    let mut candidates: Vec<(Vec<(usize, String)>, Vec<usize>)> = Vec::new();
+    let mut candidates: Vec<(Term, Vec<usize>)> = Vec::new();
     let mut term: Vec<Option<usize>> = vec![None; CHOICES.len()];
     loop {
-        let lits: Vec<(usize, String)> = term
+        let lits: Term = term
             .iter()
             .enumerate()
             .filter_map(|(c, v)| v.map(|k| (c, values[c][k].clone())))
@@ -1235,7 +1238,7 @@ fn cover(settings: &[[String; 6]], set: &[usize]) -> Vec<Vec<(usize, String)>> {
             })
             .filter(|(gain, ..)| *gain > 0)
             .fold(
-                None::<(usize, usize, &Vec<(usize, String)>, &Vec<usize>)>,
+                None::<(usize, usize, &Term, &Vec<usize>)>,
                 |acc, x| match acc {
                     Some(a) if a.0 > x.0 || (a.0 == x.0 && a.1 <= x.1) => Some(a),
                     _ => Some(x),
@@ -1273,11 +1276,7 @@ pub fn conditions(variants: &[Variant], outcomes: &[ClaimVerdict]) -> (ClaimVerd
             format!("does not hold in any of the {n} combinations"),
         );
     }
-    let (set, what) = if holds.is_empty() {
-        (&partly, "holds in part")
-    } else {
-        (&holds, "holds")
-    };
+    let set = if holds.is_empty() { &partly } else { &holds };
     let settings: Vec<[String; 6]> = variants.iter().map(Variant::settings).collect();
     let terms = cover(&settings, set);
     let described: Vec<String> = terms
@@ -1294,13 +1293,24 @@ pub fn conditions(variants: &[Variant], outcomes: &[ClaimVerdict]) -> (ClaimVerd
             }
         })
         .collect();
-    let text = format!(
-        "{what} in {} of {n} combinations (fully in {}, in part in {}), exactly when {}",
-        set.len(),
-        holds.len(),
-        partly.len(),
-        described.join(" or ")
-    );
+    let text = if holds.is_empty() {
+        format!(
+            "holds in part in {} of {n} combinations (fully in none), exactly when {}",
+            partly.len(),
+            described.join(" or ")
+        )
+    } else {
+        format!(
+            "holds fully in {} of {n} combinations{}, exactly when {}",
+            holds.len(),
+            if partly.is_empty() {
+                String::new()
+            } else {
+                format!(" (in part in {} more)", partly.len())
+            },
+            described.join(" or ")
+        )
+    };
     (ClaimVerdict::HoldsOnlyUnderStatedConditions, text)
 }
 
@@ -1889,9 +1899,10 @@ fn headline(o: &ClaimOutcome) -> String {
         .join("; ")
 }
 
-/// A value with its unit at a fixed precision chosen by the unit.
+/// A value with its unit at a fixed precision chosen by the unit (a value that rounds
+/// to zero prints without a sign).
 pub fn fmt_value(v: f64, unit: &str) -> String {
-    match unit {
+    let s = match unit {
         "deg" => format!("{v:.3}°"),
         "rad/s" => format!("{v:.3} rad/s"),
         "J" => format!("{v:.2} J"),
@@ -1903,7 +1914,11 @@ pub fn fmt_value(v: f64, unit: &str) -> String {
                 format!("{v:.4}")
             }
         }
-        other => format!("{v:.4e} {other}"),
+        other => format!("{v:.4} {other}"),
+    };
+    match s.strip_prefix('-') {
+        Some(rest) if !rest.chars().any(|c| c.is_ascii_digit() && c != '0') => rest.to_string(),
+        _ => s,
     }
 }
 
@@ -2037,11 +2052,12 @@ fn attitude_figure(r: &RunMetrics, scenario: ScenarioKind, v: &Variant, file: St
     Figure {
         file_name: file,
         title: format!(
-            "{} frame, {}: attitude — {}",
+            "{} frame, {}: roll, pitch and yaw against the set-point ({} model)",
             r.frame,
             scenario.name(),
-            v.label()
+            v.model.name()
         ),
+        subtitle: v.label(),
         x_label: "time t (s)".into(),
         panels,
     }
@@ -2061,11 +2077,16 @@ fn frames_figure(
     Figure {
         file_name: file,
         title: format!(
-            "plus and cross frames, {}: {} — {}",
+            "plus and cross frames, {}: {} against time ({} model)",
             scenario.name(),
-            if what == "omega_r" { "Ω_r" } else { "power" },
-            v.label()
+            if what == "omega_r" {
+                "residual rotor speed Ω_r"
+            } else {
+                "shaft power"
+            },
+            v.model.name()
         ),
+        subtitle: v.label(),
         x_label: "time t (s)".into(),
         panels: vec![Panel {
             y_label: y_label.into(),
@@ -2086,6 +2107,21 @@ fn frames_figure(
 }
 
 fn variant_figure(vr: &VariantRuns, changed: &[String], file: String) -> Option<Figure> {
+    let attitude_claims = ["C1", "C2", "C6", "C7"];
+    if !changed
+        .iter()
+        .any(|c| attitude_claims.iter().any(|a| c.starts_with(a)))
+    {
+        // Only energy claims changed: the power of the scenario that decides C3.
+        let s = ScenarioKind::ForwardDiag;
+        let (a, b) = (
+            vr.get(Frame::Plus, s, false)?,
+            vr.get(Frame::Cross, s, false)?,
+        );
+        let mut f = frames_figure([a, b], s, &vr.variant, "power", file);
+        f.title = format!("{} (changes {})", f.title, changed.join(", "));
+        return Some(f);
+    }
     let p = vr.get(Frame::Plus, ScenarioKind::Roll45, false)?;
     let x = vr.get(Frame::Cross, ScenarioKind::Roll45, false)?;
     let mut angle_lines = Vec::new();
@@ -2106,10 +2142,11 @@ fn variant_figure(vr: &VariantRuns, changed: &[String], file: String) -> Option<
     Some(Figure {
         file_name: file,
         title: format!(
-            "roll45, plus and cross: cross-axis angles and Ω_r — {} (changes {})",
-            vr.variant.label(),
+            "roll45, plus and cross frames: cross-axis angles and Ω_r ({} model; changes {})",
+            vr.variant.model.name(),
             changed.join(", ")
         ),
+        subtitle: vr.variant.label(),
         x_label: "time t (s)".into(),
         panels: vec![
             Panel {
@@ -2549,6 +2586,14 @@ mod tests {
         for i in 0..CHOICES.len() {
             assert!(v.contains(&Variant::toggled(i)));
         }
+    }
+
+    #[test]
+    fn values_print_at_fixed_precision_without_negative_zero() {
+        assert_eq!(fmt_value(-0.0001, "deg"), "0.000°");
+        assert_eq!(fmt_value(-0.2, "deg"), "-0.200°");
+        assert_eq!(fmt_value(0.0, "kg/m"), "0.0000 kg/m");
+        assert_eq!(fmt_value(2e-5, "1"), "2.000e-5");
     }
 
     #[test]

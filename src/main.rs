@@ -23,7 +23,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Run one scenario and print its summary (spec §6).
-    Simulate(SimulateArgs),
+    Simulate(Box<SimulateArgs>),
     /// Audit the paper: claims C1–C7, hover power, sensitivity, misprints, units;
     /// writes OUT/audit.md, OUT/audit.json and OUT/figures/*.svg.
     Audit(AuditArgs),

@@ -12,13 +12,13 @@ use crate::error::{Error, Result};
 use plotters::prelude::*;
 
 /// Width of a figure, px.
-pub const WIDTH: u32 = 900;
+pub const WIDTH: u32 = 1000;
 
 /// Height of one panel, px.
 pub const PANEL_HEIGHT: u32 = 260;
 
 /// Height of the title band, px.
-const TITLE_HEIGHT: u32 = 40;
+const TITLE_HEIGHT: u32 = 60;
 
 /// How a line is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,8 +56,10 @@ pub struct Panel {
 pub struct Figure {
     /// File name inside the figures folder, e.g. "roll45_plus.svg".
     pub file_name: String,
-    /// Title (says frame, model and options).
+    /// Title (says frame, scenario and what is shown).
     pub title: String,
+    /// Second title line (says model and options).
+    pub subtitle: String,
     /// x-axis label with its unit.
     pub x_label: String,
     /// The panels, top to bottom.
@@ -115,6 +117,8 @@ pub fn render_svg(fig: &Figure) -> Result<String> {
         root.fill(&WHITE).map_err(|e| err(&e))?;
         let body = root
             .titled(&fig.title, ("sans-serif", 18))
+            .map_err(|e| err(&e))?
+            .titled(&fig.subtitle, ("sans-serif", 13))
             .map_err(|e| err(&e))?;
         let x_range = padded_range(
             fig.panels
@@ -237,6 +241,7 @@ mod tests {
         Figure {
             file_name: "t.svg".into(),
             title: "plus / paper model: roll step".into(),
+            subtitle: "limits on".into(),
             x_label: "time t (s)".into(),
             panels: vec![Panel {
                 y_label: "roll φ (deg)".into(),
