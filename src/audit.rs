@@ -654,7 +654,7 @@ pub enum ClaimId {
     C2,
     /// Both frames use the same energy in every manoeuvre.
     C3,
-    /// Both take 180 W at hover.
+    /// Both take the paper's hover power (Fig. 17) at hover.
     C4,
     /// Vertical drag equal; horizontal drag larger for plus, which needs more energy.
     C5,
@@ -1388,7 +1388,7 @@ pub struct HoverPower {
     pub max_diameter_m: f64,
     /// Figure of merit at that diameter.
     pub figure_of_merit_max_diameter: f64,
-    /// Figure of merit implied with the paper's 180 W at the stated diameter.
+    /// Figure of merit implied with the paper's hover power at the stated diameter.
     pub figure_of_merit_paper_power: f64,
 }
 
@@ -2317,6 +2317,18 @@ pub fn render_markdown(r: &AuditReport) -> String {
         CHOICES.join(", "),
         Variant::baseline().label(),
         misprints::POWER_RELATIVE_TOLERANCE
+    );
+    let _ = writeln!(
+        md,
+        "Realistic rotor inertia: J_r = {:.3e} kg·m², a thin rod (1/12) m d² of a {} kg, {:.3} m propeller (estimates, `misprints::PROP_MASS_KG` and `misprints::PROP_DIAMETER_M`), against Table 1's {:.2e} kg·m² ({:.0} times larger, and {:.0} % of I_x). A motor bell adds the same order again; the sensitivity sweep covers J_r from {:.0e} to {:.0e} kg·m². The reference model's rotor reaction torque J_r Ω̇_r needs a motor lag; with the paper's instantaneous motors (τ_m = 0) it is zero in every run here.\n",
+        propeller_jr(),
+        misprints::PROP_MASS_KG,
+        misprints::PROP_DIAMETER_M,
+        Params::paper_plus().jr,
+        Params::paper_plus().jr / propeller_jr(),
+        100.0 * Params::paper_plus().jr / Params::paper_plus().inertia[0],
+        c.jr_sweep.first().copied().unwrap_or(0.0),
+        c.jr_sweep.last().copied().unwrap_or(0.0)
     );
     let mis = r
         .misprints
