@@ -2600,6 +2600,24 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        /// The "or of ands" describes exactly the given combinations: every
+        /// combination a term matches is in the set, and every one in the set is
+        /// matched by some term (any subset of the factorial is describable, at
+        /// worst by full conjunctions).
+        #[test]
+        fn cover_is_exact(mask in proptest::collection::vec(proptest::bool::ANY, 64)) {
+            let settings: Vec<[String; 6]> = Variant::factorial().iter().map(Variant::settings).collect();
+            let set: Vec<usize> = (0..64).filter(|&i| mask[i]).collect();
+            let terms = cover(&settings, &set);
+            let matches = |i: usize, t: &Term| t.iter().all(|(c, v)| &settings[i][*c] == v);
+            for i in 0..64 {
+                let covered = terms.iter().any(|t| matches(i, t));
+                proptest::prop_assert_eq!(covered, mask[i], "combination {}", i);
+            }
+        }
+    }
+
     #[test]
     fn values_print_at_fixed_precision_without_negative_zero() {
         assert_eq!(fmt_value(-0.0001, "deg"), "0.000°");
