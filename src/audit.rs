@@ -2611,9 +2611,9 @@ mod tests {
             let set: Vec<usize> = (0..64).filter(|&i| mask[i]).collect();
             let terms = cover(&settings, &set);
             let matches = |i: usize, t: &Term| t.iter().all(|(c, v)| &settings[i][*c] == v);
-            for i in 0..64 {
+            for (i, &inside) in mask.iter().enumerate() {
                 let covered = terms.iter().any(|t| matches(i, t));
-                proptest::prop_assert_eq!(covered, mask[i], "combination {}", i);
+                proptest::prop_assert_eq!(covered, inside, "combination {}", i);
             }
         }
     }
