@@ -1949,8 +1949,26 @@ fn discussion(r: &AuditReport, i: usize) -> String {
         "C1" => {
             let c9 = toggled("c9").map(|o| first(&o, 0)).unwrap_or(0.0);
             let err = toggled("derivative").map(|o| first(&o, 0)).unwrap_or(0.0);
+            // The largest yaw where the derivative is on error and c9 is on (paper
+            // model), and where the reference model runs without limits.
+            let pick = |want: &dyn Fn(&[String; 6]) -> bool| {
+                r.variants
+                    .iter()
+                    .zip(&c.combinations)
+                    .filter(|(s, _)| want(s))
+                    .map(|(_, o)| first(o, 0))
+                    .fold(0.0_f64, f64::max)
+            };
+            let paper_err_c9 =
+                pick(&|s| s[0] == Model::Paper.name() && s[1].starts_with("error") && s[3] == "on");
+            let ref_unlimited = pick(&|s| {
+                s[0] == Model::Reference.name() && s[1].starts_with("error") && s[2] == "off"
+            });
+            let c1_extra = format!(
+                " Together (paper model, derivative on error, c9 on) the plus frame yaws by up to {paper_err_c9:.3}°. In the reference model with limits off, the unclipped kick tilts the plus frame far about the other axis and its yaw reaches {ref_unlimited:.3}° also without c9: the exact attitude kinematics ψ̇ = (q sφ + r cφ)/cθ turn a pitch rate at a large roll angle into heading, which the paper model's η̇ = ω cannot show."
+            );
             format!(
-                "The mixer's yaw moment per N·m of roll or pitch command is at most {yaw_static:.3e} in both frames (the yaw row of B is orthogonal to the roll and pitch columns of B⁻¹), so a yaw moment can only come from the dynamics. With the paper model's defaults the plus frame's largest yaw in roll45/pitch45 is {:.4}° (cross {:.4}°). Eq 9's yaw term as printed (c9 on, J_r Ω_r, dimensionally a momentum: E3) gives {c9:.4}°; the derivative kick alone gives {err:.4}°. The plus frame's Ω_r changes under a roll command (rotors 2 and 4 run at different speeds: Ω_r is second order in the command, and large when the kick saturates the motors), the cross frame's stays at its trim value; so the plus-versus-cross difference exists only through Ω_r and a term that turns it into a yaw moment.",
+                "The mixer's yaw moment per N·m of roll or pitch command is at most {yaw_static:.3e} in both frames (the yaw row of B is orthogonal to the roll and pitch columns of B⁻¹), so a yaw moment can only come from the dynamics. With the paper model's defaults the plus frame's largest yaw in roll45/pitch45 is {:.4}° (cross {:.4}°). Eq 9's yaw term as printed (c9 on, J_r Ω_r, dimensionally a momentum: E3) gives {c9:.4}°; the derivative kick alone gives {err:.4}°. The plus frame's Ω_r changes under a roll command (rotors 2 and 4 run at different speeds: Ω_r is second order in the command, and large when the kick saturates the motors), the cross frame's stays at its trim value; so the plus-versus-cross difference exists only through Ω_r and a term that turns it into a yaw moment.{c1_extra}",
                 first(b, 0),
                 first(b, 1)
             )
