@@ -1,5 +1,6 @@
 //! Integration tests: the model through its public API, and the `quadspec` binary.
 
+mod audit;
 mod cli;
 mod model;
 mod replay;
