@@ -2004,6 +2004,10 @@ fn linearisation_section() -> Result<LinearisationSection> {
         md,
         "\nThe linearisation is blind to Ω_r for roll and pitch commands in both frames (the plus frame's Ω_r change is second order in the command: rotors 2 and 4 speed up and slow down by the same Ω² step, so their speeds change by equal and opposite amounts only to first order); the yaw command moves Ω_r at first order in both frames alike. The largest pole difference between the frames is {largest:.6} 1/s: it comes from Table 1's larger plus-frame drag and Table 2's slightly different inertias, not from the mixer."
     );
+    let _ = writeln!(
+        md,
+        "\nRanks from the staircase decomposition (set-points in, position and attitude out):\n"
+    );
     for r in &ranks {
         let _ = writeln!(md, "- {}: {}", r.name, r.value);
     }

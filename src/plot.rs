@@ -155,8 +155,11 @@ pub fn render_svg(fig: &Figure) -> Result<String> {
                 .y_label_area_size(70)
                 .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
                 .map_err(|e| err(&e))?;
+            let span = y_range.1 - y_range.0;
+            let y_ticks = |v: &f64| tick_label(*v, span);
             chart
                 .configure_mesh()
+                .y_label_formatter(&y_ticks)
                 .x_desc(fig.x_label.as_str())
                 .y_desc(panel.y_label.as_str())
                 .label_style(("sans-serif", 13))
@@ -195,6 +198,22 @@ pub fn render_svg(fig: &Figure) -> Result<String> {
         root.present().map_err(|e| err(&e))?;
     }
     Ok(svg)
+}
+
+/// A tick label with as many decimals as the axis span needs (about five ticks), in
+/// scientific notation for spans below 10⁻³ or values of 10⁵ and more, so that a
+/// panel of tiny values (a cross-axis angle at round-off) does not read "0.0" at
+/// every tick.
+pub fn tick_label(v: f64, span: f64) -> String {
+    let step = span / 5.0;
+    if !(step.is_finite() && step > 0.0) {
+        return format!("{v}");
+    }
+    if step < 1e-3 || v.abs() >= 1e5 {
+        return format!("{v:.1e}");
+    }
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    format!("{v:.decimals$}")
 }
 
 /// Draws `fig` into `dir/fig.file_name`; returns the path written.
