@@ -102,3 +102,21 @@ fn cli_linearise_prints_the_table_and_rejects_bad_input() {
     assert!(a.starts_with("row,position.x,") && a.lines().count() == 13);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The README's hover pole table (between its marker comments) is the one the
+/// linearisation produces now.
+#[test]
+fn readme_pole_table_matches_the_linearisation() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+        .expect("README.md readable");
+    let (start, end) = ("<!-- hover-poles:start -->", "<!-- hover-poles:end -->");
+    let a = readme.find(start).expect("README has the start marker") + start.len();
+    let b = readme.find(end).expect("README has the end marker");
+    let fresh = quadspec::linearise::compare_frames(quadspec::dynamics::Model::Paper, true)
+        .expect("linearises")
+        .render_markdown();
+    assert!(
+        readme[a..b].trim() == fresh.trim(),
+        "README's hover pole table differs; replace the block between the markers with:\n{fresh}"
+    );
+}
