@@ -92,6 +92,12 @@ impl<const R: usize> ClosedLoop<R> {
         &self.trim
     }
 
+    /// The wrench command (u1, u2, u3, u4) a sampled controller holds (its initial value
+    /// is (trim u1, 0, 0, 0); unused when continuous).
+    pub fn held(&self) -> Vector4<f64> {
+        self.held
+    }
+
     /// The sample period of a sampled controller, s.
     pub fn sample_period(&self) -> Option<f64> {
         match self.controller.options().timing {

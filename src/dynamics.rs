@@ -390,6 +390,16 @@ impl<const R: usize> Plant<R> {
         &self.options
     }
 
+    /// The effectiveness matrix B (4 × R) the wrench is computed with.
+    pub fn effectiveness(&self) -> &SMatrix<f64, 4, R> {
+        &self.b
+    }
+
+    /// The spin signs s_i of Ω_r = Σ s_i Ω_i.
+    pub fn spin_signs(&self) -> &SVector<f64, R> {
+        &self.spin
+    }
+
     /// The body wrench (u1, u2, u3, u4) of the actual rotor speeds: B (Ω_i |Ω_i|).
     pub fn wrench(&self, speeds: &SVector<f64, R>) -> Vector4<f64> {
         self.b * speeds.map(|w| w * w.abs())

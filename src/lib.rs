@@ -24,6 +24,7 @@ pub mod dynamics;
 pub mod error;
 pub mod frame;
 pub mod integrate;
+pub mod kernel;
 pub mod misprints;
 pub mod mixer;
 pub mod params;

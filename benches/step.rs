@@ -1,0 +1,254 @@
+//! Criterion benches of the step (issue 6). Ids are hierarchical:
+//! `derivative/{paper,reference}/{plus,cross}`, `rk4_step/...`, `scenario_10s/...`,
+//! `scenario_10s_csv/...`, `csv_rows_10s/...` (the CSV formatting alone),
+//! `fast_rk4_step/...` (the kernel's single-vehicle path), `batch/N` and
+//! `batch_par/N` (per vehicle-step throughput).
+//!
+//! The configurations are the targets' ones: the reference model (quaternion, quadratic
+//! body drag, gyroscopic and reaction terms, mixer with limits) with the PID sampled once
+//! per step (1 kHz, zero-order hold), and the paper model with the continuous
+//! controller, both on the `roll45` scenario (a 45° roll step, so the mixer clips) at
+//! dt = 1 ms with RK4. Every bench checks its result, so it cannot time the wrong thing.
+//!
+//! `cargo bench --bench step` runs them; `cargo bench -- --test` runs each once.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use quadspec::closed_loop::ClosedLoop;
+use quadspec::controller::Timing;
+use quadspec::dynamics::{Model, State};
+use quadspec::frame::Frame;
+use quadspec::integrate::{Integrator, Stepper, System};
+use quadspec::kernel::{Batch, FastQuad};
+use quadspec::scenario::{self, CsvWriter, Observer, ScenarioKind, SimConfig};
+use std::hint::black_box;
+
+const DT: f64 = 1e-3;
+
+/// The bench configuration of `model` on `frame`.
+fn config(frame: Frame, model: Model) -> SimConfig {
+    let mut cfg = SimConfig::new(frame, model, ScenarioKind::Roll45);
+    if model == Model::Reference {
+        cfg.controller.timing = Timing::Sampled { rate_hz: 1.0 / DT };
+    }
+    cfg
+}
+
+fn cases() -> Vec<(String, Frame, Model)> {
+    let mut v = Vec::new();
+    for model in Model::ALL {
+        for frame in Frame::QUADS {
+            v.push((format!("{}/{}", model.name(), frame.name()), frame, model));
+        }
+    }
+    v
+}
+
+/// The closed loop and a state 50 ms into the roll step (rates and errors non-zero).
+fn warmed(frame: Frame, model: Model) -> (ClosedLoop<4>, State<4>) {
+    let cfg = config(frame, model);
+    let (mut sys, mut x) = scenario::build::<4>(&cfg).expect("bench config builds");
+    let mut stepper = Stepper::new(Integrator::Rk4);
+    let sampled = sys.sample_period().is_some();
+    if sampled {
+        sys.sample(&mut x);
+    }
+    for i in 0..50 {
+        x = stepper
+            .step(&sys, i as f64 * DT, &x, DT)
+            .expect("bench warm-up steps");
+        if sampled {
+            sys.sample(&mut x);
+        }
+    }
+    (sys, x)
+}
+
+fn assert_sane(x: &State<4>) {
+    assert!(x.first_non_finite().is_none(), "non-finite state");
+    assert!((x.quaternion.norm() - 1.0).abs() < 1e-9, "quaternion not unit");
+    assert!(x.body_rates.x.abs() > 1e-6, "the roll step must be under way");
+}
+
+fn derivative(c: &mut Criterion) {
+    let mut g = c.benchmark_group("derivative");
+    for (id, frame, model) in cases() {
+        let (sys, x) = warmed(frame, model);
+        let d = sys.derivative(0.05, &x);
+        assert!(d.body_rates.x.abs() > 0.0 && d.first_non_finite().is_none());
+        g.bench_function(&id, |b| {
+            b.iter(|| sys.derivative(black_box(0.05), black_box(&x)))
+        });
+    }
+    g.finish();
+}
+
+fn rk4_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rk4_step");
+    g.throughput(Throughput::Elements(1));
+    for (id, frame, model) in cases() {
+        let (mut sys, x0) = warmed(frame, model);
+        let sampled = sys.sample_period().is_some();
+        let mut stepper = Stepper::new(Integrator::Rk4);
+        let mut step = |sys: &mut ClosedLoop<4>, x: &State<4>| {
+            let mut x = stepper.step(sys, 0.05, x, DT).expect("rk4 step");
+            if sampled {
+                sys.sample(&mut x);
+            }
+            x
+        };
+        let x1 = step(&mut sys, &x0);
+        assert_sane(&x1);
+        assert!(x1 != x0);
+        g.bench_function(&id, |b| b.iter(|| step(&mut sys, black_box(&x0))));
+    }
+    g.finish();
+}
+
+fn fast_rk4_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fast_rk4_step");
+    g.throughput(Throughput::Elements(1));
+    for (id, frame, model) in cases() {
+        let (sys, x0) = warmed(frame, model);
+        let fast = FastQuad::new(&sys);
+        let mut reference_sys = sys.clone();
+        let mut reference = x0;
+        let mut stepper = Stepper::new(Integrator::Rk4);
+        reference = stepper
+            .step(&reference_sys, 0.05, &reference, DT)
+            .expect("rk4 step");
+        if reference_sys.sample_period().is_some() {
+            reference_sys.sample(&mut reference);
+        }
+        let q0 = fast.load(&x0);
+        let mut q = q0;
+        fast.step_and_sample(&mut q, DT);
+        let x1 = fast.store(&q);
+        assert_sane(&x1);
+        assert!((x1.body_rates - reference.body_rates).amax() < 1e-9);
+        g.bench_function(&id, |b| {
+            b.iter(|| {
+                let mut q = black_box(q0);
+                fast.step_and_sample(&mut q, DT);
+                q
+            })
+        });
+    }
+    g.finish();
+}
+
+/// Summary checks of the roll45 scenario: the step is followed and the run is finite.
+fn assert_roll45(s: &scenario::Summary) {
+    assert!(
+        s.max_abs_roll_deg > 30.0 && s.max_abs_roll_deg < 90.0,
+        "roll {}",
+        s.max_abs_roll_deg
+    );
+    assert!(s.energy_j.is_finite() && s.energy_j > 0.0);
+}
+
+fn scenario_10s(c: &mut Criterion) {
+    let mut g = c.benchmark_group("scenario_10s");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(10_000));
+    for (id, frame, model) in cases() {
+        let cfg = config(frame, model);
+        assert_roll45(&scenario::simulate::<4>(&cfg, &mut ()).expect("run"));
+        g.bench_function(&id, |b| {
+            b.iter(|| scenario::simulate::<4>(black_box(&cfg), &mut ()))
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("scenario_10s_csv");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(10_000));
+    for (id, frame, model) in cases() {
+        let cfg = config(frame, model);
+        let mut buf: Vec<u8> = Vec::with_capacity(4 << 20);
+        let s = scenario::simulate_any(&cfg, Some((&mut buf, "bench"))).expect("run");
+        assert_roll45(&s);
+        assert_eq!(
+            buf.iter().filter(|&&b| b == b'\n').count(),
+            10_002,
+            "header + 10001 rows"
+        );
+        g.bench_function(&id, |b| {
+            b.iter(|| {
+                buf.clear();
+                scenario::simulate_any(black_box(&cfg), Some((&mut buf, "bench")))
+            })
+        });
+    }
+    g.finish();
+
+    // The formatting alone: the 10 001 rows of a recorded run written again.
+    let mut g = c.benchmark_group("csv_rows_10s");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(10_001));
+    for (id, frame, model) in cases() {
+        let cfg = config(frame, model);
+        let mut traj = scenario::Trajectory::<4>::every(1);
+        scenario::simulate::<4>(&cfg, &mut traj).expect("run");
+        assert_eq!(traj.samples.len(), 10_001);
+        let mut buf: Vec<u8> = Vec::with_capacity(4 << 20);
+        g.bench_function(&id, |b| {
+            b.iter(|| {
+                buf.clear();
+                let mut w = CsvWriter::new(&mut buf, "bench");
+                for s in &traj.samples {
+                    w.observe(s.t, &s.state, &s.outputs).expect("format");
+                }
+                w.finish().expect("flush");
+                assert!(buf.len() > 10_001 * 100);
+            })
+        });
+    }
+    g.finish();
+}
+
+fn batch(c: &mut Criterion) {
+    let (sys, x0) = warmed(Frame::Plus, Model::Reference);
+    let fast = FastQuad::new(&sys);
+    let mut g = c.benchmark_group("batch");
+    for n in [1usize, 64, 1024, 16384] {
+        let states: Vec<State<4>> = (0..n)
+            .map(|i| {
+                let mut x = x0;
+                x.body_rates.x *= 1.0 + 1e-3 * i as f64;
+                x
+            })
+            .collect();
+        let mut b0 = Batch::new(fast.clone(), &states);
+        b0.step(DT);
+        let first = b0.get(0).expect("vehicle 0");
+        assert_sane(&first);
+        g.throughput(Throughput::Elements(n as u64));
+        let mut bt = Batch::new(fast.clone(), &states);
+        g.bench_function(n.to_string(), |b| b.iter(|| bt.step(black_box(DT))));
+        assert!(bt.get(n - 1).expect("last").first_non_finite().is_none());
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("batch_par");
+    for n in [1024usize, 16384] {
+        let states = vec![x0; n];
+        let mut bt = Batch::new(fast.clone(), &states);
+        let mut serial = bt.clone();
+        bt.step_par(DT);
+        serial.step(DT);
+        assert_eq!(bt.get(n - 1), serial.get(n - 1), "parallel = serial");
+        g.throughput(Throughput::Elements(n as u64));
+        g.bench_function(n.to_string(), |b| b.iter(|| bt.step_par(black_box(DT))));
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    derivative,
+    rk4_step,
+    fast_rk4_step,
+    scenario_10s,
+    batch
+);
+criterion_main!(benches);

@@ -1,0 +1,973 @@
+//! The step kernel: a fast single-vehicle RK4 step and a batched, SIMD, multi-core
+//! step for quadrotors (issue 6).
+//!
+//! The readable model ([`crate::dynamics`], [`crate::controller`], [`crate::mixer`],
+//! [`crate::closed_loop`]) is the one the specification is tested on; this module is a
+//! second implementation of exactly the same equations, written for speed, and tested
+//! against it (`tests/kernel.rs`: same trajectories to round-off over random states
+//! and options). It covers every option of the readable model for four rotors: both
+//! models, every drag law, the c9, gyroscopic and reaction switches, limits on/off,
+//! η̇ = ω or η̇ = T ω, motor lag τ_m ≥ 0, both derivative modes, both collective laws,
+//! and the continuous or the sampled controller.
+//!
+//! # What makes it fast
+//! - One flat, branch-light function over plain arrays, generic over the number type
+//!   [`Lane`]: `f64` for one vehicle, [`V`] (a pack of [`LANES`] `f64`) for the batch.
+//!   The options are branches on constants of [`FastQuad`], the same for every vehicle.
+//! - With a sampled controller and instantaneous motors (τ_m = 0) the mixer output is
+//!   the same at the four RK4 stages (the command is held): it is computed once.
+//! - The transcendental functions are branch-free polynomial versions (Cephes' atan
+//!   and sin/cos kernels with Cody–Waite reduction, ≈ 1 ulp) that vectorise, instead of
+//!   calls into libm: [`atan2`], [`asin`], [`sin_cos`]. The readable model uses libm;
+//!   the two agree to a few ulp (tested), so the trajectories agree to round-off.
+//!
+//! # Batch layout and SIMD
+//! [`Batch`] stores the vehicles as blocks of [`LANES`] vehicles, each block a
+//! [`Quad<V>`] (a structure of arrays inside the block, "AoSoA"): every state component
+//! of the block's vehicles is one [`V`], so each arithmetic operation is one SIMD
+//! instruction on all lanes. The lane loops of [`V`] are vectorised by the compiler
+//! (autovectorisation; the bench binary's assembly shows `vmulpd`/`vdivpd`/`vsqrtpd`
+//! on `ymm` registers in the batch loop). The batch loop is compiled twice: for the
+//! baseline x86-64 target (SSE2, 2 lanes per instruction) and with AVX2 enabled
+//! (4 lanes), chosen at run time by CPU feature detection. Only IEEE-exact operations
+//! (+, −, ×, ÷, √, min, max) are used and no fused multiply-add, so both versions, and
+//! the single-vehicle path, give bit-identical results. [`Batch::step_par`] splits the
+//! blocks over the rayon thread pool.
+//!
+//! # Stepping semantics
+//! [`FastQuad::step`] is one [`crate::integrate::Stepper::step`] with RK4 (RK4, then the
+//! projection: attitude sync and, with τ_m = 0, the commanded rotor speeds);
+//! [`FastQuad::sample`] is [`ClosedLoop::sample`]. [`Batch::step`] runs both for every
+//! vehicle: a flight controller sampled at the step rate, which matches
+//! [`crate::scenario::simulate`] when the sample period equals the step.
+
+use crate::closed_loop::ClosedLoop;
+use crate::controller::{Collective, DerivativeMode, MIN_TILT_COS, Timing};
+use crate::dynamics::{DragLaw, Model, State};
+use nalgebra::{SVector, Vector3, Vector4};
+use rayon::prelude::*;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// Vehicles per block of the batch (and per SIMD pack [`V`]).
+pub const LANES: usize = 4;
+
+/// The number type of the kernel: one vehicle (`f64`) or a pack of them ([`V`]).
+/// Every method is the lane-wise IEEE operation (or the lane-wise polynomial function
+/// of this module), so all implementations give the same result per lane.
+pub trait Lane:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    /// Every lane `v`.
+    fn splat(v: f64) -> Self;
+    /// √x.
+    fn sqrt(self) -> Self;
+    /// |x|.
+    fn abs(self) -> Self;
+    /// max(x, o) (`f64::max`).
+    fn max(self, o: f64) -> Self;
+    /// min(x, o) (`f64::min`).
+    fn min(self, o: f64) -> Self;
+    /// sign(x) √|x| ([`crate::mixer::signed_sqrt`]).
+    fn signed_sqrt(self) -> Self;
+    /// n where 0 < n < ∞, else 1 (the guard of the quaternion normalisation).
+    fn norm_guard(self) -> Self;
+    /// atan2(self, x), see [`atan2`].
+    fn atan2(self, x: Self) -> Self;
+    /// (sin x, cos x), see [`sin_cos`].
+    fn sin_cos(self) -> (Self, Self);
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: f64) -> Self {
+        f64::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: f64) -> Self {
+        f64::min(self, o)
+    }
+    #[inline(always)]
+    fn signed_sqrt(self) -> Self {
+        self.signum() * f64::sqrt(f64::abs(self))
+    }
+    #[inline(always)]
+    fn norm_guard(self) -> Self {
+        if self > 0.0 && self.is_finite() {
+            self
+        } else {
+            1.0
+        }
+    }
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        atan2(self, x)
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        if self.abs() < SIN_COS_LIMIT {
+            sin_cos(self)
+        } else {
+            f64::sin_cos(self)
+        }
+    }
+}
+
+/// A pack of [`LANES`] `f64`, one per vehicle; the operations are lane loops that the
+/// compiler turns into SIMD instructions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(32))]
+pub struct V(pub [f64; LANES]);
+
+macro_rules! lane_binop {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl $tr for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: V) -> V {
+                V(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+            }
+        }
+        impl $tr<f64> for V {
+            type Output = V;
+            #[inline(always)]
+            fn $f(self, o: f64) -> V {
+                V(std::array::from_fn(|i| self.0[i] $op o))
+            }
+        }
+    };
+}
+lane_binop!(Add, add, +);
+lane_binop!(Sub, sub, -);
+lane_binop!(Mul, mul, *);
+lane_binop!(Div, div, /);
+
+impl Neg for V {
+    type Output = V;
+    #[inline(always)]
+    fn neg(self) -> V {
+        self.map(|a| -a)
+    }
+}
+
+impl V {
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> V {
+        V(std::array::from_fn(|i| f(self.0[i])))
+    }
+}
+
+impl Lane for V {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        V([v; LANES])
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.map(f64::sqrt)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.map(f64::abs)
+    }
+    #[inline(always)]
+    fn max(self, o: f64) -> Self {
+        self.map(|a| a.max(o))
+    }
+    #[inline(always)]
+    fn min(self, o: f64) -> Self {
+        self.map(|a| a.min(o))
+    }
+    #[inline(always)]
+    fn signed_sqrt(self) -> Self {
+        self.map(<f64 as Lane>::signed_sqrt)
+    }
+    #[inline(always)]
+    fn norm_guard(self) -> Self {
+        self.map(<f64 as Lane>::norm_guard)
+    }
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        V(std::array::from_fn(|i| atan2(self.0[i], x.0[i])))
+    }
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        if self.0.iter().all(|a| a.abs() < SIN_COS_LIMIT) {
+            let sc: [(f64, f64); LANES] = std::array::from_fn(|i| sin_cos(self.0[i]));
+            (V(sc.map(|p| p.0)), V(sc.map(|p| p.1)))
+        } else {
+            let s = self.map(f64::sin);
+            let c = self.map(f64::cos);
+            (s, c)
+        }
+    }
+}
+
+// Cephes atan (as in Go's math/atan.go): atan t = t + t z P(z)/Q(z), z = t², on
+// |t| ≤ 0.66 after reduction by tan(3π/8) and 0.66.
+const ATAN_P: [f64; 5] = [
+    -8.750608600031904122785e-01,
+    -1.615753718733365076637e+01,
+    -7.500855792314704667340e+01,
+    -1.228866684490136173410e+02,
+    -6.485021904942025371773e+01,
+];
+const ATAN_Q: [f64; 5] = [
+    2.485846490142306297962e+01,
+    1.650270098316988542046e+02,
+    4.328810604912902668951e+02,
+    4.853903996359136964868e+02,
+    1.945506571482613964425e+02,
+];
+/// π/2 = FRAC_PI_2 + MOREBITS.
+const MOREBITS: f64 = 6.123233995736765886130e-17;
+const TAN_3PI_8: f64 = 2.414_213_562_373_095;
+
+/// atan2(y, x), branch-free (vectorises): the first-octant reduction is one division,
+/// num/den chosen from |y|, |x|; accurate to about 1 ulp. atan2(0, x ≥ 0) = 0,
+/// atan2(0, x < 0) = π with the sign of y, as libm; not meant for infinities.
+#[inline(always)]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    let ax = x.abs();
+    let ay = y.abs();
+    let big = ay > TAN_3PI_8 * ax;
+    let mid = ay > 0.66 * ax;
+    let num = if big {
+        -ax
+    } else if mid {
+        ay - ax
+    } else {
+        ay
+    };
+    let den = if big {
+        ay
+    } else if mid {
+        ay + ax
+    } else {
+        ax
+    };
+    let (base, more) = if big {
+        (FRAC_PI_2, MOREBITS)
+    } else if mid {
+        (FRAC_PI_4, 0.5 * MOREBITS)
+    } else {
+        (0.0, 0.0)
+    };
+    let t = if ay == 0.0 { 0.0 } else { num / den };
+    let z = t * t;
+    let p = (((ATAN_P[0] * z + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4];
+    let q = ((((z + ATAN_Q[0]) * z + ATAN_Q[1]) * z + ATAN_Q[2]) * z + ATAN_Q[3]) * z + ATAN_Q[4];
+    let a = (base + (t * (z * p / q) + t)) + more;
+    let a = if x < 0.0 { PI - a } else { a };
+    a.copysign(y)
+}
+
+/// asin x for x in [−1, 1], as atan2(x, √((1 − x)(1 + x))).
+#[inline(always)]
+pub fn asin<T: Lane>(x: T) -> T {
+    x.atan2(((-x + 1.0) * (x + 1.0)).sqrt())
+}
+
+// Cephes sin/cos kernels on [−π/4, π/4] (as in Go's math/sin.go).
+const SIN_C: [f64; 6] = [
+    1.58962301576546568060e-10,
+    -2.50507477628578072866e-8,
+    2.75573136213857245213e-6,
+    -1.98412698295895385996e-4,
+    8.33333333332211858878e-3,
+    -1.66666666666666307295e-1,
+];
+const COS_C: [f64; 6] = [
+    -1.13585365213876817300e-11,
+    2.08757008419747316778e-9,
+    -2.75573141792967388112e-7,
+    2.48015872888517045348e-5,
+    -1.38888888888730564116e-3,
+    4.16666666666665929218e-2,
+];
+// π/2 in three parts; the first two have short mantissas so that k·part is exact.
+const PIO2_A: f64 = 1.570_796_251_296_997_070_31;
+const PIO2_B: f64 = 7.549_789_415_861_596_353_36e-8;
+const PIO2_C: f64 = 5.390_302_858_158_119_052_90e-15;
+/// 1.5 · 2⁵²: (x + M) − M rounds x to an integer (ties to even) for |x| < 2⁵¹.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+/// [`sin_cos`] is used below this |x|; libm above (the three-part reduction keeps
+/// about 1 ulp up to here).
+pub const SIN_COS_LIMIT: f64 = 1.0e6;
+
+/// (sin x, cos x), branch-free for |x| < [`SIN_COS_LIMIT`]: x = k π/2 + r with
+/// |r| ≤ π/4 (Cody–Waite), Cephes' polynomials for sin r and cos r, and the quadrant
+/// k mod 4 by selection; accurate to about 1 ulp.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
+    let r = ((x - k * PIO2_A) - k * PIO2_B) - k * PIO2_C;
+    let z = r * r;
+    let ps = (((((SIN_C[0] * z + SIN_C[1]) * z + SIN_C[2]) * z + SIN_C[3]) * z + SIN_C[4]) * z)
+        + SIN_C[5];
+    let pc = (((((COS_C[0] * z + COS_C[1]) * z + COS_C[2]) * z + COS_C[3]) * z + COS_C[4]) * z)
+        + COS_C[5];
+    let s = r + r * z * ps;
+    let c = (1.0 - 0.5 * z) + z * z * pc;
+    // k mod 4 in {−2, −1, 0, 1, 2} (±2 are the same quadrant).
+    let q = k - 4.0 * ((k * 0.25 + ROUND_MAGIC) - ROUND_MAGIC);
+    let odd = q == 1.0 || q == -1.0;
+    let (a, b) = if odd { (c, s) } else { (s, c) };
+    let sin_sign = if q == 0.0 || q == 1.0 { 1.0 } else { -1.0 };
+    let cos_sign = if q == 0.0 || q == -1.0 { 1.0 } else { -1.0 };
+    (a * sin_sign, b * cos_sign)
+}
+
+/// The state of one vehicle (`T = f64`) or of one block of [`LANES`] vehicles
+/// (`T = V`), in the order and units of [`State`], plus the held command of a sampled
+/// controller (which the readable model keeps in its [`ClosedLoop`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quad<T> {
+    /// r in W, m.
+    pub position: [T; 3],
+    /// v in W, m/s.
+    pub velocity: [T; 3],
+    /// (φ, θ, ψ), rad.
+    pub euler: [T; 3],
+    /// (w, x, y, z).
+    pub quaternion: [T; 4],
+    /// (p, q, r), rad/s.
+    pub body_rates: [T; 3],
+    /// Ω_i, rad/s.
+    pub rotor_speeds: [T; 4],
+    /// E, J.
+    pub energy: T,
+    /// ∫e dt per axis, rad·s.
+    pub integral: [T; 3],
+    /// Derivative-filter states, rad.
+    pub filter: [T; 3],
+    /// Held (u1, u2, u3, u4) of a sampled controller.
+    pub held: [T; 4],
+}
+
+#[inline(always)]
+fn axpy3<T: Lane>(x: [T; 3], a: f64, d: [T; 3]) -> [T; 3] {
+    [x[0] + d[0] * a, x[1] + d[1] * a, x[2] + d[2] * a]
+}
+
+#[inline(always)]
+fn axpy4<T: Lane>(x: [T; 4], a: f64, d: [T; 4]) -> [T; 4] {
+    [
+        x[0] + d[0] * a,
+        x[1] + d[1] * a,
+        x[2] + d[2] * a,
+        x[3] + d[3] * a,
+    ]
+}
+
+impl<T: Lane> Quad<T> {
+    /// self + a · d (the held command is kept), as [`crate::integrate::OdeState::axpy`].
+    #[inline(always)]
+    fn axpy(&self, a: f64, d: &Quad<T>) -> Quad<T> {
+        Quad {
+            position: axpy3(self.position, a, d.position),
+            velocity: axpy3(self.velocity, a, d.velocity),
+            euler: axpy3(self.euler, a, d.euler),
+            quaternion: axpy4(self.quaternion, a, d.quaternion),
+            body_rates: axpy3(self.body_rates, a, d.body_rates),
+            rotor_speeds: axpy4(self.rotor_speeds, a, d.rotor_speeds),
+            energy: self.energy + d.energy * a,
+            integral: axpy3(self.integral, a, d.integral),
+            filter: axpy3(self.filter, a, d.filter),
+            held: self.held,
+        }
+    }
+}
+
+/// The closed loop of a quadrotor ([`ClosedLoop<4>`]) as constants for the kernel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FastQuad {
+    reference: bool,
+    drag: DragLaw,
+    c9: bool,
+    gyroscopic: bool,
+    reaction: bool,
+    limits: bool,
+    exact_euler_rates: bool,
+    mass: f64,
+    gravity: f64,
+    jr: f64,
+    kh: f64,
+    inertia: [f64; 3],
+    kd: [f64; 3],
+    tau_m: f64,
+    /// B by rows.
+    b: [[f64; 4]; 4],
+    /// B⁺ by rows.
+    m: [[f64; 4]; 4],
+    spin: [f64; 4],
+    w_min: f64,
+    w_max: f64,
+    /// (K_p, K_i, K_d) of roll, pitch, yaw.
+    gains: [[f64; 3]; 3],
+    derivative_on_error: bool,
+    filter_n: f64,
+    altitude: Option<(f64, f64)>,
+    trim_u1: f64,
+    trim_vertical: f64,
+    z_ref: f64,
+    /// (T_s, e^{−N T_s}) of a sampled controller.
+    sampled: Option<(f64, f64)>,
+    setpoint: [f64; 3],
+    held: [f64; 4],
+}
+
+impl FastQuad {
+    /// The kernel of `sys`, with the command `sys` holds now.
+    pub fn new(sys: &ClosedLoop<4>) -> Self {
+        let plant = sys.plant();
+        let p = plant.params();
+        let o = plant.options();
+        let c = sys.controller().options();
+        let b = plant.effectiveness();
+        let m = sys.mixer().matrix();
+        let lim = sys.mixer().limits();
+        let g = &p.gains;
+        let trim = sys.trim();
+        let sp = sys.setpoint();
+        let held = sys.held();
+        FastQuad {
+            reference: o.model == Model::Reference,
+            drag: o.drag,
+            c9: o.c9,
+            gyroscopic: o.gyroscopic,
+            reaction: o.reaction,
+            limits: o.limits,
+            exact_euler_rates: o.exact_euler_rates,
+            mass: p.mass,
+            gravity: p.gravity,
+            jr: p.jr,
+            kh: p.kh,
+            inertia: p.inertia,
+            kd: p.drag,
+            tau_m: p.tau_m,
+            b: std::array::from_fn(|i| std::array::from_fn(|j| b[(i, j)])),
+            m: std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)])),
+            spin: std::array::from_fn(|i| plant.spin_signs()[i]),
+            w_min: lim.w_min,
+            w_max: lim.w_max,
+            gains: [g.roll, g.pitch, g.yaw].map(|a| [a.kp, a.ki, a.kd]),
+            derivative_on_error: c.derivative == DerivativeMode::Error,
+            filter_n: c.filter_n,
+            altitude: match c.collective {
+                Collective::Constant => None,
+                Collective::AltitudeHold { kp, kd } => Some((kp, kd)),
+            },
+            trim_u1: trim.u1,
+            trim_vertical: trim.vertical,
+            z_ref: trim.z_ref,
+            sampled: match c.timing {
+                Timing::Continuous => None,
+                Timing::Sampled { rate_hz } => {
+                    let ts = 1.0 / rate_hz;
+                    Some((ts, (-c.filter_n * ts).exp()))
+                }
+            },
+            setpoint: [sp.x, sp.y, sp.z],
+            held: [held.x, held.y, held.z, held.w],
+        }
+    }
+
+    /// True when the controller is sampled (then [`FastQuad::sample`] acts).
+    pub fn is_sampled(&self) -> bool {
+        self.sampled.is_some()
+    }
+
+    /// The kernel state of `x`, with the held command of the closed loop this kernel
+    /// was made from.
+    pub fn load(&self, x: &State<4>) -> Quad<f64> {
+        let a3 = |v: &Vector3<f64>| [v.x, v.y, v.z];
+        let a4 = |v: &Vector4<f64>| [v.x, v.y, v.z, v.w];
+        Quad {
+            position: a3(&x.position),
+            velocity: a3(&x.velocity),
+            euler: a3(&x.euler),
+            quaternion: a4(&x.quaternion),
+            body_rates: a3(&x.body_rates),
+            rotor_speeds: a4(&x.rotor_speeds),
+            energy: x.energy,
+            integral: a3(&x.integral),
+            filter: a3(&x.filter),
+            held: self.held,
+        }
+    }
+
+    /// The readable state of `q` (the held command is dropped).
+    pub fn store(&self, q: &Quad<f64>) -> State<4> {
+        State {
+            position: Vector3::from(q.position),
+            velocity: Vector3::from(q.velocity),
+            euler: Vector3::from(q.euler),
+            quaternion: Vector4::from(q.quaternion),
+            body_rates: Vector3::from(q.body_rates),
+            rotor_speeds: SVector::<f64, 4>::from(q.rotor_speeds),
+            energy: q.energy,
+            integral: Vector3::from(q.integral),
+            filter: Vector3::from(q.filter),
+        }
+    }
+
+    /// One RK4 step of `h` seconds and the projection (one [`crate::integrate::Stepper`]
+    /// step with RK4).
+    #[inline]
+    pub fn step(&self, q: &mut Quad<f64>, h: f64) {
+        self.step_lanes(q, h);
+    }
+
+    /// [`ClosedLoop::sample`]: with a sampled controller, computes and holds the command
+    /// and advances the controller states; nothing when continuous.
+    #[inline]
+    pub fn sample(&self, q: &mut Quad<f64>) {
+        self.sample_lanes(q);
+    }
+
+    /// [`FastQuad::step`] then [`FastQuad::sample`].
+    #[inline]
+    pub fn step_and_sample(&self, q: &mut Quad<f64>, h: f64) {
+        self.step_lanes(q, h);
+        self.sample_lanes(q);
+    }
+
+    #[inline(always)]
+    fn euler_of<T: Lane>(&self, x: &Quad<T>) -> [T; 3] {
+        if !self.reference {
+            return x.euler;
+        }
+        let [w, a, b, c] = x.quaternion;
+        let roll = ((w * a + b * c) * 2.0).atan2(-((a * a + b * b) * 2.0) + 1.0);
+        let pitch = asin(((w * b - c * a) * 2.0).max(-1.0).min(1.0));
+        let yaw = ((w * c + a * b) * 2.0).atan2(-((b * b + c * c) * 2.0) + 1.0);
+        [roll, pitch, yaw]
+    }
+
+    /// The attitude PID: (moments, e, ẋ_f).
+    #[inline(always)]
+    fn attitude<T: Lane>(&self, x: &Quad<T>, euler: &[T; 3]) -> ([T; 3], [T; 3], [T; 3]) {
+        let mut m = [T::splat(0.0); 3];
+        let mut e = [T::splat(0.0); 3];
+        let mut df = [T::splat(0.0); 3];
+        for k in 0..3 {
+            let [kp, ki, kd] = self.gains[k];
+            e[k] = -euler[k] + self.setpoint[k];
+            let d = if self.derivative_on_error {
+                df[k] = (e[k] - x.filter[k]) * self.filter_n;
+                df[k] * kd
+            } else {
+                x.body_rates[k] * (-kd)
+            };
+            m[k] = (e[k] * kp + x.integral[k] * ki) + d;
+        }
+        (m, e, df)
+    }
+
+    #[inline(always)]
+    fn collective<T: Lane>(&self, x: &Quad<T>, euler: &[T; 3]) -> T {
+        match self.altitude {
+            None => T::splat(self.trim_u1),
+            Some((kp, kd)) => {
+                let tilt = (euler[0].sin_cos().1 * euler[1].sin_cos().1).max(MIN_TILT_COS);
+                ((((-x.position[2] + self.z_ref) * kp - x.velocity[2] * kd) * self.mass)
+                    + self.trim_vertical)
+                    / tilt
+            }
+        }
+    }
+
+    /// The command u and the controller-state derivatives.
+    #[inline(always)]
+    fn command<T: Lane>(&self, x: &Quad<T>) -> ([T; 4], [T; 3], [T; 3]) {
+        if self.sampled.is_some() {
+            let z = T::splat(0.0);
+            return (x.held, [z; 3], [z; 3]);
+        }
+        let euler = self.euler_of(x);
+        let (m, e, df) = self.attitude(x, &euler);
+        let u1 = self.collective(x, &euler);
+        ([u1, m[0], m[1], m[2]], e, df)
+    }
+
+    /// Commanded rotor speeds: signed √ of B⁺ u, clipped when the limits are on.
+    #[inline(always)]
+    fn mix<T: Lane>(&self, u: &[T; 4]) -> [T; 4] {
+        std::array::from_fn(|i| {
+            let r = self.m[i];
+            let w = ((u[0] * r[0] + u[1] * r[1]) + u[2] * r[2]) + u[3] * r[3];
+            let w = if self.limits {
+                w.max(self.w_min).min(self.w_max)
+            } else {
+                w
+            };
+            w.signed_sqrt()
+        })
+    }
+
+    /// The state derivative, given the commanded speeds when they are known for the
+    /// whole step (held command, τ_m = 0).
+    #[inline(always)]
+    fn derivative<T: Lane>(&self, x: &Quad<T>, known: Option<&[T; 4]>) -> Quad<T> {
+        let zero = T::splat(0.0);
+        let (u, d_integral, d_filter) = self.command(x);
+        let cmd = match known {
+            Some(c) => *c,
+            None => self.mix(&u),
+        };
+        let (speeds, accel) = if self.tau_m > 0.0 {
+            (
+                x.rotor_speeds,
+                std::array::from_fn(|i| (cmd[i] - x.rotor_speeds[i]) / self.tau_m),
+            )
+        } else {
+            (cmd, [zero; 4])
+        };
+        // Wrench B (Ω|Ω|), Ω_r, power.
+        let sq: [T; 4] = std::array::from_fn(|i| speeds[i] * speeds[i].abs());
+        let f: [T; 4] = std::array::from_fn(|i| {
+            let r = self.b[i];
+            ((sq[0] * r[0] + sq[1] * r[1]) + sq[2] * r[2]) + sq[3] * r[3]
+        });
+        let s = &self.spin;
+        let omega_r = ((speeds[0] * s[0] + speeds[1] * s[1]) + speeds[2] * s[2]) + speeds[3] * s[3];
+        let cube = |w: T| {
+            let a = w.abs();
+            a * a * a
+        };
+        let power =
+            (((cube(speeds[0]) + cube(speeds[1])) + cube(speeds[2])) + cube(speeds[3])) * self.kh;
+        // Rotational dynamics.
+        let [ix, iy, iz] = self.inertia;
+        let [p, q, r] = x.body_rates;
+        let (jx, jy, jz) = (p * ix, q * iy, r * iz);
+        let mut mx = f[1] - (q * jz - r * jy);
+        let mut my = f[2] - (r * jx - p * jz);
+        let mut mz = f[3] - (p * jy - q * jx);
+        if self.gyroscopic {
+            let g = omega_r * self.jr;
+            mx = mx - g * q;
+            my = my - g * (-p);
+        }
+        if self.reaction {
+            let da = ((accel[0] * s[0] + accel[1] * s[1]) + accel[2] * s[2]) + accel[3] * s[3];
+            mz = mz - da * self.jr;
+        }
+        if self.c9 {
+            mz = mz - omega_r * self.jr;
+        }
+        let body_rates = [mx / ix, my / iy, mz / iz];
+        let kd = self.kd;
+        let drag = |v: [T; 3]| -> [T; 3] {
+            match self.drag {
+                DragLaw::None => [zero; 3],
+                DragLaw::Linear => [-(v[0] * kd[0]), -(v[1] * kd[1]), -(v[2] * kd[2])],
+                DragLaw::Quadratic => {
+                    let n = ((v[0] * v[0] + v[1] * v[1]) + v[2] * v[2]).sqrt();
+                    [
+                        -(v[0] * kd[0]) * n,
+                        -(v[1] * kd[1]) * n,
+                        -(v[2] * kd[2]) * n,
+                    ]
+                }
+                DragLaw::QuadraticPerAxis => [
+                    -((v[0] * v[0].abs()) * kd[0]),
+                    -((v[1] * v[1].abs()) * kd[1]),
+                    -((v[2] * v[2].abs()) * kd[2]),
+                ],
+            }
+        };
+        let v = x.velocity;
+        let (euler, quaternion, force) = if self.reference {
+            let [qw, qx, qy, qz] = x.quaternion;
+            let two = |a: T| a * 2.0;
+            let r00 = -two(qy * qy + qz * qz) + 1.0;
+            let r01 = two(qx * qy - qw * qz);
+            let r02 = two(qx * qz + qw * qy);
+            let r10 = two(qx * qy + qw * qz);
+            let r11 = -two(qx * qx + qz * qz) + 1.0;
+            let r12 = two(qy * qz - qw * qx);
+            let r20 = two(qx * qz - qw * qy);
+            let r21 = two(qy * qz + qw * qx);
+            let r22 = -two(qx * qx + qy * qy) + 1.0;
+            let vb = [
+                (r00 * v[0] + r10 * v[1]) + r20 * v[2],
+                (r01 * v[0] + r11 * v[1]) + r21 * v[2],
+                (r02 * v[0] + r12 * v[1]) + r22 * v[2],
+            ];
+            let fd = drag(vb);
+            let fb = [fd[0] + 0.0, fd[1] + 0.0, f[0] + fd[2]];
+            let force = [
+                (r00 * fb[0] + r01 * fb[1]) + r02 * fb[2],
+                (r10 * fb[0] + r11 * fb[1]) + r12 * fb[2],
+                (r20 * fb[0] + r21 * fb[1]) + r22 * fb[2],
+            ];
+            let qd = [
+                ((-qx * p - qy * q) - qz * r) * 0.5,
+                ((qw * p + qy * r) - qz * q) * 0.5,
+                ((qw * q - qx * r) + qz * p) * 0.5,
+                ((qw * r + qx * q) - qy * p) * 0.5,
+            ];
+            ([zero; 3], qd, force)
+        } else {
+            let (sf, cf) = x.euler[0].sin_cos();
+            let (st, ct) = x.euler[1].sin_cos();
+            let (sp, cp) = x.euler[2].sin_cos();
+            let rates = if self.exact_euler_rates {
+                let tt = st / ct;
+                [
+                    (p + (sf * tt) * q) + (cf * tt) * r,
+                    (p * 0.0 + cf * q) + (-sf) * r,
+                    (p * 0.0 + (sf / ct) * q) + (cf / ct) * r,
+                ]
+            } else {
+                [p, q, r]
+            };
+            let thrust = [
+                (cf * st * cp + sf * sp) * f[0],
+                (cf * st * sp - sf * cp) * f[0],
+                (cf * ct) * f[0],
+            ];
+            let fd = drag(v);
+            (
+                rates,
+                [zero; 4],
+                [thrust[0] + fd[0], thrust[1] + fd[1], thrust[2] + fd[2]],
+            )
+        };
+        Quad {
+            position: v,
+            velocity: [
+                force[0] / self.mass - 0.0,
+                force[1] / self.mass - 0.0,
+                force[2] / self.mass - self.gravity,
+            ],
+            euler,
+            quaternion,
+            body_rates,
+            rotor_speeds: accel,
+            energy: power,
+            integral: d_integral,
+            filter: d_filter,
+            held: [zero; 4],
+        }
+    }
+
+    /// RK4 and the projection, for one vehicle or one block.
+    #[inline(always)]
+    fn step_lanes<T: Lane>(&self, x: &mut Quad<T>, h: f64) {
+        // Held command and instantaneous motors: the commanded speeds are the same at
+        // every stage.
+        let held = (self.sampled.is_some() && self.tau_m == 0.0).then(|| self.mix(&x.held));
+        let known = held.as_ref();
+        let k1 = self.derivative(x, known);
+        let k2 = self.derivative(&x.axpy(h / 2.0, &k1), known);
+        let k3 = self.derivative(&x.axpy(h / 2.0, &k2), known);
+        let k4 = self.derivative(&x.axpy(h, &k3), known);
+        let mut n = x
+            .axpy(h / 6.0, &k1)
+            .axpy(h / 3.0, &k2)
+            .axpy(h / 3.0, &k3)
+            .axpy(h / 6.0, &k4);
+        // Projection: sync the attitudes, then the commanded speeds when τ_m = 0.
+        if self.reference {
+            let qn = n.quaternion;
+            let norm = (((qn[0] * qn[0] + qn[1] * qn[1]) + qn[2] * qn[2]) + qn[3] * qn[3])
+                .sqrt()
+                .norm_guard();
+            n.quaternion = qn.map(|c| c / norm);
+            n.euler = self.euler_of(&n);
+        } else {
+            let half = n.euler.map(|a| (a / 2.0).sin_cos());
+            let [(sf, cf), (st, ct), (sp, cp)] = half;
+            n.quaternion = [
+                cf * ct * cp + sf * st * sp,
+                sf * ct * cp - cf * st * sp,
+                cf * st * cp + sf * ct * sp,
+                cf * ct * sp - sf * st * cp,
+            ];
+        }
+        if self.tau_m == 0.0 {
+            n.rotor_speeds = match held {
+                Some(c) => c,
+                None => self.mix(&self.command(&n).0),
+            };
+        }
+        *x = n;
+    }
+
+    #[inline(always)]
+    fn sample_lanes<T: Lane>(&self, x: &mut Quad<T>) {
+        let Some((ts, decay)) = self.sampled else {
+            return;
+        };
+        let euler = self.euler_of(x);
+        let (m, e, _) = self.attitude(x, &euler);
+        for k in 0..3 {
+            x.integral[k] = x.integral[k] + e[k] * ts;
+            if self.derivative_on_error {
+                x.filter[k] = e[k] + (x.filter[k] - e[k]) * decay;
+            }
+        }
+        let u1 = self.collective(x, &euler);
+        x.held = [u1, m[0], m[1], m[2]];
+    }
+
+    #[inline(always)]
+    fn step_blocks_generic(&self, blocks: &mut [Quad<V>], h: f64) {
+        for b in blocks {
+            self.step_lanes(b, h);
+            self.sample_lanes(b);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_blocks_avx2(&self, blocks: &mut [Quad<V>], h: f64) {
+        self.step_blocks_generic(blocks, h);
+    }
+
+    /// Steps and samples `blocks`, with the widest SIMD the CPU has.
+    fn step_blocks(&self, blocks: &mut [Quad<V>], h: f64) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            unsafe { self.step_blocks_avx2(blocks, h) };
+            return;
+        }
+        self.step_blocks_generic(blocks, h);
+    }
+}
+
+/// Blocks per rayon task of [`Batch::step_par`].
+const PAR_BLOCKS: usize = 32;
+
+/// Many quadrotors of one closed loop (same parameters, options and set-point),
+/// different states; see the module docs for the layout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Batch {
+    kernel: FastQuad,
+    blocks: Vec<Quad<V>>,
+    len: usize,
+}
+
+impl Batch {
+    /// A batch of `states` (each with the kernel's held command). The last block is
+    /// padded with copies of the last vehicle, stepped but never reported.
+    pub fn new(kernel: FastQuad, states: &[State<4>]) -> Self {
+        let mut blocks = Vec::with_capacity(states.len().div_ceil(LANES));
+        for chunk in states.chunks(LANES) {
+            let qs: [Quad<f64>; LANES] =
+                std::array::from_fn(|l| kernel.load(&chunk[l.min(chunk.len() - 1)]));
+            blocks.push(pack(&qs));
+        }
+        Batch {
+            kernel,
+            blocks,
+            len: states.len(),
+        }
+    }
+
+    /// Number of vehicles.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when there are no vehicles.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> &FastQuad {
+        &self.kernel
+    }
+
+    /// The kernel state of vehicle `i`.
+    pub fn quad(&self, i: usize) -> Option<Quad<f64>> {
+        if i >= self.len {
+            return None;
+        }
+        Some(unpack(&self.blocks[i / LANES], i % LANES))
+    }
+
+    /// The state of vehicle `i`.
+    pub fn get(&self, i: usize) -> Option<State<4>> {
+        self.quad(i).map(|q| self.kernel.store(&q))
+    }
+
+    /// A controller sample for every vehicle ([`FastQuad::sample`]), as a run does at
+    /// t = 0.
+    pub fn sample(&mut self) {
+        for b in &mut self.blocks {
+            self.kernel.sample_lanes(b);
+        }
+    }
+
+    /// One step of `h` seconds and a controller sample for every vehicle, on this thread.
+    pub fn step(&mut self, h: f64) {
+        self.kernel.step_blocks(&mut self.blocks, h);
+    }
+
+    /// As [`Batch::step`], with the blocks spread over the rayon thread pool; the
+    /// result is identical.
+    pub fn step_par(&mut self, h: f64) {
+        let kernel = &self.kernel;
+        self.blocks
+            .par_chunks_mut(PAR_BLOCKS)
+            .for_each(|c| kernel.step_blocks(c, h));
+    }
+}
+
+fn pack(qs: &[Quad<f64>; LANES]) -> Quad<V> {
+    let v = |f: &dyn Fn(&Quad<f64>) -> f64| V(std::array::from_fn(|l| f(&qs[l])));
+    Quad {
+        position: std::array::from_fn(|k| v(&|q| q.position[k])),
+        velocity: std::array::from_fn(|k| v(&|q| q.velocity[k])),
+        euler: std::array::from_fn(|k| v(&|q| q.euler[k])),
+        quaternion: std::array::from_fn(|k| v(&|q| q.quaternion[k])),
+        body_rates: std::array::from_fn(|k| v(&|q| q.body_rates[k])),
+        rotor_speeds: std::array::from_fn(|k| v(&|q| q.rotor_speeds[k])),
+        energy: v(&|q| q.energy),
+        integral: std::array::from_fn(|k| v(&|q| q.integral[k])),
+        filter: std::array::from_fn(|k| v(&|q| q.filter[k])),
+        held: std::array::from_fn(|k| v(&|q| q.held[k])),
+    }
+}
+
+fn unpack(b: &Quad<V>, l: usize) -> Quad<f64> {
+    Quad {
+        position: b.position.map(|v| v.0[l]),
+        velocity: b.velocity.map(|v| v.0[l]),
+        euler: b.euler.map(|v| v.0[l]),
+        quaternion: b.quaternion.map(|v| v.0[l]),
+        body_rates: b.body_rates.map(|v| v.0[l]),
+        rotor_speeds: b.rotor_speeds.map(|v| v.0[l]),
+        energy: b.energy.0[l],
+        integral: b.integral.map(|v| v.0[l]),
+        filter: b.filter.map(|v| v.0[l]),
+        held: b.held.map(|v| v.0[l]),
+    }
+}

@@ -1,0 +1,214 @@
+//! The step kernel (issue 6) against the readable model: speed never changes the
+//! physics. Over random configurations (every model option, motor lag, controller
+//! mode and timing) and random states, the kernel's single-vehicle path and its batch
+//! follow the readable ClosedLoop + Stepper(RK4) trajectory to round-off; the batch is
+//! bit-identical to the single-vehicle path; and the polynomial functions agree with
+//! libm to a few ulp.
+
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use quadspec::closed_loop::ClosedLoop;
+use quadspec::controller::{Collective, DerivativeMode, Timing};
+use quadspec::dynamics::{DragLaw, Model, State, quaternion_from_euler};
+use quadspec::frame::Frame;
+use quadspec::integrate::{Integrator, Stepper};
+use quadspec::kernel::{self, Batch, FastQuad, LANES};
+use quadspec::scenario::{self, ScenarioKind, SimConfig};
+
+/// Steps compared per case (0.1 s at 1 ms: long enough for the controller, the mixer
+/// limits and the motor lag to act).
+const STEPS: usize = 100;
+const DT: f64 = 1e-3;
+
+/// Tolerance relative to max(1, |value|). One rounding is 1.1e-16; each step does
+/// about 10³ operations and the closed loop is stable over 0.1 s, so honest round-off
+/// differences stay below 1e-12 (observed: about 1e-14); a real modelling difference
+/// (a dropped term, a wrong sign) is orders of magnitude above 1e-10.
+const TOL: f64 = 1e-10;
+
+/// Draws a configuration and a perturbed initial state.
+fn case() -> impl Strategy<Value = (SimConfig, [f64; 10])> {
+    let options = (
+        prop::sample::select(Model::ALL.to_vec()),
+        prop::sample::select(DragLaw::ALL.to_vec()),
+        any::<[bool; 5]>(),
+        prop::sample::select(vec![0.0, 0.02]),
+        prop::sample::select(DerivativeMode::ALL.to_vec()),
+        any::<[bool; 2]>(),
+        prop::sample::select(ScenarioKind::ALL.to_vec()),
+        prop::sample::select(Frame::QUADS.to_vec()),
+    );
+    let perturbation = prop::array::uniform10(-1.0f64..1.0);
+    (options, perturbation).prop_map(
+        |((model, drag, sw, tau, deriv, ctl, scenario, frame), pert)| {
+            let mut cfg = SimConfig::new(frame, model, scenario);
+            cfg.model.drag = drag;
+            cfg.model.c9 = sw[0];
+            cfg.model.gyroscopic = sw[1];
+            cfg.model.reaction = sw[2];
+            cfg.model.limits = sw[3];
+            cfg.model.exact_euler_rates = sw[4];
+            cfg.params = cfg.params.with(|s| s.tau_m = tau).expect("valid tau_m");
+            cfg.controller.derivative = deriv;
+            if ctl[0] {
+                cfg.controller.collective = Collective::ALTITUDE_HOLD;
+            }
+            if ctl[1] {
+                cfg.controller.timing = Timing::Sampled { rate_hz: 1.0 / DT };
+            }
+            (cfg, pert)
+        },
+    )
+}
+
+/// The closed loop of `cfg` and its initial state moved by `pert` (attitude ±0.3 rad,
+/// rates ±2 rad/s, velocity ±2 m/s, altitude ±1 m, controller states, rotor speeds).
+fn setup(cfg: &SimConfig, pert: &[f64; 10]) -> (ClosedLoop<4>, State<4>) {
+    let (sys, mut x) = scenario::build::<4>(cfg).expect("config builds");
+    x.euler += Vector3::new(pert[0], pert[1], pert[2]) * 0.3;
+    x.quaternion = quaternion_from_euler(&x.euler);
+    x.body_rates = Vector3::new(pert[3], pert[4], pert[5]) * 2.0;
+    x.velocity += Vector3::new(pert[6], pert[7], 0.0) * 2.0;
+    x.position.z = pert[8];
+    x.integral = Vector3::new(pert[9], -pert[9], 0.5 * pert[9]) * 0.1;
+    x.filter = Vector3::new(-pert[9], pert[0], pert[1]) * 0.1;
+    x.rotor_speeds *= 1.0 + 0.05 * pert[9];
+    (sys, x)
+}
+
+/// The readable trajectory from `x` (sampled first, as a run starts): `STEPS` states
+/// after the initial one.
+fn readable(mut sys: ClosedLoop<4>, mut x: State<4>) -> Vec<State<4>> {
+    let mut stepper = Stepper::new(Integrator::Rk4);
+    let sampled = sys.sample_period().is_some();
+    if sampled {
+        sys.sample(&mut x);
+    }
+    (0..STEPS)
+        .map(|i| {
+            x = stepper
+                .step(&sys, i as f64 * DT, &x, DT)
+                .expect("rk4 never fails");
+            if sampled {
+                sys.sample(&mut x);
+            }
+            x
+        })
+        .collect()
+}
+
+fn worst(a: &State<4>, b: &State<4>) -> (f64, String) {
+    let mut fa = Vec::new();
+    a.for_each_component(|f, i, v| fa.push((format!("{f}[{i}]"), v)));
+    let mut fb = Vec::new();
+    b.for_each_component(|_, _, v| fb.push(v));
+    fa.iter()
+        .zip(fb)
+        .map(|((name, va), vb)| ((va - vb).abs() / va.abs().max(1.0), name.clone()))
+        .fold((0.0, String::new()), |m, e| if e.0 > m.0 { e } else { m })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn fast_path_follows_the_readable_model((cfg, pert) in case()) {
+        let (sys, x0) = setup(&cfg, &pert);
+        let fast = FastQuad::new(&sys);
+        let mut q = fast.load(&x0);
+        fast.sample(&mut q);
+        for (i, want) in readable(sys, x0).iter().enumerate() {
+            fast.step_and_sample(&mut q, DT);
+            let (err, at) = worst(want, &fast.store(&q));
+            prop_assert!(err <= TOL, "step {i}: {at} differs by {err:e} (relative)");
+        }
+    }
+
+    #[test]
+    fn batch_follows_the_readable_model_and_the_fast_path(
+        (cfg, pert) in case(),
+        spread in prop::array::uniform3(-1.0f64..1.0),
+    ) {
+        // LANES + 1 vehicles: one full block and one padded block.
+        let n = LANES + 1;
+        let mut runs = Vec::new();
+        let mut states = Vec::new();
+        let (sys, _) = setup(&cfg, &pert);
+        for v in 0..n {
+            let mut p = pert;
+            for (k, s) in spread.iter().enumerate() {
+                p[k + 3] = (p[k + 3] + 0.3 * s * v as f64).clamp(-1.0, 1.0);
+            }
+            let (_, x) = setup(&cfg, &p);
+            states.push(x);
+        }
+        let fast = FastQuad::new(&sys);
+        for x in &states {
+            runs.push(readable(sys.clone(), *x));
+        }
+        let mut batch = Batch::new(fast.clone(), &states);
+        batch.sample();
+        let mut singles: Vec<_> = states.iter().map(|x| fast.load(x)).collect();
+        for q in singles.iter_mut() {
+            fast.sample(q);
+        }
+        for i in 0..STEPS {
+            batch.step(DT);
+            for (v, q) in singles.iter_mut().enumerate() {
+                fast.step_and_sample(q, DT);
+                prop_assert_eq!(batch.quad(v), Some(*q), "vehicle {} step {}: batch ≠ fast path", v, i);
+                let (err, at) = worst(&runs[v][i], &fast.store(q));
+                prop_assert!(err <= TOL, "vehicle {v} step {i}: {at} differs by {err:e}");
+            }
+        }
+        prop_assert_eq!(batch.len(), n);
+        prop_assert!(batch.quad(n).is_none());
+    }
+
+    #[test]
+    fn parallel_batch_equals_serial((cfg, pert) in case()) {
+        let (sys, x) = setup(&cfg, &pert);
+        let fast = FastQuad::new(&sys);
+        let states = vec![x; 300];
+        let mut a = Batch::new(fast.clone(), &states);
+        let mut b = a.clone();
+        for _ in 0..3 {
+            a.step(DT);
+            b.step_par(DT);
+        }
+        prop_assert_eq!(a, b);
+    }
+
+    /// Cephes' atan kernel with one-division reduction: within 2 ulp of libm.
+    #[test]
+    fn atan2_matches_libm(y in -10.0f64..10.0, x in -10.0f64..10.0) {
+        let want = y.atan2(x);
+        let got = kernel::atan2(y, x);
+        prop_assert!((got - want).abs() <= 2.0 * f64::EPSILON * want.abs(), "{got} vs {want}");
+    }
+
+    /// Cody–Waite reduction and Cephes' kernels: within 2 ulp of libm (relative to
+    /// max(|value|, 1e-3): near a zero of sin or cos the reduction's absolute error,
+    /// ≈ ε, dominates).
+    #[test]
+    fn sin_cos_matches_libm(x in -100.0f64..100.0) {
+        let (s, c) = kernel::sin_cos(x);
+        prop_assert!((s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.sin().abs().max(1e-3), "sin {x}: {s} vs {}", x.sin());
+        prop_assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON * x.cos().abs().max(1e-3), "cos {x}: {c} vs {}", x.cos());
+    }
+}
+
+#[test]
+fn atan2_and_sin_cos_edge_values() {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    assert_eq!(kernel::atan2(0.0, 1.0), 0.0);
+    assert_eq!(kernel::atan2(0.0, -1.0), PI);
+    assert_eq!(kernel::atan2(1.0, 0.0), FRAC_PI_2);
+    assert_eq!(kernel::atan2(-1.0, 0.0), -FRAC_PI_2);
+    assert_eq!(kernel::asin(1.0), FRAC_PI_2);
+    assert_eq!(kernel::asin(-1.0), -FRAC_PI_2);
+    assert_eq!(kernel::sin_cos(0.0), (0.0, 1.0));
+    // Beyond the reduction's range the kernel falls back to libm.
+    let big = 1.0e7;
+    assert_eq!(<f64 as kernel::Lane>::sin_cos(big), big.sin_cos());
+}
