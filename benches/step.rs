@@ -12,7 +12,7 @@
 //!
 //! `cargo bench --bench step` runs them; `cargo bench -- --test` runs each once.
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group};
 use quadspec::closed_loop::ClosedLoop;
 use quadspec::controller::Timing;
 use quadspec::dynamics::{Model, State};
@@ -251,4 +251,76 @@ criterion_group!(
     scenario_10s,
     batch
 );
-criterion_main!(benches);
+
+/// Instruction counting on a loaded machine: `STEP_BENCH_COUNT="<case> <iterations>"
+/// valgrind --tool=callgrind target/release/deps/step-*` runs one case that many times
+/// and nothing else; the difference of two iteration counts divided by their difference
+/// is the instructions per iteration. Cases: `rk4/<model>/<frame>`,
+/// `fast/<model>/<frame>`, `batch/<n>` (one step of n vehicles), `scenario/<model>/<frame>`
+/// and `scenario_csv/<model>/<frame>` (one 10 s run).
+fn count_mode(spec: &str) {
+    let mut it = spec.split_whitespace();
+    let case = it.next().expect("case");
+    let iterations: usize = it.next().and_then(|n| n.parse().ok()).expect("iterations");
+    let parts: Vec<&str> = case.split('/').collect();
+    let pick = |m: &str, f: &str| {
+        let model: Model = m.parse().expect("model");
+        let frame: Frame = f.parse().expect("frame");
+        (frame, model)
+    };
+    match parts.as_slice() {
+        ["rk4", m, f] => {
+            let (frame, model) = pick(m, f);
+            let (mut sys, x0) = warmed(frame, model);
+            let sampled = sys.sample_period().is_some();
+            let mut stepper = Stepper::new(Integrator::Rk4);
+            for _ in 0..iterations {
+                let mut x = stepper.step(&sys, 0.05, black_box(&x0), DT).expect("step");
+                if sampled {
+                    sys.sample(&mut x);
+                }
+                black_box(x);
+            }
+        }
+        ["fast", m, f] => {
+            let (frame, model) = pick(m, f);
+            let (sys, x0) = warmed(frame, model);
+            let fast = FastQuad::new(&sys);
+            let q0 = fast.load(&x0);
+            for _ in 0..iterations {
+                let mut q = black_box(q0);
+                fast.step_and_sample(&mut q, DT);
+                black_box(q);
+            }
+        }
+        ["batch", n] => {
+            let (sys, x0) = warmed(Frame::Plus, Model::Reference);
+            let n: usize = n.parse().expect("n");
+            let mut bt = Batch::new(FastQuad::new(&sys), &vec![x0; n]);
+            for _ in 0..iterations {
+                bt.step(black_box(DT));
+            }
+            black_box(bt.get(0));
+        }
+        [kind @ ("scenario" | "scenario_csv"), m, f] => {
+            let (frame, model) = pick(m, f);
+            let cfg = config(frame, model);
+            let mut buf: Vec<u8> = Vec::with_capacity(4 << 20);
+            for _ in 0..iterations {
+                buf.clear();
+                let csv = (*kind == "scenario_csv").then_some((&mut buf as &mut dyn std::io::Write, "count"));
+                black_box(scenario::simulate_any(&cfg, csv).expect("run"));
+            }
+        }
+        _ => panic!("unknown case {case}"),
+    }
+}
+
+fn main() {
+    if let Ok(spec) = std::env::var("STEP_BENCH_COUNT") {
+        count_mode(&spec);
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

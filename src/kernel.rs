@@ -50,10 +50,12 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Vehicles per block of the batch (and per SIMD pack [`V`]).
 pub const LANES: usize = 4;
+// `lanes!` writes the four lanes out.
+const _: () = assert!(LANES == 4);
 
 /// The number type of the kernel: one vehicle (`f64`) or a pack of them ([`V`]).
-/// Every method is the lane-wise IEEE operation (or the lane-wise polynomial function
-/// of this module), so all implementations give the same result per lane.
+/// Every method is the lane-wise IEEE operation, so all implementations give the same
+/// result per lane; the selections are lane-wise too (blends, not branches).
 pub trait Lane:
     Copy
     + Add<Output = Self>
@@ -76,14 +78,43 @@ pub trait Lane:
     fn max(self, o: f64) -> Self;
     /// min(x, o) (`f64::min`).
     fn min(self, o: f64) -> Self;
-    /// sign(x) √|x| ([`crate::mixer::signed_sqrt`]).
-    fn signed_sqrt(self) -> Self;
+    /// |x| with the sign of `sign`.
+    fn copysign(self, sign: Self) -> Self;
+    /// Lane-wise `if a > b { x } else { y }`.
+    fn if_gt(a: Self, b: Self, x: Self, y: Self) -> Self;
+    /// Lane-wise `if a == b { x } else { y }`.
+    fn if_eq(a: Self, b: Self, x: Self, y: Self) -> Self;
+    /// True when every lane is below `limit` in magnitude (false for NaN).
+    fn all_below(self, limit: f64) -> bool;
+    /// `f` applied to every lane (the slow fallbacks).
+    fn each(self, f: fn(f64) -> f64) -> Self;
+
+    /// sign(x) √|x| ([`crate::mixer::signed_sqrt`], equal for every x).
+    #[inline(always)]
+    fn signed_sqrt(self) -> Self {
+        self.abs().sqrt().copysign(self)
+    }
     /// n where 0 < n < ∞, else 1 (the guard of the quaternion normalisation).
-    fn norm_guard(self) -> Self;
+    #[inline(always)]
+    fn norm_guard(self) -> Self {
+        let one = Self::splat(1.0);
+        let finite = Self::if_gt(Self::splat(f64::INFINITY), self, self, one);
+        Self::if_gt(self, Self::splat(0.0), finite, one)
+    }
     /// atan2(self, x), see [`atan2`].
-    fn atan2(self, x: Self) -> Self;
-    /// (sin x, cos x), see [`sin_cos`].
-    fn sin_cos(self) -> (Self, Self);
+    #[inline(always)]
+    fn atan2(self, x: Self) -> Self {
+        atan2_lanes(self, x)
+    }
+    /// (sin x, cos x), see [`sin_cos`]; libm beyond [`SIN_COS_LIMIT`].
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        if self.all_below(SIN_COS_LIMIT) {
+            sin_cos_lanes(self)
+        } else {
+            (self.each(f64::sin), self.each(f64::cos))
+        }
+    }
 }
 
 impl Lane for f64 {
@@ -108,28 +139,24 @@ impl Lane for f64 {
         f64::min(self, o)
     }
     #[inline(always)]
-    fn signed_sqrt(self) -> Self {
-        self.signum() * f64::sqrt(f64::abs(self))
+    fn copysign(self, sign: Self) -> Self {
+        f64::copysign(self, sign)
     }
     #[inline(always)]
-    fn norm_guard(self) -> Self {
-        if self > 0.0 && self.is_finite() {
-            self
-        } else {
-            1.0
-        }
+    fn if_gt(a: Self, b: Self, x: Self, y: Self) -> Self {
+        if a > b { x } else { y }
     }
     #[inline(always)]
-    fn atan2(self, x: Self) -> Self {
-        atan2(self, x)
+    fn if_eq(a: Self, b: Self, x: Self, y: Self) -> Self {
+        if a == b { x } else { y }
     }
     #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        if self.abs() < SIN_COS_LIMIT {
-            sin_cos(self)
-        } else {
-            f64::sin_cos(self)
-        }
+    fn all_below(self, limit: f64) -> bool {
+        self.abs() < limit
+    }
+    #[inline(always)]
+    fn each(self, f: fn(f64) -> f64) -> Self {
+        f(self)
     }
 }
 
@@ -139,20 +166,46 @@ impl Lane for f64 {
 #[repr(C, align(32))]
 pub struct V(pub [f64; LANES]);
 
+/// `V` from a lane expression, written out lane by lane: straight-line code, which
+/// the SLP vectoriser packs into SIMD instructions and which compiles fast at low
+/// optimisation levels (a loop per operation does not).
+macro_rules! lanes {
+    (|$i:ident| $e:expr) => {{
+        V([
+            {
+                let $i = 0;
+                $e
+            },
+            {
+                let $i = 1;
+                $e
+            },
+            {
+                let $i = 2;
+                $e
+            },
+            {
+                let $i = 3;
+                $e
+            },
+        ])
+    }};
+}
+
 macro_rules! lane_binop {
     ($tr:ident, $f:ident, $op:tt) => {
         impl $tr for V {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: V) -> V {
-                V(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+                lanes!(|i| self.0[i] $op o.0[i])
             }
         }
         impl $tr<f64> for V {
             type Output = V;
             #[inline(always)]
             fn $f(self, o: f64) -> V {
-                V(std::array::from_fn(|i| self.0[i] $op o))
+                lanes!(|i| self.0[i] $op o)
             }
         }
     };
@@ -166,14 +219,7 @@ impl Neg for V {
     type Output = V;
     #[inline(always)]
     fn neg(self) -> V {
-        self.map(|a| -a)
-    }
-}
-
-impl V {
-    #[inline(always)]
-    fn map(self, f: impl Fn(f64) -> f64) -> V {
-        V(std::array::from_fn(|i| f(self.0[i])))
+        lanes!(|i| -self.0[i])
     }
 }
 
@@ -184,42 +230,39 @@ impl Lane for V {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        self.map(f64::sqrt)
+        lanes!(|i| self.0[i].sqrt())
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        self.map(f64::abs)
+        lanes!(|i| self.0[i].abs())
     }
     #[inline(always)]
     fn max(self, o: f64) -> Self {
-        self.map(|a| a.max(o))
+        lanes!(|i| self.0[i].max(o))
     }
     #[inline(always)]
     fn min(self, o: f64) -> Self {
-        self.map(|a| a.min(o))
+        lanes!(|i| self.0[i].min(o))
     }
     #[inline(always)]
-    fn signed_sqrt(self) -> Self {
-        self.map(<f64 as Lane>::signed_sqrt)
+    fn copysign(self, sign: Self) -> Self {
+        lanes!(|i| self.0[i].copysign(sign.0[i]))
     }
     #[inline(always)]
-    fn norm_guard(self) -> Self {
-        self.map(<f64 as Lane>::norm_guard)
+    fn if_gt(a: Self, b: Self, x: Self, y: Self) -> Self {
+        lanes!(|i| if a.0[i] > b.0[i] { x.0[i] } else { y.0[i] })
     }
     #[inline(always)]
-    fn atan2(self, x: Self) -> Self {
-        V(std::array::from_fn(|i| atan2(self.0[i], x.0[i])))
+    fn if_eq(a: Self, b: Self, x: Self, y: Self) -> Self {
+        lanes!(|i| if a.0[i] == b.0[i] { x.0[i] } else { y.0[i] })
     }
     #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        if self.0.iter().all(|a| a.abs() < SIN_COS_LIMIT) {
-            let sc: [(f64, f64); LANES] = std::array::from_fn(|i| sin_cos(self.0[i]));
-            (V(sc.map(|p| p.0)), V(sc.map(|p| p.1)))
-        } else {
-            let s = self.map(f64::sin);
-            let c = self.map(f64::cos);
-            (s, c)
-        }
+    fn all_below(self, limit: f64) -> bool {
+        let [a, b, c, d] = self.0;
+        (a.abs() < limit) & (b.abs() < limit) & (c.abs() < limit) & (d.abs() < limit)
+    }
+    fn each(self, f: fn(f64) -> f64) -> Self {
+        lanes!(|i| f(self.0[i]))
     }
 }
 
@@ -243,43 +286,34 @@ const ATAN_Q: [f64; 5] = [
 const MOREBITS: f64 = 6.123233995736765886130e-17;
 const TAN_3PI_8: f64 = 2.414_213_562_373_095;
 
-/// atan2(y, x), branch-free (vectorises): the first-octant reduction is one division,
-/// num/den chosen from |y|, |x|; accurate to about 1 ulp. atan2(0, x ≥ 0) = 0,
-/// atan2(0, x < 0) = π with the sign of y, as libm; not meant for infinities.
+/// atan2(y, x) without branches (it vectorises): the octant reduction is one
+/// division, its numerator and denominator selected from |y| and |x|; Cephes' rational
+/// kernel; about 1 ulp. atan2(±0, x ≥ 0) = ±0, atan2(±0, x < 0) = ±π, as libm; not
+/// meant for infinities.
 #[inline(always)]
 pub fn atan2(y: f64, x: f64) -> f64 {
+    atan2_lanes(y, x)
+}
+
+#[inline(always)]
+fn atan2_lanes<T: Lane>(y: T, x: T) -> T {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    let s = T::splat;
+    let zero = s(0.0);
     let ax = x.abs();
     let ay = y.abs();
-    let big = ay > TAN_3PI_8 * ax;
-    let mid = ay > 0.66 * ax;
-    let num = if big {
-        -ax
-    } else if mid {
-        ay - ax
-    } else {
-        ay
-    };
-    let den = if big {
-        ay
-    } else if mid {
-        ay + ax
-    } else {
-        ax
-    };
-    let (base, more) = if big {
-        (FRAC_PI_2, MOREBITS)
-    } else if mid {
-        (FRAC_PI_4, 0.5 * MOREBITS)
-    } else {
-        (0.0, 0.0)
-    };
-    let t = if ay == 0.0 { 0.0 } else { num / den };
+    let big = ax * TAN_3PI_8;
+    let mid = ax * 0.66;
+    let num = T::if_gt(ay, big, -ax, T::if_gt(ay, mid, ay - ax, ay));
+    let den = T::if_gt(ay, big, ay, T::if_gt(ay, mid, ay + ax, ax));
+    let base = T::if_gt(ay, big, s(FRAC_PI_2), T::if_gt(ay, mid, s(FRAC_PI_4), zero));
+    let more = T::if_gt(ay, big, s(MOREBITS), T::if_gt(ay, mid, s(0.5 * MOREBITS), zero));
+    let t = T::if_eq(ay, zero, zero, num / den);
     let z = t * t;
-    let p = (((ATAN_P[0] * z + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4];
+    let p = (((z * ATAN_P[0] + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4];
     let q = ((((z + ATAN_Q[0]) * z + ATAN_Q[1]) * z + ATAN_Q[2]) * z + ATAN_Q[3]) * z + ATAN_Q[4];
     let a = (base + (t * (z * p / q) + t)) + more;
-    let a = if x < 0.0 { PI - a } else { a };
+    let a = T::if_gt(zero, x, -a + PI, a);
     a.copysign(y)
 }
 
@@ -316,26 +350,36 @@ const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 /// about 1 ulp up to here).
 pub const SIN_COS_LIMIT: f64 = 1.0e6;
 
-/// (sin x, cos x), branch-free for |x| < [`SIN_COS_LIMIT`]: x = k π/2 + r with
+/// (sin x, cos x) without branches for |x| < [`SIN_COS_LIMIT`]: x = k π/2 + r with
 /// |r| ≤ π/4 (Cody–Waite), Cephes' polynomials for sin r and cos r, and the quadrant
-/// k mod 4 by selection; accurate to about 1 ulp.
+/// k mod 4 by selection; about 1 ulp.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    sin_cos_lanes(x)
+}
+
+#[inline(always)]
+fn sin_cos_lanes<T: Lane>(x: T) -> (T, T) {
+    let s = T::splat;
     let k = (x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
     let r = ((x - k * PIO2_A) - k * PIO2_B) - k * PIO2_C;
     let z = r * r;
-    let ps = (((((SIN_C[0] * z + SIN_C[1]) * z + SIN_C[2]) * z + SIN_C[3]) * z + SIN_C[4]) * z)
+    let ps = (((((z * SIN_C[0] + SIN_C[1]) * z + SIN_C[2]) * z + SIN_C[3]) * z + SIN_C[4]) * z)
         + SIN_C[5];
-    let pc = (((((COS_C[0] * z + COS_C[1]) * z + COS_C[2]) * z + COS_C[3]) * z + COS_C[4]) * z)
+    let pc = (((((z * COS_C[0] + COS_C[1]) * z + COS_C[2]) * z + COS_C[3]) * z + COS_C[4]) * z)
         + COS_C[5];
-    let s = r + r * z * ps;
-    let c = (1.0 - 0.5 * z) + z * z * pc;
+    let sr = r + r * z * ps;
+    let cr = (-(z * 0.5) + 1.0) + z * z * pc;
     // k mod 4 in {−2, −1, 0, 1, 2} (±2 are the same quadrant).
-    let q = k - 4.0 * ((k * 0.25 + ROUND_MAGIC) - ROUND_MAGIC);
-    let odd = q == 1.0 || q == -1.0;
-    let (a, b) = if odd { (c, s) } else { (s, c) };
-    let sin_sign = if q == 0.0 || q == 1.0 { 1.0 } else { -1.0 };
-    let cos_sign = if q == 0.0 || q == -1.0 { 1.0 } else { -1.0 };
+    let q = k - ((k * 0.25 + ROUND_MAGIC) - ROUND_MAGIC) * 4.0;
+    let aq = q.abs();
+    let (one, minus) = (s(1.0), s(-1.0));
+    // Odd quadrants swap sin and cos.
+    let a = T::if_eq(aq, one, cr, sr);
+    let b = T::if_eq(aq, one, sr, cr);
+    // sin > 0 in quadrants 0, 1; cos > 0 in quadrants 0, −1.
+    let sin_sign = T::if_gt(q, s(-0.5), T::if_gt(q, s(1.5), minus, one), minus);
+    let cos_sign = T::if_gt(q, s(-1.5), T::if_gt(q, s(0.5), minus, one), minus);
     (a * sin_sign, b * cos_sign)
 }
 
@@ -364,6 +408,18 @@ pub struct Quad<T> {
     pub filter: [T; 3],
     /// Held (u1, u2, u3, u4) of a sampled controller.
     pub held: [T; 4],
+}
+
+/// ((a0 b0 + a1 b1) + a2 b2) + a3 b3, the summation order of nalgebra's products.
+#[inline(always)]
+fn dot4<T: Lane>(a: &[T; 4], b: &[f64; 4]) -> T {
+    ((a[0] * b[0] + a[1] * b[1]) + a[2] * b[2]) + a[3] * b[3]
+}
+
+/// [f(a0), f(a1), f(a2), f(a3)] (written out: `array::map` is not always inlined).
+#[inline(always)]
+fn map4<A: Copy, T>(a: &[A; 4], f: impl Fn(A) -> T) -> [T; 4] {
+    [f(a[0]), f(a[1]), f(a[2]), f(a[3])]
 }
 
 #[inline(always)]
@@ -615,16 +671,40 @@ impl FastQuad {
     /// Commanded rotor speeds: signed √ of B⁺ u, clipped when the limits are on.
     #[inline(always)]
     fn mix<T: Lane>(&self, u: &[T; 4]) -> [T; 4] {
-        std::array::from_fn(|i| {
-            let r = self.m[i];
-            let w = ((u[0] * r[0] + u[1] * r[1]) + u[2] * r[2]) + u[3] * r[3];
+        let mut out = [T::splat(0.0); 4];
+        for (o, r) in out.iter_mut().zip(&self.m) {
+            let w = dot4(u, r);
             let w = if self.limits {
                 w.max(self.w_min).min(self.w_max)
             } else {
                 w
             };
-            w.signed_sqrt()
-        })
+            *o = w.signed_sqrt();
+        }
+        out
+    }
+
+    /// The drag law's force for velocity `v` ([`DragLaw::force`]).
+    #[inline(always)]
+    fn drag_force<T: Lane>(&self, v: [T; 3]) -> [T; 3] {
+        let kd = self.kd;
+        match self.drag {
+            DragLaw::None => [T::splat(0.0); 3],
+            DragLaw::Linear => [-(v[0] * kd[0]), -(v[1] * kd[1]), -(v[2] * kd[2])],
+            DragLaw::Quadratic => {
+                let n = ((v[0] * v[0] + v[1] * v[1]) + v[2] * v[2]).sqrt();
+                [
+                    -(v[0] * kd[0]) * n,
+                    -(v[1] * kd[1]) * n,
+                    -(v[2] * kd[2]) * n,
+                ]
+            }
+            DragLaw::QuadraticPerAxis => [
+                -((v[0] * v[0].abs()) * kd[0]),
+                -((v[1] * v[1].abs()) * kd[1]),
+                -((v[2] * v[2].abs()) * kd[2]),
+            ],
+        }
     }
 
     /// The state derivative, given the commanded speeds when they are known for the
@@ -640,25 +720,22 @@ impl FastQuad {
         let (speeds, accel) = if self.tau_m > 0.0 {
             (
                 x.rotor_speeds,
-                std::array::from_fn(|i| (cmd[i] - x.rotor_speeds[i]) / self.tau_m),
+                map4(&[0, 1, 2, 3], |i| (cmd[i] - x.rotor_speeds[i]) / self.tau_m),
             )
         } else {
             (cmd, [zero; 4])
         };
         // Wrench B (Ω|Ω|), Ω_r, power.
-        let sq: [T; 4] = std::array::from_fn(|i| speeds[i] * speeds[i].abs());
-        let f: [T; 4] = std::array::from_fn(|i| {
-            let r = self.b[i];
-            ((sq[0] * r[0] + sq[1] * r[1]) + sq[2] * r[2]) + sq[3] * r[3]
-        });
-        let s = &self.spin;
-        let omega_r = ((speeds[0] * s[0] + speeds[1] * s[1]) + speeds[2] * s[2]) + speeds[3] * s[3];
-        let cube = |w: T| {
-            let a = w.abs();
-            a * a * a
-        };
-        let power =
-            (((cube(speeds[0]) + cube(speeds[1])) + cube(speeds[2])) + cube(speeds[3])) * self.kh;
+        let sq = map4(&speeds, |w| w * w.abs());
+        let f = [
+            dot4(&sq, &self.b[0]),
+            dot4(&sq, &self.b[1]),
+            dot4(&sq, &self.b[2]),
+            dot4(&sq, &self.b[3]),
+        ];
+        let omega_r = dot4(&speeds, &self.spin);
+        let c = map4(&speeds, |w| w.abs() * w.abs() * w.abs());
+        let power = (((c[0] + c[1]) + c[2]) + c[3]) * self.kh;
         // Rotational dynamics.
         let [ix, iy, iz] = self.inertia;
         let [p, q, r] = x.body_rates;
@@ -672,52 +749,31 @@ impl FastQuad {
             my = my - g * (-p);
         }
         if self.reaction {
-            let da = ((accel[0] * s[0] + accel[1] * s[1]) + accel[2] * s[2]) + accel[3] * s[3];
+            let da = dot4(&accel, &self.spin);
             mz = mz - da * self.jr;
         }
         if self.c9 {
             mz = mz - omega_r * self.jr;
         }
         let body_rates = [mx / ix, my / iy, mz / iz];
-        let kd = self.kd;
-        let drag = |v: [T; 3]| -> [T; 3] {
-            match self.drag {
-                DragLaw::None => [zero; 3],
-                DragLaw::Linear => [-(v[0] * kd[0]), -(v[1] * kd[1]), -(v[2] * kd[2])],
-                DragLaw::Quadratic => {
-                    let n = ((v[0] * v[0] + v[1] * v[1]) + v[2] * v[2]).sqrt();
-                    [
-                        -(v[0] * kd[0]) * n,
-                        -(v[1] * kd[1]) * n,
-                        -(v[2] * kd[2]) * n,
-                    ]
-                }
-                DragLaw::QuadraticPerAxis => [
-                    -((v[0] * v[0].abs()) * kd[0]),
-                    -((v[1] * v[1].abs()) * kd[1]),
-                    -((v[2] * v[2].abs()) * kd[2]),
-                ],
-            }
-        };
         let v = x.velocity;
         let (euler, quaternion, force) = if self.reference {
             let [qw, qx, qy, qz] = x.quaternion;
-            let two = |a: T| a * 2.0;
-            let r00 = -two(qy * qy + qz * qz) + 1.0;
-            let r01 = two(qx * qy - qw * qz);
-            let r02 = two(qx * qz + qw * qy);
-            let r10 = two(qx * qy + qw * qz);
-            let r11 = -two(qx * qx + qz * qz) + 1.0;
-            let r12 = two(qy * qz - qw * qx);
-            let r20 = two(qx * qz - qw * qy);
-            let r21 = two(qy * qz + qw * qx);
-            let r22 = -two(qx * qx + qy * qy) + 1.0;
+            let r00 = -((qy * qy + qz * qz) * 2.0) + 1.0;
+            let r01 = (qx * qy - qw * qz) * 2.0;
+            let r02 = (qx * qz + qw * qy) * 2.0;
+            let r10 = (qx * qy + qw * qz) * 2.0;
+            let r11 = -((qx * qx + qz * qz) * 2.0) + 1.0;
+            let r12 = (qy * qz - qw * qx) * 2.0;
+            let r20 = (qx * qz - qw * qy) * 2.0;
+            let r21 = (qy * qz + qw * qx) * 2.0;
+            let r22 = -((qx * qx + qy * qy) * 2.0) + 1.0;
             let vb = [
                 (r00 * v[0] + r10 * v[1]) + r20 * v[2],
                 (r01 * v[0] + r11 * v[1]) + r21 * v[2],
                 (r02 * v[0] + r12 * v[1]) + r22 * v[2],
             ];
-            let fd = drag(vb);
+            let fd = self.drag_force(vb);
             let fb = [fd[0] + 0.0, fd[1] + 0.0, f[0] + fd[2]];
             let force = [
                 (r00 * fb[0] + r01 * fb[1]) + r02 * fb[2],
@@ -750,7 +806,7 @@ impl FastQuad {
                 (cf * st * sp - sf * cp) * f[0],
                 (cf * ct) * f[0],
             ];
-            let fd = drag(v);
+            let fd = self.drag_force(v);
             (
                 rates,
                 [zero; 4],
@@ -797,10 +853,14 @@ impl FastQuad {
             let norm = (((qn[0] * qn[0] + qn[1] * qn[1]) + qn[2] * qn[2]) + qn[3] * qn[3])
                 .sqrt()
                 .norm_guard();
-            n.quaternion = qn.map(|c| c / norm);
+            n.quaternion = map4(&qn, |c| c / norm);
             n.euler = self.euler_of(&n);
         } else {
-            let half = n.euler.map(|a| (a / 2.0).sin_cos());
+            let half = [
+                (n.euler[0] / 2.0).sin_cos(),
+                (n.euler[1] / 2.0).sin_cos(),
+                (n.euler[2] / 2.0).sin_cos(),
+            ];
             let [(sf, cf), (st, ct), (sp, cp)] = half;
             n.quaternion = [
                 cf * ct * cp + sf * st * sp,
