@@ -65,8 +65,14 @@ fn warmed(frame: Frame, model: Model) -> (ClosedLoop<4>, State<4>) {
 
 fn assert_sane(x: &State<4>) {
     assert!(x.first_non_finite().is_none(), "non-finite state");
-    assert!((x.quaternion.norm() - 1.0).abs() < 1e-9, "quaternion not unit");
-    assert!(x.body_rates.x.abs() > 1e-6, "the roll step must be under way");
+    assert!(
+        (x.quaternion.norm() - 1.0).abs() < 1e-9,
+        "quaternion not unit"
+    );
+    assert!(
+        x.body_rates.x.abs() > 1e-6,
+        "the roll step must be under way"
+    );
 }
 
 fn derivative(c: &mut Criterion) {
@@ -308,7 +314,8 @@ fn count_mode(spec: &str) {
             let mut buf: Vec<u8> = Vec::with_capacity(4 << 20);
             for _ in 0..iterations {
                 buf.clear();
-                let csv = (*kind == "scenario_csv").then_some((&mut buf as &mut dyn std::io::Write, "count"));
+                let csv = (*kind == "scenario_csv")
+                    .then_some((&mut buf as &mut dyn std::io::Write, "count"));
                 black_box(scenario::simulate_any(&cfg, csv).expect("run"));
             }
         }

@@ -307,7 +307,12 @@ fn atan2_lanes<T: Lane>(y: T, x: T) -> T {
     let num = T::if_gt(ay, big, -ax, T::if_gt(ay, mid, ay - ax, ay));
     let den = T::if_gt(ay, big, ay, T::if_gt(ay, mid, ay + ax, ax));
     let base = T::if_gt(ay, big, s(FRAC_PI_2), T::if_gt(ay, mid, s(FRAC_PI_4), zero));
-    let more = T::if_gt(ay, big, s(MOREBITS), T::if_gt(ay, mid, s(0.5 * MOREBITS), zero));
+    let more = T::if_gt(
+        ay,
+        big,
+        s(MOREBITS),
+        T::if_gt(ay, mid, s(0.5 * MOREBITS), zero),
+    );
     let t = T::if_eq(ay, zero, zero, num / den);
     let z = t * t;
     let p = (((z * ATAN_P[0] + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4];
@@ -438,22 +443,68 @@ fn axpy4<T: Lane>(x: [T; 4], a: f64, d: [T; 4]) -> [T; 4] {
 }
 
 impl<T: Lane> Quad<T> {
-    /// self + a · d (the held command is kept), as [`crate::integrate::OdeState::axpy`].
+    /// self + a · d (the held command is kept), as [`crate::integrate::OdeState::axpy`],
+    /// skipping the fields whose derivative is identically zero under the kernel's
+    /// options (x + 0 · a = x: the result is the same).
     #[inline(always)]
-    fn axpy(&self, a: f64, d: &Quad<T>) -> Quad<T> {
+    fn axpy(&self, a: f64, d: &Quad<T>, live: &Live) -> Quad<T> {
         Quad {
             position: axpy3(self.position, a, d.position),
             velocity: axpy3(self.velocity, a, d.velocity),
-            euler: axpy3(self.euler, a, d.euler),
-            quaternion: axpy4(self.quaternion, a, d.quaternion),
+            euler: if live.euler {
+                axpy3(self.euler, a, d.euler)
+            } else {
+                self.euler
+            },
+            quaternion: if live.quaternion {
+                axpy4(self.quaternion, a, d.quaternion)
+            } else {
+                self.quaternion
+            },
             body_rates: axpy3(self.body_rates, a, d.body_rates),
-            rotor_speeds: axpy4(self.rotor_speeds, a, d.rotor_speeds),
+            rotor_speeds: if live.rotors {
+                axpy4(self.rotor_speeds, a, d.rotor_speeds)
+            } else {
+                self.rotor_speeds
+            },
             energy: self.energy + d.energy * a,
-            integral: axpy3(self.integral, a, d.integral),
-            filter: axpy3(self.filter, a, d.filter),
+            integral: if live.integral {
+                axpy3(self.integral, a, d.integral)
+            } else {
+                self.integral
+            },
+            filter: if live.filter {
+                axpy3(self.filter, a, d.filter)
+            } else {
+                self.filter
+            },
             held: self.held,
         }
     }
+}
+
+/// The rotor speeds and what they deliver.
+#[derive(Debug, Clone, Copy)]
+struct Rotors<T> {
+    speeds: [T; 4],
+    f: [T; 4],
+    omega_r: T,
+    power: T,
+}
+
+/// Which state fields have a non-zero derivative under the kernel's options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Live {
+    /// Paper model: the Euler angles are integrated.
+    euler: bool,
+    /// Reference model: the quaternion is integrated.
+    quaternion: bool,
+    /// τ_m > 0: the rotor speeds are states.
+    rotors: bool,
+    /// Continuous controller: the integrals are states.
+    integral: bool,
+    /// Continuous controller with derivative on error: the filter states.
+    filter: bool,
 }
 
 /// The closed loop of a quadrotor ([`ClosedLoop<4>`]) as constants for the kernel.
@@ -467,6 +518,7 @@ pub struct FastQuad {
     limits: bool,
     exact_euler_rates: bool,
     mass: f64,
+    live: Live,
     gravity: f64,
     jr: f64,
     kh: f64,
@@ -517,6 +569,13 @@ impl FastQuad {
             limits: o.limits,
             exact_euler_rates: o.exact_euler_rates,
             mass: p.mass,
+            live: Live {
+                euler: o.model == Model::Paper,
+                quaternion: o.model == Model::Reference,
+                rotors: p.tau_m > 0.0,
+                integral: c.timing == Timing::Continuous,
+                filter: c.timing == Timing::Continuous && c.derivative == DerivativeMode::Error,
+            },
             gravity: p.gravity,
             jr: p.jr,
             kh: p.kh,
@@ -600,14 +659,14 @@ impl FastQuad {
     /// and advances the controller states; nothing when continuous.
     #[inline]
     pub fn sample(&self, q: &mut Quad<f64>) {
-        self.sample_lanes(q);
+        self.sample_lanes(q, false);
     }
 
     /// [`FastQuad::step`] then [`FastQuad::sample`].
     #[inline]
     pub fn step_and_sample(&self, q: &mut Quad<f64>, h: f64) {
         self.step_lanes(q, h);
-        self.sample_lanes(q);
+        self.sample_lanes(q, true);
     }
 
     #[inline(always)]
@@ -684,6 +743,27 @@ impl FastQuad {
         out
     }
 
+    /// Wrench B (Ω|Ω|), Ω_r and power of the actual rotor speeds.
+    #[inline(always)]
+    fn rotors<T: Lane>(&self, speeds: &[T; 4]) -> Rotors<T> {
+        let sq = map4(speeds, |w| w * w.abs());
+        let f = [
+            dot4(&sq, &self.b[0]),
+            dot4(&sq, &self.b[1]),
+            dot4(&sq, &self.b[2]),
+            dot4(&sq, &self.b[3]),
+        ];
+        let omega_r = dot4(speeds, &self.spin);
+        let c = map4(speeds, |w| w.abs() * w.abs() * w.abs());
+        let power = (((c[0] + c[1]) + c[2]) + c[3]) * self.kh;
+        Rotors {
+            speeds: *speeds,
+            f,
+            omega_r,
+            power,
+        }
+    }
+
     /// The drag law's force for velocity `v` ([`DragLaw::force`]).
     #[inline(always)]
     fn drag_force<T: Lane>(&self, v: [T; 3]) -> [T; 3] {
@@ -710,32 +790,31 @@ impl FastQuad {
     /// The state derivative, given the commanded speeds when they are known for the
     /// whole step (held command, τ_m = 0).
     #[inline(always)]
-    fn derivative<T: Lane>(&self, x: &Quad<T>, known: Option<&[T; 4]>) -> Quad<T> {
+    fn derivative<T: Lane>(&self, x: &Quad<T>, known: Option<&Rotors<T>>) -> Quad<T> {
         let zero = T::splat(0.0);
         let (u, d_integral, d_filter) = self.command(x);
-        let cmd = match known {
-            Some(c) => *c,
-            None => self.mix(&u),
+        let (accel, computed);
+        let rotors = match known {
+            Some(k) => {
+                accel = [zero; 4];
+                k
+            }
+            None => {
+                let cmd = self.mix(&u);
+                let speeds = if self.tau_m > 0.0 {
+                    accel = map4(&[0, 1, 2, 3], |i| (cmd[i] - x.rotor_speeds[i]) / self.tau_m);
+                    x.rotor_speeds
+                } else {
+                    accel = [zero; 4];
+                    cmd
+                };
+                computed = self.rotors(&speeds);
+                &computed
+            }
         };
-        let (speeds, accel) = if self.tau_m > 0.0 {
-            (
-                x.rotor_speeds,
-                map4(&[0, 1, 2, 3], |i| (cmd[i] - x.rotor_speeds[i]) / self.tau_m),
-            )
-        } else {
-            (cmd, [zero; 4])
-        };
-        // Wrench B (Ω|Ω|), Ω_r, power.
-        let sq = map4(&speeds, |w| w * w.abs());
-        let f = [
-            dot4(&sq, &self.b[0]),
-            dot4(&sq, &self.b[1]),
-            dot4(&sq, &self.b[2]),
-            dot4(&sq, &self.b[3]),
-        ];
-        let omega_r = dot4(&speeds, &self.spin);
-        let c = map4(&speeds, |w| w.abs() * w.abs() * w.abs());
-        let power = (((c[0] + c[1]) + c[2]) + c[3]) * self.kh;
+        let Rotors {
+            f, omega_r, power, ..
+        } = *rotors;
         // Rotational dynamics.
         let [ix, iy, iz] = self.inertia;
         let [p, q, r] = x.body_rates;
@@ -816,8 +895,8 @@ impl FastQuad {
         Quad {
             position: v,
             velocity: [
-                force[0] / self.mass - 0.0,
-                force[1] / self.mass - 0.0,
+                force[0] / self.mass,
+                force[1] / self.mass,
                 force[2] / self.mass - self.gravity,
             ],
             euler,
@@ -836,17 +915,19 @@ impl FastQuad {
     fn step_lanes<T: Lane>(&self, x: &mut Quad<T>, h: f64) {
         // Held command and instantaneous motors: the commanded speeds are the same at
         // every stage.
-        let held = (self.sampled.is_some() && self.tau_m == 0.0).then(|| self.mix(&x.held));
+        let held =
+            (self.sampled.is_some() && self.tau_m == 0.0).then(|| self.rotors(&self.mix(&x.held)));
         let known = held.as_ref();
         let k1 = self.derivative(x, known);
-        let k2 = self.derivative(&x.axpy(h / 2.0, &k1), known);
-        let k3 = self.derivative(&x.axpy(h / 2.0, &k2), known);
-        let k4 = self.derivative(&x.axpy(h, &k3), known);
+        let live = &self.live;
+        let k2 = self.derivative(&x.axpy(h / 2.0, &k1, live), known);
+        let k3 = self.derivative(&x.axpy(h / 2.0, &k2, live), known);
+        let k4 = self.derivative(&x.axpy(h, &k3, live), known);
         let mut n = x
-            .axpy(h / 6.0, &k1)
-            .axpy(h / 3.0, &k2)
-            .axpy(h / 3.0, &k3)
-            .axpy(h / 6.0, &k4);
+            .axpy(h / 6.0, &k1, live)
+            .axpy(h / 3.0, &k2, live)
+            .axpy(h / 3.0, &k3, live)
+            .axpy(h / 6.0, &k4, live);
         // Projection: sync the attitudes, then the commanded speeds when τ_m = 0.
         if self.reference {
             let qn = n.quaternion;
@@ -871,19 +952,21 @@ impl FastQuad {
         }
         if self.tau_m == 0.0 {
             n.rotor_speeds = match held {
-                Some(c) => c,
+                Some(c) => c.speeds,
                 None => self.mix(&self.command(&n).0),
             };
         }
         *x = n;
     }
 
+    /// `fresh`: `x` comes from [`FastQuad::step_lanes`], whose projection has just set
+    /// `x.euler` from the quaternion (bit for bit what `euler_of` computes).
     #[inline(always)]
-    fn sample_lanes<T: Lane>(&self, x: &mut Quad<T>) {
+    fn sample_lanes<T: Lane>(&self, x: &mut Quad<T>, fresh: bool) {
         let Some((ts, decay)) = self.sampled else {
             return;
         };
-        let euler = self.euler_of(x);
+        let euler = if fresh { x.euler } else { self.euler_of(x) };
         let (m, e, _) = self.attitude(x, &euler);
         for k in 0..3 {
             x.integral[k] = x.integral[k] + e[k] * ts;
@@ -899,7 +982,7 @@ impl FastQuad {
     fn step_blocks_generic(&self, blocks: &mut [Quad<V>], h: f64) {
         for b in blocks {
             self.step_lanes(b, h);
-            self.sample_lanes(b);
+            self.sample_lanes(b, true);
         }
     }
 
@@ -982,7 +1065,7 @@ impl Batch {
     /// t = 0.
     pub fn sample(&mut self) {
         for b in &mut self.blocks {
-            self.kernel.sample_lanes(b);
+            self.kernel.sample_lanes(b, false);
         }
     }
 

@@ -21,10 +21,13 @@ const STEPS: usize = 100;
 const DT: f64 = 1e-3;
 
 /// Tolerance relative to max(1, |value|). One rounding is 1.1e-16; each step does
-/// about 10³ operations and the closed loop is stable over 0.1 s, so honest round-off
-/// differences stay below 1e-12 (observed: about 1e-14); a real modelling difference
-/// (a dropped term, a wrong sign) is orders of magnitude above 1e-10.
-const TOL: f64 = 1e-10;
+/// about 10³ operations and the closed loop is stable over 0.1 s, so differences of
+/// round-off stay near 1e-14 (observed), except where the model is not Lipschitz: with
+/// the limits off a rotor can pass through Ω = 0, where Ω = sign(w) √|w| turns a
+/// round-off δw ≈ 1e-16 w_h ≈ 1e-11 into δΩ ≈ 3e-6 rad/s, which reaches the body rates
+/// through J_r Ω_r / I at about 1e-10 (observed 1.2e-10). A modelling difference (a
+/// dropped term, a wrong sign) is above 1e-4.
+const TOL: f64 = 1e-8;
 
 /// Draws a configuration and a perturbed initial state.
 fn case() -> impl Strategy<Value = (SimConfig, [f64; 10])> {
@@ -76,6 +79,11 @@ fn setup(cfg: &SimConfig, pert: &[f64; 10]) -> (ClosedLoop<4>, State<4>) {
     (sys, x)
 }
 
+/// Ω² of every rotor at hover, m g / (4 K_f).
+fn hover_w(cfg: &SimConfig) -> f64 {
+    cfg.params.weight() / (4.0 * cfg.params.kf)
+}
+
 /// The readable trajectory from `x` (sampled first, as a run starts): `STEPS` states
 /// after the initial one.
 fn readable(mut sys: ClosedLoop<4>, mut x: State<4>) -> Vec<State<4>> {
@@ -97,14 +105,23 @@ fn readable(mut sys: ClosedLoop<4>, mut x: State<4>) -> Vec<State<4>> {
         .collect()
 }
 
-fn worst(a: &State<4>, b: &State<4>) -> (f64, String) {
+/// The largest difference relative to max(1, |value|), and where. Rotor speeds are
+/// compared as Ω|Ω|, the quantity the mixer computes: a commanded speed is √w, and
+/// near a rotor stopped by the lower limit (w → 0) √ turns a round-off δw into √δw;
+/// and relative to max(|w|, w_h) with w_h the hover Ω², the size of the terms B⁺ u
+/// sums (near w = 0 with the limits off those terms cancel).
+fn worst(a: &State<4>, b: &State<4>, w_hover: f64) -> (f64, String) {
+    let sq = |f: &str, v: f64| if f == "rotor_speeds" { v * v.abs() } else { v };
     let mut fa = Vec::new();
-    a.for_each_component(|f, i, v| fa.push((format!("{f}[{i}]"), v)));
+    a.for_each_component(|f, i, v| fa.push((format!("{f}[{i}]"), sq(f, v))));
     let mut fb = Vec::new();
-    b.for_each_component(|_, _, v| fb.push(v));
+    b.for_each_component(|f, _, v| fb.push(sq(f, v)));
     fa.iter()
         .zip(fb)
-        .map(|((name, va), vb)| ((va - vb).abs() / va.abs().max(1.0), name.clone()))
+        .map(|((name, va), vb)| {
+            let scale = if name.starts_with("rotor_speeds") { w_hover } else { 1.0 };
+            ((va - vb).abs() / va.abs().max(scale), name.clone())
+        })
         .fold((0.0, String::new()), |m, e| if e.0 > m.0 { e } else { m })
 }
 
@@ -119,7 +136,7 @@ proptest! {
         fast.sample(&mut q);
         for (i, want) in readable(sys, x0).iter().enumerate() {
             fast.step_and_sample(&mut q, DT);
-            let (err, at) = worst(want, &fast.store(&q));
+            let (err, at) = worst(want, &fast.store(&q), hover_w(&cfg));
             prop_assert!(err <= TOL, "step {i}: {at} differs by {err:e} (relative)");
         }
     }
@@ -157,7 +174,7 @@ proptest! {
             for (v, q) in singles.iter_mut().enumerate() {
                 fast.step_and_sample(q, DT);
                 prop_assert_eq!(batch.quad(v), Some(*q), "vehicle {} step {}: batch ≠ fast path", v, i);
-                let (err, at) = worst(&runs[v][i], &fast.store(q));
+                let (err, at) = worst(&runs[v][i], &fast.store(q), hover_w(&cfg));
                 prop_assert!(err <= TOL, "vehicle {v} step {i}: {at} differs by {err:e}");
             }
         }
