@@ -26,8 +26,10 @@
 //! [`Quad<V>`] (a structure of arrays inside the block, "AoSoA"): every state component
 //! of the block's vehicles is one [`V`], so each arithmetic operation is one SIMD
 //! instruction on all lanes. The lane loops of [`V`] are vectorised by the compiler
-//! (autovectorisation; the bench binary's assembly shows `vmulpd`/`vdivpd`/`vsqrtpd`
-//! on `ymm` registers in the batch loop). The batch loop is compiled twice: for the
+//! (autovectorisation, checked in the bench binary: `objdump -d` of
+//! `FastQuad::step_blocks_avx2` shows about 3300 packed `v…pd ymm` arithmetic
+//! instructions against about 300 scalar `v…sd` ones, and the selections as
+//! `vblendvpd`). The batch loop is compiled twice: for the
 //! baseline x86-64 target (SSE2, 2 lanes per instruction) and with AVX2 enabled
 //! (4 lanes), chosen at run time by CPU feature detection. Only IEEE-exact operations
 //! (+, −, ×, ÷, √, min, max) are used and no fused multiply-add, so both versions, and
@@ -40,6 +42,9 @@
 //! [`FastQuad::sample`] is [`ClosedLoop::sample`]. [`Batch::step`] runs both for every
 //! vehicle: a flight controller sampled at the step rate, which matches
 //! [`crate::scenario::simulate`] when the sample period equals the step.
+
+// The Cephes coefficients are quoted digit for digit as published.
+#![allow(clippy::excessive_precision)]
 
 use crate::closed_loop::ClosedLoop;
 use crate::controller::{Collective, DerivativeMode, MIN_TILT_COS, Timing};
@@ -518,6 +523,10 @@ pub struct FastQuad {
     limits: bool,
     exact_euler_rates: bool,
     mass: f64,
+    /// 1/m and 1/I: a product instead of a division (equal to round-off; a division
+    /// costs several times a product).
+    inv_mass: f64,
+    inv_inertia: [f64; 3],
     live: Live,
     gravity: f64,
     jr: f64,
@@ -569,6 +578,8 @@ impl FastQuad {
             limits: o.limits,
             exact_euler_rates: o.exact_euler_rates,
             mass: p.mass,
+            inv_mass: 1.0 / p.mass,
+            inv_inertia: p.inertia.map(|i| 1.0 / i),
             live: Live {
                 euler: o.model == Model::Paper,
                 quaternion: o.model == Model::Reference,
@@ -834,7 +845,8 @@ impl FastQuad {
         if self.c9 {
             mz = mz - omega_r * self.jr;
         }
-        let body_rates = [mx / ix, my / iy, mz / iz];
+        let [jix, jiy, jiz] = self.inv_inertia;
+        let body_rates = [mx * jix, my * jiy, mz * jiz];
         let v = x.velocity;
         let (euler, quaternion, force) = if self.reference {
             let [qw, qx, qy, qz] = x.quaternion;
@@ -895,9 +907,9 @@ impl FastQuad {
         Quad {
             position: v,
             velocity: [
-                force[0] / self.mass,
-                force[1] / self.mass,
-                force[2] / self.mass - self.gravity,
+                force[0] * self.inv_mass,
+                force[1] * self.inv_mass,
+                force[2] * self.inv_mass - self.gravity,
             ],
             euler,
             quaternion,
@@ -968,10 +980,10 @@ impl FastQuad {
         };
         let euler = if fresh { x.euler } else { self.euler_of(x) };
         let (m, e, _) = self.attitude(x, &euler);
-        for k in 0..3 {
-            x.integral[k] = x.integral[k] + e[k] * ts;
+        for (k, &ek) in e.iter().enumerate() {
+            x.integral[k] = x.integral[k] + ek * ts;
             if self.derivative_on_error {
-                x.filter[k] = e[k] + (x.filter[k] - e[k]) * decay;
+                x.filter[k] = ek + (x.filter[k] - ek) * decay;
             }
         }
         let u1 = self.collective(x, &euler);

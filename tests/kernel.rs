@@ -119,7 +119,11 @@ fn worst(a: &State<4>, b: &State<4>, w_hover: f64) -> (f64, String) {
     fa.iter()
         .zip(fb)
         .map(|((name, va), vb)| {
-            let scale = if name.starts_with("rotor_speeds") { w_hover } else { 1.0 };
+            let scale = if name.starts_with("rotor_speeds") {
+                w_hover
+            } else {
+                1.0
+            };
             ((va - vb).abs() / va.abs().max(scale), name.clone())
         })
         .fold((0.0, String::new()), |m, e| if e.0 > m.0 { e } else { m })
@@ -169,6 +173,8 @@ proptest! {
         for q in singles.iter_mut() {
             fast.sample(q);
         }
+        // `runs` is vehicle-major, the batch steps time-major.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..STEPS {
             batch.step(DT);
             for (v, q) in singles.iter_mut().enumerate() {
