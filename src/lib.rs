@@ -27,6 +27,7 @@ pub mod eigen;
 pub mod error;
 pub mod frame;
 pub mod integrate;
+pub mod kernel;
 pub mod linearise;
 pub mod misprints;
 pub mod mixer;

@@ -4,3 +4,4 @@ mod audit;
 mod cli;
 mod model;
 mod replay;
+mod kernel;
