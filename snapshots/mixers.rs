@@ -8,7 +8,9 @@ fn render<const R: usize>(frame: Frame) -> String {
     let p = frame.paper_params();
     let g = frame.geometry::<R>(p.arm_length).expect("preset geometry");
     let mx = Mixer::new(&g, &p).expect("preset mixer");
-    let wrench: Vec<String> = ["u1 [N]", "u2 [N·m]", "u3 [N·m]", "u4 [N·m]"].map(String::from).to_vec();
+    let wrench: Vec<String> = ["u1 [N]", "u2 [N·m]", "u3 [N·m]", "u4 [N·m]"]
+        .map(String::from)
+        .to_vec();
     let rotors: Vec<String> = g
         .rotors()
         .iter()
@@ -21,16 +23,31 @@ fn render<const R: usize>(frame: Frame) -> String {
             format!("Ω{}² {spin}", i + 1)
         })
         .collect();
-    let mut out = format!("frame {}: {} rotors, L = {} m\n\nrotor positions (x, y) [m]:\n", frame, R, p.arm_length);
+    let mut out = format!(
+        "frame {}: {} rotors, L = {} m\n\nrotor positions (x, y) [m]:\n",
+        frame, R, p.arm_length
+    );
     for (i, r) in g.rotors().iter().enumerate() {
-        out.push_str(&format!("  {}: ({:+.6}, {:+.6}) {:?}\n", i + 1, r.x + 0.0, r.y + 0.0, r.spin));
+        out.push_str(&format!(
+            "  {}: ({:+.6}, {:+.6}) {:?}\n",
+            i + 1,
+            r.x + 0.0,
+            r.y + 0.0,
+            r.spin
+        ));
     }
     out.push_str("\nB (wrench = B · Ω²):\n");
     out.push_str(&matrix_table(mx.effectiveness(), &wrench, &rotors));
     out.push_str("\nmixer B⁺ (Ω² = B⁺ · wrench):\n");
     out.push_str(&matrix_table(mx.matrix(), &rotors, &wrench));
-    out.push_str(&format!("\ncondition number (unit-norm rows): {:.6}\n", mx.condition_number()));
-    out.push_str(&format!("hover Ω² per rotor: {:.6e} rad²/s²\n", mx.hover()[0]));
+    out.push_str(&format!(
+        "\ncondition number (unit-norm rows): {:.6}\n",
+        mx.condition_number()
+    ));
+    out.push_str(&format!(
+        "hover Ω² per rotor: {:.6e} rad²/s²\n",
+        mx.hover()[0]
+    ));
     out
 }
 
@@ -45,6 +62,7 @@ fn snapshot(frame: Frame) -> String {
 #[test]
 fn mixer_matrices_of_every_preset() {
     for frame in Frame::ALL {
-        settings().bind(|| insta::assert_snapshot!(format!("mixer_{}", frame.name()), snapshot(frame)));
+        settings()
+            .bind(|| insta::assert_snapshot!(format!("mixer_{}", frame.name()), snapshot(frame)));
     }
 }

@@ -32,12 +32,35 @@
 //! kp = 0.2082
 //! ```
 //!
-//! Unknown keys and wrong types are errors with line and column.
+//! # A user-defined frame
+//! Instead of a preset `frame`, a file may give its own rotor layout as 4, 6 or 8
+//! `[[rotors]]` tables: the hub position (x forward, y left, in m, body frame) and the
+//! spin seen from above, `"cw"` or `"ccw"`. The frame is then named `custom`, its
+//! parameters start from the paper's plus-frame values (give your own in `[params]`;
+//! `arm_length` is not used for a custom layout) and it is checked like a preset: no
+//! rotor at the centre, no two rotors at one place, and thrust, roll, pitch and yaw
+//! independently controllable (not all rotors spinning one way). A preset `frame` and
+//! `[[rotors]]` in the same file is an error; a `--frame` flag replaces the file's layout.
+//!
+//! ```toml
+//! [[rotors]]
+//! x = 0.3
+//! y = 0.0
+//! spin = "cw"
+//! [[rotors]]
+//! x = 0.0
+//! y = -0.3
+//! spin = "ccw"
+//! # ... two more (or four or six more)
+//! ```
+//!
+//! Unknown keys and wrong types are errors with line and column; an empty file and a
+//! file that is not UTF-8 are errors too.
 
 use crate::controller::{Collective, DerivativeMode, Timing};
 use crate::dynamics::{DragLaw, Model, ModelOptions};
 use crate::error::{Error, Result};
-use crate::frame::Frame;
+use crate::frame::{Frame, Rotor, Spin};
 use crate::integrate::Integrator;
 use crate::params::{ParamsPatch, toml_error};
 use crate::scenario::{ScenarioKind, SimConfig};
@@ -75,6 +98,42 @@ pub struct ControllerPatch {
     pub timing: Option<String>,
 }
 
+/// Spin of a user-defined rotor, as written in a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SpinName {
+    /// Clockwise seen from above.
+    Cw,
+    /// Counter-clockwise seen from above.
+    Ccw,
+}
+
+/// One `[[rotors]]` entry of a user-defined frame.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RotorEntry {
+    /// Hub x, m (forward).
+    pub x: f64,
+    /// Hub y, m (left).
+    pub y: f64,
+    /// `cw` or `ccw`, seen from above.
+    pub spin: SpinName,
+}
+
+impl RotorEntry {
+    /// As a [`Rotor`].
+    pub fn rotor(&self) -> Rotor {
+        Rotor {
+            x: self.x,
+            y: self.y,
+            spin: match self.spin {
+                SpinName::Cw => Spin::Clockwise,
+                SpinName::Ccw => Spin::CounterClockwise,
+            },
+        }
+    }
+}
+
 /// Every run setting, each optional: what a file or the flags say.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -102,6 +161,8 @@ pub struct Settings {
     /// Parameters over the frame's paper values.
     #[serde(default)]
     pub params: ParamsPatch,
+    /// A user-defined rotor layout (`[[rotors]]` tables) instead of a preset frame.
+    pub rotors: Option<Vec<RotorEntry>>,
 }
 
 fn pick<T: Clone>(over: &Option<T>, base: &Option<T>) -> Option<T> {
@@ -124,14 +185,20 @@ impl Settings {
     pub fn from_file(path: &str) -> Result<Settings> {
         let bytes = std::fs::read(path).map_err(|e| Error::Config {
             path: path.into(),
-            message: e.to_string(),
+            message: format!("cannot read it: {e}"),
         })?;
-        let text = String::from_utf8(bytes).map_err(|e| Error::Config {
-            path: path.into(),
-            message: format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ),
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let bytes = e.as_bytes();
+            let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+            let col = at - bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+            Error::Config {
+                path: path.into(),
+                message: format!(
+                    "not UTF-8 text: byte 0x{:02x} at line {line}, column {col} (save the file as UTF-8)",
+                    bytes.get(at).copied().unwrap_or(0)
+                ),
+            }
         })?;
         Settings::from_toml_str(&text, path)
     }
@@ -146,6 +213,12 @@ impl Settings {
         let bp = &self.params;
         Settings {
             frame: pick(&over.frame, &self.frame),
+            // A preset frame given on top replaces the layout underneath.
+            rotors: if over.frame.is_some() || over.rotors.is_some() {
+                over.rotors.clone()
+            } else {
+                self.rotors.clone()
+            },
             model: pick(&over.model, &self.model),
             scenario: pick(&over.scenario, &self.scenario),
             duration: pick(&over.duration, &self.duration),
@@ -187,9 +260,20 @@ impl Settings {
     /// (frame plus, paper model, scenario hover).
     pub fn resolve(&self) -> Result<SimConfig> {
         let frame: Frame = self.frame.as_deref().unwrap_or("plus").parse()?;
+        if let (Some(name), Some(_)) = (&self.frame, &self.rotors) {
+            return Err(Error::invalid(
+                "frame",
+                name,
+                "give either a preset `frame` or a `[[rotors]]` layout, not both",
+            ));
+        }
         let model: Model = self.model.as_deref().unwrap_or("paper").parse()?;
         let scenario: ScenarioKind = self.scenario.as_deref().unwrap_or("hover").parse()?;
         let mut cfg = SimConfig::new(frame, model, scenario);
+        cfg.rotors = self
+            .rotors
+            .as_ref()
+            .map(|list| list.iter().map(RotorEntry::rotor).collect());
         cfg.params = self.params.apply(&cfg.params)?;
         if let Some(v) = self.duration {
             cfg.duration = v;
@@ -235,7 +319,7 @@ impl Settings {
         if let Some(v) = &c.timing {
             cfg.controller.timing = v.parse::<Timing>()?;
         }
-        cfg.steps()?;
+        cfg.check()?;
         Ok(cfg)
     }
 }
@@ -267,5 +351,64 @@ mod tests {
             Settings::from_toml_str("frame = \"plus\"\ndurration = 3.0\n", "cfg.toml").unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("durration") && msg.contains("line 2"), "{msg}");
+    }
+
+    #[test]
+    fn a_custom_layout_of_the_plus_rotors_flies_as_the_plus_preset() {
+        // A preset's keys come before the array of tables (after it they would belong
+        // to the last rotor).
+        let text = "scenario = \"roll45\"\nduration = 0.2\n\
+                    [[rotors]]\nx = 0.3\ny = 0.0\nspin = \"cw\"\n\
+                    [[rotors]]\nx = 0.0\ny = -0.3\nspin = \"ccw\"\n\
+                    [[rotors]]\nx = -0.3\ny = 0.0\nspin = \"cw\"\n\
+                    [[rotors]]\nx = 0.0\ny = 0.3\nspin = \"ccw\"\n";
+        let custom = Settings::from_toml_str(text, "<t>")
+            .unwrap()
+            .resolve()
+            .unwrap();
+        assert_eq!(custom.rotor_count(), 4);
+        assert_eq!(custom.frame_name(), "custom");
+        let preset = Settings::from_toml_str("scenario = \"roll45\"\nduration = 0.2\n", "<t>")
+            .unwrap()
+            .resolve()
+            .unwrap();
+        let a = crate::scenario::simulate_any(&custom, None).unwrap();
+        let b = crate::scenario::simulate_any(&preset, None).unwrap();
+        assert_eq!(a.frame, "custom");
+        // The same rotors in the same order: the same run, bit for bit.
+        assert_eq!(a.final_state, b.final_state);
+        assert_eq!(a.max_abs_roll_deg.to_bits(), b.max_abs_roll_deg.to_bits());
+        // A --frame flag replaces the file's layout.
+        let flags = Settings {
+            frame: Some("cross".into()),
+            ..Default::default()
+        };
+        let over = Settings::from_toml_str(text, "<t>")
+            .unwrap()
+            .overridden_by(&flags)
+            .resolve()
+            .unwrap();
+        assert_eq!((over.frame_name(), over.rotors.is_none()), ("cross", true));
+    }
+
+    #[test]
+    fn a_custom_hexa_layout_is_accepted() {
+        let mut text = String::from("duration = 0.05\n");
+        for k in 0..6 {
+            let a = -(k as f64) * std::f64::consts::TAU / 6.0;
+            let spin = if k % 2 == 0 { "cw" } else { "ccw" };
+            text.push_str(&format!(
+                "[[rotors]]\nx = {}\ny = {}\nspin = \"{spin}\"\n",
+                0.3 * a.cos(),
+                0.3 * a.sin()
+            ));
+        }
+        let cfg = Settings::from_toml_str(&text, "<t>")
+            .unwrap()
+            .resolve()
+            .unwrap();
+        assert_eq!(cfg.rotor_count(), 6);
+        let s = crate::scenario::simulate_any(&cfg, None).unwrap();
+        assert_eq!(s.final_state.rotor_speeds.len(), 6);
     }
 }

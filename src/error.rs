@@ -106,12 +106,23 @@ impl Error {
     }
 }
 
+/// A number as a message shows it: plain decimal between 10⁻⁴ and 10⁷, scientific
+/// (shortest round-trip digits) outside, so that 1e308 is not printed as 309 digits.
+pub fn num(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 /// Checks that `value` is finite.
 pub fn ensure_finite(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::invalid(field, value, "must be a finite number"))
+        Err(Error::invalid(field, num(value), "must be a finite number"))
     }
 }
 
@@ -121,7 +132,7 @@ pub fn ensure_positive(field: &str, value: f64) -> Result<f64> {
     if value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::invalid(field, value, "must be greater than 0"))
+        Err(Error::invalid(field, num(value), "must be greater than 0"))
     }
 }
 
@@ -131,7 +142,7 @@ pub fn ensure_non_negative(field: &str, value: f64) -> Result<f64> {
     if value >= 0.0 {
         Ok(value)
     } else {
-        Err(Error::invalid(field, value, "must be 0 or greater"))
+        Err(Error::invalid(field, num(value), "must be 0 or greater"))
     }
 }
 

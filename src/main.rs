@@ -60,13 +60,13 @@ struct SimulateArgs {
     #[arg(long)]
     derivative: Option<String>,
     /// Derivative filter coefficient N, 1/s [default: 100].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     filter_n: Option<f64>,
     /// Collective: `constant` (u1 = m g) or `altitude-hold` (tilt-compensated) [default: constant].
     #[arg(long)]
     collective: Option<String>,
     /// Controller timing: `continuous` or a sample rate in Hz (zero-order hold) [default: continuous].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     timing: Option<String>,
     /// The yaw row of Eq 9 as printed (−Jr Ω_r in ṙ): on or off [default: off].
     #[arg(long, value_parser = parse_switch, value_name = "on|off")]
@@ -87,22 +87,22 @@ struct SimulateArgs {
     #[arg(long)]
     drag: Option<String>,
     /// Upper motor limit as thrust-to-weight ratio, or `none` [default: 2].
-    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none")]
+    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none", allow_negative_numbers = true)]
     thrust_to_weight: Option<UpperLimit>,
     /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
-    #[arg(long, value_name = "KG_M2")]
+    #[arg(long, value_name = "KG_M2", allow_negative_numbers = true)]
     jr: Option<f64>,
     /// Motor time constant τ_m, s (0 = instantaneous) [default: 0].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     tau_m: Option<f64>,
     /// Speed of the forward scenarios, m/s [default: 5].
-    #[arg(long, value_name = "M_S")]
+    #[arg(long, value_name = "M_S", allow_negative_numbers = true)]
     speed: Option<f64>,
     /// Duration, s [default: 10].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Step, s (output interval for dopri5) [default: 0.001].
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     dt: Option<f64>,
     /// Integrator: euler, semi-implicit, rk4, dopri5 [default: rk4].
     #[arg(long)]

@@ -88,13 +88,36 @@ impl<const R: usize> Mixer<R> {
         let mut scale = Matrix4::<f64>::zeros();
         for k in 0..4 {
             let n = b.row(k).norm();
-            if n <= 0.0 || !n.is_finite() {
+            if !n.is_finite() {
+                return Err(Error::Geometry {
+                    frame,
+                    reason: format!(
+                        "the {} row of the effectiveness matrix is not finite (norm {n}): K_f, K_h or a rotor position is too large",
+                        names[k]
+                    ),
+                });
+            }
+            if n <= 0.0 {
                 return Err(Error::Geometry {
                     frame,
                     reason: format!("no rotor produces a {}: rank below 4", names[k]),
                 });
             }
             scale[(k, k)] = 1.0 / n;
+        }
+        let spins = geometry.spin_signs();
+        if spins.iter().all(|&s| s == spins[0]) {
+            let way = if spins[0] < 0.0 {
+                "clockwise"
+            } else {
+                "counter-clockwise"
+            };
+            return Err(Error::Geometry {
+                frame,
+                reason: format!(
+                    "all {R} rotors spin {way}: the yaw moment is tied to the thrust (rank-deficient effectiveness matrix, yaw uncontrollable); make half of them spin the other way"
+                ),
+            });
         }
         let bs = scale * b;
         let gram = bs * bs.transpose();
@@ -128,17 +151,26 @@ impl<const R: usize> Mixer<R> {
         };
         let hover = m * Vector4::new(params.weight(), 0.0, 0.0, 0.0);
         for (i, &w) in hover.iter().enumerate() {
-            if w < limits.w_min || w > limits.w_max {
-                return Err(Error::Geometry {
-                    frame,
-                    reason: format!(
-                        "cannot hover inside the motor limits: rotor {} needs Ω² = {w:.6e} outside [{:.6e}, {:.6e}] rad²/s²",
-                        i + 1,
-                        limits.w_min,
-                        limits.w_max
-                    ),
-                });
-            }
+            let fix = if !w.is_finite() {
+                "the parameters are out of range"
+            } else if w < 0.0 {
+                "it would need negative thrust: the centre of mass must lie inside the rotors"
+            } else if w < limits.w_min {
+                "lower `omega_min`"
+            } else if w > limits.w_max {
+                "raise `thrust_to_weight`"
+            } else {
+                continue;
+            };
+            return Err(Error::Geometry {
+                frame,
+                reason: format!(
+                    "cannot hover inside the motor limits: rotor {} needs Ω² = {w:.6e} outside [{:.6e}, {:.6e}] rad²/s² ({fix})",
+                    i + 1,
+                    limits.w_min,
+                    limits.w_max
+                ),
+            });
         }
         Ok(Mixer {
             b,

@@ -23,7 +23,7 @@
 //! `[gains.roll]` tables, `thrust_to_weight = "none"` for no limit), applied over a base
 //! (the paper's values for the chosen frame); an unknown key is an error.
 
-use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive};
+use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive, num};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::ops::Deref;
@@ -142,7 +142,7 @@ impl<'de> Deserialize<'de> for UpperLimit {
             Raw::Int(x) => Ok(UpperLimit::ThrustToWeight(x as f64)),
             Raw::Text(t) if t.eq_ignore_ascii_case("none") => Ok(UpperLimit::None),
             Raw::Text(t) => Err(serde::de::Error::custom(format!(
-                "thrust_to_weight must be a number or \"none\", got \"{t}\""
+                "must be a number greater than 1 or \"none\", got \"{t}\""
             ))),
         }
     }
@@ -226,6 +226,18 @@ impl Params {
         ensure_positive("arm_length", spec.arm_length)?;
         ensure_positive("kf", spec.kf)?;
         ensure_positive("kh", spec.kh)?;
+        let weight = spec.mass * spec.gravity;
+        if !weight.is_finite() {
+            return Err(Error::invalid(
+                "mass * gravity",
+                num(weight),
+                format!(
+                    "the weight must be a finite number of newtons (mass = {}, gravity = {})",
+                    num(spec.mass),
+                    num(spec.gravity)
+                ),
+            ));
+        }
         ensure_non_negative("jr", spec.jr)?;
         for (name, v) in ["inertia[0] (Ix)", "inertia[1] (Iy)", "inertia[2] (Iz)"]
             .iter()
@@ -234,13 +246,17 @@ impl Params {
             ensure_positive(name, v)?;
         }
         let [ix, iy, iz] = spec.inertia;
-        for (name, a, b, c) in [("Iz", ix, iy, iz), ("Ix", iy, iz, ix), ("Iy", iz, ix, iy)] {
+        for (pair, a, b, name, c) in [
+            ("Ix + Iy", ix, iy, "Iz", iz),
+            ("Iy + Iz", iy, iz, "Ix", ix),
+            ("Iz + Ix", iz, ix, "Iy", iy),
+        ] {
             if a + b < c {
                 return Err(Error::invalid(
                     "inertia",
                     format!("[{ix}, {iy}, {iz}]"),
                     format!(
-                        "principal inertias of a physical body obey the triangle inequality, but the other two sum to {} < {name} = {c}",
+                        "must obey the triangle inequality of a physical body (each principal inertia at most the sum of the other two), but {pair} = {} < {name} = {c}",
                         a + b
                     ),
                 ));
@@ -259,7 +275,7 @@ impl Params {
             if r <= 1.0 {
                 return Err(Error::invalid(
                     "thrust_to_weight",
-                    r,
+                    num(r),
                     "must be greater than 1 (or `none`), else the vehicle cannot hover",
                 ));
             }
@@ -317,21 +333,64 @@ impl Params {
     }
 }
 
-/// One-line rendering of a TOML parse error, with line and column.
+/// One-line rendering of a TOML parse error, with line and column, and the dotted key
+/// (`params.mass`) the error is about when the line shows one.
 pub fn toml_error(origin: &str, text: &str, e: &toml::de::Error) -> Error {
     let msg = e.message().trim().replace('\n', " ");
-    let place = match e.span() {
+    let (key, place) = match e.span() {
         Some(span) => {
             let before = text.get(..span.start).unwrap_or(text);
             let line = before.matches('\n').count() + 1;
             let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!(" (line {line}, column {col})")
+            (
+                key_at(text, span.start),
+                format!(" (line {line}, column {col})"),
+            )
         }
-        None => String::new(),
+        None => (None, String::new()),
+    };
+    let message = match key {
+        // A top-level key the parser's message already names needs no prefix.
+        Some(k) if k.contains('.') || !msg.contains(&format!("`{k}`")) => {
+            format!("`{k}`: {msg}{place}")
+        }
+        _ => format!("{msg}{place}"),
     };
     Error::Config {
         path: origin.to_string(),
-        message: format!("{msg}{place}"),
+        message,
+    }
+}
+
+/// The dotted key of the `key = value` line holding byte `offset`, prefixed by the
+/// table header above it (`[params.gains.roll]`, `[[rotors]]`); `None` when that line
+/// is not a plain `key = value` line.
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let start = text.get(..offset)?.rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next().unwrap_or("");
+    let (lhs, _) = line.split_once('=')?;
+    let key = lhs.trim().replace(['"', '\'', ' '], "");
+    let plain = |k: &str| {
+        !k.is_empty()
+            && k.chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+    };
+    if !plain(&key) {
+        return None;
+    }
+    let header = text[..start].lines().rev().find_map(|l| {
+        let l = l.trim();
+        l.starts_with('[').then(|| {
+            l.trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .replace(['"', '\'', ' '], "")
+        })
+    });
+    match header {
+        Some(h) if plain(&h) => Some(format!("{h}.{key}")),
+        _ => Some(key),
     }
 }
 

@@ -23,8 +23,8 @@
 use crate::closed_loop::{ClosedLoop, Outputs};
 use crate::controller::{CollectiveTrim, Controller, ControllerOptions, Timing};
 use crate::dynamics::{Model, ModelOptions, Plant, State};
-use crate::error::{Error, Result, ensure_positive};
-use crate::frame::Frame;
+use crate::error::{Error, Result, ensure_positive, num};
+use crate::frame::{Frame, Geometry, Rotor};
 use crate::integrate::{Integrator, Stepper};
 use crate::mixer::Mixer;
 use crate::params::Params;
@@ -38,6 +38,13 @@ pub const MAX_STEPS: u64 = 20_000_000;
 /// A run stops as diverged when any body rate exceeds this, rad/s (about 10⁴ rpm of
 /// the airframe: far beyond anything a multirotor survives).
 pub const MAX_BODY_RATE: f64 = 1.0e3;
+
+/// A run stops as diverged when the integral of any attitude error exceeds this, rad·s
+/// (an error of π rad held for over five minutes: the PID integrator is wound up).
+pub const MAX_INTEGRAL: f64 = 1.0e3;
+
+/// The rotor counts a user-defined layout may have (the simulator's sizes).
+pub const LAYOUT_SIZES: [usize; 3] = [4, 6, 8];
 
 /// Default forward speed of the forward scenarios, m/s (not in the paper).
 pub const DEFAULT_SPEED: f64 = 5.0;
@@ -137,6 +144,9 @@ pub struct SimConfig {
     pub dt: f64,
     /// Integration method.
     pub integrator: Integrator,
+    /// A user-defined rotor layout (4, 6 or 8 rotors, positions in m) replacing the
+    /// preset's; `None` flies the preset `frame` with arm length `params.arm_length`.
+    pub rotors: Option<Vec<Rotor>>,
 }
 
 impl SimConfig {
@@ -153,6 +163,40 @@ impl SimConfig {
             duration: 10.0,
             dt: 1e-3,
             integrator: Integrator::Rk4,
+            rotors: None,
+        }
+    }
+
+    /// The frame's name: the preset's, or `custom` for a user-defined layout.
+    pub fn frame_name(&self) -> &str {
+        match self.rotors {
+            Some(_) => "custom",
+            None => self.frame.name(),
+        }
+    }
+
+    /// Number of rotors of the frame flown.
+    pub fn rotor_count(&self) -> usize {
+        match &self.rotors {
+            Some(r) => r.len(),
+            None => self.frame.rotor_count(),
+        }
+    }
+
+    /// The geometry flown: the user-defined layout, or the preset's at the arm length.
+    pub fn geometry<const R: usize>(&self) -> Result<Geometry<R>> {
+        match &self.rotors {
+            None => self.frame.geometry::<R>(self.params.arm_length),
+            Some(list) => {
+                let rotors: [Rotor; R] = list.as_slice().try_into().map_err(|_| {
+                    Error::invalid(
+                        "rotors",
+                        format!("[{} entries]", list.len()),
+                        format!("must hold {R} rotors here"),
+                    )
+                })?;
+                Geometry::new("custom", rotors)
+            }
         }
     }
 
@@ -164,22 +208,32 @@ impl SimConfig {
         if self.dt > self.duration {
             return Err(Error::invalid(
                 "dt",
-                self.dt,
-                format!("must not exceed the duration ({} s)", self.duration),
+                num(self.dt),
+                format!("must not exceed the duration ({} s)", num(self.duration)),
             ));
         }
         let n = (self.duration / self.dt - 1e-9).ceil().max(1.0);
         if n > MAX_STEPS as f64 {
             return Err(Error::invalid(
                 "duration",
-                self.duration,
+                num(self.duration),
                 format!(
-                    "needs {n:.0} steps of dt = {} s, more than the budget of {MAX_STEPS} steps",
-                    self.dt
+                    "needs {} steps of dt = {} s, more than the budget of {MAX_STEPS} steps (shorten the run or raise dt)",
+                    num(n),
+                    num(self.dt)
                 ),
             ));
         }
         crate::error::ensure_non_negative("speed", self.speed)?;
+        if let Some(list) = &self.rotors
+            && !LAYOUT_SIZES.contains(&list.len())
+        {
+            return Err(Error::invalid(
+                "rotors",
+                format!("[{} entries]", list.len()),
+                "a user-defined frame needs 4, 6 or 8 [[rotors]] entries",
+            ));
+        }
         self.controller.validate()?;
         let stride = match self.controller.timing {
             Timing::Continuous => None,
@@ -199,6 +253,23 @@ impl SimConfig {
             }
         };
         Ok((n as u64, stride))
+    }
+}
+
+impl SimConfig {
+    /// Checks everything a run needs before it starts: [`SimConfig::steps`], the
+    /// geometry, the mixer (rank, hover inside the limits), the controller and the trim.
+    pub fn check(&self) -> Result<()> {
+        self.steps()?;
+        match self.rotor_count() {
+            4 => build::<4>(self).map(|_| ()),
+            6 => build::<6>(self).map(|_| ()),
+            8 => build::<8>(self).map(|_| ()),
+            n => Err(Error::Geometry {
+                frame: self.frame_name().into(),
+                reason: format!("{n} rotors are not supported by the simulator"),
+            }),
+        }
     }
 }
 
@@ -289,7 +360,7 @@ pub fn hover_trim<const R: usize>(mixer: &Mixer<R>, params: &Params) -> Trim<R> 
 
 /// The closed loop and initial state of `cfg`.
 pub fn build<const R: usize>(cfg: &SimConfig) -> Result<(ClosedLoop<R>, State<R>)> {
-    let geometry = cfg.frame.geometry::<R>(cfg.params.arm_length)?;
+    let geometry = cfg.geometry::<R>()?;
     let mixer = Mixer::new(&geometry, &cfg.params)?;
     let plant = Plant::new(cfg.params, &geometry, cfg.model);
     let controller = Controller::new(&cfg.params, cfg.controller)?;
@@ -581,7 +652,9 @@ impl Maxima {
     }
 }
 
-/// Checks a state after a step: finite, and body rates inside [`MAX_BODY_RATE`].
+/// Checks a state after a step: finite, body rates inside [`MAX_BODY_RATE`] and the
+/// attitude-error integrals inside [`MAX_INTEGRAL`]; the error names the time, the
+/// component and its value.
 pub fn check_state<const R: usize>(t: f64, x: &State<R>) -> Result<()> {
     if let Some((component, value)) = x.first_non_finite() {
         return Err(Error::Diverged {
@@ -599,6 +672,18 @@ pub fn check_state<const R: usize>(t: f64, x: &State<R>) -> Result<()> {
                     crate::dynamics::component_name("body_rates", i)
                 ),
                 value: *w,
+            });
+        }
+    }
+    for (i, v) in x.integral.iter().enumerate() {
+        if v.abs() > MAX_INTEGRAL {
+            return Err(Error::Diverged {
+                time: t,
+                component: format!(
+                    "{} (PID integral wound up beyond {MAX_INTEGRAL} rad·s)",
+                    crate::dynamics::component_name("integral", i)
+                ),
+                value: *v,
             });
         }
     }
@@ -641,7 +726,7 @@ pub fn simulate<const R: usize>(
     }
     let deg = maxima.euler.map(f64::to_degrees);
     Ok(Summary {
-        frame: cfg.frame.name().into(),
+        frame: cfg.frame_name().into(),
         model: cfg.model.model.name().into(),
         options: options_summary(cfg),
         duration_s: cfg.duration,
@@ -699,12 +784,12 @@ pub fn simulate_any(cfg: &SimConfig, csv: Option<(&mut dyn Write, &str)>) -> Res
             }
         }
     }
-    match cfg.frame.rotor_count() {
+    match cfg.rotor_count() {
         4 => go::<4>(cfg, csv),
         6 => go::<6>(cfg, csv),
         8 => go::<8>(cfg, csv),
         n => Err(Error::Geometry {
-            frame: cfg.frame.name().into(),
+            frame: cfg.frame_name().into(),
             reason: format!("{n} rotors are not supported by the simulator"),
         }),
     }
