@@ -211,3 +211,151 @@ impl<const R: usize> System for ClosedLoop<R> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{ControllerOptions, DerivativeMode};
+    use crate::dynamics::ModelOptions;
+    use crate::frame::Frame;
+    use crate::params::Params;
+
+    /// The plus quad under control, tracking (0.3, −0.2, 0.1) rad, with `tau_m` and
+    /// `timing`.
+    fn loop_of(tau_m: f64, timing: Timing) -> ClosedLoop<4> {
+        let p = Params::paper_plus().with(|s| s.tau_m = tau_m).unwrap();
+        let g = Frame::Plus.geometry::<4>(p.arm_length).unwrap();
+        let mixer = Mixer::new(&g, &p).unwrap();
+        let opts = ControllerOptions {
+            derivative: DerivativeMode::Error,
+            timing,
+            ..Default::default()
+        };
+        let controller = Controller::new(&p, opts).unwrap();
+        let plant = Plant::new(p, &g, ModelOptions::REFERENCE);
+        ClosedLoop::new(
+            plant,
+            mixer,
+            controller,
+            Vector3::new(0.3, -0.2, 0.1),
+            CollectiveTrim::hover(&p, 0.0),
+        )
+    }
+
+    /// A state off the trim on every component the loop reads.
+    fn state(cl: &ClosedLoop<4>) -> State<4> {
+        let hover = cl.mixer().hover().map(f64::sqrt);
+        let mut x = State::at_rest(Vector3::new(0.05, 0.02, -0.01), hover * 0.98);
+        x.body_rates = Vector3::new(0.1, -0.2, 0.05);
+        x.integral = Vector3::new(0.01, 0.02, -0.03);
+        x.filter = Vector3::new(0.02, -0.01, 0.0);
+        x
+    }
+
+    #[test]
+    fn accessors() {
+        let mut cl = loop_of(0.0, Timing::Continuous);
+        assert_eq!(cl.setpoint(), Vector3::new(0.3, -0.2, 0.1));
+        cl.set_setpoint(Vector3::new(0.0, 0.5, 0.0));
+        assert_eq!(cl.setpoint(), Vector3::new(0.0, 0.5, 0.0));
+        assert_eq!(cl.sample_period(), None);
+        assert_eq!(cl.trim().u1, cl.plant().params().weight());
+        assert_eq!(cl.controller().options().derivative, DerivativeMode::Error);
+        let sampled = loop_of(0.0, Timing::Sampled { rate_hz: 250.0 });
+        assert_eq!(sampled.sample_period(), Some(1.0 / 250.0));
+    }
+
+    #[test]
+    fn continuous_derivative_and_outputs_follow_the_signal_flow() {
+        let cl = loop_of(0.0, Timing::Continuous);
+        let x = state(&cl);
+        let euler = cl.plant().euler(&x);
+        let law = cl.controller().attitude(
+            &cl.setpoint(),
+            &euler,
+            &x.body_rates,
+            &x.integral,
+            &x.filter,
+        );
+        let out = cl.outputs(&x);
+        let m = law.moments;
+        assert_eq!(out.command, Vector4::new(cl.trim().u1, m.x, m.y, m.z));
+        assert_eq!(out.euler, euler);
+        let mix = cl.mixer().mix(&out.command, true);
+        assert_eq!(out.mix, mix);
+        // Instantaneous motors: the commanded speeds act, whatever the state holds.
+        assert_eq!(out.speeds, mix.speeds());
+        assert_eq!(out.omega_r, cl.plant().omega_r(&out.speeds));
+        assert_eq!(out.power, cl.plant().power(&out.speeds));
+        assert_eq!(out.wrench, cl.plant().wrench(&out.speeds));
+        let d = cl.derivative(0.0, &x);
+        let rigid = cl.plant().rigid_body(&x, &out.speeds, &SVector::zeros());
+        assert_eq!(d.body_rates, rigid.body_rates);
+        assert_eq!(d.velocity, rigid.velocity);
+        assert_eq!(d.quaternion, rigid.quaternion);
+        assert_eq!(d.rotor_speeds, SVector::<f64, 4>::zeros());
+        assert_eq!(d.integral, law.d_integral);
+        assert_eq!(d.filter, law.d_filter);
+        assert!(d.filter.amax() > 0.0 && d.integral.amax() > 0.0);
+    }
+
+    #[test]
+    fn motor_lag_drives_the_rotor_states() {
+        let tau = 0.05;
+        let cl = loop_of(tau, Timing::Continuous);
+        let x = state(&cl);
+        let out = cl.outputs(&x);
+        // With a lag the actual speeds are the state's, not the command.
+        assert_eq!(out.speeds, x.rotor_speeds);
+        let cmd = out.mix.speeds();
+        let d = cl.derivative(0.0, &x);
+        let want = (cmd - x.rotor_speeds) / tau;
+        assert!((d.rotor_speeds - want).amax() < 1e-9 * want.amax());
+        assert!(want.amax() > 1.0);
+        // Projection keeps the lagged speeds; without lag it writes the command.
+        let mut y = x;
+        cl.project(0.0, &mut y);
+        assert_eq!(y.rotor_speeds, x.rotor_speeds);
+        let instant = loop_of(0.0, Timing::Continuous);
+        let mut z = x;
+        instant.project(0.0, &mut z);
+        assert_eq!(z.rotor_speeds, instant.outputs(&x).mix.speeds());
+        assert!((z.quaternion.norm() - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn sampled_controller_holds_its_command() {
+        let mut cl = loop_of(0.0, Timing::Sampled { rate_hz: 200.0 });
+        let x0 = state(&cl);
+        let mut x = x0;
+        cl.sample(&mut x);
+        let euler = cl.plant().euler(&x0);
+        let (mut i, mut f) = (x0.integral, x0.filter);
+        let held = cl.controller().sample(
+            &cl.setpoint(),
+            &euler,
+            &x0.body_rates,
+            &mut i,
+            &mut f,
+            1.0 / 200.0,
+        );
+        assert_eq!((x.integral, x.filter), (i, f));
+        let out = cl.outputs(&x);
+        assert_eq!(
+            out.command,
+            Vector4::new(cl.trim().u1, held.x, held.y, held.z)
+        );
+        // Between samples the controller states do not move and the command is held
+        // whatever the attitude does.
+        let d = cl.derivative(0.0, &x);
+        assert_eq!((d.integral, d.filter), (Vector3::zeros(), Vector3::zeros()));
+        let mut tilted = x;
+        tilted.quaternion = crate::dynamics::quaternion_from_euler(&Vector3::new(0.4, 0.0, 0.0));
+        assert_eq!(cl.outputs(&tilted).command, out.command);
+        // A continuous loop's sample() changes nothing.
+        let mut cont = loop_of(0.0, Timing::Continuous);
+        let mut y = x0;
+        cont.sample(&mut y);
+        assert_eq!(y, x0);
+    }
+}

@@ -299,4 +299,173 @@ mod tests {
         let want = g.kp * 0.5 + g.kd * DEFAULT_FILTER_N * 0.5;
         assert!((out.moments.x - want).abs() < 1e-12);
     }
+
+    /// Distinct values on every axis, so that a swapped sign or operator shows.
+    fn inputs() -> [Vector3<f64>; 5] {
+        [
+            Vector3::new(0.5, -0.2, 0.9),   // set-point
+            Vector3::new(0.1, 0.3, -0.4),   // Euler angles
+            Vector3::new(1.5, -2.5, 0.75),  // body rates
+            Vector3::new(0.02, -0.03, 0.5), // integrals
+            Vector3::new(0.2, -0.1, 0.05),  // filter states
+        ]
+    }
+
+    #[test]
+    fn attitude_law_on_measurement_term_by_term() {
+        let p = Params::paper_plus();
+        let c = Controller::new(&p, ControllerOptions::default()).unwrap();
+        let [sp, eu, w, i, f] = inputs();
+        let out = c.attitude(&sp, &eu, &w, &i, &f);
+        for k in 0..3 {
+            let g = p.gains.axis(k);
+            let e = sp[k] - eu[k];
+            let want = g.kp * e + g.ki * i[k] - g.kd * w[k];
+            // One rounding per operation: a few ulps of the largest term.
+            assert!((out.moments[k] - want).abs() < 1e-15, "axis {k}");
+            assert_eq!(out.d_integral[k], e);
+            assert_eq!(out.d_filter[k], 0.0);
+        }
+    }
+
+    #[test]
+    fn attitude_law_on_error_term_by_term() {
+        let p = Params::paper_cross();
+        let opts = ControllerOptions {
+            derivative: DerivativeMode::Error,
+            filter_n: 40.0,
+            ..Default::default()
+        };
+        let c = Controller::new(&p, opts).unwrap();
+        let [sp, eu, w, i, f] = inputs();
+        let out = c.attitude(&sp, &eu, &w, &i, &f);
+        for k in 0..3 {
+            let g = p.gains.axis(k);
+            let e = sp[k] - eu[k];
+            let df = 40.0 * (e - f[k]);
+            assert!((out.d_filter[k] - df).abs() < 1e-13, "axis {k}");
+            let want = g.kp * e + g.ki * i[k] + g.kd * df;
+            assert!((out.moments[k] - want).abs() < 1e-13, "axis {k}");
+            assert_eq!(out.d_integral[k], e);
+        }
+    }
+
+    #[test]
+    fn sampled_step_advances_integral_and_filter() {
+        let p = Params::paper_plus();
+        let ts = 0.004;
+        for mode in DerivativeMode::ALL {
+            let opts = ControllerOptions {
+                derivative: mode,
+                filter_n: 50.0,
+                ..Default::default()
+            };
+            let c = Controller::new(&p, opts).unwrap();
+            let [sp, eu, w, i0, f0] = inputs();
+            let (mut i, mut f) = (i0, f0);
+            let held = c.sample(&sp, &eu, &w, &mut i, &mut f, ts);
+            // The output is the continuous law at the sample instant, before the update.
+            assert_eq!(held, c.attitude(&sp, &eu, &w, &i0, &f0).moments);
+            let e = sp - eu;
+            assert!((i - (i0 + e * ts)).amax() < 1e-16);
+            match mode {
+                DerivativeMode::Measurement => assert_eq!(f, f0),
+                DerivativeMode::Error => {
+                    let decay = (-50.0 * ts).exp();
+                    let want = e + (f0 - e) * decay;
+                    assert!((f - want).amax() < 1e-15, "{f} vs {want}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn collective_laws() {
+        let p = Params::paper_plus();
+        let trim = CollectiveTrim {
+            u1: 9.0,
+            vertical: 8.5,
+            z_ref: 2.0,
+        };
+        let constant = Controller::new(&p, ControllerOptions::default()).unwrap();
+        let tilt = Vector3::new(0.3, -0.2, 1.0);
+        assert_eq!(constant.collective(&p, &trim, &tilt, 1.0, 0.5), 9.0);
+        let hold = Controller::new(
+            &p,
+            ControllerOptions {
+                collective: Collective::AltitudeHold { kp: 4.0, kd: 3.0 },
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let (z, vz) = (1.5, 0.25);
+        let got = hold.collective(&p, &trim, &tilt, z, vz);
+        let cos = 0.3f64.cos() * 0.2f64.cos();
+        let want = (8.5 + p.mass * (4.0 * (2.0 - z) - 3.0 * vz)) / cos;
+        assert!((got - want).abs() < 1e-13, "{got} vs {want}");
+        // Beyond MIN_TILT_COS the compensation stops growing.
+        let steep = Vector3::new(1.2, 0.9, 0.0);
+        let got = hold.collective(&p, &trim, &steep, z, vz);
+        let want = (8.5 + p.mass * (4.0 * (2.0 - z) - 3.0 * vz)) / MIN_TILT_COS;
+        assert!((got - want).abs() < 1e-13, "{got} vs {want}");
+    }
+
+    #[test]
+    fn hover_trim_is_the_weight() {
+        let p = Params::paper_cross();
+        let t = CollectiveTrim::hover(&p, 3.0);
+        assert_eq!((t.u1, t.vertical, t.z_ref), (p.weight(), p.weight(), 3.0));
+    }
+
+    #[test]
+    fn options_are_validated() {
+        let p = Params::paper_plus();
+        let bad = [
+            ControllerOptions {
+                filter_n: 0.0,
+                ..Default::default()
+            },
+            ControllerOptions {
+                timing: Timing::Sampled { rate_hz: -1.0 },
+                ..Default::default()
+            },
+            ControllerOptions {
+                collective: Collective::AltitudeHold { kp: 0.0, kd: 3.0 },
+                ..Default::default()
+            },
+            ControllerOptions {
+                collective: Collective::AltitudeHold { kp: 4.0, kd: -3.0 },
+                ..Default::default()
+            },
+        ];
+        for o in bad {
+            assert!(o.validate().is_err(), "{o:?}");
+            assert!(Controller::new(&p, o).is_err(), "{o:?}");
+        }
+        let good = ControllerOptions {
+            timing: Timing::Sampled { rate_hz: 250.0 },
+            collective: Collective::ALTITUDE_HOLD,
+            ..Default::default()
+        };
+        let c = Controller::new(&p, good).unwrap();
+        assert_eq!(*c.options(), good);
+    }
+
+    #[test]
+    fn names_and_timing_round_trip() {
+        for m in DerivativeMode::ALL {
+            assert_eq!(m.name().parse::<DerivativeMode>().unwrap(), m);
+        }
+        assert_eq!(DerivativeMode::Error.name(), "error");
+        assert_eq!(DerivativeMode::Measurement.to_string(), "measurement");
+        assert_eq!("continuous".parse::<Timing>().unwrap(), Timing::Continuous);
+        assert_eq!(
+            " 250 ".parse::<Timing>().unwrap(),
+            Timing::Sampled { rate_hz: 250.0 }
+        );
+        assert_eq!(Timing::Sampled { rate_hz: 250.0 }.to_string(), "250");
+        assert_eq!(Timing::Continuous.to_string(), "continuous");
+        assert!("fast".parse::<Timing>().is_err());
+        assert!("0".parse::<Timing>().is_err());
+    }
 }

@@ -344,4 +344,98 @@ mod tests {
         );
         assert!(same.unwrap_err().to_string().contains("coincide"));
     }
+
+    #[test]
+    fn spin_signs() {
+        assert_eq!(Spin::Clockwise.sign(), -1.0);
+        assert_eq!(Spin::CounterClockwise.sign(), 1.0);
+        let g = Frame::HexaPlus.geometry::<6>(0.3).unwrap();
+        let want = SVector::<f64, 6>::from_fn(|i, _| if i % 2 == 0 { -1.0 } else { 1.0 });
+        assert_eq!(g.spin_signs(), want);
+    }
+
+    #[test]
+    fn regular_layouts_follow_the_numbering() {
+        let l = 0.25;
+        // Quarter-turns are exact zeros, not round-off.
+        let plus = Frame::Plus.geometry::<4>(l).unwrap();
+        let xy: Vec<(f64, f64)> = plus.rotors().iter().map(|r| (r.x, r.y)).collect();
+        assert_eq!(xy, vec![(l, 0.0), (0.0, -l), (-l, 0.0), (0.0, l)]);
+        assert_eq!(plus.name(), "plus");
+        // Every preset: rotor k at angle −k·2π/n (− half a spacing for X forms).
+        for frame in Frame::ALL {
+            let n = frame.rotor_count();
+            let check = |rotors: &[Rotor]| {
+                assert_eq!(rotors.len(), n);
+                let step = std::f64::consts::TAU / n as f64;
+                let offset = if frame.is_x_form() { step / 2.0 } else { 0.0 };
+                for (k, r) in rotors.iter().enumerate() {
+                    let a = -(k as f64) * step - offset;
+                    assert!((r.x - l * a.cos()).abs() < 1e-15, "{frame} rotor {k}");
+                    assert!((r.y - l * a.sin()).abs() < 1e-15, "{frame} rotor {k}");
+                    let spin = if k % 2 == 0 {
+                        Spin::Clockwise
+                    } else {
+                        Spin::CounterClockwise
+                    };
+                    assert_eq!(r.spin, spin, "{frame} rotor {k}");
+                }
+            };
+            match n {
+                4 => check(frame.geometry::<4>(l).unwrap().rotors()),
+                6 => check(frame.geometry::<6>(l).unwrap().rotors()),
+                _ => check(frame.geometry::<8>(l).unwrap().rotors()),
+            }
+        }
+    }
+
+    #[test]
+    fn preset_properties() {
+        let counts = [4, 4, 6, 6, 8, 8];
+        let x_forms = [false, true, false, true, false, true];
+        for (i, f) in Frame::ALL.into_iter().enumerate() {
+            assert_eq!(f.rotor_count(), counts[i], "{f}");
+            assert_eq!(f.is_x_form(), x_forms[i], "{f}");
+            assert_eq!(f.name().parse::<Frame>().unwrap(), f);
+            let want = if x_forms[i] {
+                ParamsSpec::PAPER_CROSS
+            } else {
+                ParamsSpec::PAPER_PLUS
+            };
+            assert_eq!(f.paper_spec(), want, "{f}");
+            assert_eq!(f.paper_params().spec(), want, "{f}");
+        }
+        assert_eq!(
+            Frame::names(),
+            "plus, cross, hexa-plus, hexa-x, octa-plus, octa-x"
+        );
+        assert_eq!(Frame::HexaX.to_string(), "hexa-x");
+        assert!(Frame::Plus.geometry::<4>(0.0).is_err());
+        assert!(Frame::OctaX.geometry::<8>(0.3).is_ok());
+    }
+
+    #[test]
+    fn effectiveness_of_an_irregular_layout() {
+        let r = |x, y, spin| Rotor { x, y, spin };
+        let g = Geometry::new(
+            "irregular",
+            [
+                r(0.4, 0.1, Spin::Clockwise),
+                r(-0.2, -0.3, Spin::CounterClockwise),
+                r(-0.1, 0.25, Spin::Clockwise),
+                r(0.05, 0.35, Spin::CounterClockwise),
+            ],
+        )
+        .unwrap();
+        let (kf, kh) = (2.0, 0.5);
+        let b = g.effectiveness(kf, kh);
+        for (i, rot) in g.rotors().iter().enumerate() {
+            let col = [kf, rot.y * kf, -rot.x * kf, -rot.spin.sign() * kh];
+            for (row, want) in col.iter().enumerate() {
+                assert_eq!(b[(row, i)], *want, "row {row} rotor {i}");
+            }
+        }
+        let w = SVector::<f64, 4>::new(1.0, 10.0, 100.0, 1000.0);
+        assert_eq!(g.omega_r(&w), -1.0 + 10.0 - 100.0 + 1000.0);
+    }
 }

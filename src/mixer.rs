@@ -285,4 +285,107 @@ mod tests {
         let free = mx.mix(&Vector4::new(p.weight(), 10.0, 0.0, 0.0), false);
         assert!(!free.saturated && free.applied == free.requested);
     }
+
+    #[test]
+    fn signed_sqrt_keeps_the_sign() {
+        assert_eq!(signed_sqrt(9.0), 3.0);
+        assert_eq!(signed_sqrt(-4.0), -2.0);
+        assert_eq!(signed_sqrt(0.0), 0.0);
+    }
+
+    #[test]
+    fn limits_from_the_thrust_to_weight_ratio() {
+        let p = Params::paper_plus()
+            .with(|s| {
+                s.omega_min = 100.0;
+                s.thrust_to_weight = UpperLimit::ThrustToWeight(2.5);
+            })
+            .unwrap();
+        let mx = Mixer::new(&Frame::Plus.geometry::<4>(p.arm_length).unwrap(), &p).unwrap();
+        let l = mx.limits();
+        assert_eq!(l.w_min, 100.0 * 100.0);
+        assert!((l.w_max - 2.5 * p.weight() / (4.0 * p.kf)).abs() < 1e-9 * l.w_max);
+        let free = Params::paper_plus()
+            .with(|s| s.thrust_to_weight = UpperLimit::None)
+            .unwrap();
+        let mx = Mixer::new(&Frame::Plus.geometry::<4>(free.arm_length).unwrap(), &free).unwrap();
+        assert_eq!(mx.limits().w_max, f64::INFINITY);
+    }
+
+    #[test]
+    fn mix_inside_the_limits_is_exact_and_unsaturated() {
+        let p = Params::paper_plus();
+        let mx = Mixer::new(&Frame::Plus.geometry::<4>(p.arm_length).unwrap(), &p).unwrap();
+        let u = Vector4::new(p.weight(), 0.01, -0.02, 0.003);
+        let m = mx.mix(&u, true);
+        assert_eq!(m.requested, mx.matrix() * u);
+        assert_eq!(m.applied, m.requested);
+        assert!(!m.saturated);
+        assert_eq!(m.clipped, 0.0);
+        assert_eq!(m.speeds(), m.applied.map(f64::sqrt));
+        // The wrench of the applied command is the command (B B⁺ = I).
+        assert!((mx.wrench(&m.applied) - u).amax() < 1e-12 * p.weight());
+        // At hover the wrench is the weight alone.
+        let h = mx.wrench(&mx.hover());
+        assert!((h - Vector4::new(p.weight(), 0.0, 0.0, 0.0)).amax() < 1e-12 * p.weight());
+    }
+
+    #[test]
+    fn clipping_amount_is_the_largest_excess() {
+        let p = Params::paper_plus();
+        let mx = Mixer::new(&Frame::Plus.geometry::<4>(p.arm_length).unwrap(), &p).unwrap();
+        let m = mx.mix(&Vector4::new(p.weight(), 2.0, 0.0, 0.0), true);
+        let want = m
+            .requested
+            .iter()
+            .map(|w| (w - w.clamp(mx.limits().w_min, mx.limits().w_max)).abs())
+            .fold(0.0, f64::max);
+        assert!(m.saturated);
+        assert_eq!(m.clipped, want);
+        assert!(
+            m.applied
+                .iter()
+                .all(|w| *w >= 0.0 && *w <= mx.limits().w_max)
+        );
+        // Without limits, negative Ω² are reversed rotors.
+        let free = mx.mix(&Vector4::new(0.0, 2.0, 0.0, 0.0), false);
+        assert!(free.applied.iter().any(|w| *w < 0.0));
+        assert_eq!(free.speeds(), free.applied.map(signed_sqrt));
+    }
+
+    #[test]
+    fn condition_number_of_row_scaled_b() {
+        let p = Params::paper_plus();
+        // The regular quads have orthogonal rows of B: condition 1.
+        for frame in Frame::QUADS {
+            let mx = Mixer::new(&frame.geometry::<4>(p.arm_length).unwrap(), &p).unwrap();
+            assert!((mx.condition_number() - 1.0).abs() < 1e-12, "{frame}");
+        }
+        // An irregular layout: compare with the singular values of the scaled B.
+        let r = |x, y, spin| Rotor { x, y, spin };
+        let g = Geometry::new(
+            "irregular",
+            [
+                r(0.4, 0.1, Spin::Clockwise),
+                r(-0.2, -0.3, Spin::CounterClockwise),
+                r(-0.3, 0.1, Spin::Clockwise),
+                r(0.1, 0.35, Spin::CounterClockwise),
+            ],
+        )
+        .unwrap();
+        let mx = Mixer::new(&g, &p).unwrap();
+        let b = g.effectiveness(p.kf, p.kh);
+        let mut scaled = b;
+        for k in 0..4 {
+            let n = b.row(k).norm();
+            scaled.row_mut(k).scale_mut(1.0 / n);
+        }
+        let sv = scaled.singular_values();
+        let want = sv.max() / sv.min();
+        assert!(want > 1.5, "{want}");
+        assert!((mx.condition_number() - want).abs() < 1e-9 * want);
+        assert!((mx.effectiveness() - b).amax() == 0.0);
+        let err = (b * mx.matrix() - Matrix4::identity()).amax();
+        assert!(err < 1e-12 * want, "{err}");
+    }
 }
