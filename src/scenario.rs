@@ -15,6 +15,15 @@
 //! body rates and zero moment, by fixed-point iteration on the thrust vector; its
 //! force residual is reported.
 //!
+//! A run stops with [`Error::Diverged`] (naming the time, the state component and its
+//! value) as soon as a state after a step is not finite or leaves the envelope: any
+//! body rate beyond [`MAX_BODY_RATE`] or any attitude-error integral beyond
+//! [`MAX_INTEGRAL`] ([`check_state`]). The diverged state is not recorded, so a CSV
+//! trajectory written up to then holds whole, finite rows only.
+//!
+//! A frame is a preset ([`SimConfig::frame`]) or a user-defined layout of 4, 6 or 8
+//! rotors ([`SimConfig::rotors`], the `[[rotors]]` tables of [`crate::config`]).
+//!
 //! A run samples the state at t = 0 and after every step, and reports the summary of
 //! spec §6 ([`Summary`]): the maxima of |φ|, |θ|, |ψ| (degrees) and |Ω_r| (rad/s) over
 //! the samples, the energy state at the end, the mean power E / t, and the fraction of
