@@ -196,6 +196,15 @@ pub fn dopri5<S: System>(
         }
         let last = t + h >= t1;
         let hh = if last { t1 - t } else { h };
+        // A step that does not move the time (zero, subnormal, or below the spacing of
+        // floats at t) would repeat forever: stop with an error instead.
+        if hh.is_nan() || hh <= 0.0 || t + hh == t {
+            return Err(Error::Integration {
+                integrator: "dopri5",
+                time: t,
+                reason: format!("step size {hh:e} s does not advance the time"),
+            });
+        }
         let k2 = sys.derivative(t + C2 * hh, &x.axpy(hh * A21, &k1));
         let k3 = sys.derivative(t + C3 * hh, &x.axpy(hh * A31, &k1).axpy(hh * A32, &k2));
         let k4 = sys.derivative(

@@ -1,3 +1,4 @@
 mod bad_input;
 mod determinism;
 mod divergence;
+mod fuzz_regressions;
