@@ -61,7 +61,7 @@ pub enum Error {
         message: String,
     },
     /// The state left the finite numbers or a stated envelope during a run.
-    #[error("run diverged at t = {time:.6} s: {component} = {value}")]
+    #[error("run diverged at t = {time:.6} s: {component} = {}", sig(.value))]
     Diverged {
         /// Simulation time of the first bad state, in seconds.
         time: f64,
@@ -117,12 +117,41 @@ impl Error {
     }
 }
 
+/// `value` to seven significant digits (a diverged state's value: the digits beyond
+/// do not help a reader and would make messages depend on the last bit).
+pub fn sig(value: &f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{value:.6e}")
+    } else if a.is_finite() {
+        let digits = if a == 0.0 {
+            0
+        } else {
+            (6 - a.log10().floor() as i32).max(0) as usize
+        };
+        format!("{value:.digits$}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// A number as a message shows it: plain decimal between 10⁻⁴ and 10⁷, scientific
+/// (shortest round-trip digits) outside, so that 1e308 is not printed as 309 digits.
+pub fn num(value: f64) -> String {
+    let a = value.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
 /// Checks that `value` is finite.
 pub fn ensure_finite(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::invalid(field, value, "must be a finite number"))
+        Err(Error::invalid(field, num(value), "must be a finite number"))
     }
 }
 
@@ -132,7 +161,7 @@ pub fn ensure_positive(field: &str, value: f64) -> Result<f64> {
     if value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::invalid(field, value, "must be greater than 0"))
+        Err(Error::invalid(field, num(value), "must be greater than 0"))
     }
 }
 
@@ -142,7 +171,7 @@ pub fn ensure_non_negative(field: &str, value: f64) -> Result<f64> {
     if value >= 0.0 {
         Ok(value)
     } else {
-        Err(Error::invalid(field, value, "must be 0 or greater"))
+        Err(Error::invalid(field, num(value), "must be 0 or greater"))
     }
 }
 

@@ -155,7 +155,7 @@ struct SimulateArgs {
     #[arg(long)]
     collective: Option<String>,
     /// Controller timing: `continuous` or a sample rate in Hz (zero-order hold) [default: continuous].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     timing: Option<String>,
     /// The yaw row of Eq 9 as printed (−Jr Ω_r in ṙ): on or off [default: off].
     #[arg(long, value_parser = parse_switch, value_name = "on|off")]
@@ -176,7 +176,7 @@ struct SimulateArgs {
     #[arg(long)]
     drag: Option<String>,
     /// Upper motor limit as thrust-to-weight ratio, or `none` [default: 2].
-    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none")]
+    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none", allow_negative_numbers = true)]
     thrust_to_weight: Option<UpperLimit>,
     /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
     #[arg(long, allow_negative_numbers = true, value_name = "KG_M2")]

@@ -1,7 +1,11 @@
 //! Integration tests: the model through its public API, and the `quadspec` binary.
 
 mod audit;
+mod bad_input;
 mod cli;
+mod determinism;
+mod divergence;
+mod fuzz_regressions;
+mod kernel;
 mod model;
 mod replay;
-mod kernel;
