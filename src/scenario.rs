@@ -499,41 +499,40 @@ impl<W: Write> CsvWriter<W> {
 }
 
 impl<const R: usize, W: Write> Observer<R> for CsvWriter<W> {
+    /// One row: every number in its shortest round-trip form (zmij, the formatter
+    /// serde_json uses; `1e-7` rather than `0.0000001`), written straight into the
+    /// buffered output without an intermediate string.
     fn observe(&mut self, t: f64, x: &State<R>, out: &Outputs<R>) -> Result<()> {
-        let mut line = String::with_capacity(512);
         if !self.header_done {
-            line.push_str(&Self::header(R));
-            line.push('\n');
+            let header = Self::header(R);
+            self.out
+                .write_all(header.as_bytes())
+                .and_then(|()| self.out.write_all(b"\n"))
+                .map_err(|e| self.io(e))?;
             self.header_done = true;
         }
-        use std::fmt::Write as _;
         let e = out.euler.map(f64::to_degrees);
-        let _ = write!(line, "{t}");
-        for v in x
-            .position
-            .iter()
-            .chain(x.velocity.iter())
-            .chain(x.quaternion.iter())
-            .chain(e.iter())
-            .chain(x.body_rates.iter())
-            .chain(out.speeds.iter())
-        {
-            let _ = write!(line, ",{v}");
-        }
         let u = out.command;
-        let _ = writeln!(
-            line,
-            ",{},{},{},{},{},{},{},{}",
-            out.omega_r,
-            out.power,
-            x.energy,
-            u[0],
-            u[1],
-            u[2],
-            u[3],
-            u8::from(out.mix.saturated)
-        );
-        self.out.write_all(line.as_bytes()).map_err(|e| self.io(e))
+        let mut buf = zmij::Buffer::new();
+        let values = std::iter::once(t)
+            .chain(x.position.iter().copied())
+            .chain(x.velocity.iter().copied())
+            .chain(x.quaternion.iter().copied())
+            .chain(e.iter().copied())
+            .chain(x.body_rates.iter().copied())
+            .chain(out.speeds.iter().copied())
+            .chain([out.omega_r, out.power, x.energy, u[0], u[1], u[2], u[3]]);
+        let mut result = Ok(());
+        for (i, v) in values.enumerate() {
+            if i > 0 {
+                result = result.and_then(|()| self.out.write_all(b","));
+            }
+            result = result.and_then(|()| self.out.write_all(buf.format(v).as_bytes()));
+        }
+        let flag: &[u8] = if out.mix.saturated { b",1\n" } else { b",0\n" };
+        result
+            .and_then(|()| self.out.write_all(flag))
+            .map_err(|e| self.io(e))
     }
 }
 
