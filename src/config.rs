@@ -169,38 +169,50 @@ fn pick<T: Clone>(over: &Option<T>, base: &Option<T>) -> Option<T> {
     over.clone().or_else(|| base.clone())
 }
 
+/// Parses a TOML document into `T`; an empty document is an error; `origin` names the
+/// source in messages (a path, or `<string>`).
+pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<T> {
+    if text.trim().is_empty() {
+        return Err(Error::Config {
+            path: origin.into(),
+            message: "the file is empty".into(),
+        });
+    }
+    toml::from_str(text).map_err(|e| toml_error(origin, text, &e))
+}
+
+/// Reads a UTF-8 TOML file into `T`; a non-UTF-8 byte is reported with its line and
+/// column.
+pub fn read_toml<T: serde::de::DeserializeOwned>(path: &str) -> Result<T> {
+    let bytes = std::fs::read(path).map_err(|e| Error::Config {
+        path: path.into(),
+        message: format!("cannot read it: {e}"),
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = at - bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
+        Error::Config {
+            path: path.into(),
+            message: format!(
+                "not UTF-8 text: byte 0x{:02x} at line {line}, column {col} (save the file as UTF-8)",
+                bytes.get(at).copied().unwrap_or(0)
+            ),
+        }
+    })?;
+    parse_toml(&text, path)
+}
+
 impl Settings {
     /// Parses a TOML document; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Settings> {
-        if text.trim().is_empty() {
-            return Err(Error::Config {
-                path: origin.into(),
-                message: "the file is empty".into(),
-            });
-        }
-        toml::from_str(text).map_err(|e| toml_error(origin, text, &e))
+        parse_toml(text, origin)
     }
 
     /// Reads and parses a file (must be UTF-8 TOML).
     pub fn from_file(path: &str) -> Result<Settings> {
-        let bytes = std::fs::read(path).map_err(|e| Error::Config {
-            path: path.into(),
-            message: format!("cannot read it: {e}"),
-        })?;
-        let text = String::from_utf8(bytes).map_err(|e| {
-            let at = e.utf8_error().valid_up_to();
-            let bytes = e.as_bytes();
-            let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-            let col = at - bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
-            Error::Config {
-                path: path.into(),
-                message: format!(
-                    "not UTF-8 text: byte 0x{:02x} at line {line}, column {col} (save the file as UTF-8)",
-                    bytes.get(at).copied().unwrap_or(0)
-                ),
-            }
-        })?;
-        Settings::from_toml_str(&text, path)
+        read_toml(path)
     }
 
     /// `self` with every setting of `over` that is given taking precedence.

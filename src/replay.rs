@@ -95,7 +95,7 @@ use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::integrate::{Integrator, System};
 use crate::mixer::{Mix, Mixer, signed_sqrt};
-use crate::params::{Params, ParamsPatch, toml_error};
+use crate::params::{Params, ParamsPatch};
 use crate::scenario::{CsvWriter, FinalState, Instrumented, Observer, SimConfig, run_loop};
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::{Deserialize, Serialize};
@@ -1115,29 +1115,12 @@ fn fixed<const N: usize>(field: &str, v: &[f64], what: &str) -> Result<nalgebra:
 impl ReplaySettings {
     /// Parses a TOML document; `origin` names it in errors.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<ReplaySettings> {
-        if text.trim().is_empty() {
-            return Err(Error::Config {
-                path: origin.into(),
-                message: "the file is empty".into(),
-            });
-        }
-        toml::from_str(text).map_err(|e| toml_error(origin, text, &e))
+        crate::config::parse_toml(text, origin)
     }
 
     /// Reads and parses a file (must be UTF-8 TOML).
     pub fn from_file(path: &str) -> Result<ReplaySettings> {
-        let bytes = std::fs::read(path).map_err(|e| Error::Config {
-            path: path.into(),
-            message: e.to_string(),
-        })?;
-        let text = String::from_utf8(bytes).map_err(|e| Error::Config {
-            path: path.into(),
-            message: format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ),
-        })?;
-        ReplaySettings::from_toml_str(&text, path)
+        crate::config::read_toml(path)
     }
 
     /// The settings `simulate` shares.
