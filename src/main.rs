@@ -5,8 +5,9 @@
 //! written).
 
 use clap::{Args, Parser, Subcommand};
-use quadspec::config::Settings;
+use quadspec::config::{OptionsPatch, Settings};
 use quadspec::error::{Error, Result};
+use quadspec::params::ParamsPatch;
 use quadspec::params::UpperLimit;
 use quadspec::scenario::simulate_any;
 use std::process::ExitCode;
@@ -129,6 +130,53 @@ fn parse_upper_limit(s: &str) -> std::result::Result<UpperLimit, String> {
     s.parse::<UpperLimit>().map_err(|e| e.to_string())
 }
 
+/// The modelling switches and parameter overrides `simulate` and `replay` share.
+#[derive(Debug, Args)]
+pub(crate) struct ModelFlags {
+    /// The yaw row of Eq 9 as printed (−Jr Ω_r in ṙ): on or off [default: off].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    c9: Option<bool>,
+    /// Gyroscopic moment −ω × (Jr Ω_r e_z): on or off [default: on].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    gyroscopic: Option<bool>,
+    /// Rotor reaction torque −Jr Ω̇_r e_z (needs --tau-m > 0): on or off [default: off for paper, on for reference].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    reaction: Option<bool>,
+    /// Motor limits: on (clip Ω² to [Ωmin², Ωmax²]) or off (ideal reversible rotors) [default: on].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    limits: Option<bool>,
+    /// Paper model only: integrate η̇ = T(φ, θ) ω instead of η̇ = ω: on or off [default: off].
+    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
+    exact_euler_rates: Option<bool>,
+    /// Drag law: none, linear, quadratic, quadratic-per-axis [default: linear for paper, quadratic for reference].
+    #[arg(long)]
+    drag: Option<String>,
+    /// Upper motor limit as thrust-to-weight ratio, or `none` [default: 2].
+    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none", allow_negative_numbers = true)]
+    thrust_to_weight: Option<UpperLimit>,
+    /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
+    #[arg(long, allow_negative_numbers = true, value_name = "KG_M2")]
+    jr: Option<f64>,
+    /// Motor time constant τ_m, s (0 = instantaneous) [default: 0].
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
+    tau_m: Option<f64>,
+}
+
+impl ModelFlags {
+    /// Writes the given flags into a settings patch.
+    pub(crate) fn apply(&self, options: &mut OptionsPatch, params: &mut ParamsPatch) {
+        options.drag = self.drag.clone();
+        options.c9 = self.c9;
+        options.gyroscopic = self.gyroscopic;
+        options.reaction = self.reaction;
+        options.limits = self.limits;
+        options.exact_euler_rates = self.exact_euler_rates;
+        params.jr = self.jr;
+        params.tau_m = self.tau_m;
+        params.thrust_to_weight = self.thrust_to_weight;
+    }
+}
+
 #[derive(Debug, Args)]
 struct SimulateArgs {
     /// TOML file with any of the settings below (flags override it); see the
@@ -157,33 +205,6 @@ struct SimulateArgs {
     /// Controller timing: `continuous` or a sample rate in Hz (zero-order hold) [default: continuous].
     #[arg(long, allow_negative_numbers = true)]
     timing: Option<String>,
-    /// The yaw row of Eq 9 as printed (−Jr Ω_r in ṙ): on or off [default: off].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    c9: Option<bool>,
-    /// Gyroscopic moment −ω × (Jr Ω_r e_z): on or off [default: on].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    gyroscopic: Option<bool>,
-    /// Rotor reaction torque −Jr Ω̇_r e_z (needs --tau-m > 0): on or off [default: off for paper, on for reference].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    reaction: Option<bool>,
-    /// Motor limits: on (clip Ω² to [Ωmin², Ωmax²]) or off (ideal reversible rotors) [default: on].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    limits: Option<bool>,
-    /// Paper model only: integrate η̇ = T(φ, θ) ω instead of η̇ = ω: on or off [default: off].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    exact_euler_rates: Option<bool>,
-    /// Drag law: none, linear, quadratic, quadratic-per-axis [default: linear for paper, quadratic for reference].
-    #[arg(long)]
-    drag: Option<String>,
-    /// Upper motor limit as thrust-to-weight ratio, or `none` [default: 2].
-    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none", allow_negative_numbers = true)]
-    thrust_to_weight: Option<UpperLimit>,
-    /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
-    #[arg(long, allow_negative_numbers = true, value_name = "KG_M2")]
-    jr: Option<f64>,
-    /// Motor time constant τ_m, s (0 = instantaneous) [default: 0].
-    #[arg(long, allow_negative_numbers = true, value_name = "S")]
-    tau_m: Option<f64>,
     /// Speed of the forward scenarios, m/s [default: 5].
     #[arg(long, allow_negative_numbers = true, value_name = "M_S")]
     speed: Option<f64>,
@@ -202,6 +223,9 @@ struct SimulateArgs {
     /// Print the summary as JSON on stdout.
     #[arg(long)]
     json: bool,
+    /// Modelling switches and parameter overrides shared with the other run commands.
+    #[command(flatten)]
+    switches: ModelFlags,
 }
 
 impl SimulateArgs {
@@ -216,19 +240,11 @@ impl SimulateArgs {
             speed: self.speed,
             ..Default::default()
         };
-        s.options.drag = self.drag.clone();
-        s.options.c9 = self.c9;
-        s.options.gyroscopic = self.gyroscopic;
-        s.options.reaction = self.reaction;
-        s.options.limits = self.limits;
-        s.options.exact_euler_rates = self.exact_euler_rates;
+        self.switches.apply(&mut s.options, &mut s.params);
         s.controller.derivative = self.derivative.clone();
         s.controller.filter_n = self.filter_n;
         s.controller.collective = self.collective.clone();
         s.controller.timing = self.timing.clone();
-        s.params.jr = self.jr;
-        s.params.tau_m = self.tau_m;
-        s.params.thrust_to_weight = self.thrust_to_weight;
         s
     }
 }

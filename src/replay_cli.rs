@@ -1,10 +1,9 @@
 //! `quadspec replay`: the flags of the open-loop run (see `quadspec::replay`) and its
 //! report.
 
-use crate::{parse_switch, parse_upper_limit};
+use crate::ModelFlags;
 use clap::Args;
 use quadspec::error::{Error, Result};
-use quadspec::params::UpperLimit;
 use quadspec::replay::{ReplaySettings, replay_any};
 use std::io::Write;
 
@@ -77,33 +76,6 @@ pub struct ReplayArgs {
     /// Initial rotor speeds, rad/s (states only when --tau-m > 0) [default: hover trim].
     #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "A,B,C,D")]
     initial_rotor_speeds: Option<List>,
-    /// The yaw row of Eq 9 as printed: on or off [default: off].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    c9: Option<bool>,
-    /// Gyroscopic moment: on or off [default: on].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    gyroscopic: Option<bool>,
-    /// Rotor reaction torque (needs --tau-m > 0): on or off [default: off for paper, on for reference].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    reaction: Option<bool>,
-    /// Motor limits: on or off [default: on].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    limits: Option<bool>,
-    /// Paper model only: η̇ = T(φ, θ) ω: on or off [default: off].
-    #[arg(long, value_parser = parse_switch, value_name = "on|off")]
-    exact_euler_rates: Option<bool>,
-    /// Drag law: none, linear, quadratic, quadratic-per-axis [default: linear for paper, quadratic for reference].
-    #[arg(long)]
-    drag: Option<String>,
-    /// Upper motor limit as thrust-to-weight ratio, or `none` [default: 2].
-    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none")]
-    thrust_to_weight: Option<UpperLimit>,
-    /// Rotor inertia Jr, kg·m² [default: 0.0045, Table 1].
-    #[arg(long, allow_negative_numbers = true, value_name = "KG_M2")]
-    jr: Option<f64>,
-    /// Motor time constant τ_m, s (0 = instantaneous) [default: 0].
-    #[arg(long, allow_negative_numbers = true, value_name = "S")]
-    tau_m: Option<f64>,
     /// Duration, s [default: the last CSV row, else 10].
     #[arg(long, allow_negative_numbers = true, value_name = "S")]
     duration: Option<f64>,
@@ -119,6 +91,9 @@ pub struct ReplayArgs {
     /// Print the summary as JSON on stdout.
     #[arg(long)]
     json: bool,
+    /// Modelling switches and parameter overrides shared with the other run commands.
+    #[command(flatten)]
+    switches: ModelFlags,
 }
 
 impl ReplayArgs {
@@ -132,15 +107,7 @@ impl ReplayArgs {
             integrator: self.integrator.clone(),
             ..Default::default()
         };
-        s.options.drag = self.drag.clone();
-        s.options.c9 = self.c9;
-        s.options.gyroscopic = self.gyroscopic;
-        s.options.reaction = self.reaction;
-        s.options.limits = self.limits;
-        s.options.exact_euler_rates = self.exact_euler_rates;
-        s.params.jr = self.jr;
-        s.params.tau_m = self.tau_m;
-        s.params.thrust_to_weight = self.thrust_to_weight;
+        self.switches.apply(&mut s.options, &mut s.params);
         let constant = [
             ("rotor-speeds", &self.rotor_speeds),
             ("omega-squared", &self.omega_squared),
