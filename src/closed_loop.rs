@@ -31,6 +31,28 @@ pub struct Outputs<const R: usize> {
     pub wrench: Vector4<f64>,
 }
 
+impl<const R: usize> Outputs<R> {
+    /// The signals of actual rotor speeds `speeds` on `plant`, with the attitude, the
+    /// wrench command and the mixer result that led to them.
+    pub fn of(
+        plant: &Plant<R>,
+        euler: Vector3<f64>,
+        command: Vector4<f64>,
+        mix: Mix<R>,
+        speeds: SVector<f64, R>,
+    ) -> Self {
+        Outputs {
+            euler,
+            command,
+            mix,
+            speeds,
+            omega_r: plant.omega_r(&speeds),
+            power: plant.power(&speeds),
+            wrench: plant.wrench(&speeds),
+        }
+    }
+}
+
 /// Plant + mixer + controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClosedLoop<const R: usize> {
@@ -181,15 +203,7 @@ impl<const R: usize> ClosedLoop<R> {
         let (command, _, _) = self.command(x, &euler);
         let mix = self.mixer.mix(&command, self.plant.options().limits);
         let (speeds, _) = self.rotors(x, &mix);
-        Outputs {
-            euler,
-            command,
-            mix,
-            speeds,
-            omega_r: self.plant.omega_r(&speeds),
-            power: self.plant.power(&speeds),
-            wrench: self.plant.wrench(&speeds),
-        }
+        Outputs::of(&self.plant, euler, command, mix, speeds)
     }
 }
 

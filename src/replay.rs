@@ -675,15 +675,7 @@ impl<const R: usize> Replay<R> {
         let euler = self.plant.euler(x);
         let (command, mix, cmd) = self.command(t, false);
         let (speeds, _) = self.rotors(x, &cmd);
-        Outputs {
-            euler,
-            command,
-            mix,
-            speeds,
-            omega_r: self.plant.omega_r(&speeds),
-            power: self.plant.power(&speeds),
-            wrench: self.plant.wrench(&speeds),
-        }
+        Outputs::of(&self.plant, euler, command, mix, speeds)
     }
 }
 
