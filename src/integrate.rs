@@ -407,6 +407,49 @@ mod tests {
         }
     }
 
+    /// ẋ = t³: a non-autonomous ODE, so that the stage times matter (every closed-loop
+    /// test system is autonomous and cannot see them).
+    struct Cubic;
+    impl System for Cubic {
+        type State = nalgebra::Vector1<f64>;
+        fn derivative(&self, t: f64, _x: &Self::State) -> Self::State {
+            nalgebra::Vector1::new(t * t * t)
+        }
+    }
+
+    #[test]
+    fn stage_times_are_right_on_a_quadrature() {
+        let h = 0.1;
+        let n = 10;
+        let run = |integrator: Integrator| {
+            let mut stepper = Stepper::new(integrator);
+            let mut x = nalgebra::Vector1::new(0.0);
+            for i in 0..n {
+                x = stepper.step(&Cubic, i as f64 * h, &x, h).unwrap();
+            }
+            x[0]
+        };
+        // RK4 on a pure quadrature is Simpson's rule: exact for cubics (round-off only).
+        assert!((run(Integrator::Rk4) - 0.25).abs() < 1e-15);
+        // dopri5 is exact for polynomials of degree ≤ 4 as well.
+        assert!((run(Integrator::Dopri5) - 0.25).abs() < 1e-14);
+        // Euler is the left Riemann sum h Σ (i h)³ = h⁴ (n(n−1)/2)².
+        let left = h.powi(4) * ((n * (n - 1) / 2) as f64).powi(2);
+        assert!((run(Integrator::Euler) - left).abs() < 1e-15);
+        // No kinematic part in a plain vector: semi-implicit Euler is Euler here.
+        assert!((run(Integrator::SemiImplicitEuler) - left).abs() < 1e-15);
+    }
+
+    #[test]
+    fn integrator_names_round_trip() {
+        let names: Vec<&str> = Integrator::ALL.iter().map(|i| i.name()).collect();
+        assert_eq!(names, ["euler", "semi-implicit", "rk4", "dopri5"]);
+        for i in Integrator::ALL {
+            assert_eq!(i.name().parse::<Integrator>().unwrap(), i);
+            assert_eq!(i.to_string(), i.name());
+        }
+    }
+
     #[test]
     fn rk4_is_fourth_order_on_the_oscillator() {
         let err = |h: f64| {
