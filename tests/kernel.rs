@@ -22,12 +22,15 @@ const DT: f64 = 1e-3;
 
 /// Tolerance relative to max(1, |value|). One rounding is 1.1e-16; each step does
 /// about 10³ operations and the closed loop is stable over 0.1 s, so differences of
-/// round-off stay near 1e-14 (observed), except where the model is not Lipschitz: with
-/// the limits off a rotor can pass through Ω = 0, where Ω = sign(w) √|w| turns a
-/// round-off δw ≈ 1e-16 w_h ≈ 1e-11 into δΩ ≈ 3e-6 rad/s, which reaches the body rates
-/// through J_r Ω_r / I at about 1e-10 (observed 1.2e-10). A modelling difference (a
-/// dropped term, a wrong sign) is above 1e-4.
-const TOL: f64 = 1e-8;
+/// round-off stay near 1e-14 (observed), except where the model is not Lipschitz: a
+/// commanded Ω² near 0 (a rotor at the lower limit, or passing through Ω = 0 with the
+/// limits off) meets Ω = sign(w) √|w|, which turns a round-off δw ≈ 1e-16 w_h ≈ 1e-11
+/// into δΩ ≈ 3e-6 rad/s. That reaches the body rates through J_r Ω_r / I (observed
+/// 1.2e-10) and, with a motor lag, through the reaction torque J_r δΩ̇ = J_r δΩ / τ_m,
+/// which at τ_m = 0.02 s is ten times larger per step (observed 1.4e-8 after 79 steps:
+/// the regression case in proptest-regressions/kernel.txt). A modelling difference (a
+/// dropped term, a wrong sign) is above 1e-4, so 1e-6 keeps a factor 100 on both sides.
+const TOL: f64 = 1e-6;
 
 /// Draws a configuration and a perturbed initial state.
 fn case() -> impl Strategy<Value = (SimConfig, [f64; 10])> {
