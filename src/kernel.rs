@@ -13,28 +13,41 @@
 //! # What makes it fast
 //! - One flat, branch-light function over plain arrays, generic over the number type
 //!   [`Lane`]: `f64` for one vehicle, [`V`] (a pack of [`LANES`] `f64`) for the batch.
-//!   The options are branches on constants of [`FastQuad`], the same for every vehicle.
+//! - The options that decide which state fields are integrated (reference or paper
+//!   model, sampled or continuous controller, τ_m > 0) are type parameters (a private
+//!   `Shape`): each of the eight combinations is compiled on its own, without the
+//!   fields, copies and branches it does not use, and chosen once per call. The other
+//!   options are branches on constants of [`FastQuad`], the same for every vehicle.
 //! - With a sampled controller and instantaneous motors (τ_m = 0) the mixer output is
 //!   the same at the four RK4 stages (the command is held): it is computed once.
 //! - The transcendental functions are branch-free polynomial versions (Cephes' atan
 //!   and sin/cos kernels with Cody–Waite reduction, ≈ 1 ulp) that vectorise, instead of
 //!   calls into libm: [`atan2`], [`asin`], [`sin_cos`]. The readable model uses libm;
 //!   the two agree to a few ulp (tested), so the trajectories agree to round-off.
+//! - One vehicle uses the SIMD lanes across its own angles and rotors: the three
+//!   sin/cos of the Euler angles, the three atan2 of the attitude and the four √ of
+//!   the mixer are each one pack operation.
+//! - Products and sums are fused multiply-adds (axpy of the RK4 stages, the dot
+//!   products, the polynomials): one rounding instead of two, so the kernel and the
+//!   readable model differ by round-off (tested to 1e-6 relative over 200 steps, in
+//!   practice ~1e-13), never by physics. 1/‖q‖ is one division and four products.
 //!
 //! # Batch layout and SIMD
 //! [`Batch`] stores the vehicles as blocks of [`LANES`] vehicles, each block a
 //! [`Quad<V>`] (a structure of arrays inside the block, "AoSoA"): every state component
 //! of the block's vehicles is one [`V`], so each arithmetic operation is one SIMD
 //! instruction on all lanes. The lane loops of [`V`] are vectorised by the compiler
-//! (autovectorisation, checked in the bench binary: `objdump -d` of
-//! `FastQuad::step_blocks_avx2` shows about 3300 packed `v…pd ymm` arithmetic
-//! instructions against about 300 scalar `v…sd` ones, and the selections as
-//! `vblendvpd`). The batch loop is compiled twice: for the
-//! baseline x86-64 target (SSE2, 2 lanes per instruction) and with AVX2 enabled
-//! (4 lanes), chosen at run time by CPU feature detection. Only IEEE-exact operations
-//! (+, −, ×, ÷, √, min, max) are used and no fused multiply-add, so both versions, and
-//! the single-vehicle path, give bit-identical results. [`Batch::step_par`] splits the
-//! blocks over the rayon thread pool.
+//! (autovectorisation, checked in the bench binary: `objdump -d` of the
+//! `FastQuad::blocks_avx2` instances shows about 11 900 packed `v…pd ymm` arithmetic
+//! instructions (2800 of them fused multiply-adds) against about 125 scalar ones, and
+//! the selections as `vblendvpd`). The kernel is compiled twice: for the baseline
+//! x86-64 target (SSE2, 2 lanes per instruction, the library's correctly rounded
+//! `fma`) and with AVX2 and FMA enabled (4 lanes, `vfmadd`), chosen at run time by
+//! CPU feature detection. Only correctly rounded IEEE operations (+, −, ×, ÷, √, fused
+//! multiply-add, min, max) are used, so both versions, the batch and the
+//! single-vehicle path, give bit-identical results. [`Batch::step_par`] splits the
+//! blocks over the rayon thread pool. (An AVX-512 build was measured and dropped: on
+//! this machine class it was 30–50 % slower than AVX2 for the same code.)
 //!
 //! # Stepping semantics
 //! [`FastQuad::step`] is one [`crate::integrate::Stepper::step`] with RK4 (RK4, then the
@@ -75,6 +88,12 @@ pub trait Lane:
 {
     /// Every lane `v`.
     fn splat(v: f64) -> Self;
+    /// self · a + b with one rounding (fused multiply-add: one instruction where the
+    /// CPU has FMA, the correctly rounded library `fma` otherwise, so every version
+    /// gives the same result).
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    /// self · a + b with one rounding, a scalar `a`.
+    fn mul_add_f(self, a: f64, b: Self) -> Self;
     /// √x.
     fn sqrt(self) -> Self;
     /// |x|.
@@ -120,12 +139,40 @@ pub trait Lane:
             (self.each(f64::sin), self.each(f64::cos))
         }
     }
+
+    // The three- and four-fold versions below let one vehicle (`f64`) use the SIMD
+    // lanes across its angles and rotors: the lanes of a [`V`] compute exactly what
+    // `f64` computes, so the results are the same either way.
+
+    /// [`Lane::sin_cos`] of three angles.
+    #[inline(always)]
+    fn sin_cos3(a: [Self; 3]) -> [(Self, Self); 3] {
+        a.map(Lane::sin_cos)
+    }
+    /// [`Lane::atan2`] of three pairs.
+    #[inline(always)]
+    fn atan2_3(y: [Self; 3], x: [Self; 3]) -> [Self; 3] {
+        [y[0].atan2(x[0]), y[1].atan2(x[1]), y[2].atan2(x[2])]
+    }
+    /// [`Lane::signed_sqrt`] of four values.
+    #[inline(always)]
+    fn signed_sqrt4(a: [Self; 4]) -> [Self; 4] {
+        a.map(Lane::signed_sqrt)
+    }
 }
 
 impl Lane for f64 {
     #[inline(always)]
     fn splat(v: f64) -> Self {
         v
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, b)
+    }
+    #[inline(always)]
+    fn mul_add_f(self, a: f64, b: Self) -> Self {
+        f64::mul_add(self, a, b)
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -162,6 +209,20 @@ impl Lane for f64 {
     #[inline(always)]
     fn each(self, f: fn(f64) -> f64) -> Self {
         f(self)
+    }
+    #[inline(always)]
+    fn sin_cos3(a: [Self; 3]) -> [(Self, Self); 3] {
+        let (s, c) = V([a[0], a[1], a[2], 0.0]).sin_cos();
+        [(s.0[0], c.0[0]), (s.0[1], c.0[1]), (s.0[2], c.0[2])]
+    }
+    #[inline(always)]
+    fn atan2_3(y: [Self; 3], x: [Self; 3]) -> [Self; 3] {
+        let a = V([y[0], y[1], y[2], 0.0]).atan2(V([x[0], x[1], x[2], 1.0]));
+        [a.0[0], a.0[1], a.0[2]]
+    }
+    #[inline(always)]
+    fn signed_sqrt4(a: [Self; 4]) -> [Self; 4] {
+        V(a).signed_sqrt().0
     }
 }
 
@@ -232,6 +293,14 @@ impl Lane for V {
     #[inline(always)]
     fn splat(v: f64) -> Self {
         V([v; LANES])
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        lanes!(|i| self.0[i].mul_add(a.0[i], b.0[i]))
+    }
+    #[inline(always)]
+    fn mul_add_f(self, a: f64, b: Self) -> Self {
+        lanes!(|i| self.0[i].mul_add(a, b.0[i]))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -320,9 +389,18 @@ fn atan2_lanes<T: Lane>(y: T, x: T) -> T {
     );
     let t = T::if_eq(ay, zero, zero, num / den);
     let z = t * t;
-    let p = (((z * ATAN_P[0] + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4];
-    let q = ((((z + ATAN_Q[0]) * z + ATAN_Q[1]) * z + ATAN_Q[2]) * z + ATAN_Q[3]) * z + ATAN_Q[4];
-    let a = (base + (t * (z * p / q) + t)) + more;
+    let c = T::splat;
+    let p = z
+        .mul_add_f(ATAN_P[0], c(ATAN_P[1]))
+        .mul_add(z, c(ATAN_P[2]))
+        .mul_add(z, c(ATAN_P[3]))
+        .mul_add(z, c(ATAN_P[4]));
+    let q = (z + ATAN_Q[0])
+        .mul_add(z, c(ATAN_Q[1]))
+        .mul_add(z, c(ATAN_Q[2]))
+        .mul_add(z, c(ATAN_Q[3]))
+        .mul_add(z, c(ATAN_Q[4]));
+    let a = (base + t.mul_add(z * p / q, t)) + more;
     let a = T::if_gt(zero, x, -a + PI, a);
     a.copysign(y)
 }
@@ -372,14 +450,19 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 fn sin_cos_lanes<T: Lane>(x: T) -> (T, T) {
     let s = T::splat;
     let k = (x * std::f64::consts::FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
-    let r = ((x - k * PIO2_A) - k * PIO2_B) - k * PIO2_C;
+    let r = (-k).mul_add_f(PIO2_C, (-k).mul_add_f(PIO2_B, (-k).mul_add_f(PIO2_A, x)));
     let z = r * r;
-    let ps = (((((z * SIN_C[0] + SIN_C[1]) * z + SIN_C[2]) * z + SIN_C[3]) * z + SIN_C[4]) * z)
-        + SIN_C[5];
-    let pc = (((((z * COS_C[0] + COS_C[1]) * z + COS_C[2]) * z + COS_C[3]) * z + COS_C[4]) * z)
-        + COS_C[5];
-    let sr = r + r * z * ps;
-    let cr = (-(z * 0.5) + 1.0) + z * z * pc;
+    let horner = |c: &[f64; 6]| {
+        z.mul_add_f(c[0], s(c[1]))
+            .mul_add(z, s(c[2]))
+            .mul_add(z, s(c[3]))
+            .mul_add(z, s(c[4]))
+            .mul_add(z, s(c[5]))
+    };
+    let ps = horner(&SIN_C);
+    let pc = horner(&COS_C);
+    let sr = (r * z).mul_add(ps, r);
+    let cr = (z * z).mul_add(pc, -(z * 0.5) + 1.0);
     // k mod 4 in {−2, −1, 0, 1, 2} (±2 are the same quadrant).
     let q = k - ((k * 0.25 + ROUND_MAGIC) - ROUND_MAGIC) * 4.0;
     let aq = q.abs();
@@ -420,10 +503,14 @@ pub struct Quad<T> {
     pub held: [T; 4],
 }
 
-/// ((a0 b0 + a1 b1) + a2 b2) + a3 b3, the summation order of nalgebra's products.
+/// ((a0 b0 + a1 b1) + a2 b2) + a3 b3, the summation order of nalgebra's products,
+/// with fused multiply-adds.
 #[inline(always)]
 fn dot4<T: Lane>(a: &[T; 4], b: &[f64; 4]) -> T {
-    ((a[0] * b[0] + a[1] * b[1]) + a[2] * b[2]) + a[3] * b[3]
+    a[3].mul_add_f(
+        b[3],
+        a[2].mul_add_f(b[2], a[1].mul_add_f(b[1], a[0] * b[0])),
+    )
 }
 
 /// [f(a0), f(a1), f(a2), f(a3)] (written out: `array::map` is not always inlined).
@@ -434,16 +521,20 @@ fn map4<A: Copy, T>(a: &[A; 4], f: impl Fn(A) -> T) -> [T; 4] {
 
 #[inline(always)]
 fn axpy3<T: Lane>(x: [T; 3], a: f64, d: [T; 3]) -> [T; 3] {
-    [x[0] + d[0] * a, x[1] + d[1] * a, x[2] + d[2] * a]
+    [
+        d[0].mul_add_f(a, x[0]),
+        d[1].mul_add_f(a, x[1]),
+        d[2].mul_add_f(a, x[2]),
+    ]
 }
 
 #[inline(always)]
 fn axpy4<T: Lane>(x: [T; 4], a: f64, d: [T; 4]) -> [T; 4] {
     [
-        x[0] + d[0] * a,
-        x[1] + d[1] * a,
-        x[2] + d[2] * a,
-        x[3] + d[3] * a,
+        d[0].mul_add_f(a, x[0]),
+        d[1].mul_add_f(a, x[1]),
+        d[2].mul_add_f(a, x[2]),
+        d[3].mul_add_f(a, x[3]),
     ]
 }
 
@@ -452,7 +543,8 @@ impl<T: Lane> Quad<T> {
     /// skipping the fields whose derivative is identically zero under the kernel's
     /// options (x + 0 · a = x: the result is the same).
     #[inline(always)]
-    fn axpy(&self, a: f64, d: &Quad<T>, live: &Live) -> Quad<T> {
+    fn axpy<S: Shape>(&self, a: f64, d: &Quad<T>, filter: bool) -> Quad<T> {
+        let live = Live::of::<S>(filter);
         Quad {
             position: axpy3(self.position, a, d.position),
             velocity: axpy3(self.velocity, a, d.velocity),
@@ -472,7 +564,7 @@ impl<T: Lane> Quad<T> {
             } else {
                 self.rotor_speeds
             },
-            energy: self.energy + d.energy * a,
+            energy: d.energy.mul_add_f(a, self.energy),
             integral: if live.integral {
                 axpy3(self.integral, a, d.integral)
             } else {
@@ -497,6 +589,70 @@ struct Rotors<T> {
     power: T,
 }
 
+/// The options that change which state fields are integrated, as constants (types)
+/// so that every variant is compiled without the fields and branches it does not use.
+trait Shape {
+    /// Reference model (quaternion integrated) rather than the paper model (Euler
+    /// angles integrated).
+    const REF: bool;
+    /// Sampled controller (command held over the step, no controller states in the
+    /// ODE) rather than the continuous one.
+    const SAMPLED: bool;
+    /// τ_m > 0: the rotor speeds are states.
+    const LAG: bool;
+}
+
+/// The [`Shape`] with the given constants.
+struct Sh<const REF: bool, const SAMPLED: bool, const LAG: bool>;
+
+impl<const R: bool, const S: bool, const L: bool> Shape for Sh<R, S, L> {
+    const REF: bool = R;
+    const SAMPLED: bool = S;
+    const LAG: bool = L;
+}
+
+/// Runs `$body` with `$S` the [`Shape`] of the kernel `$k` (one branch per call, then
+/// straight-line code).
+macro_rules! with_shape {
+    ($k:expr, $S:ident, $body:expr) => {{
+        let k = $k;
+        match (k.reference, k.sampled.is_some(), k.tau_m > 0.0) {
+            (false, false, false) => {
+                type $S = Sh<false, false, false>;
+                $body
+            }
+            (false, false, true) => {
+                type $S = Sh<false, false, true>;
+                $body
+            }
+            (false, true, false) => {
+                type $S = Sh<false, true, false>;
+                $body
+            }
+            (false, true, true) => {
+                type $S = Sh<false, true, true>;
+                $body
+            }
+            (true, false, false) => {
+                type $S = Sh<true, false, false>;
+                $body
+            }
+            (true, false, true) => {
+                type $S = Sh<true, false, true>;
+                $body
+            }
+            (true, true, false) => {
+                type $S = Sh<true, true, false>;
+                $body
+            }
+            (true, true, true) => {
+                type $S = Sh<true, true, true>;
+                $body
+            }
+        }
+    }};
+}
+
 /// Which state fields have a non-zero derivative under the kernel's options.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Live {
@@ -510,6 +666,20 @@ struct Live {
     integral: bool,
     /// Continuous controller with derivative on error: the filter states.
     filter: bool,
+}
+
+impl Live {
+    /// The live fields of shape `S`; `filter`: the derivative is on the error.
+    #[inline(always)]
+    fn of<S: Shape>(filter: bool) -> Live {
+        Live {
+            euler: !S::REF,
+            quaternion: S::REF,
+            rotors: S::LAG,
+            integral: !S::SAMPLED,
+            filter: !S::SAMPLED && filter,
+        }
+    }
 }
 
 /// The closed loop of a quadrotor ([`ClosedLoop<4>`]) as constants for the kernel.
@@ -527,7 +697,8 @@ pub struct FastQuad {
     /// costs several times a product).
     inv_mass: f64,
     inv_inertia: [f64; 3],
-    live: Live,
+    /// The derivative is on the error (the filter states are live when continuous).
+    live_filter: bool,
     gravity: f64,
     jr: f64,
     kh: f64,
@@ -580,13 +751,7 @@ impl FastQuad {
             mass: p.mass,
             inv_mass: 1.0 / p.mass,
             inv_inertia: p.inertia.map(|i| 1.0 / i),
-            live: Live {
-                euler: o.model == Model::Paper,
-                quaternion: o.model == Model::Reference,
-                rotors: p.tau_m > 0.0,
-                integral: c.timing == Timing::Continuous,
-                filter: c.timing == Timing::Continuous && c.derivative == DerivativeMode::Error,
-            },
+            live_filter: c.derivative == DerivativeMode::Error,
             gravity: p.gravity,
             jr: p.jr,
             kh: p.kh,
@@ -661,35 +826,76 @@ impl FastQuad {
 
     /// One RK4 step of `h` seconds and the projection (one [`crate::integrate::Stepper`]
     /// step with RK4).
-    #[inline]
     pub fn step(&self, q: &mut Quad<f64>, h: f64) {
-        self.step_lanes(q, h);
+        self.one(q, h, Op::Step);
     }
 
     /// [`ClosedLoop::sample`]: with a sampled controller, computes and holds the command
     /// and advances the controller states; nothing when continuous.
-    #[inline]
     pub fn sample(&self, q: &mut Quad<f64>) {
-        self.sample_lanes(q, false);
+        self.one(q, 0.0, Op::Sample);
     }
 
     /// [`FastQuad::step`] then [`FastQuad::sample`].
-    #[inline]
     pub fn step_and_sample(&self, q: &mut Quad<f64>, h: f64) {
-        self.step_lanes(q, h);
-        self.sample_lanes(q, true);
+        self.one(q, h, Op::StepAndSample);
+    }
+
+    /// `op` on one vehicle of shape `S`.
+    #[inline(always)]
+    fn one_generic<S: Shape>(&self, q: &mut Quad<f64>, h: f64, op: Op) {
+        if op != Op::Sample {
+            self.step_lanes::<f64, S>(q, h);
+        }
+        if op != Op::Step {
+            self.sample_lanes::<f64, S>(q, op == Op::StepAndSample);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn one_avx2<S: Shape>(&self, q: &mut Quad<f64>, h: f64, op: Op) {
+        self.one_generic::<S>(q, h, op);
+    }
+
+    #[inline(never)]
+    fn one_baseline<S: Shape>(&self, q: &mut Quad<f64>, h: f64, op: Op) {
+        self.one_generic::<S>(q, h, op);
+    }
+
+    /// One vehicle, compiled per [`Shape`] and for the widest instruction set the CPU
+    /// has (the same operations in every version: the results are identical).
+    fn one(&self, q: &mut Quad<f64>, h: f64, op: Op) {
+        let level = simd_level();
+        with_shape!(
+            self,
+            S,
+            match level {
+                // SAFETY: the CPU supports the features (checked by `simd_level`).
+                #[cfg(target_arch = "x86_64")]
+                SimdLevel::Avx2 => unsafe { self.one_avx2::<S>(q, h, op) },
+                SimdLevel::Baseline => self.one_baseline::<S>(q, h, op),
+            }
+        )
     }
 
     #[inline(always)]
-    fn euler_of<T: Lane>(&self, x: &Quad<T>) -> [T; 3] {
-        if !self.reference {
+    fn euler_of<T: Lane, S: Shape>(&self, x: &Quad<T>) -> [T; 3] {
+        if !S::REF {
             return x.euler;
         }
         let [w, a, b, c] = x.quaternion;
-        let roll = ((w * a + b * c) * 2.0).atan2(-((a * a + b * b) * 2.0) + 1.0);
-        let pitch = asin(((w * b - c * a) * 2.0).max(-1.0).min(1.0));
-        let yaw = ((w * c + a * b) * 2.0).atan2(-((b * b + c * c) * 2.0) + 1.0);
-        [roll, pitch, yaw]
+        // roll = atan2(.., ..), pitch = asin s = atan2(s, √((1 − s)(1 + s))) ([`asin`]),
+        // yaw = atan2(.., ..), the three at once.
+        let s = ((w * b - c * a) * 2.0).max(-1.0).min(1.0);
+        T::atan2_3(
+            [(w * a + b * c) * 2.0, s, (w * c + a * b) * 2.0],
+            [
+                -((a * a + b * b) * 2.0) + 1.0,
+                ((-s + 1.0) * (s + 1.0)).sqrt(),
+                -((b * b + c * c) * 2.0) + 1.0,
+            ],
+        )
     }
 
     /// The attitude PID: (moments, e, ẋ_f).
@@ -727,12 +933,12 @@ impl FastQuad {
 
     /// The command u and the controller-state derivatives.
     #[inline(always)]
-    fn command<T: Lane>(&self, x: &Quad<T>) -> ([T; 4], [T; 3], [T; 3]) {
-        if self.sampled.is_some() {
+    fn command<T: Lane, S: Shape>(&self, x: &Quad<T>) -> ([T; 4], [T; 3], [T; 3]) {
+        if S::SAMPLED {
             let z = T::splat(0.0);
             return (x.held, [z; 3], [z; 3]);
         }
-        let euler = self.euler_of(x);
+        let euler = self.euler_of::<T, S>(x);
         let (m, e, df) = self.attitude(x, &euler);
         let u1 = self.collective(x, &euler);
         ([u1, m[0], m[1], m[2]], e, df)
@@ -741,17 +947,14 @@ impl FastQuad {
     /// Commanded rotor speeds: signed √ of B⁺ u, clipped when the limits are on.
     #[inline(always)]
     fn mix<T: Lane>(&self, u: &[T; 4]) -> [T; 4] {
-        let mut out = [T::splat(0.0); 4];
-        for (o, r) in out.iter_mut().zip(&self.m) {
-            let w = dot4(u, r);
-            let w = if self.limits {
+        T::signed_sqrt4(map4(&self.m, |r| {
+            let w = dot4(u, &r);
+            if self.limits {
                 w.max(self.w_min).min(self.w_max)
             } else {
                 w
-            };
-            *o = w.signed_sqrt();
-        }
-        out
+            }
+        }))
     }
 
     /// Wrench B (Ω|Ω|), Ω_r and power of the actual rotor speeds.
@@ -801,9 +1004,9 @@ impl FastQuad {
     /// The state derivative, given the commanded speeds when they are known for the
     /// whole step (held command, τ_m = 0).
     #[inline(always)]
-    fn derivative<T: Lane>(&self, x: &Quad<T>, known: Option<&Rotors<T>>) -> Quad<T> {
+    fn derivative<T: Lane, S: Shape>(&self, x: &Quad<T>, known: Option<&Rotors<T>>) -> Quad<T> {
         let zero = T::splat(0.0);
-        let (u, d_integral, d_filter) = self.command(x);
+        let (u, d_integral, d_filter) = self.command::<T, S>(x);
         let (accel, computed);
         let rotors = match known {
             Some(k) => {
@@ -812,7 +1015,7 @@ impl FastQuad {
             }
             None => {
                 let cmd = self.mix(&u);
-                let speeds = if self.tau_m > 0.0 {
+                let speeds = if S::LAG {
                     accel = map4(&[0, 1, 2, 3], |i| (cmd[i] - x.rotor_speeds[i]) / self.tau_m);
                     x.rotor_speeds
                 } else {
@@ -848,7 +1051,7 @@ impl FastQuad {
         let [jix, jiy, jiz] = self.inv_inertia;
         let body_rates = [mx * jix, my * jiy, mz * jiz];
         let v = x.velocity;
-        let (euler, quaternion, force) = if self.reference {
+        let (euler, quaternion, force) = if S::REF {
             let [qw, qx, qy, qz] = x.quaternion;
             let r00 = -((qy * qy + qz * qz) * 2.0) + 1.0;
             let r01 = (qx * qy - qw * qz) * 2.0;
@@ -879,9 +1082,7 @@ impl FastQuad {
             ];
             ([zero; 3], qd, force)
         } else {
-            let (sf, cf) = x.euler[0].sin_cos();
-            let (st, ct) = x.euler[1].sin_cos();
-            let (sp, cp) = x.euler[2].sin_cos();
+            let [(sf, cf), (st, ct), (sp, cp)] = T::sin_cos3(x.euler);
             let rates = if self.exact_euler_rates {
                 let tt = st / ct;
                 [
@@ -924,37 +1125,32 @@ impl FastQuad {
 
     /// RK4 and the projection, for one vehicle or one block.
     #[inline(always)]
-    fn step_lanes<T: Lane>(&self, x: &mut Quad<T>, h: f64) {
+    fn step_lanes<T: Lane, S: Shape>(&self, x: &mut Quad<T>, h: f64) {
         // Held command and instantaneous motors: the commanded speeds are the same at
         // every stage.
-        let held =
-            (self.sampled.is_some() && self.tau_m == 0.0).then(|| self.rotors(&self.mix(&x.held)));
+        let held = (S::SAMPLED && !S::LAG).then(|| self.rotors(&self.mix(&x.held)));
         let known = held.as_ref();
-        let k1 = self.derivative(x, known);
-        let live = &self.live;
-        let k2 = self.derivative(&x.axpy(h / 2.0, &k1, live), known);
-        let k3 = self.derivative(&x.axpy(h / 2.0, &k2, live), known);
-        let k4 = self.derivative(&x.axpy(h, &k3, live), known);
+        let f = self.live_filter;
+        let k1 = self.derivative::<T, S>(x, known);
+        let k2 = self.derivative::<T, S>(&x.axpy::<S>(h / 2.0, &k1, f), known);
+        let k3 = self.derivative::<T, S>(&x.axpy::<S>(h / 2.0, &k2, f), known);
+        let k4 = self.derivative::<T, S>(&x.axpy::<S>(h, &k3, f), known);
         let mut n = x
-            .axpy(h / 6.0, &k1, live)
-            .axpy(h / 3.0, &k2, live)
-            .axpy(h / 3.0, &k3, live)
-            .axpy(h / 6.0, &k4, live);
+            .axpy::<S>(h / 6.0, &k1, f)
+            .axpy::<S>(h / 3.0, &k2, f)
+            .axpy::<S>(h / 3.0, &k3, f)
+            .axpy::<S>(h / 6.0, &k4, f);
         // Projection: sync the attitudes, then the commanded speeds when τ_m = 0.
-        if self.reference {
+        if S::REF {
             let qn = n.quaternion;
             let norm = (((qn[0] * qn[0] + qn[1] * qn[1]) + qn[2] * qn[2]) + qn[3] * qn[3])
                 .sqrt()
                 .norm_guard();
-            n.quaternion = map4(&qn, |c| c / norm);
-            n.euler = self.euler_of(&n);
+            let inv = T::splat(1.0) / norm;
+            n.quaternion = map4(&qn, |c| c * inv);
+            n.euler = self.euler_of::<T, S>(&n);
         } else {
-            let half = [
-                (n.euler[0] / 2.0).sin_cos(),
-                (n.euler[1] / 2.0).sin_cos(),
-                (n.euler[2] / 2.0).sin_cos(),
-            ];
-            let [(sf, cf), (st, ct), (sp, cp)] = half;
+            let [(sf, cf), (st, ct), (sp, cp)] = T::sin_cos3(n.euler.map(|a| a / 2.0));
             n.quaternion = [
                 cf * ct * cp + sf * st * sp,
                 sf * ct * cp - cf * st * sp,
@@ -962,10 +1158,10 @@ impl FastQuad {
                 cf * ct * sp - sf * st * cp,
             ];
         }
-        if self.tau_m == 0.0 {
+        if !S::LAG {
             n.rotor_speeds = match held {
                 Some(c) => c.speeds,
-                None => self.mix(&self.command(&n).0),
+                None => self.mix(&self.command::<T, S>(&n).0),
             };
         }
         *x = n;
@@ -974,11 +1170,18 @@ impl FastQuad {
     /// `fresh`: `x` comes from [`FastQuad::step_lanes`], whose projection has just set
     /// `x.euler` from the quaternion (bit for bit what `euler_of` computes).
     #[inline(always)]
-    fn sample_lanes<T: Lane>(&self, x: &mut Quad<T>, fresh: bool) {
+    fn sample_lanes<T: Lane, S: Shape>(&self, x: &mut Quad<T>, fresh: bool) {
+        if !S::SAMPLED {
+            return;
+        }
         let Some((ts, decay)) = self.sampled else {
             return;
         };
-        let euler = if fresh { x.euler } else { self.euler_of(x) };
+        let euler = if fresh {
+            x.euler
+        } else {
+            self.euler_of::<T, S>(x)
+        };
         let (m, e, _) = self.attitude(x, &euler);
         for (k, &ek) in e.iter().enumerate() {
             x.integral[k] = x.integral[k] + ek * ts;
@@ -990,30 +1193,76 @@ impl FastQuad {
         x.held = [u1, m[0], m[1], m[2]];
     }
 
+    /// `op` on every block, of shape `S`.
     #[inline(always)]
-    fn step_blocks_generic(&self, blocks: &mut [Quad<V>], h: f64) {
-        for b in blocks {
-            self.step_lanes(b, h);
-            self.sample_lanes(b, true);
+    fn blocks_generic<S: Shape>(&self, blocks: &mut [Quad<V>], h: f64, op: Op) {
+        for b in blocks.iter_mut() {
+            if op != Op::Sample {
+                self.step_lanes::<V, S>(b, h);
+            }
+            if op != Op::Step {
+                self.sample_lanes::<V, S>(b, op == Op::StepAndSample);
+            }
         }
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn step_blocks_avx2(&self, blocks: &mut [Quad<V>], h: f64) {
-        self.step_blocks_generic(blocks, h);
+    #[target_feature(enable = "avx2,fma")]
+    fn blocks_avx2<S: Shape>(&self, blocks: &mut [Quad<V>], h: f64, op: Op) {
+        self.blocks_generic::<S>(blocks, h, op);
     }
 
-    /// Steps and samples `blocks`, with the widest SIMD the CPU has.
-    fn step_blocks(&self, blocks: &mut [Quad<V>], h: f64) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            unsafe { self.step_blocks_avx2(blocks, h) };
-            return;
-        }
-        self.step_blocks_generic(blocks, h);
+    #[inline(never)]
+    fn blocks_baseline<S: Shape>(&self, blocks: &mut [Quad<V>], h: f64, op: Op) {
+        self.blocks_generic::<S>(blocks, h, op);
     }
+
+    /// `op` on every block, compiled per [`Shape`] and with the widest SIMD the CPU has.
+    fn blocks(&self, blocks: &mut [Quad<V>], h: f64, op: Op) {
+        let level = simd_level();
+        with_shape!(
+            self,
+            S,
+            match level {
+                // SAFETY: the CPU supports the features (checked by `simd_level`).
+                #[cfg(target_arch = "x86_64")]
+                SimdLevel::Avx2 => unsafe { self.blocks_avx2::<S>(blocks, h, op) },
+                SimdLevel::Baseline => self.blocks_baseline::<S>(blocks, h, op),
+            }
+        )
+    }
+}
+
+/// What [`FastQuad::one`] and [`FastQuad::blocks`] do.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Op {
+    Step,
+    Sample,
+    StepAndSample,
+}
+
+/// The instruction sets the kernel is compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SimdLevel {
+    /// AVX2 and FMA: 4-wide f64, fused multiply-add.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    /// x86-64 baseline (SSE2).
+    Baseline,
+}
+
+/// The widest [`SimdLevel`] of this CPU (the detection is cached by the standard
+/// library).
+#[inline]
+fn simd_level() -> SimdLevel {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            return SimdLevel::Avx2;
+        }
+    }
+    SimdLevel::Baseline
 }
 
 /// Blocks per rayon task of [`Batch::step_par`].
@@ -1076,14 +1325,12 @@ impl Batch {
     /// A controller sample for every vehicle ([`FastQuad::sample`]), as a run does at
     /// t = 0.
     pub fn sample(&mut self) {
-        for b in &mut self.blocks {
-            self.kernel.sample_lanes(b, false);
-        }
+        self.kernel.blocks(&mut self.blocks, 0.0, Op::Sample);
     }
 
     /// One step of `h` seconds and a controller sample for every vehicle, on this thread.
     pub fn step(&mut self, h: f64) {
-        self.kernel.step_blocks(&mut self.blocks, h);
+        self.kernel.blocks(&mut self.blocks, h, Op::StepAndSample);
     }
 
     /// As [`Batch::step`], with the blocks spread over the rayon thread pool; the
@@ -1092,7 +1339,7 @@ impl Batch {
         let kernel = &self.kernel;
         self.blocks
             .par_chunks_mut(PAR_BLOCKS)
-            .for_each(|c| kernel.step_blocks(c, h));
+            .for_each(|c| kernel.blocks(c, h, Op::StepAndSample));
     }
 }
 
