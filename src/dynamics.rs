@@ -531,8 +531,31 @@ mod tests {
 
     #[test]
     fn component_names() {
-        assert_eq!(component_name("body_rates", 0), "body_rates.p");
-        assert_eq!(component_name("rotor_speeds", 0), "rotor_speeds.1");
-        assert_eq!(component_name("energy", 0), "energy");
+        let table = [
+            ("position", 2, "position.z"),
+            ("velocity", 0, "velocity.x"),
+            ("euler", 0, "euler.roll"),
+            ("integral", 1, "integral.pitch"),
+            ("filter", 2, "filter.yaw"),
+            ("quaternion", 0, "quaternion.w"),
+            ("quaternion", 3, "quaternion.z"),
+            ("body_rates", 0, "body_rates.p"),
+            ("body_rates", 2, "body_rates.r"),
+            ("rotor_speeds", 0, "rotor_speeds.1"),
+            ("energy", 0, "energy"),
+        ];
+        for (field, i, want) in table {
+            assert_eq!(component_name(field, i), want, "{field}[{i}]");
+        }
+        // Past the end of a labelled field: the field's name alone.
+        assert_eq!(component_name("euler", 3), "euler");
+    }
+
+    #[test]
+    fn names_are_distinct_and_the_cli_spellings() {
+        let drag: Vec<&str> = DragLaw::ALL.iter().map(|d| d.name()).collect();
+        assert_eq!(drag, ["none", "linear", "quadratic", "quadratic-per-axis"]);
+        let models: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
+        assert_eq!(models, ["paper", "reference"]);
     }
 }

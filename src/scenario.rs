@@ -461,6 +461,8 @@ pub struct CsvWriter<W: Write> {
     out: W,
     path: String,
     header_done: bool,
+    /// The row being formatted (kept to reuse its allocation).
+    row: Vec<u8>,
 }
 
 impl<W: Write> CsvWriter<W> {
@@ -470,6 +472,7 @@ impl<W: Write> CsvWriter<W> {
             out,
             path: path.into(),
             header_done: false,
+            row: Vec::with_capacity(1024),
         }
     }
 
@@ -500,8 +503,8 @@ impl<W: Write> CsvWriter<W> {
 
 impl<const R: usize, W: Write> Observer<R> for CsvWriter<W> {
     /// One row: every number in its shortest round-trip form (zmij, the formatter
-    /// serde_json uses; `1e-7` rather than `0.0000001`), written straight into the
-    /// buffered output without an intermediate string.
+    /// serde_json uses; `1e-7` rather than `0.0000001`), assembled in a reused row
+    /// buffer and written with one call per row.
     fn observe(&mut self, t: f64, x: &State<R>, out: &Outputs<R>) -> Result<()> {
         if !self.header_done {
             let header = Self::header(R);
@@ -522,17 +525,20 @@ impl<const R: usize, W: Write> Observer<R> for CsvWriter<W> {
             .chain(x.body_rates.iter().copied())
             .chain(out.speeds.iter().copied())
             .chain([out.omega_r, out.power, x.energy, u[0], u[1], u[2], u[3]]);
-        let mut result = Ok(());
+        // The row is assembled in one buffer and written with one call (a call per
+        // number cost as much as the formatting).
+        let mut row = std::mem::take(&mut self.row);
+        row.clear();
         for (i, v) in values.enumerate() {
             if i > 0 {
-                result = result.and_then(|()| self.out.write_all(b","));
+                row.push(b',');
             }
-            result = result.and_then(|()| self.out.write_all(buf.format(v).as_bytes()));
+            row.extend_from_slice(buf.format(v).as_bytes());
         }
-        let flag: &[u8] = if out.mix.saturated { b",1\n" } else { b",0\n" };
-        result
-            .and_then(|()| self.out.write_all(flag))
-            .map_err(|e| self.io(e))
+        row.extend_from_slice(if out.mix.saturated { b",1\n" } else { b",0\n" });
+        let result = self.out.write_all(&row);
+        self.row = row;
+        result.map_err(|e| self.io(e))
     }
 }
 
