@@ -724,6 +724,8 @@ pub struct FastQuad {
     sampled: Option<(f64, f64)>,
     setpoint: [f64; 3],
     held: [f64; 4],
+    /// The instruction set this CPU has (detected once, in [`FastQuad::new`]).
+    level: SimdLevel,
 }
 
 impl FastQuad {
@@ -782,6 +784,7 @@ impl FastQuad {
             },
             setpoint: [sp.x, sp.y, sp.z],
             held: [held.x, held.y, held.z, held.w],
+            level: simd_level(),
         }
     }
 
@@ -866,11 +869,10 @@ impl FastQuad {
     /// One vehicle, compiled per [`Shape`] and for the widest instruction set the CPU
     /// has (the same operations in every version: the results are identical).
     fn one(&self, q: &mut Quad<f64>, h: f64, op: Op) {
-        let level = simd_level();
         with_shape!(
             self,
             S,
-            match level {
+            match self.level {
                 // SAFETY: the CPU supports the features (checked by `simd_level`).
                 #[cfg(target_arch = "x86_64")]
                 SimdLevel::Avx2 => unsafe { self.one_avx2::<S>(q, h, op) },
@@ -1219,11 +1221,10 @@ impl FastQuad {
 
     /// `op` on every block, compiled per [`Shape`] and with the widest SIMD the CPU has.
     fn blocks(&self, blocks: &mut [Quad<V>], h: f64, op: Op) {
-        let level = simd_level();
         with_shape!(
             self,
             S,
-            match level {
+            match self.level {
                 // SAFETY: the CPU supports the features (checked by `simd_level`).
                 #[cfg(target_arch = "x86_64")]
                 SimdLevel::Avx2 => unsafe { self.blocks_avx2::<S>(blocks, h, op) },
@@ -1265,7 +1266,9 @@ fn simd_level() -> SimdLevel {
     SimdLevel::Baseline
 }
 
-/// Blocks per rayon task of [`Batch::step_par`].
+/// Blocks per rayon task of [`Batch::step_par`] (about 5 µs of work: small enough for
+/// work stealing to even out a core that is held up, large against the cost of a
+/// task; measured better than a few large tasks per thread).
 const PAR_BLOCKS: usize = 32;
 
 /// Many quadrotors of one closed loop (same parameters, options and set-point),
