@@ -552,6 +552,29 @@ mod tests {
     }
 
     #[test]
+    fn sync_attitude_normalises_and_leaves_a_degenerate_quaternion_alone() {
+        let frame = crate::frame::Frame::Plus;
+        let g = frame.geometry::<4>(0.25).expect("plus geometry");
+        let plant = Plant::new(frame.paper_params(), &g, ModelOptions::REFERENCE);
+        let mut x = State::<4>::zeros();
+        x.quaternion = Vector4::new(2.0, 0.0, 0.0, 0.0);
+        plant.sync_attitude(&mut x);
+        assert_eq!(x.quaternion, Vector4::new(1.0, 0.0, 0.0, 0.0));
+        // ‖q‖ = 0 or ∞: no division (which would make NaN); the divergence check
+        // reports such a state with its component.
+        x.quaternion = Vector4::zeros();
+        plant.sync_attitude(&mut x);
+        assert_eq!(x.quaternion, Vector4::zeros());
+        x.quaternion = Vector4::new(f64::INFINITY, 0.0, 0.0, 0.0);
+        plant.sync_attitude(&mut x);
+        assert!(
+            x.quaternion.iter().all(|c| !c.is_nan()),
+            "not divided by ∞ (∞/∞ = NaN): {:?}",
+            x.quaternion
+        );
+    }
+
+    #[test]
     fn names_are_distinct_and_the_cli_spellings() {
         let drag: Vec<&str> = DragLaw::ALL.iter().map(|d| d.name()).collect();
         assert_eq!(drag, ["none", "linear", "quadratic", "quadratic-per-axis"]);
