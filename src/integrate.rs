@@ -440,6 +440,43 @@ mod tests {
         assert!((run(Integrator::SemiImplicitEuler) - left).abs() < 1e-15);
     }
 
+    /// ẋ = t x: non-autonomous and state-dependent, x(t) = x(t0) e^{(t² − t0²)/2}.
+    struct Growth;
+    impl System for Growth {
+        type State = nalgebra::Vector1<f64>;
+        fn derivative(&self, t: f64, x: &Self::State) -> Self::State {
+            x * t
+        }
+    }
+
+    #[test]
+    fn dopri5_fixed_steps_are_accurate_on_a_non_autonomous_ode() {
+        // Eight accepted steps of h = 1/8 over [0, 1] (tolerances so loose that nothing
+        // is rejected). On a pure quadrature (ẋ = t³) the stage k2 has weight b2 = 0 and
+        // cannot be seen; here it feeds k3..k6 through x. The fifth-order global error
+        // is 4.5e-10 (the same to the digit from a separate evaluation of the
+        // Dormand–Prince tableau); 1e-8 leaves a factor 20, and a wrong stage time or
+        // coefficient (order ≤ 3: e.g. t + C2 + h for t + C2 h gives 4e-6) misses it by
+        // orders of magnitude.
+        let loose = Tolerances {
+            atol: 1.0,
+            rtol: 1.0,
+        };
+        let n = 8;
+        let h = 1.0 / n as f64;
+        let mut x = nalgebra::Vector1::new(1.0);
+        let mut stats = Dopri5Stats::default();
+        for i in 0..n {
+            let t = i as f64 * h;
+            x = dopri5(&Growth, t, &x, t + h, Some(h), loose, &mut stats)
+                .unwrap()
+                .0;
+        }
+        assert_eq!((stats.accepted, stats.rejected), (n, 0));
+        let err = (x[0] - 0.5f64.exp()).abs();
+        assert!(err < 1e-8, "global error {err:e}");
+    }
+
     #[test]
     fn integrator_names_round_trip() {
         let names: Vec<&str> = Integrator::ALL.iter().map(|i| i.name()).collect();
