@@ -478,6 +478,28 @@ mod tests {
     }
 
     #[test]
+    fn error_norm_is_the_worst_scaled_component() {
+        // |e| / (atol + rtol max(|a|, |b|)) with the scale from the larger of a, b:
+        // 2.2e-3 / (1e-4 + 1e-5 · 100) = 2 for the first component, 0.5 for the second.
+        let (atol, rtol) = (1e-4, 1e-5);
+        let e = Vector2::new(2.2e-3, -1e-4);
+        let a = Vector2::new(-100.0, 0.0);
+        let b = Vector2::new(50.0, 10.0);
+        let n = Vector2::error_norm(&e, &a, &b, atol, rtol);
+        assert!((n - 2.0).abs() < 1e-12, "{n}");
+        // The same in a full state, the worst component anywhere.
+        let mut es = State::<4>::zeros();
+        let mut xs = State::<4>::zeros();
+        let mut ys = State::<4>::zeros();
+        es.rotor_speeds[2] = 2.2e-3;
+        xs.rotor_speeds[2] = 100.0;
+        ys.rotor_speeds[2] = -50.0;
+        es.energy = 1e-4;
+        let n = State::error_norm(&es, &xs, &ys, atol, rtol);
+        assert!((n - 2.0).abs() < 1e-12, "{n}");
+    }
+
+    #[test]
     fn integrator_names_round_trip() {
         let names: Vec<&str> = Integrator::ALL.iter().map(|i| i.name()).collect();
         assert_eq!(names, ["euler", "semi-implicit", "rk4", "dopri5"]);
