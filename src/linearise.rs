@@ -1592,6 +1592,70 @@ mod tests {
     }
 
     #[test]
+    fn closed_loop_state_names_follow_the_derivative_mode() {
+        let mut spec = LinSpec::new(Frame::Plus, Model::Paper);
+        for (mode, len) in [
+            (DerivativeMode::Measurement, N + 3),
+            (DerivativeMode::Error, N + 6),
+        ] {
+            spec.controller.derivative = mode;
+            let lm = LinearModel::<4>::new(&spec).unwrap();
+            assert_eq!(lm.closed_len(), len);
+            let names = lm.state_names(true);
+            assert_eq!(names.len(), len, "{mode:?}");
+            assert_eq!(names[N], "integral.roll");
+            assert_eq!(
+                names.last().map(String::as_str),
+                Some(if len == N + 6 {
+                    "filter.yaw"
+                } else {
+                    "integral.yaw"
+                })
+            );
+            assert_eq!(lm.state_names(false).len(), N);
+        }
+    }
+
+    #[test]
+    fn smallest_accepted_singular_value() {
+        let r = RankReport {
+            rank: 3,
+            states: 4,
+            tolerance: 1e-9,
+            steps: vec![vec![4.0, 0.25], vec![1e-12, 0.5]],
+        };
+        assert_eq!(r.smallest_accepted(), Some(0.25));
+        let none = RankReport {
+            steps: vec![vec![1e-12]],
+            ..r
+        };
+        assert_eq!(none.smallest_accepted(), None);
+    }
+
+    #[test]
+    fn nearest_unused_pairs_by_distance_once() {
+        let c = |re: f64, im: f64| Complex::new(re, im);
+        let candidates = [c(-1.0, 0.0), c(1.1, 0.0), c(1.0, 2.0)];
+        let mut used = [false; 3];
+        assert_eq!(nearest_unused(c(1.0, 0.0), &candidates, &mut used), Some(1));
+        // 1.1 is taken: nearest to 1 + 0.1i is now 1 + 2i (distance 1.9, against 2.002
+        // for −1), then the last one left, then none.
+        assert_eq!(nearest_unused(c(1.0, 0.1), &candidates, &mut used), Some(2));
+        assert_eq!(nearest_unused(c(1.0, 0.0), &candidates, &mut used), Some(0));
+        assert_eq!(nearest_unused(c(1.0, 0.0), &candidates, &mut used), None);
+    }
+
+    #[test]
+    fn matrix_csv_has_a_header_and_named_rows() {
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, -0.5, 0.0, 2e-7]);
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            matrix_csv(&m, &names(&["a", "b"]), &names(&["x", "y"])),
+            "row,x,y\na,1e0,-5e-1\nb,0e0,2e-7\n"
+        );
+    }
+
+    #[test]
     fn cubic_roots_solve_the_cubic() {
         for (a, b, c) in [
             (6.0, 11.0, 6.0),
