@@ -1617,6 +1617,15 @@ mod tests {
     }
 
     #[test]
+    fn input_kind_names_round_trip() {
+        let names: Vec<&str> = InputKind::ALL.iter().map(|k| k.name()).collect();
+        assert_eq!(names, ["wrench", "rotor-squared"]);
+        for k in InputKind::ALL {
+            assert_eq!(k.name().parse::<InputKind>().unwrap(), k);
+        }
+    }
+
+    #[test]
     fn smallest_accepted_singular_value() {
         let r = RankReport {
             rank: 3,
