@@ -1055,13 +1055,9 @@ pub fn cubic_roots(a: f64, b: f64, c: f64) -> [Complex<f64>; 3] {
             hi = mid;
         }
     }
-    let mut r = 0.5 * (lo + hi);
-    for _ in 0..3 {
-        let d = (3.0 * r + 2.0 * a) * r + b;
-        if d != 0.0 {
-            r -= f(r) / d;
-        }
-    }
+    // 200 halvings of [−bound, bound] end on adjacent floats: r is the real root to
+    // round-off (a Newton polish after it changed nothing, so there is none).
+    let r = 0.5 * (lo + hi);
     // s³ + a s² + b s + c = (s − r)(s² + p s + q)
     let p = a + r;
     let q = b + p * r;
@@ -1623,6 +1619,72 @@ mod tests {
         for k in InputKind::ALL {
             assert_eq!(k.name().parse::<InputKind>().unwrap(), k);
         }
+    }
+
+    #[test]
+    fn forward_trim_flies_straight_at_the_speed_and_heading() {
+        let mut spec = LinSpec::new(Frame::Cross, Model::Reference);
+        let (speed, heading) = (5.0, 30f64.to_radians());
+        spec.trim = TrimKind::Forward { speed, heading };
+        let lm = LinearModel::<4>::new(&spec).unwrap();
+        let lin = lm.linearise(&spec).unwrap();
+        let v = lin.trim.velocity;
+        assert!((v[0] - speed * heading.cos()).abs() < 1e-12, "{v:?}");
+        assert!((v[1] - speed * heading.sin()).abs() < 1e-12, "{v:?}");
+        assert_eq!(v[2], 0.0);
+        assert!((lin.trim.euler[2] - heading).abs() < 1e-15, "ψ = χ");
+        // The scenarios' fixed-point guess is already close and Newton converges
+        // quadratically: at most a few steps to 1e-13 g (a tolerance below round-off
+        // would spend all 50).
+        assert!(
+            lin.trim.iterations <= 8,
+            "{} Newton steps",
+            lin.trim.iterations
+        );
+        assert!(lin.trim.residual < 1e-9 * spec.params.gravity);
+        // Far beyond any straight flight (limits off, so that the limit check does not
+        // answer first): Newton stalls at a finite residual (1e-6 m/s² here, against
+        // 1e-9 g), and that is a typed error, not a trim.
+        spec.model.limits = false;
+        spec.trim = TrimKind::Forward {
+            speed: 1e5,
+            heading,
+        };
+        let err = LinearModel::<4>::new(&spec)
+            .err()
+            .expect("no trim at 1e5 m/s");
+        assert!(err.to_string().contains("no straight-flight trim"), "{err}");
+    }
+
+    #[test]
+    fn attitude_poles_are_the_roots_of_the_axis_cubics() {
+        let mut spec = LinSpec::new(Frame::Plus, Model::Paper);
+        spec.closed_loop = true;
+        let table = pole_table(&spec).unwrap();
+        let m = table.attitude_mismatch.expect("decoupled at hover");
+        assert!(m < 1e-8, "relative distance {m:e}");
+    }
+
+    #[test]
+    fn snap6_prints_round_off_as_zero() {
+        assert_eq!(snap6(4e-7), 0.0);
+        assert_eq!(snap6(-4e-7), 0.0);
+        assert_eq!(snap6(6e-7), 6e-7);
+        assert_eq!(snap6(-1.5), -1.5);
+    }
+
+    #[test]
+    fn frame_comparison_markdown_has_a_row_per_pole() {
+        let mut spec = LinSpec::new(Frame::Plus, Model::Paper);
+        spec.closed_loop = true;
+        let cmp = FrameComparison::new(&spec).unwrap();
+        let md = cmp.render_markdown();
+        assert!(md.starts_with("| # | plus λ (1/s) |"), "{md}");
+        assert_eq!(md.lines().count(), 2 + cmp.pairs.len());
+        assert!(
+            md.lines().nth(2).is_some_and(|l| l.starts_with("| 1 | ")),
+            "{md}"
+        );
     }
 
     #[test]
