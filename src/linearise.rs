@@ -1688,6 +1688,20 @@ mod tests {
     }
 
     #[test]
+    fn report_json_carries_the_matrices_and_the_table() {
+        let spec = LinSpec::new(Frame::Cross, Model::Paper);
+        let lin = linearise(&spec).unwrap();
+        let table = PoleTable::new(&lin, &spec).unwrap();
+        let json = LinearisationReport::new(&lin, table).to_json();
+        let v: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
+        assert_eq!(v["frame"], "cross");
+        assert_eq!(v["model"], "paper");
+        assert_eq!(v["a"].as_array().map(Vec::len), Some(N));
+        assert_eq!(v["states"].as_array().map(Vec::len), Some(N));
+        assert!(v["table"]["poles"].is_array());
+    }
+
+    #[test]
     fn smallest_accepted_singular_value() {
         let r = RankReport {
             rank: 3,
