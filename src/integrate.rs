@@ -477,6 +477,39 @@ mod tests {
         assert!(err < 1e-8, "global error {err:e}");
     }
 
+    /// ẋ = 0: every error estimate is 0, so dopri5's step sequence is its step-size
+    /// logic alone.
+    struct Still;
+    impl System for Still {
+        type State = nalgebra::Vector1<f64>;
+        fn derivative(&self, _t: f64, _x: &Self::State) -> Self::State {
+            nalgebra::Vector1::zeros()
+        }
+    }
+
+    #[test]
+    fn dopri5_step_size_logic() {
+        let tol = Tolerances::default();
+        let x0 = nalgebra::Vector1::new(1.0);
+        // An empty interval: the state back, and the proposal (none given: 0).
+        let mut stats = Dopri5Stats::default();
+        let (x, h) = dopri5(&Still, 5.0, &x0, 5.0, None, tol, &mut stats).unwrap();
+        assert_eq!((x, h, stats.accepted), (x0, 0.0, 0));
+        // No proposal: the first step is a tenth of the interval, then ×5 per error-free
+        // step (0.1, 0.5), and the last is cut to land on t1 (0.4): three steps.
+        let mut stats = Dopri5Stats::default();
+        dopri5(&Still, 0.0, &x0, 1.0, None, tol, &mut stats).unwrap();
+        assert_eq!((stats.accepted, stats.rejected), (3, 0));
+        // A step below half the float spacing at t (0.75 · 2⁻⁵³ at t = 1) does not move
+        // the time: a typed error, not a step that silently goes nowhere.
+        let tiny = 0.75 * f64::EPSILON / 2.0;
+        let mut stats = Dopri5Stats::default();
+        let err = dopri5(&Still, 1.0, &x0, 2.0, Some(tiny), tol, &mut stats)
+            .err()
+            .expect("a step that does not advance");
+        assert!(err.to_string().contains("does not advance"), "{err}");
+    }
+
     #[test]
     fn error_norm_is_the_worst_scaled_component() {
         // |e| / (atol + rtol max(|a|, |b|)) with the scale from the larger of a, b:
