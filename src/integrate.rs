@@ -396,7 +396,7 @@ impl<const R: usize> OdeState for State<R> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector2;
+    use nalgebra::{Vector2, Vector3};
 
     /// ẍ = −x: a harmonic oscillator.
     struct Oscillator;
@@ -498,8 +498,11 @@ mod tests {
         // No proposal: the first step is a tenth of the interval, then ×5 per error-free
         // step (0.1, 0.5), and the last is cut to land on t1 (0.4): three steps.
         let mut stats = Dopri5Stats::default();
-        dopri5(&Still, 0.0, &x0, 1.0, None, tol, &mut stats).unwrap();
+        let (_, h) = dopri5(&Still, 0.0, &x0, 1.0, None, tol, &mut stats).unwrap();
         assert_eq!((stats.accepted, stats.rejected), (3, 0));
+        // The step cut short to land on t1 does not shrink the proposal: it stays 2.5
+        // (the 0.5 step's ×5), not 0.4 × 5.
+        assert_eq!(h, 2.5);
         // A step below half the float spacing at t (0.75 · 2⁻⁵³ at t = 1) does not move
         // the time: a typed error, not a step that silently goes nowhere.
         let tiny = 0.75 * f64::EPSILON / 2.0;
@@ -508,6 +511,114 @@ mod tests {
             .err()
             .expect("a step that does not advance");
         assert!(err.to_string().contains("does not advance"), "{err}");
+    }
+
+    #[test]
+    fn dopri5_rejects_and_its_steps_scale_as_the_fifth_root_of_the_tolerance() {
+        let run = |tol: f64, h0: Option<f64>| {
+            let mut stats = Dopri5Stats::default();
+            let t = Tolerances {
+                atol: tol,
+                rtol: tol,
+            };
+            let x0 = nalgebra::Vector1::new(1.0);
+            let (x, _) = dopri5(&Growth, 0.0, &x0, 1.0, h0, t, &mut stats).unwrap();
+            assert!(
+                (x[0] - 0.5f64.exp()).abs() < 1e3 * tol,
+                "{x} at tol {tol:e}"
+            );
+            stats
+        };
+        // A first step of the whole interval is too long at 1e-10: rejected, counted.
+        assert!(run(1e-10, Some(1.0)).rejected >= 1);
+        // An error estimate of order 5 (local error ∝ h⁵ against the tolerance) makes
+        // the step count grow as tol^(−1/5): ×10 for five decades. A wrong stage in the
+        // estimate (order 2: ∝ tol^(−1/2), ×316) or no control at all falls outside
+        // [5, 20], which leaves room for the integer step counts at the coarse end.
+        let coarse = run(1e-5, None).accepted as f64;
+        let fine = run(1e-10, None).accepted as f64;
+        let ratio = fine / coarse;
+        assert!((5.0..=20.0).contains(&ratio), "{fine} / {coarse} steps");
+    }
+
+    /// ẋ = 1e10 past t = 0.5, 0 before: no step across the jump meets a tolerance.
+    struct Jump;
+    impl System for Jump {
+        type State = nalgebra::Vector1<f64>;
+        fn derivative(&self, t: f64, _x: &Self::State) -> Self::State {
+            nalgebra::Vector1::new(if t < 0.5 { 0.0 } else { 1e10 })
+        }
+    }
+
+    #[test]
+    fn dopri5_stops_at_the_step_floor() {
+        let mut stats = Dopri5Stats::default();
+        let x0 = nalgebra::Vector1::new(0.0);
+        let err = dopri5(
+            &Jump,
+            0.0,
+            &x0,
+            1.0,
+            None,
+            Tolerances::default(),
+            &mut stats,
+        )
+        .err()
+        .expect("the jump cannot be stepped over");
+        assert!(err.to_string().contains("below the floor"), "{err}");
+    }
+
+    /// Records the time of the last projection.
+    struct Recorder(std::cell::Cell<f64>);
+    impl System for Recorder {
+        type State = nalgebra::Vector1<f64>;
+        fn derivative(&self, _t: f64, _x: &Self::State) -> Self::State {
+            nalgebra::Vector1::zeros()
+        }
+        fn project(&self, t: f64, _x: &mut Self::State) {
+            self.0.set(t);
+        }
+    }
+
+    #[test]
+    fn every_integrator_projects_at_the_end_of_the_step() {
+        for integrator in Integrator::ALL {
+            let sys = Recorder(std::cell::Cell::new(f64::NAN));
+            let mut stepper = Stepper::new(integrator);
+            stepper
+                .step(&sys, 2.0, &nalgebra::Vector1::new(1.0), 0.25)
+                .unwrap();
+            assert_eq!(sys.0.get(), 2.25, "{integrator}");
+        }
+    }
+
+    #[test]
+    fn kinematic_and_dynamic_parts_split_the_state() {
+        let mut x = State::<4>::zeros();
+        x.position = Vector3::new(1.0, 2.0, 3.0);
+        x.velocity = Vector3::new(4.0, 5.0, 6.0);
+        x.euler = Vector3::new(0.1, 0.2, 0.3);
+        x.quaternion = nalgebra::Vector4::new(0.9, 0.1, 0.2, 0.3);
+        x.body_rates = Vector3::new(7.0, 8.0, 9.0);
+        x.rotor_speeds = SVector::from([10.0, 11.0, 12.0, 13.0]);
+        x.energy = 14.0;
+        x.integral = Vector3::new(15.0, 16.0, 17.0);
+        x.filter = Vector3::new(18.0, 19.0, 20.0);
+        let k = x.kinematic_part();
+        let d = x.dynamic_part();
+        // Kinematic: the coordinates (position and both attitudes); dynamic: the rest.
+        assert_eq!(
+            (k.position, k.euler, k.quaternion),
+            (x.position, x.euler, x.quaternion)
+        );
+        assert_eq!(k.axpy(1.0, &d), x);
+        assert_eq!(d.position, Vector3::zeros());
+        assert_eq!(d.euler, Vector3::zeros());
+        assert_eq!(d.quaternion, nalgebra::Vector4::zeros());
+        assert_eq!(
+            (d.velocity, d.body_rates, d.energy),
+            (x.velocity, x.body_rates, x.energy)
+        );
     }
 
     #[test]
