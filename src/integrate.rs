@@ -501,8 +501,11 @@ mod tests {
         let (_, h) = dopri5(&Still, 0.0, &x0, 1.0, None, tol, &mut stats).unwrap();
         assert_eq!((stats.accepted, stats.rejected), (3, 0));
         // The step cut short to land on t1 does not shrink the proposal: it stays 2.5
-        // (the 0.5 step's ×5), not 0.4 × 5.
+        // (the 0.5 step's ×5), not 0.4 × 5; and it grows from a last step that was
+        // the whole (shortened) proposal: 0.9 × 5.
         assert_eq!(h, 2.5);
+        let (_, h) = dopri5(&Still, 0.0, &x0, 0.9, Some(1.0), tol, &mut stats).unwrap();
+        assert_eq!(h, 4.5);
         // A step below half the float spacing at t (0.75 · 2⁻⁵³ at t = 1) does not move
         // the time: a typed error, not a step that silently goes nowhere.
         let tiny = 0.75 * f64::EPSILON / 2.0;
