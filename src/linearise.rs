@@ -1613,6 +1613,20 @@ mod tests {
     }
 
     #[test]
+    fn trim_kinds_print_and_parse_back() {
+        let forward = TrimKind::Forward {
+            speed: 5.0,
+            heading: 30f64.to_radians(),
+        };
+        assert_eq!(forward.to_string(), "forward:5:30");
+        assert_eq!(TrimKind::Hover.to_string(), "hover");
+        for k in [TrimKind::Hover, forward] {
+            let back: TrimKind = k.to_string().parse().unwrap();
+            assert_eq!(back.to_string(), k.to_string());
+        }
+    }
+
+    #[test]
     fn input_kind_names_round_trip() {
         let names: Vec<&str> = InputKind::ALL.iter().map(|k| k.name()).collect();
         assert_eq!(names, ["wrench", "rotor-squared"]);
