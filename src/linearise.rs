@@ -1668,6 +1668,8 @@ mod tests {
             .err()
             .expect("no trim at 1e5 m/s");
         assert!(err.to_string().contains("no straight-flight trim"), "{err}");
+        // It gave up at the cap of 50 Newton steps.
+        assert!(err.to_string().contains("after 50 Newton steps"), "{err}");
     }
 
     #[test]
