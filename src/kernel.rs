@@ -29,8 +29,9 @@
 //!   the mixer are each one pack operation.
 //! - Products and sums are fused multiply-adds (axpy of the RK4 stages, the dot
 //!   products, the polynomials): one rounding instead of two, so the kernel and the
-//!   readable model differ by round-off (tested to 1e-6 relative over 200 steps, in
-//!   practice ~1e-13), never by physics. 1/‖q‖ is one division and four products.
+//!   readable model differ by round-off (`tests/kernel.rs`: within 1e-6 relative
+//!   over 100 steps of random states and options, where that tolerance is derived),
+//!   never by physics. 1/‖q‖ is one division and four products.
 //!
 //! # Batch layout and SIMD
 //! [`Batch`] stores the vehicles as blocks of [`LANES`] vehicles, each block a
