@@ -511,8 +511,7 @@ mod tests {
         let tiny = 0.75 * f64::EPSILON / 2.0;
         let mut stats = Dopri5Stats::default();
         let err = dopri5(&Still, 1.0, &x0, 2.0, Some(tiny), tol, &mut stats)
-            .err()
-            .expect("a step that does not advance");
+            .expect_err("a step that does not advance");
         assert!(err.to_string().contains("does not advance"), "{err}");
     }
 
@@ -566,8 +565,7 @@ mod tests {
             Tolerances::default(),
             &mut stats,
         )
-        .err()
-        .expect("the jump cannot be stepped over");
+        .expect_err("the jump cannot be stepped over");
         assert!(err.to_string().contains("below the floor"), "{err}");
     }
 

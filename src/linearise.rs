@@ -1664,9 +1664,7 @@ mod tests {
             speed: 1e5,
             heading,
         };
-        let err = LinearModel::<4>::new(&spec)
-            .err()
-            .expect("no trim at 1e5 m/s");
+        let err = LinearModel::<4>::new(&spec).expect_err("no trim at 1e5 m/s");
         assert!(err.to_string().contains("no straight-flight trim"), "{err}");
         // It gave up at the cap of 50 Newton steps.
         assert!(err.to_string().contains("after 50 Newton steps"), "{err}");
