@@ -698,8 +698,6 @@ pub struct FastQuad {
     /// costs several times a product).
     inv_mass: f64,
     inv_inertia: [f64; 3],
-    /// The derivative is on the error (the filter states are live when continuous).
-    live_filter: bool,
     gravity: f64,
     jr: f64,
     kh: f64,
@@ -754,7 +752,6 @@ impl FastQuad {
             mass: p.mass,
             inv_mass: 1.0 / p.mass,
             inv_inertia: p.inertia.map(|i| 1.0 / i),
-            live_filter: c.derivative == DerivativeMode::Error,
             gravity: p.gravity,
             jr: p.jr,
             kh: p.kh,
@@ -1133,7 +1130,7 @@ impl FastQuad {
         // every stage.
         let held = (S::SAMPLED && !S::LAG).then(|| self.rotors(&self.mix(&x.held)));
         let known = held.as_ref();
-        let f = self.live_filter;
+        let f = self.derivative_on_error;
         let k1 = self.derivative::<T, S>(x, known);
         let k2 = self.derivative::<T, S>(&x.axpy::<S>(h / 2.0, &k1, f), known);
         let k3 = self.derivative::<T, S>(&x.axpy::<S>(h / 2.0, &k2, f), known);
