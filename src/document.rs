@@ -1,0 +1,168 @@
+//! A report as typed data: nested sections with anchors, paragraphs of styled text,
+//! quotations with their source, tables, figures and folded-away details.
+//!
+//! The audit builds one [`Document`]; the markdown report and the HTML page are two
+//! renderings of it, so they cannot say different things. Anchors ([`Section::id`],
+//! [`Figure::id`], [`Table::id`]) are the link targets of both renderings
+//! (`index.html#C2`, `audit.md#c2`), and [`Target::Anchor`] links to them.
+
+use serde::Serialize;
+
+/// A whole report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Document {
+    /// The title (the page's `<title>` and first heading).
+    pub title: String,
+    /// The content, in reading order.
+    pub blocks: Vec<Block>,
+}
+
+/// One unit of content.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Block {
+    /// A section: a heading with an anchor, and its content. Nesting gives the level.
+    Section(Section),
+    /// A paragraph.
+    Paragraph(Text),
+    /// A quotation of the paper, with where it is ("Abstract, line 3").
+    Quote {
+        /// The quoted words, verbatim.
+        text: String,
+        /// Where they are.
+        cite: String,
+    },
+    /// A bulleted list, one item each.
+    List(Vec<Text>),
+    /// A table.
+    Table(Table),
+    /// A figure.
+    Figure(Figure),
+    /// Content folded away behind a one-line summary (HTML `<details>`; in markdown a
+    /// bold line followed by the content).
+    Details {
+        /// The line shown while folded.
+        summary: String,
+        /// The folded content.
+        blocks: Vec<Block>,
+    },
+    /// Preformatted text, shown as is.
+    Code(String),
+}
+
+/// A section of the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Section {
+    /// Anchor id, unique in the document ("C2", "E13", "misprints"): letters, digits,
+    /// `-` and `_` only.
+    pub id: String,
+    /// The heading.
+    pub title: String,
+    /// The content.
+    pub blocks: Vec<Block>,
+}
+
+/// A run of styled text.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct Text(pub Vec<Span>);
+
+impl Text {
+    /// Plain text.
+    pub fn plain(s: impl Into<String>) -> Text {
+        Text(vec![Span::Plain(s.into())])
+    }
+
+    /// Appends a span.
+    pub fn push(mut self, span: Span) -> Text {
+        self.0.push(span);
+        self
+    }
+}
+
+impl From<&str> for Text {
+    fn from(s: &str) -> Text {
+        Text::plain(s)
+    }
+}
+
+impl From<String> for Text {
+    fn from(s: String) -> Text {
+        Text::plain(s)
+    }
+}
+
+/// A piece of text with one style.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Span {
+    /// Ordinary text.
+    Plain(String),
+    /// Strong emphasis.
+    Strong(String),
+    /// Emphasis.
+    Emph(String),
+    /// Code or a literal value.
+    Code(String),
+    /// A link.
+    Link {
+        /// The link text.
+        text: String,
+        /// Where it goes.
+        target: Target,
+    },
+    /// A verdict-like label that is coloured in HTML and also readable without colour
+    /// (a symbol before the words, in both renderings).
+    Badge {
+        /// Good, mixed, bad or neutral.
+        tone: Tone,
+        /// The words ("holds", "does not hold").
+        text: String,
+    },
+}
+
+/// Where a link goes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Target {
+    /// An anchor of this document ([`Section::id`], [`Figure::id`], [`Table::id`]).
+    Anchor(String),
+    /// A relative or absolute URL.
+    Url(String),
+}
+
+/// The tone of a [`Span::Badge`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Tone {
+    /// A claim that holds, a check that passes.
+    Good,
+    /// Holds in part, or under conditions.
+    Mixed,
+    /// Does not hold, fails.
+    Bad,
+    /// Neither (not applicable, informational).
+    Neutral,
+}
+
+/// A table: a header row and rows of cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table {
+    /// Anchor id, if the table is linked to.
+    pub id: Option<String>,
+    /// The caption, above the table.
+    pub caption: Option<String>,
+    /// Column headings.
+    pub header: Vec<String>,
+    /// The rows; each has one cell per column.
+    pub rows: Vec<Vec<Text>>,
+}
+
+/// A figure: an SVG image with its caption.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Figure {
+    /// Anchor id, unique in the document.
+    pub id: String,
+    /// The file name under the report's `figures/` folder (the markdown links it).
+    pub file: String,
+    /// The SVG document (the HTML page inlines it).
+    #[serde(skip)]
+    pub svg: String,
+    /// The caption: what the figure shows, in a sentence.
+    pub caption: String,
+}
