@@ -36,6 +36,7 @@ pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod replay;
+pub mod response;
 pub mod scenario;
 pub mod units;
 

@@ -1,0 +1,112 @@
+//! C4: at hover both frames draw 180 W.
+
+use super::{Claim, Numbers, Outcome, Unit, Verdict};
+use crate::audit::facts::Facts;
+use crate::audit::runs::{RunRequest, SetupRuns};
+use crate::audit::thresholds::{ENERGY_EQUAL_RELATIVE, ROUND_FIGURE_RELATIVE};
+use crate::error::Result;
+use crate::misprints::PAPER_HOVER_POWER_W;
+use crate::paper::Quote;
+use crate::params::Params;
+use crate::scenario::ScenarioKind;
+
+/// C4.
+pub struct HoverPower;
+
+const QUOTES: &[Quote] = &[Quote {
+    text: "Also, Figure 17 shows that when quads over are stable, the power of the collective speed is equal to 180 Watts for the two types.",
+    section: "4. Results",
+    line: 386,
+}];
+
+#[derive(Debug, Clone, PartialEq)]
+struct Evidence {
+    /// Mean shaft power of the simulated hover, plus and cross, W.
+    simulated_w: [f64; 2],
+    /// 4 K_h Ω_h³ at the hover trim, W.
+    analytic_w: f64,
+}
+
+fn close(w: f64) -> bool {
+    ((w - PAPER_HOVER_POWER_W) / PAPER_HOVER_POWER_W).abs() <= ROUND_FIGURE_RELATIVE
+}
+
+fn decide(e: &Evidence) -> Verdict {
+    let [p, c] = e.simulated_w;
+    let same = super::c03_same_energy::relative_difference(p, c) <= ENERGY_EQUAL_RELATIVE;
+    Verdict::of_parts(close(p) && close(c) && same, false)
+}
+
+fn outcome(e: &Evidence) -> Outcome {
+    let mut n = Numbers::new();
+    let p = n.add("plus_hover_mean_power_w", "plus: mean power of the simulated hover", e.simulated_w[0], Unit::W);
+    let c = n.add("cross_hover_mean_power_w", "cross: mean power of the simulated hover", e.simulated_w[1], Unit::W);
+    let a = n.add("hover_power_analytic_w", "4 K_h Ω_h³ at the hover trim (Eq 47)", e.analytic_w, Unit::W);
+    let paper = n.add("paper_hover_power_w", "the paper's hover power (Fig. 17)", PAPER_HOVER_POWER_W, Unit::W);
+    let over = n.add(
+        "hover_power_excess_pct",
+        "the simulated hover power above the paper's",
+        100.0 * (e.simulated_w[0] - PAPER_HOVER_POWER_W) / PAPER_HOVER_POWER_W,
+        Unit::Pct,
+    );
+    let m = format!(
+        "Both frames hover at the same rotor speed (Ω_h² = m g / 4 K_f), so they draw the same power: {p} (plus) and {c} (cross) in the simulated hover, {a} from Eq 47 at the trim: {over} above the paper's {paper}. Table 1's K_h, K_f and m fix the hover power: the model's options and the controller cannot change a trimmed hover."
+    );
+    Outcome {
+        verdict: decide(e),
+        numbers: n.into_vec(),
+        mechanism: m,
+    }
+}
+
+impl Claim for HoverPower {
+    fn id(&self) -> &'static str {
+        "C4"
+    }
+    fn title(&self) -> &'static str {
+        "both frames draw 180 W at hover"
+    }
+    fn quotes(&self) -> &'static [Quote] {
+        QUOTES
+    }
+    fn reading(&self) -> &'static str {
+        "\"When quads over are stable\" is read as hovering (the extraction most likely lost the h of \"hover\"), and \"the power of the collective speed\" as the shaft power Σ K_h Ω_i³ of Eq 47 with every rotor at the hover speed."
+    }
+    fn test(&self) -> String {
+        format!(
+            "hover, both frames: the mean shaft power of the simulated hover within {:.0} % of the paper's {PAPER_HOVER_POWER_W} W (a round figure of two significant digits), and the two frames equal within {:.0} %.",
+            100.0 * ROUND_FIGURE_RELATIVE,
+            100.0 * ENERGY_EQUAL_RELATIVE
+        )
+    }
+    fn needs(&self) -> Vec<RunRequest> {
+        RunRequest::both(ScenarioKind::Hover).to_vec()
+    }
+    fn headline(&self) -> &'static str {
+        "plus_hover_mean_power_w"
+    }
+    fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
+        let [p, c] = runs.pair(ScenarioKind::Hover)?;
+        let kh = Params::paper_plus().kh;
+        Ok(outcome(&Evidence {
+            simulated_w: [p.mean_power_w, c.mean_power_w],
+            analytic_w: 4.0 * kh * facts.omega_h.powi(3),
+        }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn holds_only_near_180_watts_in_both_frames() {
+        let e = |p: f64, c: f64| Evidence {
+            simulated_w: [p, c],
+            analytic_w: p,
+        };
+        assert_eq!(decide(&e(182.0, 181.0)), Verdict::Holds);
+        assert_eq!(decide(&e(337.5, 337.5)), Verdict::DoesNotHold);
+        assert_eq!(decide(&e(180.0, 300.0)), Verdict::DoesNotHold);
+    }
+}

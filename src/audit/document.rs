@@ -1,0 +1,672 @@
+//! The audit report as a [`Document`]: the summary in words, the named
+//! configurations, one section per claim (the paper's words, the reading, the verdict
+//! per configuration with its mechanism, the numbers and the flips folded away), the
+//! step-response metrics, how well each configuration reproduces the paper's
+//! descriptions, the sensitivity (factorial and sweeps), hover power, linearisation,
+//! misprints, units and the figures. Every number in the prose is a field of
+//! `audit.json`.
+
+use crate::document::{Block, Document, Figure as DocFigure, Section, Span, Table, Target, Text, Tone};
+use crate::error::Result;
+use crate::paper::Quote;
+
+use super::claims::{Unit, Verdict, fmt_value};
+use super::report::*;
+use super::setup::NamedConfig;
+
+fn tone(v: Verdict) -> Tone {
+    match v {
+        Verdict::Holds => Tone::Good,
+        Verdict::HoldsInPart => Tone::Mixed,
+        Verdict::DoesNotHold => Tone::Bad,
+    }
+}
+
+fn badge(v: Verdict) -> Span {
+    Span::Badge {
+        tone: tone(v),
+        text: v.text().into(),
+    }
+}
+
+fn para(s: impl Into<String>) -> Block {
+    Block::Paragraph(Text::plain(s))
+}
+
+fn cite(q: &Quote) -> String {
+    format!("{}, line {}", q.section, q.line)
+}
+
+fn quote(q: &Quote) -> Block {
+    Block::Quote {
+        text: q.display(),
+        cite: cite(q),
+    }
+}
+
+fn section(id: impl Into<String>, title: impl Into<String>, blocks: Vec<Block>) -> Block {
+    Block::Section(Section {
+        id: id.into(),
+        title: title.into(),
+        blocks,
+    })
+}
+
+fn table(id: Option<&str>, caption: Option<String>, header: &[&str], rows: Vec<Vec<Text>>) -> Block {
+    Block::Table(Table {
+        id: id.map(str::to_string),
+        caption,
+        header: header.iter().map(|s| s.to_string()).collect(),
+        rows,
+    })
+}
+
+fn link(text: impl Into<String>, anchor: impl Into<String>) -> Span {
+    Span::Link {
+        text: text.into(),
+        target: Target::Anchor(anchor.into()),
+    }
+}
+
+fn opt(v: Option<f64>, unit: Unit) -> String {
+    v.map_or("–".into(), |x| fmt_value(x, unit))
+}
+
+/// The number `key` of claim `id` under `named`, printed; an internal error if absent.
+fn number(r: &AuditReport, id: &str, named: NamedConfig, key: &str) -> Result<String> {
+    r.claim(id)
+        .and_then(|c| c.under(named))
+        .and_then(|v| v.numbers.iter().find(|n| n.key == key))
+        .map(|n| n.show())
+        .ok_or_else(|| super::internal(format!("{id} has no number {key} under {}", named.name())))
+}
+
+/// The value of number `key` of claim `id` under `named`; an internal error if absent.
+fn value(r: &AuditReport, id: &str, named: NamedConfig, key: &str) -> Result<f64> {
+    r.claim(id)
+        .and_then(|c| c.under(named))
+        .and_then(|v| v.numbers.iter().find(|n| n.key == key))
+        .map(|n| n.value)
+        .ok_or_else(|| super::internal(format!("{id} has no number {key} under {}", named.name())))
+}
+
+/// The opening: what holds and what does not, and why, in five sentences.
+fn summary_words(r: &AuditReport) -> Result<Vec<Block>> {
+    let pf = NamedConfig::PaperFaithful;
+    let ph = NamedConfig::Physical;
+    let count = |n: NamedConfig, v: Verdict| {
+        r.claims
+            .iter()
+            .filter(|c| c.under(n).is_some_and(|x| x.verdict == v))
+            .count()
+    };
+    let tally = |n: NamedConfig| {
+        format!(
+            "{} hold, {} hold in part and {} do not",
+            count(n, Verdict::Holds),
+            count(n, Verdict::HoldsInPart),
+            count(n, Verdict::DoesNotHold)
+        )
+    };
+    let s1 = format!(
+        "Of the paper's {} checkable claims, {} under the paper-faithful configuration (the paper's model and Simulink's PID) and {} under the physical one (a real vehicle with the same controller).",
+        r.claims.len(),
+        tally(pf),
+        tally(ph)
+    );
+    let s2 = format!(
+        "The mixers turn no roll or pitch command into yaw in either frame ({} N·m per N·m); in roll45 the plus frame's largest cross-axis angle is {} paper-faithful and {} with J_r = 0 (Ω_r decoupled), and {} in the physical configuration with a propeller's J_r.",
+        number(r, "C1", pf, "mixer_yaw_per_tilt_command")?,
+        number(r, "C2", pf, "plus_roll45_max_cross_axis_deg")?,
+        number(r, "C2", pf, "plus_roll45_decoupled_max_cross_axis_deg")?,
+        number(r, "C2", ph, "plus_roll45_max_cross_axis_deg")?
+    );
+    let roll = value(r, "C7", pf, "roll45_cross_axis_margin_deg")?;
+    let diag = value(r, "C7", pf, "diag45_cross_axis_margin_deg")?;
+    let s3 = format!(
+        "Plus minus cross, the largest cross-axis angle is {} in roll45 and {} in diag45 (paper-faithful){}",
+        number(r, "C7", pf, "roll45_cross_axis_margin_deg")?,
+        number(r, "C7", pf, "diag45_cross_axis_margin_deg")?,
+        if roll > 0.0 && diag < 0.0 {
+            ": which frame is calmer depends on the command's direction relative to the rotors, not on the frame."
+        } else {
+            "."
+        }
+    );
+    let (p, c) = (
+        value(r, "C4", pf, "plus_hover_mean_power_w")?,
+        value(r, "C4", pf, "cross_hover_mean_power_w")?,
+    );
+    let s4 = format!(
+        "At hover the frames draw {} and {} against the paper's {}, and with equal drag constants their energies differ by at most {} over every manoeuvre.",
+        fmt_value(p, Unit::W),
+        fmt_value(c, Unit::W),
+        number(r, "C4", pf, "paper_hover_power_w")?,
+        number(r, "C3", pf, "max_energy_difference_equal_drag_pct")?
+    );
+    let (pp, pc) = (
+        value(r, "C9", pf, "plus_slowest_translational_pole")?,
+        value(r, "C9", pf, "cross_slowest_translational_pole")?,
+    );
+    let s5 = format!(
+        "The plus frame's larger drag is Table 1's input, not a result; it costs {} more energy in forward flight, and its slowest translational pole is {} against the cross frame's {}{}",
+        number(r, "C5", pf, "plus_forward_drag_extra_energy_pct")?,
+        fmt_value(pp, Unit::PerS),
+        fmt_value(pc, Unit::PerS),
+        if pp < pc {
+            ": the drag damps the plus frame more, it does not destabilise it."
+        } else {
+            "."
+        }
+    );
+    Ok(vec![para(s1), para(s2), para(s3), para(s4), para(s5)])
+}
+
+/// The summary table: claim × named configuration.
+pub fn summary_table(r: &AuditReport) -> Block {
+    let mut header = vec!["claim", "the paper says"];
+    let names: Vec<&str> = NamedConfig::ALL.iter().map(|n| n.name()).collect();
+    header.extend(names.iter());
+    let rows = r
+        .claims
+        .iter()
+        .map(|c| {
+            let mut row = vec![Text(vec![link(c.id, c.id)]), Text::plain(c.title)];
+            for n in NamedConfig::ALL {
+                row.push(match c.under(n) {
+                    Some(v) => Text(vec![badge(v.verdict)]),
+                    None => Text::plain("–"),
+                });
+            }
+            row
+        })
+        .collect();
+    table(Some("summary-table"), None, &header, rows)
+}
+
+fn configurations(r: &AuditReport) -> Block {
+    let mut blocks = vec![para(
+        "Each verdict is decided under named configurations, each choice with its evidence. The single changes of a configuration's choices that flip a verdict are listed with the verdict; the factorial of the modelling choices is kept as sensitivity.",
+    )];
+    for c in &r.configurations {
+        let rows = c
+            .choices
+            .iter()
+            .map(|ch| vec![Text::plain(ch.choice.name()), Text::plain(ch.value.clone()), Text::plain(ch.evidence)])
+            .collect();
+        blocks.push(section(
+            c.name,
+            format!("{}: {}", c.name, c.description),
+            vec![table(None, None, &["choice", "value", "evidence"], rows)],
+        ));
+    }
+    section("configurations", "Named configurations", blocks)
+}
+
+fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
+    let mut blocks: Vec<Block> = c.quotes.iter().map(quote).collect();
+    blocks.push(Block::Paragraph(
+        Text(vec![Span::Strong("Reading.".into())]).push(Span::Plain(format!(" {}", c.reading))),
+    ));
+    blocks.push(Block::Paragraph(
+        Text(vec![Span::Strong("Test.".into())]).push(Span::Plain(format!(" {}", c.test))),
+    ));
+    let rows = c
+        .verdicts
+        .iter()
+        .map(|v| {
+            vec![
+                Text::plain(v.configuration),
+                Text(vec![badge(v.verdict)]),
+                Text::plain(v.mechanism.clone()),
+            ]
+        })
+        .collect();
+    blocks.push(table(None, None, &["configuration", "verdict", "mechanism"], rows));
+    for f in r.figures.iter().filter(|f| f.claim.as_deref() == Some(c.id)) {
+        blocks.push(Block::Figure(doc_figure(f)));
+    }
+    let mut details = Vec::new();
+    for v in &c.verdicts {
+        let rows = v
+            .numbers
+            .iter()
+            .map(|n| vec![Text::plain(n.label.clone()), Text(vec![Span::Code(n.show())]), Text::plain(n.key.clone())])
+            .collect();
+        details.push(table(
+            None,
+            Some(format!("Deciding numbers, {}", v.configuration)),
+            &["number", "value", "key in audit.json"],
+            rows,
+        ));
+        details.push(para(if v.flips.is_empty() {
+            format!("{}: no single change of a choice flips the verdict.", v.configuration)
+        } else {
+            format!(
+                "{}: single changes that flip the verdict: {}.",
+                v.configuration,
+                v.flips
+                    .iter()
+                    .map(|f| format!("{} → {}", f.value, f.verdict.text()))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        }));
+    }
+    let f = &c.factorial;
+    let mut fact = format!(
+        "Over the factorial: {} of {} combinations are admissible; of those, the claim holds in {}, holds in part in {} and does not hold in {}.",
+        f.admissible, f.combinations, f.holds, f.holds_in_part, f.does_not_hold
+    );
+    if let Some(h) = &f.headline {
+        fact += &format!(
+            " {} ranges from {} to {} (largest in combination #{}).",
+            h.number.label,
+            fmt_value(h.min, h.number.unit),
+            h.number.show(),
+            h.combination
+        );
+    }
+    details.push(para(fact));
+    blocks.push(Block::Details {
+        summary: "Deciding numbers, flips and the factorial".into(),
+        blocks: details,
+    });
+    section(c.id, format!("{}: {}", c.id, c.title), blocks)
+}
+
+fn step_metrics(r: &AuditReport) -> Block {
+    let rows = r
+        .step_metrics
+        .iter()
+        .map(|m| {
+            vec![
+                Text::plain(m.configuration),
+                Text::plain(m.frame.name()),
+                Text::plain(m.scenario.name()),
+                Text::plain(opt(m.rise_time_s, Unit::S)),
+                Text::plain(opt(m.overshoot_pct, Unit::Pct)),
+                Text::plain(format!(
+                    "{}{}",
+                    opt(m.settling_time_s, Unit::S),
+                    if m.settled { "" } else { " (not settled)" }
+                )),
+                Text::plain(opt(m.final_error_pct, Unit::Pct)),
+                Text::plain(fmt_value(m.max_cross_axis_deg, Unit::Deg)),
+                Text::plain(fmt_value(m.max_abs_omega_r, Unit::RadPerS)),
+                Text::plain(fmt_value(m.max_rotor_speed_rad_s, Unit::RadPerS)),
+                Text::plain(fmt_value(m.saturated_time_s, Unit::S)),
+            ]
+        })
+        .collect();
+    section(
+        "step-metrics",
+        "Step-response metrics",
+        vec![
+            para("Of the commanded axis (the twist of the attitude about the commanded rotation's axis): rise time from 10 % to 90 % of the step, overshoot, settling time (the last time outside ±2 % of the step), final error; and the largest cross-axis angle, |Ω_r| and rotor speed, and the time spent saturated."),
+            table(
+                Some("step-metrics-table"),
+                None,
+                &["configuration", "frame", "manoeuvre", "rise", "overshoot", "settling", "final error", "cross-axis", "max |Ω_r|", "max rotor speed", "saturated"],
+                rows,
+            ),
+        ],
+    )
+}
+
+fn reproduction(r: &AuditReport) -> Block {
+    let mut header = vec!["the paper's description", "check"];
+    header.extend(NamedConfig::ALL.iter().map(|n| n.name()));
+    let rows = r
+        .reproduction
+        .iter()
+        .map(|row| {
+            let mut cells = vec![
+                Text::plain(format!("\"{}\" ({})", row.quote.display(), cite(&row.quote))),
+                Text::plain(row.check),
+            ];
+            for n in NamedConfig::ALL {
+                cells.push(match row.cells.iter().find(|c| c.configuration == n.name()) {
+                    Some(c) => Text(vec![
+                        Span::Badge {
+                            tone: if c.reproduced { Tone::Good } else { Tone::Bad },
+                            text: if c.reproduced { "reproduced".into() } else { "not reproduced".into() },
+                        },
+                        Span::Plain(format!(" ({})", c.evidence.show())),
+                    ]),
+                    None => Text::plain("–"),
+                });
+            }
+            cells
+        })
+        .collect();
+    let scores = r
+        .reproduction_scores
+        .iter()
+        .map(|s| format!("{} reproduces {} of {}", s.configuration, s.reproduced, s.of))
+        .collect::<Vec<_>>()
+        .join("; ");
+    section(
+        "reproduction",
+        "Which configuration reproduces the paper's own descriptions",
+        vec![
+            para("The paper describes what its simulations showed. A configuration that reproduces those descriptions is the more plausible reading of what was run."),
+            table(Some("reproduction-table"), None, &header, rows),
+            para(format!("{scores}.")),
+        ],
+    )
+}
+
+fn sensitivity(r: &AuditReport) -> Block {
+    let claim_ids: Vec<&str> = r.claims.iter().map(|c| c.id).collect();
+    let mut header: Vec<&str> = vec!["#"];
+    let choice_names: Vec<&str> = r
+        .factorial
+        .first()
+        .map(|row| row.choices.iter().map(|c| c.choice.name()).collect())
+        .unwrap_or_default();
+    header.extend(choice_names.iter());
+    header.push("admissible");
+    header.extend(claim_ids.iter());
+    let rows = r
+        .factorial
+        .iter()
+        .map(|row| {
+            let mut cells = vec![Text::plain(row.index.to_string())];
+            cells.extend(row.choices.iter().map(|c| Text::plain(c.value.clone())));
+            cells.push(Text::plain(if row.admissible {
+                "yes".to_string()
+            } else {
+                row.inadmissible
+                    .iter()
+                    .map(|i| match i {
+                        Inadmissible::RotorReversal { .. } => "rotor reversal",
+                        Inadmissible::RotorOverspeed { .. } => "rotor overspeed",
+                        Inadmissible::DimensionallyWrongTerm => "c9 (E3)",
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }));
+            cells.extend(row.verdicts.iter().map(|(_, v)| Text(vec![badge(*v)])));
+            cells
+        })
+        .collect();
+    let mut blocks = vec![
+        para("The factorial varies the six modelling choices around the paper-faithful configuration. A combination is admissible when no rotor reverses its spin, no rotor exceeds the motor limit's speed (thrust-to-weight 2) and Eq 9's dimensionally wrong yaw term is off; the headline numbers of the claims come from admissible combinations only."),
+        Block::Details {
+            summary: format!("Every combination ({})", r.factorial.len()),
+            blocks: vec![table(Some("factorial-table"), None, &header, rows)],
+        },
+    ];
+    for s in &r.sweeps {
+        let mut head = vec![s.parameter.label()];
+        head.extend(claim_ids.iter());
+        head.extend(["plus roll45 cross-axis", "plus − cross roll45 cross-axis", "plus − cross roll45 |ψ|", "plus roll45 Ω_r change"]);
+        let rows = s
+            .points
+            .iter()
+            .map(|p| {
+                let mut cells = vec![Text::plain(format!("{:.3e}", p.value))];
+                cells.extend(p.verdicts.iter().map(|(_, v)| Text(vec![badge(*v)])));
+                cells.extend([
+                    Text::plain(fmt_value(p.plus_roll45_cross_axis_deg, Unit::Deg)),
+                    Text::plain(fmt_value(p.roll45_cross_axis_difference_deg, Unit::Deg)),
+                    Text::plain(fmt_value(p.roll45_yaw_difference_deg, Unit::Deg)),
+                    Text::plain(fmt_value(p.plus_roll45_omega_r_change, Unit::RadPerS)),
+                ]);
+                cells
+            })
+            .collect();
+        let changes = if s.changes.is_empty() {
+            "No verdict changes over this sweep.".to_string()
+        } else {
+            format!(
+                "Verdict changes: {}.",
+                s.changes
+                    .iter()
+                    .map(|c| format!(
+                        "{} {} at {:.3e} → {} at {:.3e}",
+                        c.claim,
+                        c.from.1.text(),
+                        c.from.0,
+                        c.to.1.text(),
+                        c.to.0
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            )
+        };
+        let id = format!("sweep-{}-{}", s.base.name(), match s.parameter {
+            super::sweeps::Swept::Jr => "jr",
+            super::sweeps::Swept::FilterN => "n",
+            super::sweeps::Swept::MotorLag => "tau-m",
+        });
+        blocks.push(section(
+            id,
+            format!("{} from {}", s.parameter.label(), s.base.name()),
+            vec![
+                para(changes),
+                Block::Details {
+                    summary: format!("{} points", s.points.len()),
+                    blocks: vec![table(None, None, &head, rows)],
+                },
+            ],
+        ));
+    }
+    section("sensitivity", "Sensitivity", blocks)
+}
+
+fn hover(r: &AuditReport) -> Block {
+    let h = &r.hover_power;
+    let rows = h
+        .frames
+        .iter()
+        .map(|f| {
+            vec![
+                Text::plain(f.frame.name()),
+                Text::plain(fmt_value(f.omega_h, Unit::RadPerS)),
+                Text::plain(fmt_value(f.power_w, Unit::W)),
+                Text::plain(fmt_value(h.paper_w, Unit::W)),
+            ]
+        })
+        .collect();
+    let fixes = h
+        .fixes
+        .iter()
+        .map(|f| {
+            vec![
+                Text::plain(f.parameter.clone()),
+                Text::plain(format!("{:.5e} {}", f.table_value, f.unit)),
+                Text::plain(format!("{:.5e} {}", f.needed_value, f.unit)),
+                Text::plain(fmt_value(100.0 * (f.needed_value - f.table_value) / f.table_value, Unit::Pct)),
+                Text::plain(fmt_value(f.check_w, Unit::W)),
+            ]
+        })
+        .collect();
+    section(
+        "hover-power",
+        "Hover power (Eq 47, Fig. 17)",
+        vec![
+            table(None, None, &["frame", "Ω_h", "P_h = Σ K_h Ω_h³", "paper"], rows),
+            para("Single parameter changes that would give the paper's value (P_h ∝ K_h K_f^(−3/2) m^(3/2)), each checked by recomputing the hover through the mixer and the plant:"),
+            table(None, None, &["parameter", "Table 1", "needed", "change", "recomputed P_h"], fixes),
+            para(format!(
+                "Momentum theory: four rotors of diameter {} m need at least {} to hover; Table 1's power implies a figure of merit of {} (with the paper's power: {}). The largest propeller that fits the frame ({} m) gives {}.",
+                fmt_value(h.diameter_m, Unit::One),
+                fmt_value(h.ideal_w, Unit::W),
+                fmt_value(h.figure_of_merit, Unit::One),
+                fmt_value(h.figure_of_merit_paper_power, Unit::One),
+                fmt_value(h.max_diameter_m, Unit::One),
+                fmt_value(h.figure_of_merit_max_diameter, Unit::One)
+            )),
+        ],
+    )
+}
+
+fn complex(re: f64, im: f64) -> String {
+    if im == 0.0 {
+        fmt_value(re, Unit::One)
+    } else {
+        format!(
+            "{} {} {}i",
+            fmt_value(re, Unit::One),
+            if im < 0.0 { "−" } else { "+" },
+            fmt_value(im.abs(), Unit::One)
+        )
+    }
+}
+
+fn linearisation(r: &AuditReport) -> Block {
+    let l = &r.linearisation;
+    let mut blocks = vec![para(format!(
+        "Closed-loop poles at hover (Table 3's PID, derivative on measurement), paired by continuation in the parameters from the plus frame's to the cross frame's. The largest difference between paired poles is {} 1/s: the frames differ in the linearisation only through Table 1's drag and Table 2's inertias, since with wrench inputs the mixer drops out.",
+        fmt_value(l.largest_pole_difference, Unit::One)
+    ))];
+    for m in &l.models {
+        let rows = m
+            .pairs
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                vec![
+                    Text::plain((k + 1).to_string()),
+                    Text::plain(complex(p.plus[0], p.plus[1])),
+                    Text::plain(complex(p.cross[0], p.cross[1])),
+                    Text::plain(complex(p.cross[0] - p.plus[0], p.cross[1] - p.plus[1])),
+                ]
+            })
+            .collect();
+        blocks.push(table(
+            None,
+            Some(format!("{} model", m.model.name())),
+            &["#", "plus λ (1/s)", "cross λ (1/s)", "Δλ = cross − plus"],
+            rows,
+        ));
+    }
+    let rows = l
+        .omega_r_sensitivity
+        .iter()
+        .map(|s| {
+            vec![
+                Text::plain(s.frame.name()),
+                Text::plain(fmt_value(s.per_moment[0], Unit::One)),
+                Text::plain(fmt_value(s.per_moment[1], Unit::One)),
+                Text::plain(fmt_value(s.per_moment[2], Unit::One)),
+            ]
+        })
+        .collect();
+    blocks.push(table(
+        None,
+        Some("First-order sensitivity of Ω_r at hover, rad/s per N·m".into()),
+        &["frame", "∂Ω_r/∂u2 (roll)", "∂Ω_r/∂u3 (pitch)", "∂Ω_r/∂u4 (yaw)"],
+        rows,
+    ));
+    section("linearisation", "Linearisation at hover", blocks)
+}
+
+fn misprints(r: &AuditReport) -> Block {
+    let mut blocks = Vec::new();
+    for m in &r.misprints {
+        let verdict = match m.verdict {
+            crate::misprints::Verdict::Consistent => ("consistent", Tone::Good),
+            crate::misprints::Verdict::Misprint => ("misprint", Tone::Bad),
+            crate::misprints::Verdict::CannotEvaluateAsPrinted => ("cannot be evaluated as printed", Tone::Mixed),
+        };
+        blocks.push(section(
+            m.id.clone(),
+            format!("{}: {}", m.id, m.equation),
+            vec![
+                Block::Paragraph(Text(vec![
+                    Span::Badge {
+                        tone: verdict.1,
+                        text: verdict.0.into(),
+                    },
+                    Span::Plain(format!(" {} = {:.6e}.", m.check, m.value)),
+                ])),
+                Block::List(vec![
+                    Text::plain(format!("printed: {}", m.printed)),
+                    Text::plain(format!("consistent: {}", m.consistent)),
+                    Text::plain(m.detail.clone()),
+                ]),
+            ],
+        ));
+    }
+    section("misprints", "Misprints", blocks)
+}
+
+fn units(r: &AuditReport) -> Block {
+    let rows = r
+        .units
+        .iter()
+        .map(|u| {
+            let mm = if u.mismatches.is_empty() {
+                "none".to_string()
+            } else {
+                u.mismatches
+                    .iter()
+                    .map(|(t, d)| format!("{t} [{d}]"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            vec![Text::plain(u.equation.clone()), Text::plain(u.lhs.clone()), Text::plain(mm)]
+        })
+        .collect();
+    section(
+        "units",
+        "Dimensional analysis",
+        vec![
+            para("Units of every term as printed, with Table 1's units (angles dimensionless)."),
+            table(None, None, &["equation", "left side", "mismatched terms"], rows),
+        ],
+    )
+}
+
+fn doc_figure(f: &super::figures::ReportFigure) -> DocFigure {
+    DocFigure {
+        id: f.id.clone(),
+        file: f.figure.file_name.clone(),
+        svg: f.svg.clone(),
+        caption: f.caption.clone(),
+    }
+}
+
+fn gallery(r: &AuditReport) -> Block {
+    section(
+        "figures",
+        "Figures",
+        r.figures.iter().map(|f| Block::Figure(doc_figure(f))).collect(),
+    )
+}
+
+/// The whole report.
+pub fn build(r: &AuditReport) -> Result<Document> {
+    let c = &r.config;
+    let mut blocks = vec![para(format!(
+        "Generated by `quadspec audit` ({} configuration: every scenario {} s at dt = {} s with RK4; {} simulations). Every number below was computed by this run; `audit.json` holds them all. Equation, table and figure numbers are the paper's.",
+        c.name,
+        fmt_value(c.duration, Unit::One),
+        fmt_value(c.dt, Unit::One),
+        r.runs
+    ))];
+    let mut summary = summary_words(r)?;
+    summary.push(summary_table(r));
+    blocks.push(section("summary", "Summary", summary));
+    blocks.push(configurations(r));
+    blocks.push(section(
+        "claims",
+        "Claims",
+        r.claims.iter().map(|c| claim_section(r, c)).collect(),
+    ));
+    blocks.push(step_metrics(r));
+    blocks.push(reproduction(r));
+    blocks.push(sensitivity(r));
+    blocks.push(hover(r));
+    blocks.push(linearisation(r));
+    blocks.push(misprints(r));
+    blocks.push(units(r));
+    blocks.push(gallery(r));
+    Ok(Document {
+        title: "Audit of Ali & Jaber: plus versus cross quadcopters".into(),
+        blocks,
+    })
+}

@@ -1,0 +1,600 @@
+//! The audit of the paper: each of its checkable claims quoted in its own words and
+//! decided by simulation under named configurations, with the mechanism and the numbers
+//! behind every verdict; the modelling-choice factorial and parameter sweeps as
+//! sensitivity; the hover power; the misprint and unit checks of the printed equations;
+//! the linearisation at hover.
+//!
+//! # How a verdict is reached
+//! 1. Every claim ([`claims`], one file each behind the [`claims::Claim`] trait) states
+//!    the runs it needs: frames, scenarios, and counterfactuals that isolate a mechanism
+//!    (J_r = 0 decouples Ω_r; equal drag constants remove Table 1's drag difference).
+//! 2. The runs of every setup the audit looks at are planned once ([`runs::RunPlan`]),
+//!    flown in parallel (results in plan order, so the report does not depend on the
+//!    thread count), and folded into [`runs::RunMetrics`]: a rotation-invariant
+//!    cross-axis angle, the commanded axis's step-response metrics, Ω_r, rotor speeds,
+//!    saturation, energy ([`crate::response`]).
+//! 3. A claim's verdict is decided per **named configuration** ([`setup::NamedConfig`]):
+//!    `paper-faithful` (what the paper most plausibly ran) and `physical` (a real
+//!    vehicle flown with the paper's controller), each choice with its evidence. The
+//!    single changes of a configuration's choices that flip a verdict are reported with
+//!    it.
+//! 4. The 2⁶ factorial of the modelling choices ([`setup::Choice::FACTORIAL`]) is kept
+//!    as sensitivity: every combination is labelled admissible or not, with the reason
+//!    (a rotor reversing its spin, a rotor beyond the motor limit's speed, Eq 9's
+//!    dimensionally wrong term), and headline numbers come from admissible combinations.
+//! 5. Thresholds are derived from one yardstick, the resolution of the paper's plots
+//!    ([`thresholds`]).
+
+pub mod claims;
+pub mod facts;
+pub mod hover;
+pub mod linearisation;
+pub mod report;
+pub mod runs;
+pub mod setup;
+pub mod sweeps;
+pub mod thresholds;
+
+use crate::error::{Error, Result};
+use crate::frame::Frame;
+use crate::misprints::{self, PaperInputs};
+use crate::paper::Quote;
+use crate::params::Params;
+use crate::scenario::{DEFAULT_SPEED, ScenarioKind, SimConfig};
+use crate::units;
+use serde::Serialize;
+
+use claims::{Claim, Outcome, Verdict, registry};
+use facts::Facts;
+use report::*;
+use runs::{RunPlan, RunRequest, RunStore};
+use setup::{Choice, NamedConfig, Setup, propeller_jr};
+use sweeps::{SweepSpec, Swept};
+
+/// An internal failure of the audit (a bug, not bad input): exit status 1.
+pub(crate) fn internal(what: impl Into<String>) -> Error {
+    Error::Numerical {
+        routine: "audit",
+        reason: what.into(),
+    }
+}
+
+/// How much to run: scenario length and step, and the sweep grids.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AuditConfig {
+    /// Name of this configuration ("paper" or "quick").
+    pub name: String,
+    /// Duration of every scenario, s.
+    pub duration: f64,
+    /// Integration step, s (RK4).
+    pub dt: f64,
+    /// Speed of the level-flight scenarios, m/s.
+    pub speed: f64,
+    /// J_r values of the sweeps, kg·m².
+    pub jr_sweep: Vec<f64>,
+    /// Derivative-filter N values of the sweep, 1/s.
+    pub n_sweep: Vec<f64>,
+    /// Motor time constants of the sweep, s.
+    pub tau_sweep: Vec<f64>,
+}
+
+/// 10^(k / per_decade) for k from lo·per_decade to hi·per_decade.
+fn log_grid(lo_exp: i32, hi_exp: i32, per_decade: i32) -> Vec<f64> {
+    (lo_exp * per_decade..=hi_exp * per_decade)
+        .map(|k| 10f64.powf(f64::from(k) / f64::from(per_decade)))
+        .collect()
+}
+
+/// The 1-2-5 series from 10^lo to 10^hi.
+fn one_two_five(lo_exp: i32, hi_exp: i32) -> Vec<f64> {
+    let mut out = Vec::new();
+    for e in lo_exp..hi_exp {
+        for m in [1.0, 2.0, 5.0] {
+            out.push(m * 10f64.powi(e));
+        }
+    }
+    out.push(10f64.powi(hi_exp));
+    out
+}
+
+impl AuditConfig {
+    /// The audit as the README states it: the scenario defaults of [`SimConfig::new`]
+    /// (10 s at 1 ms, RK4), J_r from 1e-6 to 1e-2 kg·m² at two points per decade plus
+    /// Table 1's value and [`propeller_jr`], N over the 1-2-5 series from 10 to
+    /// 1000 1/s, τ_m from 0 to 0.1 s.
+    pub fn paper() -> Self {
+        let defaults = SimConfig::new(Frame::Plus, crate::dynamics::Model::Paper, ScenarioKind::Hover);
+        let mut jr = log_grid(-6, -2, 2);
+        jr.push(Params::paper_plus().jr);
+        jr.push(propeller_jr());
+        jr.sort_by(f64::total_cmp);
+        AuditConfig {
+            name: "paper".into(),
+            duration: defaults.duration,
+            dt: defaults.dt,
+            speed: DEFAULT_SPEED,
+            jr_sweep: jr,
+            n_sweep: one_two_five(1, 3),
+            tau_sweep: vec![0.0, 0.005, 0.01, 0.02, 0.03, 0.05, 0.1],
+        }
+    }
+
+    /// A short audit for tests: 2 s scenarios at 2 ms and three points per sweep.
+    /// Its verdicts are those of 2-s runs, not the paper's 10 s.
+    pub fn quick() -> Self {
+        let full = AuditConfig::paper();
+        AuditConfig {
+            name: "quick".into(),
+            duration: full.duration / 5.0,
+            dt: full.dt * 2.0,
+            speed: full.speed,
+            jr_sweep: log_grid(-5, -3, 1),
+            n_sweep: log_grid(1, 3, 1),
+            tau_sweep: vec![0.0, 0.03, 0.1],
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        crate::error::ensure_positive("audit duration", self.duration)?;
+        crate::error::ensure_positive("audit dt", self.dt)?;
+        crate::error::ensure_non_negative("audit speed", self.speed)?;
+        for &j in &self.jr_sweep {
+            crate::error::ensure_positive("audit jr_sweep value", j)?;
+        }
+        for &n in &self.n_sweep {
+            crate::error::ensure_positive("audit n_sweep value", n)?;
+        }
+        for &t in &self.tau_sweep {
+            crate::error::ensure_non_negative("audit tau_sweep value", t)?;
+        }
+        Ok(())
+    }
+
+    /// The sweeps of this configuration.
+    pub fn sweeps(&self) -> Vec<SweepSpec> {
+        vec![
+            SweepSpec {
+                base: NamedConfig::PaperFaithful,
+                parameter: Swept::Jr,
+                values: self.jr_sweep.clone(),
+            },
+            SweepSpec {
+                base: NamedConfig::Physical,
+                parameter: Swept::Jr,
+                values: self.jr_sweep.clone(),
+            },
+            SweepSpec {
+                base: NamedConfig::PaperFaithful,
+                parameter: Swept::FilterN,
+                values: self.n_sweep.clone(),
+            },
+            SweepSpec {
+                base: NamedConfig::Physical,
+                parameter: Swept::MotorLag,
+                values: self.tau_sweep.clone(),
+            },
+        ]
+    }
+}
+
+/// Every quote the audit takes from the paper (the claims' and the descriptions of
+/// results the configurations are checked against).
+pub fn quotes() -> Vec<Quote> {
+    let mut out: Vec<Quote> = registry().iter().flat_map(|c| c.quotes().iter().copied()).collect();
+    out.extend(DESCRIPTIONS.iter().map(|d| d.quote));
+    out
+}
+
+/// The runs every setup needs: the union of the claims' needs, in a fixed order.
+fn needs() -> Vec<RunRequest> {
+    let mut out: Vec<RunRequest> = Vec::new();
+    for c in registry() {
+        for r in c.needs() {
+            if !out.contains(&r) {
+                out.push(r);
+            }
+        }
+    }
+    out
+}
+
+/// Every claim's outcome on the runs of `setup`.
+fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcome>> {
+    let runs = store.of(setup);
+    registry().iter().map(|c| c.evaluate(&runs, facts)).collect()
+}
+
+/// The inputs of the misprint checks, from the crate's parameters and geometries.
+pub fn paper_inputs() -> Result<PaperInputs> {
+    let (p, c) = (Params::paper_plus(), Params::paper_cross());
+    let bp = Frame::Plus.geometry::<4>(p.arm_length)?.effectiveness(p.kf, p.kh);
+    let bc = Frame::Cross.geometry::<4>(c.arm_length)?.effectiveness(c.kf, c.kh);
+    Ok(PaperInputs {
+        mass: p.mass,
+        gravity: p.gravity,
+        arm_length: p.arm_length,
+        kf: p.kf,
+        kh: p.kh,
+        jr: p.jr,
+        inertia_plus: p.inertia,
+        inertia_cross: c.inertia,
+        b_plus: bp,
+        b_cross: bc,
+    })
+}
+
+fn unit_reports() -> Vec<UnitReport> {
+    units::printed_equation_units()
+        .into_iter()
+        .map(|c| UnitReport {
+            equation: c.id.clone(),
+            description: c.description.clone(),
+            lhs: c.lhs.to_string(),
+            mismatches: c.mismatches().into_iter().map(|(t, d)| (t, d.to_string())).collect(),
+            consistent: c.consistent(),
+        })
+        .collect()
+}
+
+/// Why `setup`'s runs are not a flyable vehicle (empty when they are).
+fn inadmissible(store: &RunStore, setup: &Setup, needs: &[RunRequest], bound: f64) -> Result<Vec<Inadmissible>> {
+    let runs = store.of(setup);
+    let mut out = Vec::new();
+    let mut fastest = 0.0f64;
+    let mut reversed = None;
+    for req in needs {
+        let r = runs.get(*req)?;
+        fastest = fastest.max(r.max_rotor_speed);
+        if reversed.is_none() && r.rotor_reversed {
+            reversed = Some(format!("{} {}", r.frame.name(), r.scenario.name()));
+        }
+    }
+    if let Some(run) = reversed {
+        out.push(Inadmissible::RotorReversal { run });
+    }
+    if fastest > bound * (1.0 + 1e-9) {
+        out.push(Inadmissible::RotorOverspeed {
+            max_rad_s: fastest,
+            bound_rad_s: bound,
+        });
+    }
+    if setup.c9 {
+        out.push(Inadmissible::DimensionallyWrongTerm);
+    }
+    Ok(out)
+}
+
+/// One of the paper's descriptions of its results, and how to read it off a claim's
+/// numbers.
+struct Description {
+    quote: Quote,
+    check: &'static str,
+    /// (claim, number key, reproduced when the value is at least / below the threshold).
+    claim: &'static str,
+    key: &'static str,
+    test: fn(&Outcome) -> bool,
+}
+
+const DESCRIPTIONS: [Description; 6] = [
+    Description {
+        quote: Quote {
+            text: "to produce output signals that were identical to the input signals.",
+            section: "PID Control system",
+            line: 314,
+        },
+        check: "C8's tracking test holds: every step settled, overshoot and final error within 1 %",
+        claim: "C8",
+        key: "worst_final_error_pct",
+        test: |o| o.verdict == Verdict::Holds,
+    },
+    Description {
+        quote: Quote {
+            text: "The pitch transient signal is created when moving with the roll and vice versa.",
+            section: "4. Results",
+            line: 384,
+        },
+        check: "the plus frame's cross-axis angle is visible in roll45 and in pitch45",
+        claim: "C2",
+        key: "plus_max_cross_axis_deg",
+        test: |o| {
+            let v = o.number("visible_angle_deg").map_or(f64::INFINITY, |n| n.value);
+            ["plus_roll45_max_cross_axis_deg", "plus_pitch45_max_cross_axis_deg"]
+                .iter()
+                .all(|k| o.number(k).is_some_and(|n| n.value >= v))
+        },
+    },
+    Description {
+        quote: Quote {
+            text: "which is bigger in the plus quadcopter than in the cross one",
+            section: "4. Results",
+            line: 384,
+        },
+        check: "the plus frame's Ω_r moves more than the cross frame's in roll45 and pitch45",
+        claim: "C2",
+        key: "plus_roll45_max_omega_r_change",
+        test: |o| {
+            ["roll45", "pitch45"].iter().all(|s| {
+                let p = o.number(&format!("plus_{s}_max_omega_r_change"));
+                let c = o.number(&format!("cross_{s}_max_omega_r_change"));
+                matches!((p, c), (Some(p), Some(c)) if p.value > c.value)
+            })
+        },
+    },
+    Description {
+        quote: Quote {
+            text: "The plus-configuration creates a yaw moment when a pitch or roll control input is supplied",
+            section: "Abstract",
+            line: 3,
+        },
+        check: "the plus frame's yaw is visible in roll45 or pitch45",
+        claim: "C1",
+        key: "plus_max_abs_yaw_deg",
+        test: |o| {
+            let v = o.number("visible_angle_deg").map_or(f64::INFINITY, |n| n.value);
+            o.number("plus_max_abs_yaw_deg").is_some_and(|n| n.value >= v)
+        },
+    },
+    Description {
+        quote: Quote {
+            text: "The obtained results showed that both quadcopters consume the same energy amount.",
+            section: "Abstract",
+            line: 3,
+        },
+        check: "C3's energy test holds in every scenario",
+        claim: "C3",
+        key: "max_energy_difference_equal_drag_pct",
+        test: |o| o.verdict == Verdict::Holds,
+    },
+    Description {
+        quote: Quote {
+            text: "the power of the collective speed is equal to 180 Watts for the two types.",
+            section: "4. Results",
+            line: 386,
+        },
+        check: "C4's hover power is within 5 % of 180 W",
+        claim: "C4",
+        key: "plus_hover_mean_power_w",
+        test: |o| o.verdict == Verdict::Holds,
+    },
+];
+
+/// Runs the whole audit; `progress(done, total)` after each simulation (any thread).
+pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<AuditReport> {
+    cfg.validate()?;
+    let claims = registry();
+    let needs = needs();
+    let named: Vec<(NamedConfig, Setup)> = NamedConfig::ALL.iter().map(|n| (*n, n.setup())).collect();
+    let factorial = Setup::factorial(&NamedConfig::PaperFaithful.setup());
+    let sweep_specs = cfg.sweeps();
+
+    let mut plan = RunPlan::default();
+    for (_, s) in &named {
+        plan.add(s, &needs, true);
+        for c in Choice::ALL {
+            plan.add(&c.toggled(s), &needs, false);
+        }
+    }
+    for s in &factorial {
+        plan.add(s, &needs, false);
+    }
+    for spec in &sweep_specs {
+        for s in spec.setups() {
+            plan.add(&s, &needs, false);
+        }
+    }
+    let store = plan.run(cfg, progress)?;
+    let facts = Facts::new(cfg.speed, cfg.duration)?;
+
+    // The named configurations and their one-at-a-time flips.
+    let mut named_outcomes = Vec::new();
+    for (n, s) in &named {
+        let base = evaluate(&store, s, &facts)?;
+        let mut toggled = Vec::new();
+        for c in Choice::ALL {
+            let t = c.toggled(s);
+            toggled.push((c, c.value(&t), evaluate(&store, &t, &facts)?));
+        }
+        named_outcomes.push((*n, base, toggled));
+    }
+
+    // The factorial.
+    let bound = thresholds::ADMISSIBLE_THRUST_TO_WEIGHT.sqrt() * facts.omega_h;
+    let mut rows = Vec::new();
+    let mut factorial_outcomes = Vec::new();
+    for (k, s) in factorial.iter().enumerate() {
+        let outcomes = evaluate(&store, s, &facts)?;
+        let reasons = inadmissible(&store, s, &needs, bound)?;
+        rows.push(FactorialRow {
+            index: k + 1,
+            choices: Choice::FACTORIAL
+                .iter()
+                .map(|c| ChoiceValue {
+                    choice: *c,
+                    value: c.short(s),
+                })
+                .collect(),
+            admissible: reasons.is_empty(),
+            inadmissible: reasons,
+            verdicts: claims.iter().zip(&outcomes).map(|(c, o)| (c.id(), o.verdict)).collect(),
+        });
+        factorial_outcomes.push(outcomes);
+    }
+
+    // The claims.
+    let mut claim_reports = Vec::new();
+    for (i, claim) in claims.iter().enumerate() {
+        let verdicts = named_outcomes
+            .iter()
+            .map(|(n, base, toggled)| {
+                let o = &base[i];
+                VerdictReport {
+                    configuration: n.name(),
+                    verdict: o.verdict,
+                    mechanism: o.mechanism.clone(),
+                    numbers: o.numbers.clone(),
+                    flips: toggled
+                        .iter()
+                        .filter(|(_, _, t)| t[i].verdict != o.verdict)
+                        .map(|(c, v, t)| Flip {
+                            choice: *c,
+                            value: v.clone(),
+                            verdict: t[i].verdict,
+                        })
+                        .collect(),
+                }
+            })
+            .collect();
+        claim_reports.push(ClaimReport {
+            id: claim.id(),
+            title: claim.title(),
+            quote: claim.quotes()[0],
+            quotes: claim.quotes().to_vec(),
+            reading: claim.reading(),
+            test: claim.test(),
+            verdicts,
+            factorial: factorial_summary(*claim, i, &rows, &factorial_outcomes),
+        });
+    }
+
+    // Step metrics of the named configurations.
+    let mut step_metrics = Vec::new();
+    for (n, s) in &named {
+        let runs = store.of(s);
+        for scenario in [ScenarioKind::Roll45, ScenarioKind::Pitch45, ScenarioKind::Yaw45, ScenarioKind::Diag45] {
+            for frame in Frame::QUADS {
+                step_metrics.push(StepMetricsRow::of(n.name(), runs.plain(frame, scenario)?));
+            }
+        }
+    }
+
+    // The paper's descriptions of its results.
+    let (reproduction, reproduction_scores) = reproduction(&named_outcomes)?;
+
+    // Sweeps.
+    let mut sweeps = Vec::new();
+    for spec in &sweep_specs {
+        let mut points = Vec::new();
+        for (value, s) in spec.values.iter().zip(spec.setups()) {
+            let outcomes = evaluate(&store, &s, &facts)?;
+            let verdicts = claims.iter().zip(&outcomes).map(|(c, o)| (c.id(), o.verdict)).collect();
+            points.push(sweeps::point(*value, &store.of(&s), verdicts)?);
+        }
+        sweeps.push(sweeps::report(spec, points));
+    }
+
+    Ok(AuditReport {
+        config: cfg.clone(),
+        configurations: named
+            .iter()
+            .map(|(n, s)| ConfigurationReport {
+                name: n.name(),
+                description: n.description(),
+                setup: *s,
+                choices: n
+                    .evidence()
+                    .iter()
+                    .map(|(c, why)| ChoiceReport {
+                        choice: *c,
+                        value: c.value(s),
+                        evidence: why,
+                    })
+                    .collect(),
+            })
+            .collect(),
+        claims: claim_reports,
+        step_metrics,
+        reproduction,
+        reproduction_scores,
+        factorial: rows,
+        sweeps,
+        facts,
+        hover_power: hover::hover_power()?,
+        misprints: misprints::audit_misprints(&paper_inputs()?),
+        units: unit_reports(),
+        linearisation: linearisation::linearisation_section()?,
+        runs: store.len(),
+        figures: Vec::new(),
+    })
+}
+
+fn factorial_summary(claim: &dyn Claim, i: usize, rows: &[FactorialRow], outcomes: &[Vec<Outcome>]) -> FactorialSummary {
+    let admissible: Vec<usize> = (0..rows.len()).filter(|&k| rows[k].admissible).collect();
+    let count = |v: Verdict| admissible.iter().filter(|&&k| outcomes[k][i].verdict == v).count();
+    let mut headline: Option<Headline> = None;
+    for &k in &admissible {
+        if let Some(n) = outcomes[k][i].number(claim.headline()) {
+            match &mut headline {
+                None => {
+                    headline = Some(Headline {
+                        number: n.clone(),
+                        combination: k + 1,
+                        min: n.value,
+                    })
+                }
+                Some(h) => {
+                    h.min = h.min.min(n.value);
+                    if n.value > h.number.value {
+                        h.number = n.clone();
+                        h.combination = k + 1;
+                    }
+                }
+            }
+        }
+    }
+    FactorialSummary {
+        combinations: rows.len(),
+        admissible: admissible.len(),
+        holds: count(Verdict::Holds),
+        holds_in_part: count(Verdict::HoldsInPart),
+        does_not_hold: count(Verdict::DoesNotHold),
+        headline,
+    }
+}
+
+type NamedOutcomes = Vec<(NamedConfig, Vec<Outcome>, Vec<(Choice, String, Vec<Outcome>)>)>;
+
+fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<ReproductionScore>)> {
+    let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
+    let mut rows = Vec::new();
+    for d in &DESCRIPTIONS {
+        let i = ids
+            .iter()
+            .position(|id| *id == d.claim)
+            .ok_or_else(|| internal(format!("no claim {}", d.claim)))?;
+        let mut cells = Vec::new();
+        for (n, base, _) in named {
+            let o = &base[i];
+            let evidence = o
+                .number(d.key)
+                .cloned()
+                .ok_or_else(|| internal(format!("{} has no number {}", d.claim, d.key)))?;
+            cells.push(ReproductionCell {
+                configuration: n.name(),
+                reproduced: (d.test)(o),
+                evidence,
+            });
+        }
+        rows.push(ReproductionRow {
+            quote: d.quote,
+            check: d.check,
+            cells,
+        });
+    }
+    let scores = named
+        .iter()
+        .map(|(n, _, _)| ReproductionScore {
+            configuration: n.name(),
+            reproduced: rows
+                .iter()
+                .filter(|r| r.cells.iter().any(|c| c.configuration == n.name() && c.reproduced))
+                .count(),
+            of: rows.len(),
+        })
+        .collect();
+    Ok((rows, scores))
+}
+
+/// The report as pretty JSON.
+pub fn render_json(r: &AuditReport) -> Result<String> {
+    serde_json::to_string_pretty(r).map_err(|e| internal(format!("audit.json: {e}")))
+}

@@ -1,0 +1,440 @@
+//! The simulations of the audit: what one run measures ([`RunMetrics`]), the plan of
+//! every run the claims need without duplicates ([`RunPlan`]), and the finished runs,
+//! looked up by setup, frame, scenario and counterfactual ([`RunStore`]).
+//!
+//! A run is a named scenario of [`crate::scenario`] flown with [`crate::scenario::simulate`];
+//! its samples are folded, one at a time, into the metrics of [`crate::response`]:
+//! the cross-axis angle (rotation-invariant: the swing of the attitude error about
+//! axes orthogonal to the commanded one), the commanded-axis step metrics, the
+//! largest |Ω_r| and rotor speed, the time spent saturated. Traces for the figures
+//! keep every sample of the first [`TRANSIENT_S`] seconds and about
+//! [`TRACE_POINTS`] after that.
+
+use crate::closed_loop::Outputs;
+use crate::dynamics::{State, quaternion_from_euler};
+use crate::error::{Error, Result};
+use crate::frame::Frame;
+use crate::response::{StepMetrics, StepTracker, commanded_angle, cross_axis_angle, relative_rotation};
+use crate::scenario::{Observer, ScenarioKind, build, simulate};
+use nalgebra::{Vector3, Vector4};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use super::AuditConfig;
+use super::setup::Setup;
+
+/// Seconds at the start of a run whose every sample the trace keeps (the derivative
+/// kick and the first transient live here).
+pub const TRANSIENT_S: f64 = 0.25;
+
+/// Samples the trace keeps after [`TRANSIENT_S`] (evenly spaced).
+pub const TRACE_POINTS: usize = 1000;
+
+/// A change to one run that isolates a mechanism.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Counterfactual {
+    /// The setup as it is.
+    None,
+    /// J_r = 0: Ω_r decoupled from the dynamics (no gyroscopic, c9 or reaction term).
+    NoRotorInertia,
+    /// The cross frame's drag constants for this frame too (the frames differ then
+    /// only in the mixer and Table 2's inertias).
+    EqualDrag,
+}
+
+/// One run a claim needs, for a given setup.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct RunRequest {
+    /// The frame.
+    pub frame: Frame,
+    /// The scenario.
+    pub scenario: ScenarioKind,
+    /// The counterfactual.
+    pub counterfactual: Counterfactual,
+}
+
+impl RunRequest {
+    /// The run as it is.
+    pub const fn plain(frame: Frame, scenario: ScenarioKind) -> Self {
+        RunRequest {
+            frame,
+            scenario,
+            counterfactual: Counterfactual::None,
+        }
+    }
+
+    /// The run of both quad frames.
+    pub const fn both(scenario: ScenarioKind) -> [RunRequest; 2] {
+        [
+            RunRequest::plain(Frame::Plus, scenario),
+            RunRequest::plain(Frame::Cross, scenario),
+        ]
+    }
+}
+
+/// Where and how a run diverged.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Divergence {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// The state component.
+    pub component: String,
+    /// Its value.
+    pub value: f64,
+}
+
+/// A decimated time series of one run, for the figures.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trace {
+    /// Time, s.
+    pub t: Vec<f64>,
+    /// (φ, θ, ψ), degrees.
+    pub euler_deg: Vec<[f64; 3]>,
+    /// The commanded-axis angle, degrees (0 for hover and level flight).
+    pub commanded_deg: Vec<f64>,
+    /// The cross-axis angle, degrees.
+    pub cross_axis_deg: Vec<f64>,
+    /// Ω_r, rad/s.
+    pub omega_r: Vec<f64>,
+    /// Shaft power, W.
+    pub power: Vec<f64>,
+    /// Rotor speeds, rad/s.
+    pub rotor_speeds: Vec<[f64; 4]>,
+}
+
+/// What one run measured. For a run that diverged, the numbers cover the samples
+/// before the divergence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunMetrics {
+    /// The frame.
+    pub frame: Frame,
+    /// The scenario.
+    pub scenario: ScenarioKind,
+    /// The counterfactual.
+    pub counterfactual: Counterfactual,
+    /// Where the run diverged, if it did.
+    pub diverged: Option<Divergence>,
+    /// The angle of the commanded rotation, degrees (0 for hover and level flight).
+    pub step_deg: f64,
+    /// The commanded axis's step-response metrics (steps only).
+    pub response: Option<StepMetrics>,
+    /// Largest cross-axis angle, degrees (hover and level flight: the whole attitude
+    /// error from the trim).
+    pub max_cross_axis_deg: f64,
+    /// Cross-axis angle at the end, degrees.
+    pub final_cross_axis_deg: f64,
+    /// Largest |ψ|, degrees (the yaw angle the paper plots).
+    pub max_abs_yaw_deg: f64,
+    /// Largest |yaw moment| the rotors deliver, N·m.
+    pub max_abs_yaw_moment_nm: f64,
+    /// Largest |Ω_r|, rad/s.
+    pub max_abs_omega_r: f64,
+    /// Largest |Ω_r − Ω_r(0)|, rad/s (the change from the trim value).
+    pub max_omega_r_change: f64,
+    /// Largest |Ω_i| over the rotors, rad/s.
+    pub max_rotor_speed: f64,
+    /// Some rotor was asked to spin backwards (Ω_i² < 0 applied).
+    pub rotor_reversed: bool,
+    /// Time with a motor limit active, s.
+    pub saturated_time_s: f64,
+    /// Energy at the end, J.
+    pub energy_j: f64,
+    /// Mean shaft power, W.
+    pub mean_power_w: f64,
+    /// The trace (kept only where a figure needs it).
+    #[serde(skip)]
+    pub trace: Trace,
+}
+
+impl RunMetrics {
+    /// True when the run did not diverge.
+    pub fn ok(&self) -> bool {
+        self.diverged.is_none()
+    }
+}
+
+/// Folds a run's samples into [`RunMetrics`].
+struct Probe {
+    initial: Vector4<f64>,
+    setpoint: Vector4<f64>,
+    axis: Vector3<f64>,
+    step: f64,
+    tracker: StepTracker,
+    max_cross: f64,
+    last_cross: f64,
+    max_yaw: f64,
+    max_yaw_moment: f64,
+    max_omega_r: f64,
+    omega_r0: Option<f64>,
+    max_omega_r_change: f64,
+    max_speed: f64,
+    reversed: bool,
+    saturated_time: f64,
+    last: Option<(f64, bool)>,
+    stride: usize,
+    seen: usize,
+    keep_trace: bool,
+    trace: Trace,
+}
+
+impl Probe {
+    fn new(initial: Vector4<f64>, setpoint: Vector4<f64>, stepped: bool, stride: usize, keep_trace: bool) -> Self {
+        let (step, axis) = if stepped {
+            relative_rotation(&initial, &setpoint)
+        } else {
+            (0.0, Vector3::zeros())
+        };
+        Probe {
+            initial,
+            setpoint,
+            axis: if step > 0.0 { axis } else { Vector3::zeros() },
+            step,
+            tracker: StepTracker::new(),
+            max_cross: 0.0,
+            last_cross: 0.0,
+            max_yaw: 0.0,
+            max_yaw_moment: 0.0,
+            max_omega_r: 0.0,
+            omega_r0: None,
+            max_omega_r_change: 0.0,
+            max_speed: 0.0,
+            reversed: false,
+            saturated_time: 0.0,
+            last: None,
+            stride,
+            seen: 0,
+            keep_trace,
+            trace: Trace::default(),
+        }
+    }
+}
+
+impl Observer<4> for Probe {
+    fn observe(&mut self, t: f64, _x: &State<4>, out: &Outputs<4>) -> Result<()> {
+        let q = quaternion_from_euler(&out.euler);
+        let cross = cross_axis_angle(&self.setpoint, &q, &self.axis).to_degrees();
+        let along = if self.step > 0.0 {
+            let a = commanded_angle(&self.initial, &q, &self.axis);
+            self.tracker.push(t, a / self.step);
+            a.to_degrees()
+        } else {
+            0.0
+        };
+        self.max_cross = self.max_cross.max(cross);
+        self.last_cross = cross;
+        self.max_yaw = self.max_yaw.max(out.euler.z.abs().to_degrees());
+        self.max_yaw_moment = self.max_yaw_moment.max(out.wrench[3].abs());
+        self.max_omega_r = self.max_omega_r.max(out.omega_r.abs());
+        let w0 = *self.omega_r0.get_or_insert(out.omega_r);
+        self.max_omega_r_change = self.max_omega_r_change.max((out.omega_r - w0).abs());
+        self.max_speed = self.max_speed.max(out.speeds.amax());
+        self.reversed |= out.mix.applied.iter().any(|&w| w < 0.0);
+        if let Some((t0, saturated)) = self.last
+            && saturated
+        {
+            self.saturated_time += t - t0;
+        }
+        self.last = Some((t, out.mix.saturated));
+        let in_transient = t <= TRANSIENT_S;
+        if self.keep_trace && (in_transient || self.seen % self.stride == 0) {
+            let tr = &mut self.trace;
+            tr.t.push(t);
+            tr.euler_deg.push(out.euler.map(f64::to_degrees).into());
+            tr.commanded_deg.push(along);
+            tr.cross_axis_deg.push(cross);
+            tr.omega_r.push(out.omega_r);
+            tr.power.push(out.power);
+            tr.rotor_speeds.push(out.speeds.into());
+        }
+        self.seen += 1;
+        Ok(())
+    }
+}
+
+/// Runs `req` under `setup` and measures it; a divergence is a result, not an error.
+fn run_one(setup: &Setup, req: &RunRequest, keep_trace: bool, cfg: &AuditConfig) -> Result<RunMetrics> {
+    let sim = setup.sim_config(req.frame, req.scenario, req.counterfactual, cfg)?;
+    let (n, _) = sim.steps()?;
+    let (sys, x0) = build::<4>(&sim)?;
+    let initial = quaternion_from_euler(&sys.plant().euler(&x0));
+    let setpoint = quaternion_from_euler(&sys.setpoint());
+    let stepped = req.scenario.step_setpoint().norm() > 0.0;
+    let stride = (n as usize / TRACE_POINTS).max(1);
+    let mut probe = Probe::new(initial, setpoint, stepped, stride, keep_trace);
+    let (diverged, energy) = match simulate::<4>(&sim, &mut probe) {
+        Ok(s) => (None, s.energy_j),
+        Err(Error::Diverged {
+            time,
+            component,
+            value,
+        }) => (
+            Some(Divergence {
+                time_s: time,
+                component,
+                value,
+            }),
+            0.0,
+        ),
+        Err(e) => return Err(e),
+    };
+    let end = probe.last.map(|(t, _)| t).unwrap_or(0.0);
+    Ok(RunMetrics {
+        frame: req.frame,
+        scenario: req.scenario,
+        counterfactual: req.counterfactual,
+        step_deg: probe.step.to_degrees(),
+        response: if stepped && diverged.is_none() {
+            probe.tracker.metrics()
+        } else {
+            None
+        },
+        diverged,
+        max_cross_axis_deg: probe.max_cross,
+        final_cross_axis_deg: probe.last_cross,
+        max_abs_yaw_deg: probe.max_yaw,
+        max_abs_yaw_moment_nm: probe.max_yaw_moment,
+        max_abs_omega_r: probe.max_omega_r,
+        max_omega_r_change: probe.max_omega_r_change,
+        max_rotor_speed: probe.max_speed,
+        rotor_reversed: probe.reversed,
+        saturated_time_s: probe.saturated_time,
+        energy_j: energy,
+        mean_power_w: if end > 0.0 { energy / end } else { 0.0 },
+        trace: probe.trace,
+    })
+}
+
+/// The identity of a run: the setup's key, the frame, the scenario, the counterfactual.
+type RunKey = ([u64; 9], Frame, ScenarioKind, Counterfactual);
+
+fn key_of(setup: &Setup, req: &RunRequest) -> RunKey {
+    (setup.key(), req.frame, req.scenario, req.counterfactual)
+}
+
+/// Every run to do, each once.
+#[derive(Debug, Default)]
+pub struct RunPlan {
+    jobs: Vec<(Setup, RunRequest, bool)>,
+    index: HashMap<RunKey, usize>,
+}
+
+impl RunPlan {
+    /// Adds the runs `reqs` of `setup` (those already planned are kept once; `trace`
+    /// asks for the traces of the figures).
+    pub fn add(&mut self, setup: &Setup, reqs: &[RunRequest], trace: bool) {
+        for req in reqs {
+            let key = key_of(setup, req);
+            match self.index.get(&key) {
+                Some(&i) => self.jobs[i].2 |= trace,
+                None => {
+                    self.index.insert(key, self.jobs.len());
+                    self.jobs.push((*setup, *req, trace));
+                }
+            }
+        }
+    }
+
+    /// Number of runs planned.
+    pub fn len(&self) -> usize {
+        self.jobs.len()
+    }
+
+    /// True when nothing is planned.
+    pub fn is_empty(&self) -> bool {
+        self.jobs.is_empty()
+    }
+
+    /// Runs everything on the rayon pool (results in plan order, so they do not depend
+    /// on the thread count); `progress(done, total)` after each run.
+    pub fn run(self, cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<RunStore> {
+        let total = self.jobs.len();
+        let done = AtomicUsize::new(0);
+        let metrics: Vec<Result<RunMetrics>> = self
+            .jobs
+            .par_iter()
+            .map(|(setup, req, trace)| {
+                let r = run_one(setup, req, *trace, cfg);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                r
+            })
+            .collect();
+        Ok(RunStore {
+            index: self.index,
+            metrics: metrics.into_iter().collect::<Result<_>>()?,
+        })
+    }
+}
+
+/// The finished runs.
+#[derive(Debug)]
+pub struct RunStore {
+    index: HashMap<RunKey, usize>,
+    metrics: Vec<RunMetrics>,
+}
+
+impl RunStore {
+    /// Number of runs.
+    pub fn len(&self) -> usize {
+        self.metrics.len()
+    }
+
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.metrics.is_empty()
+    }
+
+    /// The runs of `setup`.
+    pub fn of<'a>(&'a self, setup: &Setup) -> SetupRuns<'a> {
+        SetupRuns {
+            store: self,
+            setup: *setup,
+        }
+    }
+}
+
+/// The runs of one setup, as the claims see them.
+#[derive(Debug, Clone, Copy)]
+pub struct SetupRuns<'a> {
+    store: &'a RunStore,
+    setup: Setup,
+}
+
+impl<'a> SetupRuns<'a> {
+    /// The setup.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// The run `req`; an internal error if it was not planned.
+    pub fn get(&self, req: RunRequest) -> Result<&'a RunMetrics> {
+        self.store
+            .index
+            .get(&key_of(&self.setup, &req))
+            .map(|&i| &self.store.metrics[i])
+            .ok_or_else(|| {
+                super::internal(format!(
+                    "the {} {} run ({:?}) was not planned for {}",
+                    req.frame.name(),
+                    req.scenario.name(),
+                    req.counterfactual,
+                    self.setup.label()
+                ))
+            })
+    }
+
+    /// The plain run of `frame` in `scenario`.
+    pub fn plain(&self, frame: Frame, scenario: ScenarioKind) -> Result<&'a RunMetrics> {
+        self.get(RunRequest::plain(frame, scenario))
+    }
+
+    /// The plain runs of the plus and the cross frame in `scenario`.
+    pub fn pair(&self, scenario: ScenarioKind) -> Result<[&'a RunMetrics; 2]> {
+        Ok([
+            self.plain(Frame::Plus, scenario)?,
+            self.plain(Frame::Cross, scenario)?,
+        ])
+    }
+}

@@ -1,0 +1,482 @@
+//! The modelling choices a verdict can depend on ([`Setup`], one value per [`Choice`]),
+//! the named configurations that decide the verdicts ([`NamedConfig`]), and the
+//! factorial of the choices kept as sensitivity.
+
+use crate::controller::{DEFAULT_FILTER_N, DerivativeMode};
+use crate::dynamics::{Model, ModelOptions};
+use crate::error::Result;
+use crate::frame::Frame;
+use crate::misprints;
+use crate::params::Params;
+use crate::scenario::{ScenarioKind, SimConfig};
+use serde::Serialize;
+
+use super::AuditConfig;
+use super::runs::Counterfactual;
+
+/// Motor time constant of the `physical` configuration, s: small brushless motors
+/// with 10-inch propellers spin up with time constants of 20–50 ms (an assumption,
+/// not in the paper; the τ_m sweep covers 0 to 0.1 s).
+pub const PHYSICAL_MOTOR_LAG_S: f64 = 0.03;
+
+/// A propeller-and-rotor inertia estimate: a thin rod of the mass and diameter of a
+/// 10-inch propeller, (1/12) m d² ([`misprints::PROP_MASS_KG`],
+/// [`misprints::PROP_DIAMETER_M`]), kg·m². A motor bell adds the same order again;
+/// the sensitivity sweep covers four decades around it.
+pub fn propeller_jr() -> f64 {
+    misprints::thin_rod_inertia(misprints::PROP_MASS_KG, misprints::PROP_DIAMETER_M)
+}
+
+/// Table 1's rotor inertia, kg·m².
+pub fn table_jr() -> f64 {
+    Params::paper_plus().jr
+}
+
+/// One value for every modelling choice of the audit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Setup {
+    /// Paper model (Euler angles, η̇ = ω, linear world drag) or reference model
+    /// (quaternion, quadratic body drag).
+    pub model: Model,
+    /// PID derivative on measurement or on the filtered error.
+    pub derivative: DerivativeMode,
+    /// Filter N of the derivative on error, 1/s.
+    pub filter_n: f64,
+    /// Motor limits on (Ω² ∈ [0, Ω_max²], thrust-to-weight 2) or off.
+    pub limits: bool,
+    /// Eq 9's yaw term −J_r Ω_r in ṙ.
+    pub c9: bool,
+    /// The gyroscopic moment −ω × (J_r Ω_r e_z).
+    pub gyroscopic: bool,
+    /// Rotor inertia J_r, kg·m².
+    pub jr: f64,
+    /// Motor time constant τ_m, s (0: instantaneous).
+    pub tau_m: f64,
+    /// The rotor reaction torque −J_r Ω̇_r e_z (acts only when τ_m > 0).
+    pub reaction: bool,
+}
+
+/// A modelling choice, by name (the columns of the factorial and the one-at-a-time
+/// toggles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Choice {
+    /// Paper or reference model.
+    Model,
+    /// Derivative on measurement or on the filtered error.
+    Derivative,
+    /// Motor limits on or off.
+    Limits,
+    /// Eq 9's yaw term.
+    C9,
+    /// The gyroscopic term.
+    Gyroscopic,
+    /// Table 1's J_r or a propeller's.
+    Jr,
+    /// Instantaneous motors or a motor lag with the reaction torque.
+    MotorLag,
+}
+
+impl Choice {
+    /// The choices of the 2⁶ factorial, in its order (the last varies fastest).
+    pub const FACTORIAL: [Choice; 6] = [
+        Choice::Model,
+        Choice::Derivative,
+        Choice::Limits,
+        Choice::C9,
+        Choice::Gyroscopic,
+        Choice::Jr,
+    ];
+
+    /// Every choice (the one-at-a-time toggles).
+    pub const ALL: [Choice; 7] = [
+        Choice::Model,
+        Choice::Derivative,
+        Choice::Limits,
+        Choice::C9,
+        Choice::Gyroscopic,
+        Choice::Jr,
+        Choice::MotorLag,
+    ];
+
+    /// The column name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Choice::Model => "model",
+            Choice::Derivative => "derivative",
+            Choice::Limits => "limits",
+            Choice::C9 => "c9",
+            Choice::Gyroscopic => "gyroscopic",
+            Choice::Jr => "J_r",
+            Choice::MotorLag => "motor lag",
+        }
+    }
+
+    /// `setup` with this choice switched to its other value.
+    pub fn toggled(self, setup: &Setup) -> Setup {
+        let mut s = *setup;
+        match self {
+            Choice::Model => {
+                s.model = match s.model {
+                    Model::Paper => Model::Reference,
+                    Model::Reference => Model::Paper,
+                }
+            }
+            Choice::Derivative => {
+                s.derivative = match s.derivative {
+                    DerivativeMode::Measurement => DerivativeMode::Error,
+                    DerivativeMode::Error => DerivativeMode::Measurement,
+                }
+            }
+            Choice::Limits => s.limits = !s.limits,
+            Choice::C9 => s.c9 = !s.c9,
+            Choice::Gyroscopic => s.gyroscopic = !s.gyroscopic,
+            Choice::Jr => s.jr = if s.jr == table_jr() { propeller_jr() } else { table_jr() },
+            Choice::MotorLag => {
+                if s.tau_m > 0.0 {
+                    s.tau_m = 0.0;
+                    s.reaction = false;
+                } else {
+                    s.tau_m = PHYSICAL_MOTOR_LAG_S;
+                    s.reaction = true;
+                }
+            }
+        }
+        s
+    }
+
+    /// This choice's value in `setup`, in words ("derivative on the filtered error
+    /// (N = 100 1/s)").
+    pub fn value(self, s: &Setup) -> String {
+        let on_off = |b: bool| if b { "on" } else { "off" };
+        match self {
+            Choice::Model => format!("{} model", s.model.name()),
+            Choice::Derivative => match s.derivative {
+                DerivativeMode::Measurement => "derivative on measurement".into(),
+                DerivativeMode::Error => {
+                    format!("derivative on the filtered error (N = {} 1/s)", s.filter_n)
+                }
+            },
+            Choice::Limits => format!("limits {}", on_off(s.limits)),
+            Choice::C9 => format!("c9 {}", on_off(s.c9)),
+            Choice::Gyroscopic => format!("gyroscopic {}", on_off(s.gyroscopic)),
+            Choice::Jr => {
+                if s.jr == table_jr() {
+                    format!("J_r Table 1 ({:.2e} kg·m²)", s.jr)
+                } else if s.jr == propeller_jr() {
+                    format!("J_r propeller ({:.2e} kg·m²)", s.jr)
+                } else {
+                    format!("J_r {:.2e} kg·m²", s.jr)
+                }
+            }
+            Choice::MotorLag => {
+                if s.tau_m > 0.0 {
+                    format!(
+                        "τ_m = {} s, reaction torque {}",
+                        s.tau_m,
+                        on_off(s.reaction)
+                    )
+                } else {
+                    "instantaneous motors".into()
+                }
+            }
+        }
+    }
+
+    /// The short cell of the factorial table ("paper", "error", "on", …).
+    pub fn short(self, s: &Setup) -> String {
+        let on_off = |b: bool| if b { "on" } else { "off" };
+        match self {
+            Choice::Model => s.model.name().into(),
+            Choice::Derivative => s.derivative.name().into(),
+            Choice::Limits => on_off(s.limits).into(),
+            Choice::C9 => on_off(s.c9).into(),
+            Choice::Gyroscopic => on_off(s.gyroscopic).into(),
+            Choice::Jr => {
+                if s.jr == table_jr() {
+                    "Table 1".into()
+                } else if s.jr == propeller_jr() {
+                    "propeller".into()
+                } else {
+                    format!("{:.1e}", s.jr)
+                }
+            }
+            Choice::MotorLag => {
+                if s.tau_m > 0.0 {
+                    format!("{} s", s.tau_m)
+                } else {
+                    "none".into()
+                }
+            }
+        }
+    }
+}
+
+impl Setup {
+    /// The 2⁶ combinations of [`Choice::FACTORIAL`] around `base` (τ_m and the
+    /// reaction torque as in `base`), `base`'s own values first for every choice.
+    pub fn factorial(base: &Setup) -> Vec<Setup> {
+        let n = Choice::FACTORIAL.len();
+        (0..1usize << n)
+            .map(|k| {
+                // Bit n−1−i of k flips choice i (the toggles touch disjoint fields,
+                // so their order does not matter).
+                Choice::FACTORIAL
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| k & (1 << (n - 1 - i)) != 0)
+                    .fold(*base, |s, (_, c)| c.toggled(&s))
+            })
+            .collect()
+    }
+
+    /// Every choice's value in words, comma-separated.
+    pub fn label(&self) -> String {
+        Choice::ALL
+            .iter()
+            .map(|c| c.value(self))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// A key equal for two setups exactly when every choice is equal, once the values
+    /// a run cannot see are normalised: N without derivative on error, the reaction
+    /// torque without a motor lag, c9 and the gyroscopic term without rotor inertia.
+    pub fn key(&self) -> [u64; 9] {
+        let mut s = *self;
+        if s.derivative == DerivativeMode::Measurement {
+            s.filter_n = DEFAULT_FILTER_N;
+        }
+        if s.tau_m == 0.0 {
+            s.reaction = false;
+        }
+        if s.jr == 0.0 {
+            s.c9 = false;
+            s.gyroscopic = true;
+            s.reaction = false;
+        }
+        [
+            u64::from(s.model == Model::Reference),
+            u64::from(s.derivative == DerivativeMode::Error),
+            s.filter_n.to_bits(),
+            u64::from(s.limits),
+            u64::from(s.c9),
+            u64::from(s.gyroscopic),
+            s.jr.to_bits(),
+            s.tau_m.to_bits(),
+            u64::from(s.reaction),
+        ]
+    }
+
+    /// The model's switches under this setup.
+    pub fn model_options(&self) -> ModelOptions {
+        ModelOptions {
+            c9: self.c9,
+            gyroscopic: self.gyroscopic,
+            reaction: self.reaction,
+            limits: self.limits,
+            ..ModelOptions::defaults(self.model)
+        }
+    }
+
+    /// The simulation of `scenario` for `frame` under this setup, with the
+    /// counterfactual `cf` applied.
+    pub fn sim_config(
+        &self,
+        frame: Frame,
+        scenario: ScenarioKind,
+        cf: Counterfactual,
+        cfg: &AuditConfig,
+    ) -> Result<SimConfig> {
+        let mut c = SimConfig::new(frame, self.model, scenario);
+        c.model = self.model_options();
+        c.controller.derivative = self.derivative;
+        c.controller.filter_n = self.filter_n;
+        let cross_drag = Params::paper_cross().drag;
+        c.params = c.params.with(|p| {
+            p.jr = self.jr;
+            p.tau_m = self.tau_m;
+            match cf {
+                Counterfactual::None => {}
+                Counterfactual::NoRotorInertia => p.jr = 0.0,
+                Counterfactual::EqualDrag => p.drag = cross_drag,
+            }
+        })?;
+        c.duration = cfg.duration;
+        c.dt = cfg.dt;
+        c.speed = cfg.speed;
+        Ok(c)
+    }
+}
+
+/// A configuration that decides the verdicts: one reading of what was flown, with the
+/// evidence for every choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NamedConfig {
+    /// What the paper most plausibly ran in Simulink.
+    PaperFaithful,
+    /// A real vehicle of the paper's size flown with the paper's controller.
+    Physical,
+}
+
+impl NamedConfig {
+    /// Every named configuration, in report order.
+    pub const ALL: [NamedConfig; 2] = [NamedConfig::PaperFaithful, NamedConfig::Physical];
+
+    /// The name used in the report and the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            NamedConfig::PaperFaithful => "paper-faithful",
+            NamedConfig::Physical => "physical",
+        }
+    }
+
+    /// One sentence on what the configuration is.
+    pub fn description(self) -> &'static str {
+        match self {
+            NamedConfig::PaperFaithful => {
+                "what the paper most plausibly ran: its own model and Simulink's PID, with nothing the paper does not state"
+            }
+            NamedConfig::Physical => {
+                "a real vehicle of the paper's size and mass flown with the paper's controller: rigid-body physics, motors with limits and a lag, a propeller's rotor inertia"
+            }
+        }
+    }
+
+    /// The setup.
+    pub fn setup(self) -> Setup {
+        match self {
+            NamedConfig::PaperFaithful => Setup {
+                model: Model::Paper,
+                derivative: DerivativeMode::Error,
+                filter_n: DEFAULT_FILTER_N,
+                limits: false,
+                c9: false,
+                gyroscopic: true,
+                jr: table_jr(),
+                tau_m: 0.0,
+                reaction: false,
+            },
+            NamedConfig::Physical => Setup {
+                model: Model::Reference,
+                derivative: DerivativeMode::Error,
+                filter_n: DEFAULT_FILTER_N,
+                limits: true,
+                c9: false,
+                gyroscopic: true,
+                jr: propeller_jr(),
+                tau_m: PHYSICAL_MOTOR_LAG_S,
+                reaction: true,
+            },
+        }
+    }
+
+    /// The evidence for every choice, in [`Choice::ALL`] order.
+    pub fn evidence(self) -> [(Choice, &'static str); 7] {
+        match self {
+            NamedConfig::PaperFaithful => [
+                (
+                    Choice::Model,
+                    "the paper's own equations (Eqs 39–46 with their misprints corrected): Euler angles with η̇ = ω (the small-angle step after Eq 14) and the linear drag of Eq 42",
+                ),
+                (
+                    Choice::Derivative,
+                    "the paper tuned a continuous-time PID with MATLAB's tuner in Simulink; Simulink's PID block differentiates the filtered error with N = 100 by default",
+                ),
+                (
+                    Choice::Limits,
+                    "the paper states no motor limits and plots no saturation",
+                ),
+                (
+                    Choice::C9,
+                    "Eq 41 has no J_r Ω_r term, and Eq 38 most plausibly reads [p q r] × [0 0 J_r Ω_r] with the × lost in print (the gyroscopic term); the other reading, Eq 9's J_r Ω_r added to the yaw row, is the c9 toggle",
+                ),
+                (
+                    Choice::Gyroscopic,
+                    "Eqs 39–40 carry the terms ∓(J_r/I) Ω_r of the gyroscopic moment",
+                ),
+                (Choice::Jr, "Table 1's value, 0.0045 kg·m²"),
+                (
+                    Choice::MotorLag,
+                    "the paper's model sets the rotor speeds directly from the mixer (no motor dynamics)",
+                ),
+            ],
+            NamedConfig::Physical => [
+                (
+                    Choice::Model,
+                    "rigid-body physics: a quaternion attitude (no small-angle step) and drag quadratic in the body-frame speed",
+                ),
+                (
+                    Choice::Derivative,
+                    "the paper's controller as in the paper-faithful configuration: the claims are about the frames under that controller",
+                ),
+                (
+                    Choice::Limits,
+                    "real motors: Ω² between 0 and the speed of a thrust-to-weight ratio of 2 (an assumption; the paper gives none)",
+                ),
+                (
+                    Choice::C9,
+                    "J_r Ω_r is an angular momentum, not a moment (misprint E3): no such term exists",
+                ),
+                (Choice::Gyroscopic, "the gyroscopic moment exists for spinning rotors"),
+                (
+                    Choice::Jr,
+                    "a 10-inch propeller's inertia, (1/12) m d² of a 15 g, 0.254 m rod: Table 1's value is 56 times that",
+                ),
+                (
+                    Choice::MotorLag,
+                    "small brushless motors spin up with a time constant of tens of milliseconds; with a lag the rotor reaction torque J_r Ω̇_r acts",
+                ),
+            ],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn factorial_has_64_distinct_setups_base_first_last_choice_fastest() {
+        let base = NamedConfig::PaperFaithful.setup();
+        let f = Setup::factorial(&base);
+        assert_eq!(f.len(), 64);
+        assert_eq!(f[0], base);
+        let keys: std::collections::HashSet<_> = f.iter().map(Setup::key).collect();
+        assert_eq!(keys.len(), 64);
+        // The last choice (J_r) varies fastest, the first (model) slowest.
+        assert_eq!(f[1], Choice::Jr.toggled(&base));
+        assert_eq!(f[32], Choice::Model.toggled(&base));
+        assert!(f.iter().all(|s| s.tau_m == base.tau_m));
+    }
+
+    #[test]
+    fn every_toggle_changes_its_choice_and_toggling_twice_is_the_identity() {
+        for named in NamedConfig::ALL {
+            let s = named.setup();
+            for c in Choice::ALL {
+                let t = c.toggled(&s);
+                assert_ne!(t.key(), s.key(), "{} from {}", c.name(), named.name());
+                assert_ne!(c.value(&t), c.value(&s));
+                assert_eq!(c.toggled(&t), s);
+            }
+        }
+    }
+
+    #[test]
+    fn named_configurations_follow_their_evidence() {
+        let p = NamedConfig::PaperFaithful.setup();
+        assert_eq!(
+            (p.model, p.derivative, p.limits, p.c9, p.tau_m),
+            (Model::Paper, DerivativeMode::Error, false, false, 0.0)
+        );
+        let r = NamedConfig::Physical.setup();
+        assert_eq!((r.model, r.limits, r.jr), (Model::Reference, true, propeller_jr()));
+        assert!(r.tau_m > 0.0 && r.reaction);
+        for named in NamedConfig::ALL {
+            let order: Vec<Choice> = named.evidence().iter().map(|(c, _)| *c).collect();
+            assert_eq!(order, Choice::ALL);
+        }
+    }
+}

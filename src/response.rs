@@ -1,0 +1,374 @@
+//! What an attitude step response looks like, in numbers: the step-response metrics of
+//! the commanded axis and a rotation-invariant measure of the motion about the other
+//! axes.
+//!
+//! # Attitude error without Euler angles
+//! A step commands the rotation from the initial attitude q₀ to the set-point q_d: the
+//! rotation q₀⁻¹ ⊗ q_d, by the angle θ_d about the unit axis **a** (its axis–angle
+//! form). At time t the vehicle is at q; split the error e = q_d⁻¹ ⊗ q (expressed in the
+//! set-point's body axes) into a *twist* about **a** and a *swing* about an axis
+//! orthogonal to **a** (the swing–twist decomposition, e = swing ⊗ twist). With
+//! e = (w, **v**):
+//!
+//! $$ \text{swing angle} = 2 \operatorname{atan2}\!\left(\lVert \mathbf v - (\mathbf v\cdot\mathbf a)\mathbf a \rVert,\ \sqrt{w^2 + (\mathbf v\cdot\mathbf a)^2}\right) $$
+//!
+//! is the **cross-axis angle** ([`cross_axis_angle`]): the part of the attitude the
+//! command did not ask for. It is the same number for the same physical motion whatever
+//! the body axes are called, so a roll step, a pitch step and a diagonal step are
+//! measured alike (an Euler-angle difference is not: it depends on the order of the
+//! rotations and on the axis). Because **a** is invariant under the rotation q₀⁻¹ q_d,
+//! **a** has the same components in the initial and in the set-point body axes.
+//!
+//! The **commanded-axis angle** ([`commanded_angle`]) is the twist of q₀⁻¹ ⊗ q about
+//! **a**, 2 atan2(**v**·**a**, w), wrapped to (−π, π]: 0 at the start and θ_d when the
+//! step is complete. For a roll step from level it is exactly the roll angle while
+//! pitch and yaw stay zero.
+//!
+//! # Step-response metrics
+//! With y(t) the commanded-axis angle divided by the step θ_d ([`StepTracker`] folds
+//! the samples one at a time, with linear interpolation between samples):
+//! - rise time: from the first time y reaches 0.1 to the first time it reaches 0.9
+//!   (undefined if it never does);
+//! - overshoot: max(0, max y − 1), in % of the step;
+//! - settling time: the last time y is outside the band 1 ± [`SETTLING_BAND`] (the
+//!   entry into the band for good); 0 if y never leaves the band; the end of the run,
+//!   with `settled = false`, if y is outside the band at the end;
+//! - final error: |y(t_end) − 1| in % of the step.
+
+use nalgebra::{Vector3, Vector4};
+use serde::Serialize;
+
+/// Half-width of the settling band, as a fraction of the step (the common ±2 %).
+pub const SETTLING_BAND: f64 = 0.02;
+
+/// Fraction of the step at which the rise starts.
+pub const RISE_FROM: f64 = 0.1;
+
+/// Fraction of the step at which the rise ends.
+pub const RISE_TO: f64 = 0.9;
+
+/// Hamilton product a ⊗ b of quaternions (w, x, y, z).
+pub fn quat_mul(a: &Vector4<f64>, b: &Vector4<f64>) -> Vector4<f64> {
+    Vector4::new(
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    )
+}
+
+/// The conjugate (the inverse of a unit quaternion).
+pub fn quat_conj(q: &Vector4<f64>) -> Vector4<f64> {
+    Vector4::new(q[0], -q[1], -q[2], -q[3])
+}
+
+/// The rotation from `from` to `to` as (angle in [0, π], unit axis); the axis is
+/// (1, 0, 0) for a rotation by zero.
+pub fn relative_rotation(from: &Vector4<f64>, to: &Vector4<f64>) -> (f64, Vector3<f64>) {
+    let mut d = quat_mul(&quat_conj(from), to);
+    if d[0] < 0.0 {
+        d = -d;
+    }
+    let v = Vector3::new(d[1], d[2], d[3]);
+    let s = v.norm();
+    let angle = 2.0 * s.atan2(d[0]);
+    if s > 0.0 {
+        (angle, v / s)
+    } else {
+        (0.0, Vector3::x())
+    }
+}
+
+/// The angle of the rotation about axes orthogonal to the unit vector `axis` that
+/// takes `setpoint` to `q` (the swing of the error `setpoint⁻¹ ⊗ q`), rad, in [0, π].
+/// With `axis` = 0 it is the whole error angle (for a set-point that is held, not
+/// stepped to).
+pub fn cross_axis_angle(setpoint: &Vector4<f64>, q: &Vector4<f64>, axis: &Vector3<f64>) -> f64 {
+    let e = quat_mul(&quat_conj(setpoint), q);
+    let v = Vector3::new(e[1], e[2], e[3]);
+    let along = v.dot(axis);
+    let perp = (v - axis * along).norm();
+    2.0 * perp.atan2((e[0] * e[0] + along * along).sqrt())
+}
+
+/// The twist of `initial⁻¹ ⊗ q` about the unit vector `axis`, rad, in (−π, π]: how far
+/// the vehicle has turned about the commanded axis.
+pub fn commanded_angle(initial: &Vector4<f64>, q: &Vector4<f64>, axis: &Vector3<f64>) -> f64 {
+    let d = quat_mul(&quat_conj(initial), q);
+    let along = Vector3::new(d[1], d[2], d[3]).dot(axis);
+    wrap_pi(2.0 * along.atan2(d[0]))
+}
+
+/// `x` wrapped to (−π, π].
+fn wrap_pi(x: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let mut y = x % two_pi;
+    if y > std::f64::consts::PI {
+        y -= two_pi;
+    } else if y <= -std::f64::consts::PI {
+        y += two_pi;
+    }
+    y
+}
+
+/// The step-response metrics of one run's commanded axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepMetrics {
+    /// From [`RISE_FROM`] to [`RISE_TO`] of the step, s; `None` if the response never
+    /// gets there.
+    pub rise_time_s: Option<f64>,
+    /// max(0, peak − step) in % of the step.
+    pub overshoot_pct: f64,
+    /// The last time the response is outside ±[`SETTLING_BAND`] of the step, s.
+    pub settling_time_s: f64,
+    /// False when the response is outside the band at the end of the run.
+    pub settled: bool,
+    /// |response − step| at the end, % of the step.
+    pub final_error_pct: f64,
+}
+
+/// Folds samples (t, y) of a normalised step response (y = response / step) into
+/// [`StepMetrics`], one sample at a time, without storing them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTracker {
+    previous: Option<(f64, f64)>,
+    rise_from: Option<f64>,
+    rise_to: Option<f64>,
+    peak: f64,
+    /// Time of the last entry into the band after being outside (or of the last
+    /// sample outside, while outside).
+    settling: f64,
+    outside: bool,
+    ever_outside: bool,
+}
+
+impl Default for StepTracker {
+    fn default() -> Self {
+        StepTracker::new()
+    }
+}
+
+/// The time at which the segment (t0, y0)–(t1, y1) reaches `level`.
+fn crossing(t0: f64, y0: f64, t1: f64, y1: f64, level: f64) -> f64 {
+    if y1 == y0 {
+        t1
+    } else {
+        t0 + (t1 - t0) * ((level - y0) / (y1 - y0)).clamp(0.0, 1.0)
+    }
+}
+
+impl StepTracker {
+    /// No samples yet.
+    pub fn new() -> Self {
+        StepTracker {
+            previous: None,
+            rise_from: None,
+            rise_to: None,
+            peak: f64::NEG_INFINITY,
+            settling: 0.0,
+            outside: false,
+            ever_outside: false,
+        }
+    }
+
+    /// Adds the sample y at time t (times increasing).
+    pub fn push(&mut self, t: f64, y: f64) {
+        let out = (y - 1.0).abs() > SETTLING_BAND;
+        match self.previous {
+            None => {
+                if y >= RISE_FROM {
+                    self.rise_from = Some(t);
+                }
+                if y >= RISE_TO {
+                    self.rise_to = Some(t);
+                }
+                if out {
+                    self.settling = t;
+                }
+            }
+            Some((t0, y0)) => {
+                if self.rise_from.is_none() && y >= RISE_FROM {
+                    self.rise_from = Some(crossing(t0, y0, t, y, RISE_FROM));
+                }
+                if self.rise_to.is_none() && y >= RISE_TO {
+                    self.rise_to = Some(crossing(t0, y0, t, y, RISE_TO));
+                }
+                if out {
+                    self.settling = t;
+                } else if self.outside {
+                    // Entered the band between the samples: at the edge it crossed.
+                    let edge = if y0 > 1.0 {
+                        1.0 + SETTLING_BAND
+                    } else {
+                        1.0 - SETTLING_BAND
+                    };
+                    self.settling = crossing(t0, y0, t, y, edge);
+                }
+            }
+        }
+        self.outside = out;
+        self.ever_outside |= out;
+        self.peak = self.peak.max(y);
+        self.previous = Some((t, y));
+    }
+
+    /// The metrics of the samples so far (`None` before the first sample).
+    pub fn metrics(&self) -> Option<StepMetrics> {
+        let (_, last) = self.previous?;
+        Some(StepMetrics {
+            rise_time_s: match (self.rise_from, self.rise_to) {
+                (Some(a), Some(b)) => Some(b - a),
+                _ => None,
+            },
+            overshoot_pct: 100.0 * (self.peak - 1.0).max(0.0),
+            settling_time_s: if self.ever_outside { self.settling } else { 0.0 },
+            settled: !self.outside,
+            final_error_pct: 100.0 * (last - 1.0).abs(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::quaternion_from_euler;
+    use approx::assert_abs_diff_eq;
+
+    fn track(f: impl Fn(f64) -> f64, dt: f64, t_end: f64) -> StepMetrics {
+        let mut s = StepTracker::new();
+        let n = (t_end / dt).round() as usize;
+        for k in 0..=n {
+            let t = k as f64 * dt;
+            s.push(t, f(t));
+        }
+        s.metrics().expect("samples")
+    }
+
+    /// y = 1 − e^{−t/τ}: rise τ ln 9, settling τ ln 50, no overshoot. The
+    /// interpolation error is below dt² |y''| ≈ 1e-10 s at dt = 1e-4, τ = 0.5.
+    #[test]
+    fn first_order_lag_has_its_closed_form_metrics() {
+        let tau = 0.5;
+        let m = track(|t| 1.0 - (-t / tau).exp(), 1e-4, 10.0);
+        assert_abs_diff_eq!(m.rise_time_s.expect("rises"), tau * 9f64.ln(), epsilon = 1e-8);
+        assert_abs_diff_eq!(m.settling_time_s, tau * 50f64.ln(), epsilon = 1e-8);
+        assert_eq!(m.overshoot_pct, 0.0);
+        assert!(m.settled);
+        assert_abs_diff_eq!(m.final_error_pct, 100.0 * (-10.0f64 / tau).exp(), epsilon = 1e-12);
+    }
+
+    /// y = 1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²) sin ω_d t): overshoot
+    /// exp(−πζ/√(1−ζ²)); the settling time is the last root of |y − 1| = 0.02, found
+    /// here independently by bisection on the closed form.
+    #[test]
+    fn second_order_system_has_its_closed_form_overshoot_and_settling() {
+        let (zeta, omega) = (0.3_f64, 4.0_f64);
+        let wd = omega * (1.0 - zeta * zeta).sqrt();
+        let y = |t: f64| {
+            1.0 - (-zeta * omega * t).exp()
+                * ((wd * t).cos() + zeta / (1.0 - zeta * zeta).sqrt() * (wd * t).sin())
+        };
+        let m = track(y, 1e-4, 20.0);
+        let overshoot = 100.0 * (-std::f64::consts::PI * zeta / (1.0 - zeta * zeta).sqrt()).exp();
+        assert_abs_diff_eq!(m.overshoot_pct, overshoot, epsilon = 1e-6);
+        // The last time |y − 1| = band: scan back from the end for the last sample
+        // outside, then bisect between it and the next one.
+        let dt = 1e-3;
+        let mut k = (20.0 / dt) as usize;
+        while (y(k as f64 * dt) - 1.0).abs() <= SETTLING_BAND {
+            k -= 1;
+        }
+        let (mut a, mut b) = (k as f64 * dt, (k + 1) as f64 * dt);
+        for _ in 0..60 {
+            let mid = 0.5 * (a + b);
+            if (y(mid) - 1.0).abs() > SETTLING_BAND {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        // Linear interpolation over dt = 1e-4 of a curve with |y''| ≤ ω² ≈ 16:
+        // error ≤ dt² · 16 / 8 / |y'| ≈ 2e-8 / |y'| (|y'| ≈ 0.1 there).
+        assert_abs_diff_eq!(m.settling_time_s, 0.5 * (a + b), epsilon = 1e-6);
+        assert!(m.settled);
+        // Rise from 10 % to 90 %: bisection on the closed form as well.
+        let first = |level: f64| {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if y(mid) >= level {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            hi
+        };
+        assert_abs_diff_eq!(
+            m.rise_time_s.expect("rises"),
+            first(RISE_TO) - first(RISE_FROM),
+            epsilon = 1e-7
+        );
+    }
+
+    #[test]
+    fn a_response_that_never_rises_or_settles_says_so() {
+        let m = track(|t| 0.05 * t, 1e-2, 1.0);
+        assert_eq!(m.rise_time_s, None);
+        assert!(!m.settled);
+        assert_abs_diff_eq!(m.settling_time_s, 1.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(m.final_error_pct, 95.0, epsilon = 1e-9);
+        // Already at the set-point and staying there: settled at 0, no rise needed.
+        let m = track(|_| 1.0, 1e-2, 1.0);
+        assert_eq!(m.settling_time_s, 0.0);
+        assert_eq!(m.rise_time_s, Some(0.0));
+    }
+
+    /// The cross-axis angle does not depend on how the body axes are named: the same
+    /// physical motion seen in axes turned by 45° about z gives the same number, and a
+    /// rotation about the commanded axis alone gives zero.
+    #[test]
+    fn cross_axis_angle_is_rotation_invariant_and_blind_to_the_commanded_axis() {
+        let q_roll = quaternion_from_euler(&Vector3::new(0.6, 0.0, 0.0));
+        let x = Vector3::x();
+        let on_axis = quaternion_from_euler(&Vector3::new(0.2, 0.0, 0.0));
+        assert_abs_diff_eq!(cross_axis_angle(&q_roll, &on_axis, &x), 0.0, epsilon = 1e-15);
+        // A small pitch on top of the roll: the cross-axis angle is the pitch.
+        let tilted = quat_mul(&q_roll, &quaternion_from_euler(&Vector3::new(0.0, 0.1, 0.0)));
+        assert_abs_diff_eq!(cross_axis_angle(&q_roll, &tilted, &x), 0.1, epsilon = 1e-14);
+        // Conjugate everything by a 45° turn about z: same angle.
+        let turn = quaternion_from_euler(&Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_4));
+        let conj = |q: &Vector4<f64>| quat_mul(&quat_mul(&turn, q), &quat_conj(&turn));
+        let axis = crate::dynamics::rotation_from_quaternion(&turn) * x;
+        assert_abs_diff_eq!(
+            cross_axis_angle(&conj(&q_roll), &conj(&tilted), &axis),
+            0.1,
+            epsilon = 1e-14
+        );
+        // With no commanded axis, the whole error angle.
+        assert_abs_diff_eq!(
+            cross_axis_angle(&q_roll, &tilted, &Vector3::zeros()),
+            0.1,
+            epsilon = 1e-14
+        );
+    }
+
+    #[test]
+    fn relative_rotation_and_commanded_angle_agree_on_a_step() {
+        let q0 = Vector4::new(1.0, 0.0, 0.0, 0.0);
+        let qd = quaternion_from_euler(&Vector3::new(0.3, 0.3, 0.0));
+        let (angle, axis) = relative_rotation(&q0, &qd);
+        assert_abs_diff_eq!(commanded_angle(&q0, &qd, &axis), angle, epsilon = 1e-14);
+        assert_abs_diff_eq!(axis.norm(), 1.0, epsilon = 1e-15);
+        // Halfway along the axis: half the angle, no cross-axis part.
+        let half = Vector4::new(
+            (angle / 4.0).cos(),
+            axis.x * (angle / 4.0).sin(),
+            axis.y * (angle / 4.0).sin(),
+            axis.z * (angle / 4.0).sin(),
+        );
+        assert_abs_diff_eq!(commanded_angle(&q0, &half, &axis), angle / 2.0, epsilon = 1e-14);
+        assert_abs_diff_eq!(cross_axis_angle(&qd, &half, &axis), 0.0, epsilon = 1e-14);
+        assert_eq!(relative_rotation(&q0, &q0), (0.0, Vector3::x()));
+    }
+}
