@@ -49,7 +49,9 @@ use crate::frame::Frame;
 use crate::misprints::{self, Misprint, PaperInputs};
 use crate::mixer::Mixer;
 use crate::params::Params;
-use crate::plot::{Figure, Line, Panel, Stroke};
+use crate::plot::{
+    Axis, Chart, Dash, Figure, Lines, Mark, Panel, Role, Series, StepMarks, TimeView,
+};
 use crate::scenario::{DEFAULT_SPEED, Observer, ScenarioKind, SimConfig, simulate};
 use crate::units;
 use nalgebra::{Vector3, Vector4};
@@ -2120,40 +2122,69 @@ fn series(tr: &Trace, f: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
     (0..tr.t.len()).map(|i| (tr.t[i], f(i))).collect()
 }
 
-fn line(label: impl Into<String>, points: Vec<(f64, f64)>, stroke: Stroke, color: usize) -> Line {
-    Line {
-        label: label.into(),
-        points,
-        stroke,
-        color,
+/// The colour role of a frame: the plus and cross frames keep theirs in every figure.
+fn role(frame: Frame) -> Role {
+    match frame {
+        Frame::Plus => Role::Plus,
+        Frame::Cross => Role::Cross,
+        _ => Role::Other(0),
     }
+}
+
+/// The first quarter second beside the whole run: the transient lives there.
+const TRANSIENT: TimeView = TimeView::Split { first: 0.25 };
+
+fn time_axis() -> Axis {
+    Axis::linear("time t", "s")
 }
 
 const ANGLES: [(&str, &str); 3] = [("roll", "φ"), ("pitch", "θ"), ("yaw", "ψ")];
 
-fn attitude_figure(r: &RunMetrics, scenario: ScenarioKind, v: &Variant, file: String) -> Figure {
+fn attitude_figure(
+    r: &RunMetrics,
+    frame: Frame,
+    scenario: ScenarioKind,
+    v: &Variant,
+    file: String,
+) -> Figure {
     let sp = scenario.step_setpoint().map(f64::to_degrees);
     let tr = &r.trace;
     let t_end = tr.t.last().copied().unwrap_or(0.0);
     let panels = ANGLES
         .iter()
         .enumerate()
-        .map(|(k, (name, sym))| Panel {
-            y_label: format!("{name} {sym} (deg)"),
-            lines: vec![
-                line(
-                    format!("{name} {sym}"),
-                    series(tr, |i| tr.euler_deg[i][k]),
-                    Stroke::Solid,
-                    k,
-                ),
-                line(
-                    "set-point",
-                    vec![(0.0, sp[k]), (t_end, sp[k])],
-                    Stroke::Dashed,
-                    5,
-                ),
-            ],
+        .map(|(k, (name, sym))| {
+            let points = series(tr, |i| tr.euler_deg[i][k]);
+            let marks = StepMarks::measure(
+                format!("{} {name}", r.frame),
+                role(frame),
+                &points,
+                0.0,
+                0.0,
+                sp[k],
+                0.02,
+            )
+            .map(Mark::Step)
+            .into_iter()
+            .collect();
+            Panel {
+                y: Axis::linear(format!("{name} {sym}"), "deg"),
+                series: vec![
+                    Series::new(
+                        format!("{} {name} {sym}", r.frame),
+                        role(frame),
+                        Dash::Solid,
+                        points,
+                    ),
+                    Series::new(
+                        "set-point",
+                        Role::SetPoint,
+                        Dash::Dashed,
+                        vec![(0.0, sp[k]), (t_end, sp[k])],
+                    ),
+                ],
+                marks,
+            }
         })
         .collect();
     Figure {
@@ -2165,8 +2196,16 @@ fn attitude_figure(r: &RunMetrics, scenario: ScenarioKind, v: &Variant, file: St
             v.model.name()
         ),
         subtitle: v.label(),
-        x_label: "time t (s)".into(),
-        panels,
+        caption: format!(
+            "The {} frame's Euler angles in the {} manoeuvre against the set-point (dashed), the first quarter second beside the whole run; the commanded axis carries its rise interval (10→90 %), overshoot level and ±2 % settling band.",
+            r.frame,
+            scenario.name()
+        ),
+        chart: Chart::Lines(Lines {
+            x: time_axis(),
+            view: TRANSIENT,
+            panels,
+        }),
     }
 }
 
@@ -2177,39 +2216,62 @@ fn frames_figure(
     what: &str,
     file: String,
 ) -> Figure {
-    let (y_label, pick): (&str, fn(&Trace, usize) -> f64) = match what {
-        "omega_r" => ("residual rotor speed Ω_r (rad/s)", |t, i| t.omega_r[i]),
-        _ => ("shaft power P (W)", |t, i| t.power[i]),
+    let frames = [(Frame::Plus, runs[0]), (Frame::Cross, runs[1])];
+    let lines = |pick: &dyn Fn(&Trace, usize) -> f64| -> Vec<Series> {
+        frames
+            .iter()
+            .map(|(f, r)| {
+                Series::new(
+                    format!("{} frame", r.frame),
+                    role(*f),
+                    Dash::Solid,
+                    series(&r.trace, |i| pick(&r.trace, i)),
+                )
+            })
+            .collect()
+    };
+    let (quantity, panels) = if what == "omega_r" {
+        (
+            "residual rotor speed Ω_r",
+            vec![
+                Panel::new(Axis::linear("Ω_r", "rad/s"), lines(&|t, i| t.omega_r[i])),
+                Panel::new(
+                    Axis::log("|Ω_r|", "rad/s"),
+                    lines(&|t, i| t.omega_r[i].abs()),
+                ),
+            ],
+        )
+    } else {
+        (
+            "shaft power",
+            vec![Panel::new(
+                Axis::linear("shaft power P", "W"),
+                lines(&|t, i| t.power[i]),
+            )],
+        )
     };
     Figure {
         file_name: file,
         title: format!(
-            "plus and cross frames, {}: {} against time ({} model)",
+            "plus and cross frames, {}: {quantity} against time ({} model)",
             scenario.name(),
-            if what == "omega_r" {
-                "residual rotor speed Ω_r"
-            } else {
-                "shaft power"
-            },
             v.model.name()
         ),
         subtitle: v.label(),
-        x_label: "time t (s)".into(),
-        panels: vec![Panel {
-            y_label: y_label.into(),
-            lines: runs
-                .iter()
-                .enumerate()
-                .map(|(k, r)| {
-                    line(
-                        format!("{} frame", r.frame),
-                        series(&r.trace, |i| pick(&r.trace, i)),
-                        Stroke::Solid,
-                        k,
-                    )
-                })
-                .collect(),
-        }],
+        caption: format!(
+            "The {quantity} of the plus (blue) and cross (vermilion) frames in the {} manoeuvre, the first quarter second beside the whole run{}.",
+            scenario.name(),
+            if what == "omega_r" {
+                "; below, |Ω_r| on a log axis"
+            } else {
+                ""
+            }
+        ),
+        chart: Chart::Lines(Lines {
+            x: time_axis(),
+            view: TRANSIENT,
+            panels,
+        }),
     }
 }
 
@@ -2232,20 +2294,27 @@ fn variant_figure(vr: &VariantRuns, changed: &[String], file: String) -> Option<
     let p = vr.get(Frame::Plus, ScenarioKind::Roll45, false)?;
     let x = vr.get(Frame::Cross, ScenarioKind::Roll45, false)?;
     let mut angle_lines = Vec::new();
-    for (k, r) in [p, x].iter().enumerate() {
+    for (frame, r) in [(Frame::Plus, p), (Frame::Cross, x)] {
         for (a, (name, sym)) in ANGLES.iter().enumerate().skip(1) {
-            angle_lines.push(line(
+            angle_lines.push(Series::new(
                 format!("{} {name} {sym}", r.frame),
+                role(frame),
+                if a == 1 { Dash::Solid } else { Dash::Dashed },
                 series(&r.trace, |i| r.trace.euler_deg[i][a]),
-                if a == 1 {
-                    Stroke::Solid
-                } else {
-                    Stroke::Dashed
-                },
-                k,
             ));
         }
     }
+    let omega: Vec<Series> = [(Frame::Plus, p), (Frame::Cross, x)]
+        .iter()
+        .map(|(frame, r)| {
+            Series::new(
+                format!("{} Ω_r", r.frame),
+                role(*frame),
+                Dash::Solid,
+                series(&r.trace, |i| r.trace.omega_r[i]),
+            )
+        })
+        .collect();
     Some(Figure {
         file_name: file,
         title: format!(
@@ -2254,28 +2323,19 @@ fn variant_figure(vr: &VariantRuns, changed: &[String], file: String) -> Option<
             changed.join(", ")
         ),
         subtitle: vr.variant.label(),
-        x_label: "time t (s)".into(),
-        panels: vec![
-            Panel {
-                y_label: "cross-axis angle (deg)".into(),
-                lines: angle_lines,
-            },
-            Panel {
-                y_label: "residual rotor speed Ω_r (rad/s)".into(),
-                lines: [p, x]
-                    .iter()
-                    .enumerate()
-                    .map(|(k, r)| {
-                        line(
-                            format!("{} Ω_r", r.frame),
-                            series(&r.trace, |i| r.trace.omega_r[i]),
-                            Stroke::Solid,
-                            k,
-                        )
-                    })
-                    .collect(),
-            },
-        ],
+        caption: format!(
+            "Pitch (solid) and yaw (dashed) of both frames in the roll45 manoeuvre, and their residual rotor speed, with {} (changes {}).",
+            vr.variant.label(),
+            changed.join(", ")
+        ),
+        chart: Chart::Lines(Lines {
+            x: time_axis(),
+            view: TRANSIENT,
+            panels: vec![
+                Panel::new(Axis::linear("cross-axis angle", "deg"), angle_lines),
+                Panel::new(Axis::linear("residual rotor speed Ω_r", "rad/s"), omega),
+            ],
+        }),
     })
 }
 
@@ -2288,6 +2348,7 @@ fn figures(factorial: &[VariantRuns], report: &AuditReport) -> Vec<Figure> {
             if let Some(r) = base.get(frame, scenario, false) {
                 out.push(attitude_figure(
                     r,
+                    frame,
                     scenario,
                     v,
                     format!("{}_{}.svg", scenario.name(), frame.name()),
