@@ -1,14 +1,13 @@
-//! The audit's summary table, from the full paper configuration (the one the README
-//! states and `cargo run --release -- audit` runs), and the README's copy of it.
+//! The audit's summary table, from the full configuration (the one the README states
+//! and `cargo run --release -- audit` runs), and the README's copy of it.
 //!
-//! The full audit runs once for both tests (about 20 s of CPU in the dev profile;
-//! its report is byte-identical to the release build's). A change of any verdict,
-//! deciding number or condition shows up as a snapshot diff, and the README test
-//! fails until the README's table is updated to match.
+//! The full audit runs once for both tests; its report is byte-identical to the
+//! release build's. A change of any verdict shows up as a snapshot diff, and the README
+//! test fails until the README's table is updated to match.
 
 use crate::settings;
 use quadspec::audit::{
-    AuditConfig, AuditReport, README_END, README_START, run_audit, summary_table,
+    AuditConfig, AuditReport, README_END, README_START, run_audit, summary_markdown,
 };
 use std::sync::OnceLock;
 
@@ -19,11 +18,11 @@ fn full() -> &'static AuditReport {
 
 #[test]
 fn audit_summary() {
-    settings().bind(|| insta::assert_snapshot!("audit_summary", summary_table(full())));
+    settings().bind(|| insta::assert_snapshot!("audit_summary", summary_markdown(full())));
 }
 
-/// The README's summary table (between the marker comments) is the one a fresh
-/// full run produces.
+/// The README's summary table (between the marker comments) is the one a fresh full
+/// run produces.
 #[test]
 fn readme_summary_matches_a_fresh_run() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
@@ -33,7 +32,7 @@ fn readme_summary_matches_a_fresh_run() {
         .expect("README has the start marker");
     let end = readme.find(README_END).expect("README has the end marker");
     let block = readme[start + README_START.len()..end].trim();
-    let fresh = summary_table(full());
+    let fresh = summary_markdown(full());
     assert!(
         block == fresh.trim(),
         "README's audit summary differs from a fresh run; replace the block between the markers with:\n{fresh}"

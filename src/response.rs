@@ -221,7 +221,11 @@ impl StepTracker {
                 _ => None,
             },
             overshoot_pct: 100.0 * (self.peak - 1.0).max(0.0),
-            settling_time_s: if self.ever_outside { self.settling } else { 0.0 },
+            settling_time_s: if self.ever_outside {
+                self.settling
+            } else {
+                0.0
+            },
             settled: !self.outside,
             final_error_pct: 100.0 * (last - 1.0).abs(),
         })
@@ -250,11 +254,19 @@ mod tests {
     fn first_order_lag_has_its_closed_form_metrics() {
         let tau = 0.5;
         let m = track(|t| 1.0 - (-t / tau).exp(), 1e-4, 10.0);
-        assert_abs_diff_eq!(m.rise_time_s.expect("rises"), tau * 9f64.ln(), epsilon = 1e-8);
+        assert_abs_diff_eq!(
+            m.rise_time_s.expect("rises"),
+            tau * 9f64.ln(),
+            epsilon = 1e-8
+        );
         assert_abs_diff_eq!(m.settling_time_s, tau * 50f64.ln(), epsilon = 1e-8);
         assert_eq!(m.overshoot_pct, 0.0);
         assert!(m.settled);
-        assert_abs_diff_eq!(m.final_error_pct, 100.0 * (-10.0f64 / tau).exp(), epsilon = 1e-12);
+        assert_abs_diff_eq!(
+            m.final_error_pct,
+            100.0 * (-10.0f64 / tau).exp(),
+            epsilon = 1e-12
+        );
     }
 
     /// y = 1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²) sin ω_d t): overshoot
@@ -332,9 +344,16 @@ mod tests {
         let q_roll = quaternion_from_euler(&Vector3::new(0.6, 0.0, 0.0));
         let x = Vector3::x();
         let on_axis = quaternion_from_euler(&Vector3::new(0.2, 0.0, 0.0));
-        assert_abs_diff_eq!(cross_axis_angle(&q_roll, &on_axis, &x), 0.0, epsilon = 1e-15);
+        assert_abs_diff_eq!(
+            cross_axis_angle(&q_roll, &on_axis, &x),
+            0.0,
+            epsilon = 1e-15
+        );
         // A small pitch on top of the roll: the cross-axis angle is the pitch.
-        let tilted = quat_mul(&q_roll, &quaternion_from_euler(&Vector3::new(0.0, 0.1, 0.0)));
+        let tilted = quat_mul(
+            &q_roll,
+            &quaternion_from_euler(&Vector3::new(0.0, 0.1, 0.0)),
+        );
         assert_abs_diff_eq!(cross_axis_angle(&q_roll, &tilted, &x), 0.1, epsilon = 1e-14);
         // Conjugate everything by a 45° turn about z: same angle.
         let turn = quaternion_from_euler(&Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_4));
@@ -367,7 +386,11 @@ mod tests {
             axis.y * (angle / 4.0).sin(),
             axis.z * (angle / 4.0).sin(),
         );
-        assert_abs_diff_eq!(commanded_angle(&q0, &half, &axis), angle / 2.0, epsilon = 1e-14);
+        assert_abs_diff_eq!(
+            commanded_angle(&q0, &half, &axis),
+            angle / 2.0,
+            epsilon = 1e-14
+        );
         assert_abs_diff_eq!(cross_axis_angle(&qd, &half, &axis), 0.0, epsilon = 1e-14);
         assert_eq!(relative_rotation(&q0, &q0), (0.0, Vector3::x()));
     }

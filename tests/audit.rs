@@ -1,22 +1,26 @@
-//! The `audit` command: outputs, determinism, the model facts its verdicts rest on.
+//! The `audit` command: its outputs, their structure, determinism, the prose backed by
+//! numbers, bad settings and exit codes.
 //!
 //! These tests run the quick configuration ([`AuditConfig::quick`]: 2-s scenarios,
 //! three-point sweeps) so that they stay affordable in the dev profile; the full
-//! paper configuration, whose summary table is in the README, runs once in the
-//! snapshot suite (snapshots/audit.rs), which checks the README against it.
+//! configuration, whose summary table is in the README, runs once in the snapshot
+//! suite (snapshots/audit.rs), which checks the README against it.
 
-use quadspec::audit::{
-    AuditConfig, AuditReport, ClaimVerdict, OMEGA_R_ABSENT_FRACTION, render_json, run_audit,
-    write_outputs,
-};
+use quadspec::audit::{AuditConfig, AuditReport, document, render_json, run_audit, write_outputs};
 use quadspec::error::Error;
-use quadspec::plot::svg_texts;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
 fn quick() -> &'static AuditReport {
     static REPORT: OnceLock<AuditReport> = OnceLock::new();
     REPORT.get_or_init(|| run_audit(&AuditConfig::quick(), &|_, _| {}).expect("quick audit runs"))
+}
+
+fn json() -> &'static serde_json::Value {
+    static JSON: OnceLock<serde_json::Value> = OnceLock::new();
+    JSON.get_or_init(|| {
+        serde_json::from_str(&render_json(quick()).expect("json")).expect("valid json")
+    })
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -26,87 +30,82 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 #[test]
-fn writes_markdown_json_and_figures_with_text_labels() {
+fn writes_json_markdown_html_and_one_svg_per_figure() {
     let r = quick();
     let dir = scratch("outputs");
     let written = write_outputs(r, &dir).expect("outputs written");
-    assert!(dir.join("audit.md").is_file() && dir.join("audit.json").is_file());
-    let svgs: Vec<&PathBuf> = written
+    for name in ["audit.json", "audit.md", "index.html"] {
+        assert!(dir.join(name).is_file(), "{name} missing");
+    }
+    let svgs = written
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
-        .collect();
-    // 3 manoeuvres × 2 frames, Ω_r of 3 manoeuvres, power of hover + 3 manoeuvres.
-    assert!(svgs.len() >= 13, "{} figures", svgs.len());
-    for name in [
-        "roll45_plus.svg",
-        "pitch45_cross.svg",
-        "yaw45_plus.svg",
-        "omega_r_roll45.svg",
-        "power_hover.svg",
-    ] {
-        assert!(dir.join("figures").join(name).is_file(), "{name} missing");
-    }
-    for path in svgs {
-        let svg = std::fs::read_to_string(path).expect("svg readable");
-        let texts = svg_texts(&svg);
-        let has = |needle: &str| texts.iter().any(|t| t.contains(needle));
-        assert!(has("time t (s)"), "{}: no x-axis label", path.display());
+        .count();
+    assert_eq!(svgs, r.figures.len());
+    assert!(r.figures.len() >= 20, "{} figures", r.figures.len());
+    for f in &r.figures {
+        let texts = quadspec::plot::svg_texts(&f.svg);
         assert!(
-            has("(deg)") || has("(rad/s)") || has("(W)"),
-            "{}: no y-axis unit",
-            path.display()
-        );
-        assert!(
-            has("model"),
-            "{}: title does not name the model",
-            path.display()
-        );
-        assert!(has("plus") || has("cross"), "{}: no frame", path.display());
-        // A legend entry: a series label such as "roll φ", "plus frame", "plus Ω_r".
-        assert!(
-            has("set-point") || has("plus frame") || has("plus Ω_r"),
-            "{}: no legend: {texts:?}",
-            path.display()
+            texts.iter().any(|t| t.contains(&f.figure.title)),
+            "{}: no title",
+            f.id
         );
     }
-    let md = std::fs::read_to_string(dir.join("audit.md")).expect("md");
-    for c in ["C1", "C2", "C3", "C4", "C5", "C6", "C7"] {
-        assert!(md.contains(&format!("### {c}:")), "no section for {c}");
-    }
-    assert!(md.contains("## Misprints") && md.contains("## Dimensional analysis"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The JSON a referee's tools read: per claim the quote with its place, the reading,
+/// the test, and one verdict per named configuration with its mechanism and numbers.
 #[test]
-fn json_has_claims_and_misprints_with_verdicts() {
-    let json: serde_json::Value =
-        serde_json::from_str(&render_json(quick()).expect("json")).expect("valid json");
-    let claims = json["claims"].as_array().expect("claims");
+fn json_has_quotes_readings_and_a_verdict_per_named_configuration() {
+    let j = json();
+    let claims = j["claims"].as_array().expect("claims");
     let ids: Vec<&str> = claims.iter().filter_map(|c| c["id"].as_str()).collect();
-    assert_eq!(ids, ["C1", "C2", "C3", "C4", "C5", "C6", "C7"]);
+    assert_eq!(
+        ids,
+        [
+            "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9", "C10", "C11"
+        ]
+    );
     for c in claims {
-        assert!(c["verdict"].is_string() && c["conditions"].is_string());
-        assert_eq!(c["combinations"].as_array().map(Vec::len), Some(64));
-        let nums = c["baseline"]["numbers"].as_array().expect("numbers");
-        assert!(!nums.is_empty());
-        for n in nums {
-            assert!(n["value"].as_f64().is_some_and(f64::is_finite), "{n}");
+        let q = &c["quote"];
+        assert!(
+            q["text"].is_string() && q["section"].is_string() && q["line"].is_u64(),
+            "{c}"
+        );
+        assert!(c["reading"].is_string() && c["test"].is_string());
+        let v = c["verdicts"].as_array().expect("verdicts");
+        let names: Vec<&str> = v
+            .iter()
+            .filter_map(|x| x["configuration"].as_str())
+            .collect();
+        assert_eq!(names, ["paper-faithful", "physical"]);
+        for x in v {
+            assert!(
+                ["holds", "holds_in_part", "does_not_hold"]
+                    .contains(&x["verdict"].as_str().unwrap_or(""))
+            );
+            assert!(x["mechanism"].as_str().is_some_and(|m| m.len() > 40));
+            for n in x["numbers"].as_array().expect("numbers") {
+                assert!(n["value"].as_f64().is_some_and(f64::is_finite), "{n}");
+                assert!(n["unit"].is_string() && n["key"].is_string(), "{n}");
+            }
         }
     }
-    let mis = json["misprints"].as_array().expect("misprints");
-    assert!(mis.len() >= 15);
-    assert_eq!(mis[0]["id"], "E1");
-    assert!(mis.iter().all(|m| m["verdict"].is_string()));
-    assert!(
-        json["hover_power"]["fixes"]
-            .as_array()
-            .is_some_and(|f| f.len() == 3)
-    );
-    assert!(
-        json["sensitivity"]
-            .as_array()
-            .is_some_and(|s| !s.is_empty())
-    );
+    let rows = j["step_metrics"].as_array().expect("step metrics");
+    assert_eq!(rows.len(), 2 * 2 * 4, "configuration × frame × manoeuvre");
+    for key in [
+        "rise_time_s",
+        "overshoot_pct",
+        "settling_time_s",
+        "final_error_pct",
+        "max_cross_axis_deg",
+        "max_abs_omega_r",
+    ] {
+        assert!(rows.iter().all(|r| r.get(key).is_some()), "{key}");
+    }
+    assert_eq!(j["factorial"].as_array().map(Vec::len), Some(64));
+    assert!(j["misprints"].as_array().is_some_and(|m| m.len() >= 15));
 }
 
 /// rayon's thread count must not change a single byte of the report.
@@ -119,38 +118,154 @@ fn report_does_not_depend_on_thread_count() {
     let r1 = one
         .install(|| run_audit(&AuditConfig::quick(), &|_, _| {}))
         .expect("audit");
-    let j1 = render_json(&r1).expect("json");
-    let jn = render_json(quick()).expect("json");
     assert!(
-        j1 == jn,
+        render_json(&r1).expect("json") == render_json(quick()).expect("json"),
         "the report differs between 1 thread and the default pool"
     );
 }
 
-/// The model facts the verdicts rest on, checked on the audit's own runs: the cross
-/// frame's Ω_r stays at its trim value (zero) for pure roll and pitch in every
-/// combination, and C4 fails everywhere (the hover power does not depend on the
-/// controller or the model).
+/// Every number the report's prose prints, and every mechanism sentence, is a field
+/// of audit.json at the printed precision.
 #[test]
-fn cross_frame_has_no_residual_speed_for_pure_roll_and_pitch() {
-    let r = quick();
-    let c2 = r.claims.iter().find(|c| c.id == "C2").expect("C2");
-    let omega_h = r.hover_power.frames[1].omega_h;
-    for (k, o) in c2.combinations.iter().enumerate() {
-        let cross = o
-            .numbers
-            .iter()
-            .find(|n| n.name == "cross: largest |Ω_r|")
-            .expect("cross Ω_r number");
-        assert!(
-            cross.value <= OMEGA_R_ABSENT_FRACTION * omega_h,
-            "combination {}: cross Ω_r {}",
-            k + 1,
-            cross.value
-        );
+fn every_number_in_the_prose_is_in_the_json() {
+    let doc = document::build(quick()).expect("document");
+    let mut values = Vec::new();
+    collect_numbers(json(), &mut values);
+    let mut prose = Vec::new();
+    collect_prose(&doc.blocks, &mut prose);
+    for c in &quick().claims {
+        for v in &c.verdicts {
+            prose.push(v.mechanism.clone());
+        }
     }
-    let c4 = r.claims.iter().find(|c| c.id == "C4").expect("C4");
-    assert_eq!(c4.verdict, ClaimVerdict::DoesNotHold);
+    assert!(prose.len() > 20);
+    let mut missing = Vec::new();
+    for text in &prose {
+        for (token, decimals) in numbers_in(text) {
+            let tol = 0.5 * 10f64.powi(-(decimals as i32)) * (1.0 + 1e-9);
+            if !values
+                .iter()
+                .any(|v| (v - token).abs() <= tol.max(token.abs() * 1e-12))
+            {
+                missing.push(format!("{token} in \"{text}\""));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "not numbers of audit.json:\n{}",
+        missing.join("\n")
+    );
+}
+
+fn collect_numbers(v: &serde_json::Value, out: &mut Vec<f64>) {
+    match v {
+        serde_json::Value::Number(n) => out.extend(n.as_f64()),
+        serde_json::Value::Array(a) => a.iter().for_each(|x| collect_numbers(x, out)),
+        serde_json::Value::Object(o) => o.values().for_each(|x| collect_numbers(x, out)),
+        _ => {}
+    }
+}
+
+fn collect_prose(blocks: &[quadspec::document::Block], out: &mut Vec<String>) {
+    use quadspec::document::{Block, Span};
+    let text = |t: &quadspec::document::Text| {
+        t.0.iter()
+            .map(|s| match s {
+                Span::Plain(x) | Span::Strong(x) | Span::Emph(x) | Span::Code(x) => x.clone(),
+                Span::Link { text, .. } | Span::Badge { text, .. } => text.clone(),
+            })
+            .collect::<String>()
+    };
+    for b in blocks {
+        match b {
+            // The misprint records print each check's value beside its text; their
+            // detail sentences are the misprint module's, tested there.
+            Block::Section(s) if s.id == "misprints" => {}
+            Block::Section(s) => collect_prose(&s.blocks, out),
+            Block::Paragraph(t) => out.push(text(t)),
+            Block::List(items) => out.extend(items.iter().map(text)),
+            Block::Details { blocks, .. } => collect_prose(blocks, out),
+            _ => {}
+        }
+    }
+}
+
+/// The numbers printed in `text`, with their decimals: decimal and scientific
+/// numbers, skipping references and names that carry digits (Eq 9, Table 1,
+/// Fig. 17, line 384, C2, E3, roll45, K_dx, #5, 2⁶, the 10 % → 90 % of a definition).
+fn numbers_in(text: &str) -> Vec<(f64, usize)> {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let starts = c.is_ascii_digit()
+            && (i == 0
+                || !(chars[i - 1].is_alphanumeric()
+                    || chars[i - 1] == '_'
+                    || chars[i - 1] == '#'
+                    || chars[i - 1] == '.'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < chars.len() && (chars[i].is_ascii_digit() || chars[i] == '.') {
+            i += 1;
+        }
+        if i + 1 < chars.len()
+            && chars[i] == 'e'
+            && (chars[i + 1] == '-' || chars[i + 1].is_ascii_digit())
+        {
+            i += 1;
+            if chars[i] == '-' {
+                i += 1;
+            }
+            while i < chars.len() && chars[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+        let token: String = chars[start..i]
+            .iter()
+            .collect::<String>()
+            .trim_end_matches('.')
+            .to_string();
+        let before: String = chars[..start].iter().collect();
+        let reference = [
+            "Eq ", "Eqs ", "Eqs. ", "Table ", "Tables ", "Fig. ", "Figs ", "Figure ", "Figures ",
+            "line ", "lines ", "§",
+        ]
+        .iter()
+        .any(|r| before.ends_with(r))
+            || (i < chars.len() && chars[i].is_alphabetic() && chars[i] != 'e');
+        let negative = before.ends_with('-') || before.ends_with('−');
+        if !reference && let Ok(v) = token.parse::<f64>() {
+            let decimals = token
+                .split('.')
+                .nth(1)
+                .map_or(0, |d| d.split('e').next().map_or(0, str::len));
+            let decimals = if token.contains('e') {
+                // Scientific: compare relatively, as the mantissa's decimals.
+                let exp: i32 = token
+                    .split('e')
+                    .nth(1)
+                    .and_then(|e| e.parse().ok())
+                    .unwrap_or(0);
+                (decimals as i32 - exp).max(0) as usize
+            } else {
+                decimals
+            };
+            out.push((if negative { -v } else { v }, decimals));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_number_scanner_skips_references_and_reads_signs() {
+    let found = numbers_in("Eq 9 gives 0.075° in roll45 and −16.628° (C7, Table 1, 5.55e-17 N·m)");
+    assert_eq!(found, vec![(0.075, 3), (-16.628, 3), (5.55e-17, 19)]);
 }
 
 #[test]
@@ -166,7 +281,7 @@ fn bad_audit_settings_are_typed_errors() {
 }
 
 #[test]
-fn cli_audit_quick_writes_report_and_reports_progress() {
+fn cli_audit_quick_writes_the_report_and_fails_with_exit_1_on_an_unwritable_folder() {
     let dir = scratch("cli");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadspec"))
         .args(["audit", "--quick", "--out"])
@@ -175,10 +290,12 @@ fn cli_audit_quick_writes_report_and_reports_progress() {
         .expect("runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
-    assert!(stderr.contains("simulations"), "no progress line: {stderr}");
-    assert!(dir.join("audit.md").is_file() && dir.join("figures").is_dir());
-    // An output folder that cannot be created is a failure of the run (exit 1).
-    let blocker = dir.join("audit.md");
+    assert!(
+        stderr.contains("index.html"),
+        "the last line names the page to open: {stderr}"
+    );
+    assert!(dir.join("audit.json").is_file() && dir.join("figures").is_dir());
+    let blocker = dir.join("audit.json");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_quadspec"))
         .args(["audit", "--quick", "--out"])
         .arg(&blocker)

@@ -8,4 +8,5 @@ mod divergence;
 mod fuzz_regressions;
 mod kernel;
 mod model;
+mod paper_quotes;
 mod replay;

@@ -6,7 +6,9 @@
 //! misprints, units and the figures. Every number in the prose is a field of
 //! `audit.json`.
 
-use crate::document::{Block, Document, Figure as DocFigure, Section, Span, Table, Target, Text, Tone};
+use crate::document::{
+    Block, Document, Figure as DocFigure, Section, Span, Table, Target, Text, Tone,
+};
 use crate::error::Result;
 use crate::paper::Quote;
 
@@ -52,7 +54,12 @@ fn section(id: impl Into<String>, title: impl Into<String>, blocks: Vec<Block>) 
     })
 }
 
-fn table(id: Option<&str>, caption: Option<String>, header: &[&str], rows: Vec<Vec<Text>>) -> Block {
+fn table(
+    id: Option<&str>,
+    caption: Option<String>,
+    header: &[&str],
+    rows: Vec<Vec<Text>>,
+) -> Block {
     Block::Table(Table {
         id: id.map(str::to_string),
         caption,
@@ -184,6 +191,34 @@ pub fn summary_table(r: &AuditReport) -> Block {
     table(Some("summary-table"), None, &header, rows)
 }
 
+/// Marker lines around the summary table in the README.
+pub const README_START: &str = "<!-- audit-summary:start -->";
+/// See [`README_START`].
+pub const README_END: &str = "<!-- audit-summary:end -->";
+
+/// The summary table as plain GitHub markdown (the README's copy and its snapshot):
+/// claim, the claim in a few words, and the verdict under every named configuration.
+pub fn summary_markdown(r: &AuditReport) -> String {
+    let mut out = String::from("| claim | the paper says | ");
+    out += &NamedConfig::ALL.map(|n| n.name()).join(" | ");
+    out += " |\n|---|---|";
+    out += &"---|".repeat(NamedConfig::ALL.len());
+    out.push('\n');
+    for c in &r.claims {
+        let cells: Vec<&str> = NamedConfig::ALL
+            .iter()
+            .map(|n| c.under(*n).map_or("–", |v| v.verdict.text()))
+            .collect();
+        out += &format!(
+            "| {} | {} | {} |\n",
+            c.id,
+            c.title.replace('|', "\\|"),
+            cells.join(" | ")
+        );
+    }
+    out
+}
+
 fn configurations(r: &AuditReport) -> Block {
     let mut blocks = vec![para(
         "Each verdict is decided under named configurations, each choice with its evidence. The single changes of a configuration's choices that flip a verdict are listed with the verdict; the factorial of the modelling choices is kept as sensitivity.",
@@ -192,7 +227,13 @@ fn configurations(r: &AuditReport) -> Block {
         let rows = c
             .choices
             .iter()
-            .map(|ch| vec![Text::plain(ch.choice.name()), Text::plain(ch.value.clone()), Text::plain(ch.evidence)])
+            .map(|ch| {
+                vec![
+                    Text::plain(ch.choice.name()),
+                    Text::plain(ch.value.clone()),
+                    Text::plain(ch.evidence.clone()),
+                ]
+            })
             .collect();
         blocks.push(section(
             c.name,
@@ -222,8 +263,13 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
             ]
         })
         .collect();
-    blocks.push(table(None, None, &["configuration", "verdict", "mechanism"], rows));
-    for f in r.figures.iter().filter(|f| f.claim.as_deref() == Some(c.id)) {
+    blocks.push(table(
+        None,
+        None,
+        &["configuration", "verdict", "mechanism"],
+        rows,
+    ));
+    for f in r.figures.iter().filter(|f| f.claim == Some(c.id)) {
         blocks.push(Block::Figure(doc_figure(f)));
     }
     let mut details = Vec::new();
@@ -231,7 +277,13 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
         let rows = v
             .numbers
             .iter()
-            .map(|n| vec![Text::plain(n.label.clone()), Text(vec![Span::Code(n.show())]), Text::plain(n.key.clone())])
+            .map(|n| {
+                vec![
+                    Text::plain(n.label.clone()),
+                    Text(vec![Span::Code(n.show())]),
+                    Text::plain(n.key.clone()),
+                ]
+            })
             .collect();
         details.push(table(
             None,
@@ -240,7 +292,10 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
             rows,
         ));
         details.push(para(if v.flips.is_empty() {
-            format!("{}: no single change of a choice flips the verdict.", v.configuration)
+            format!(
+                "{}: no single change of a choice flips the verdict.",
+                v.configuration
+            )
         } else {
             format!(
                 "{}: single changes that flip the verdict: {}.",
@@ -303,11 +358,28 @@ fn step_metrics(r: &AuditReport) -> Block {
         "step-metrics",
         "Step-response metrics",
         vec![
-            para("Of the commanded axis (the twist of the attitude about the commanded rotation's axis): rise time from 10 % to 90 % of the step, overshoot, settling time (the last time outside ±2 % of the step), final error; and the largest cross-axis angle, |Ω_r| and rotor speed, and the time spent saturated."),
+            para(format!(
+                "Of the commanded axis (the twist of the attitude about the commanded rotation's axis): rise time from {} to {} of the step, overshoot, settling time (the last time outside ±{} of the step), final error; and the largest cross-axis angle, |Ω_r| and rotor speed, and the time spent saturated.",
+                fmt_value(r.thresholds.rise_from_pct, Unit::Pct),
+                fmt_value(r.thresholds.rise_to_pct, Unit::Pct),
+                fmt_value(r.thresholds.settling_band_pct, Unit::Pct)
+            )),
             table(
                 Some("step-metrics-table"),
                 None,
-                &["configuration", "frame", "manoeuvre", "rise", "overshoot", "settling", "final error", "cross-axis", "max |Ω_r|", "max rotor speed", "saturated"],
+                &[
+                    "configuration",
+                    "frame",
+                    "manoeuvre",
+                    "rise",
+                    "overshoot",
+                    "settling",
+                    "final error",
+                    "cross-axis",
+                    "max |Ω_r|",
+                    "max rotor speed",
+                    "saturated",
+                ],
                 rows,
             ),
         ],
@@ -322,20 +394,30 @@ fn reproduction(r: &AuditReport) -> Block {
         .iter()
         .map(|row| {
             let mut cells = vec![
-                Text::plain(format!("\"{}\" ({})", row.quote.display(), cite(&row.quote))),
+                Text::plain(format!(
+                    "\"{}\" ({})",
+                    row.quote.display(),
+                    cite(&row.quote)
+                )),
                 Text::plain(row.check),
             ];
             for n in NamedConfig::ALL {
-                cells.push(match row.cells.iter().find(|c| c.configuration == n.name()) {
-                    Some(c) => Text(vec![
-                        Span::Badge {
-                            tone: if c.reproduced { Tone::Good } else { Tone::Bad },
-                            text: if c.reproduced { "reproduced".into() } else { "not reproduced".into() },
-                        },
-                        Span::Plain(format!(" ({})", c.evidence.show())),
-                    ]),
-                    None => Text::plain("–"),
-                });
+                cells.push(
+                    match row.cells.iter().find(|c| c.configuration == n.name()) {
+                        Some(c) => Text(vec![
+                            Span::Badge {
+                                tone: if c.reproduced { Tone::Good } else { Tone::Bad },
+                                text: if c.reproduced {
+                                    "reproduced".into()
+                                } else {
+                                    "not reproduced".into()
+                                },
+                            },
+                            Span::Plain(format!(" ({})", c.evidence.show())),
+                        ]),
+                        None => Text::plain("–"),
+                    },
+                );
             }
             cells
         })
@@ -343,14 +425,21 @@ fn reproduction(r: &AuditReport) -> Block {
     let scores = r
         .reproduction_scores
         .iter()
-        .map(|s| format!("{} reproduces {} of {}", s.configuration, s.reproduced, s.of))
+        .map(|s| {
+            format!(
+                "{} reproduces {} of {}",
+                s.configuration, s.reproduced, s.of
+            )
+        })
         .collect::<Vec<_>>()
         .join("; ");
     section(
         "reproduction",
         "Which configuration reproduces the paper's own descriptions",
         vec![
-            para("The paper describes what its simulations showed. A configuration that reproduces those descriptions is the more plausible reading of what was run."),
+            para(
+                "The paper describes what its simulations showed. A configuration that reproduces those descriptions is the more plausible reading of what was run.",
+            ),
             table(Some("reproduction-table"), None, &header, rows),
             para(format!("{scores}.")),
         ],
@@ -392,7 +481,10 @@ fn sensitivity(r: &AuditReport) -> Block {
         })
         .collect();
     let mut blocks = vec![
-        para("The factorial varies the six modelling choices around the paper-faithful configuration. A combination is admissible when no rotor reverses its spin, no rotor exceeds the motor limit's speed (thrust-to-weight 2) and Eq 9's dimensionally wrong yaw term is off; the headline numbers of the claims come from admissible combinations only."),
+        para(format!(
+            "The factorial varies the six modelling choices around the paper-faithful configuration. A combination is admissible when no rotor reverses its spin, no rotor exceeds the motor limit's speed (thrust-to-weight {}) and Eq 9's dimensionally wrong yaw term is off; the headline numbers of the claims come from admissible combinations only.",
+            r.thresholds.thrust_to_weight
+        )),
         Block::Details {
             summary: format!("Every combination ({})", r.factorial.len()),
             blocks: vec![table(Some("factorial-table"), None, &header, rows)],
@@ -401,7 +493,12 @@ fn sensitivity(r: &AuditReport) -> Block {
     for s in &r.sweeps {
         let mut head = vec![s.parameter.label()];
         head.extend(claim_ids.iter());
-        head.extend(["plus roll45 cross-axis", "plus − cross roll45 cross-axis", "plus − cross roll45 |ψ|", "plus roll45 Ω_r change"]);
+        head.extend([
+            "plus roll45 cross-axis",
+            "plus − cross roll45 cross-axis",
+            "plus − cross roll45 |ψ|",
+            "plus roll45 Ω_r change",
+        ]);
         let rows = s
             .points
             .iter()
@@ -436,11 +533,15 @@ fn sensitivity(r: &AuditReport) -> Block {
                     .join("; ")
             )
         };
-        let id = format!("sweep-{}-{}", s.base.name(), match s.parameter {
-            super::sweeps::Swept::Jr => "jr",
-            super::sweeps::Swept::FilterN => "n",
-            super::sweeps::Swept::MotorLag => "tau-m",
-        });
+        let id = format!(
+            "sweep-{}-{}",
+            s.base.name(),
+            match s.parameter {
+                super::sweeps::Swept::Jr => "jr",
+                super::sweeps::Swept::FilterN => "n",
+                super::sweeps::Swept::MotorLag => "tau-m",
+            }
+        );
         blocks.push(section(
             id,
             format!("{} from {}", s.parameter.label(), s.base.name()),
@@ -478,7 +579,10 @@ fn hover(r: &AuditReport) -> Block {
                 Text::plain(f.parameter.clone()),
                 Text::plain(format!("{:.5e} {}", f.table_value, f.unit)),
                 Text::plain(format!("{:.5e} {}", f.needed_value, f.unit)),
-                Text::plain(fmt_value(100.0 * (f.needed_value - f.table_value) / f.table_value, Unit::Pct)),
+                Text::plain(fmt_value(
+                    100.0 * (f.needed_value - f.table_value) / f.table_value,
+                    Unit::Pct,
+                )),
                 Text::plain(fmt_value(f.check_w, Unit::W)),
             ]
         })
@@ -487,9 +591,21 @@ fn hover(r: &AuditReport) -> Block {
         "hover-power",
         "Hover power (Eq 47, Fig. 17)",
         vec![
-            table(None, None, &["frame", "Ω_h", "P_h = Σ K_h Ω_h³", "paper"], rows),
-            para("Single parameter changes that would give the paper's value (P_h ∝ K_h K_f^(−3/2) m^(3/2)), each checked by recomputing the hover through the mixer and the plant:"),
-            table(None, None, &["parameter", "Table 1", "needed", "change", "recomputed P_h"], fixes),
+            table(
+                None,
+                None,
+                &["frame", "Ω_h", "P_h = Σ K_h Ω_h³", "paper"],
+                rows,
+            ),
+            para(
+                "Single parameter changes that would give the paper's value (the hover power is proportional to K_h and to the three-halves power of m / K_f), each checked by recomputing the hover through the mixer and the plant:",
+            ),
+            table(
+                None,
+                None,
+                &["parameter", "Table 1", "needed", "change", "recomputed P_h"],
+                fixes,
+            ),
             para(format!(
                 "Momentum theory: four rotors of diameter {} m need at least {} to hover; Table 1's power implies a figure of merit of {} (with the paper's power: {}). The largest propeller that fits the frame ({} m) gives {}.",
                 fmt_value(h.diameter_m, Unit::One),
@@ -558,7 +674,12 @@ fn linearisation(r: &AuditReport) -> Block {
     blocks.push(table(
         None,
         Some("First-order sensitivity of Ω_r at hover, rad/s per N·m".into()),
-        &["frame", "∂Ω_r/∂u2 (roll)", "∂Ω_r/∂u3 (pitch)", "∂Ω_r/∂u4 (yaw)"],
+        &[
+            "frame",
+            "∂Ω_r/∂u2 (roll)",
+            "∂Ω_r/∂u3 (pitch)",
+            "∂Ω_r/∂u4 (yaw)",
+        ],
         rows,
     ));
     section("linearisation", "Linearisation at hover", blocks)
@@ -570,7 +691,9 @@ fn misprints(r: &AuditReport) -> Block {
         let verdict = match m.verdict {
             crate::misprints::Verdict::Consistent => ("consistent", Tone::Good),
             crate::misprints::Verdict::Misprint => ("misprint", Tone::Bad),
-            crate::misprints::Verdict::CannotEvaluateAsPrinted => ("cannot be evaluated as printed", Tone::Mixed),
+            crate::misprints::Verdict::CannotEvaluateAsPrinted => {
+                ("cannot be evaluated as printed", Tone::Mixed)
+            }
         };
         blocks.push(section(
             m.id.clone(),
@@ -608,7 +731,11 @@ fn units(r: &AuditReport) -> Block {
                     .collect::<Vec<_>>()
                     .join(", ")
             };
-            vec![Text::plain(u.equation.clone()), Text::plain(u.lhs.clone()), Text::plain(mm)]
+            vec![
+                Text::plain(u.equation.clone()),
+                Text::plain(u.lhs.clone()),
+                Text::plain(mm),
+            ]
         })
         .collect();
     section(
@@ -616,7 +743,12 @@ fn units(r: &AuditReport) -> Block {
         "Dimensional analysis",
         vec![
             para("Units of every term as printed, with Table 1's units (angles dimensionless)."),
-            table(None, None, &["equation", "left side", "mismatched terms"], rows),
+            table(
+                None,
+                None,
+                &["equation", "left side", "mismatched terms"],
+                rows,
+            ),
         ],
     )
 }
@@ -626,7 +758,7 @@ fn doc_figure(f: &super::figures::ReportFigure) -> DocFigure {
         id: f.id.clone(),
         file: f.figure.file_name.clone(),
         svg: f.svg.clone(),
-        caption: f.caption.clone(),
+        caption: f.figure.caption.clone(),
     }
 }
 
@@ -634,7 +766,10 @@ fn gallery(r: &AuditReport) -> Block {
     section(
         "figures",
         "Figures",
-        r.figures.iter().map(|f| Block::Figure(doc_figure(f))).collect(),
+        r.figures
+            .iter()
+            .map(|f| Block::Figure(doc_figure(f)))
+            .collect(),
     )
 }
 

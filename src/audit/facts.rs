@@ -214,8 +214,14 @@ mod tests {
         let d = f.damping(Model::Paper, Frame::Plus).expect("paper plus");
         let p = Params::paper_plus();
         assert_relative_eq!(d.slowest(), -p.drag[0] / p.mass, max_relative = 1e-12);
-        let r = f.damping(Model::Reference, Frame::Cross).expect("reference cross");
+        let r = f
+            .damping(Model::Reference, Frame::Cross)
+            .expect("reference cross");
         let c = Params::paper_cross();
-        assert_relative_eq!(r.poles_per_s[0], -2.0 * c.drag[0] * 5.0 / c.mass, max_relative = 0.05);
+        // The trim pitches the body, so v_B lies in the body x–z plane and e_y is an
+        // eigenvector of −K (‖v‖ I + v vᵀ/‖v‖): eigenvalue −K_dy ‖v‖, the slowest, since
+        // the x–z block is at least min(K_dx, K_dz) ‖v‖ in magnitude.
+        assert_relative_eq!(r.slowest(), -c.drag[1] * 5.0 / c.mass, max_relative = 1e-9);
+        assert!(r.poles_per_s.iter().all(|&p| p < 0.0));
     }
 }

@@ -125,7 +125,11 @@ mod tests {
     #[test]
     fn every_fix_gives_the_papers_power_and_both_frames_agree() {
         let h = hover_power().expect("hover power");
-        assert_relative_eq!(h.frames[0].power_w, h.frames[1].power_w, max_relative = 1e-12);
+        assert_relative_eq!(
+            h.frames[0].power_w,
+            h.frames[1].power_w,
+            max_relative = 1e-12
+        );
         for f in &h.fixes {
             assert_relative_eq!(f.check_w, h.paper_w, max_relative = 1e-9);
         }

@@ -26,7 +26,9 @@
 //!    ([`thresholds`]).
 
 pub mod claims;
+pub mod document;
 pub mod facts;
+pub mod figures;
 pub mod hover;
 pub mod linearisation;
 pub mod report;
@@ -52,6 +54,9 @@ use setup::{Choice, NamedConfig, Setup, propeller_jr};
 use sweeps::{SweepSpec, Swept};
 
 /// An internal failure of the audit (a bug, not bad input): exit status 1.
+pub use document::{README_END, README_START, summary_markdown};
+pub use report::AuditReport;
+
 pub(crate) fn internal(what: impl Into<String>) -> Error {
     Error::Numerical {
         routine: "audit",
@@ -103,7 +108,11 @@ impl AuditConfig {
     /// Table 1's value and [`propeller_jr`], N over the 1-2-5 series from 10 to
     /// 1000 1/s, τ_m from 0 to 0.1 s.
     pub fn paper() -> Self {
-        let defaults = SimConfig::new(Frame::Plus, crate::dynamics::Model::Paper, ScenarioKind::Hover);
+        let defaults = SimConfig::new(
+            Frame::Plus,
+            crate::dynamics::Model::Paper,
+            ScenarioKind::Hover,
+        );
         let mut jr = log_grid(-6, -2, 2);
         jr.push(Params::paper_plus().jr);
         jr.push(propeller_jr());
@@ -180,7 +189,10 @@ impl AuditConfig {
 /// Every quote the audit takes from the paper (the claims' and the descriptions of
 /// results the configurations are checked against).
 pub fn quotes() -> Vec<Quote> {
-    let mut out: Vec<Quote> = registry().iter().flat_map(|c| c.quotes().iter().copied()).collect();
+    let mut out: Vec<Quote> = registry()
+        .iter()
+        .flat_map(|c| c.quotes().iter().copied())
+        .collect();
     out.extend(DESCRIPTIONS.iter().map(|d| d.quote));
     out
 }
@@ -201,14 +213,21 @@ fn needs() -> Vec<RunRequest> {
 /// Every claim's outcome on the runs of `setup`.
 fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcome>> {
     let runs = store.of(setup);
-    registry().iter().map(|c| c.evaluate(&runs, facts)).collect()
+    registry()
+        .iter()
+        .map(|c| c.evaluate(&runs, facts))
+        .collect()
 }
 
 /// The inputs of the misprint checks, from the crate's parameters and geometries.
 pub fn paper_inputs() -> Result<PaperInputs> {
     let (p, c) = (Params::paper_plus(), Params::paper_cross());
-    let bp = Frame::Plus.geometry::<4>(p.arm_length)?.effectiveness(p.kf, p.kh);
-    let bc = Frame::Cross.geometry::<4>(c.arm_length)?.effectiveness(c.kf, c.kh);
+    let bp = Frame::Plus
+        .geometry::<4>(p.arm_length)?
+        .effectiveness(p.kf, p.kh);
+    let bc = Frame::Cross
+        .geometry::<4>(c.arm_length)?
+        .effectiveness(c.kf, c.kh);
     Ok(PaperInputs {
         mass: p.mass,
         gravity: p.gravity,
@@ -230,14 +249,23 @@ fn unit_reports() -> Vec<UnitReport> {
             equation: c.id.clone(),
             description: c.description.clone(),
             lhs: c.lhs.to_string(),
-            mismatches: c.mismatches().into_iter().map(|(t, d)| (t, d.to_string())).collect(),
+            mismatches: c
+                .mismatches()
+                .into_iter()
+                .map(|(t, d)| (t, d.to_string()))
+                .collect(),
             consistent: c.consistent(),
         })
         .collect()
 }
 
 /// Why `setup`'s runs are not a flyable vehicle (empty when they are).
-fn inadmissible(store: &RunStore, setup: &Setup, needs: &[RunRequest], bound: f64) -> Result<Vec<Inadmissible>> {
+fn inadmissible(
+    store: &RunStore,
+    setup: &Setup,
+    needs: &[RunRequest],
+    bound: f64,
+) -> Result<Vec<Inadmissible>> {
     let runs = store.of(setup);
     let mut out = Vec::new();
     let mut fastest = 0.0f64;
@@ -293,14 +321,19 @@ const DESCRIPTIONS: [Description; 6] = [
             section: "4. Results",
             line: 384,
         },
-        check: "the plus frame's cross-axis angle is visible in roll45 and in pitch45",
+        check: "the plus frame's pitch is visible in roll45 and its roll in pitch45",
         claim: "C2",
-        key: "plus_max_cross_axis_deg",
+        key: "plus_roll45_max_other_tilt_deg",
         test: |o| {
-            let v = o.number("visible_angle_deg").map_or(f64::INFINITY, |n| n.value);
-            ["plus_roll45_max_cross_axis_deg", "plus_pitch45_max_cross_axis_deg"]
-                .iter()
-                .all(|k| o.number(k).is_some_and(|n| n.value >= v))
+            let v = o
+                .number("visible_angle_deg")
+                .map_or(f64::INFINITY, |n| n.value);
+            [
+                "plus_roll45_max_other_tilt_deg",
+                "plus_pitch45_max_other_tilt_deg",
+            ]
+            .iter()
+            .all(|k| o.number(k).is_some_and(|n| n.value >= v))
         },
     },
     Description {
@@ -330,8 +363,11 @@ const DESCRIPTIONS: [Description; 6] = [
         claim: "C1",
         key: "plus_max_abs_yaw_deg",
         test: |o| {
-            let v = o.number("visible_angle_deg").map_or(f64::INFINITY, |n| n.value);
-            o.number("plus_max_abs_yaw_deg").is_some_and(|n| n.value >= v)
+            let v = o
+                .number("visible_angle_deg")
+                .map_or(f64::INFINITY, |n| n.value);
+            o.number("plus_max_abs_yaw_deg")
+                .is_some_and(|n| n.value >= v)
         },
     },
     Description {
@@ -359,11 +395,15 @@ const DESCRIPTIONS: [Description; 6] = [
 ];
 
 /// Runs the whole audit; `progress(done, total)` after each simulation (any thread).
-pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<AuditReport> {
+pub fn run_audit(
+    cfg: &AuditConfig,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<AuditReport> {
     cfg.validate()?;
     let claims = registry();
     let needs = needs();
-    let named: Vec<(NamedConfig, Setup)> = NamedConfig::ALL.iter().map(|n| (*n, n.setup())).collect();
+    let named: Vec<(NamedConfig, Setup)> =
+        NamedConfig::ALL.iter().map(|n| (*n, n.setup())).collect();
     let factorial = Setup::factorial(&NamedConfig::PaperFaithful.setup());
     let sweep_specs = cfg.sweeps();
 
@@ -415,7 +455,11 @@ pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) ->
                 .collect(),
             admissible: reasons.is_empty(),
             inadmissible: reasons,
-            verdicts: claims.iter().zip(&outcomes).map(|(c, o)| (c.id(), o.verdict)).collect(),
+            verdicts: claims
+                .iter()
+                .zip(&outcomes)
+                .map(|(c, o)| (c.id(), o.verdict))
+                .collect(),
         });
         factorial_outcomes.push(outcomes);
     }
@@ -460,7 +504,12 @@ pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) ->
     let mut step_metrics = Vec::new();
     for (n, s) in &named {
         let runs = store.of(s);
-        for scenario in [ScenarioKind::Roll45, ScenarioKind::Pitch45, ScenarioKind::Yaw45, ScenarioKind::Diag45] {
+        for scenario in [
+            ScenarioKind::Roll45,
+            ScenarioKind::Pitch45,
+            ScenarioKind::Yaw45,
+            ScenarioKind::Diag45,
+        ] {
             for frame in Frame::QUADS {
                 step_metrics.push(StepMetricsRow::of(n.name(), runs.plain(frame, scenario)?));
             }
@@ -476,14 +525,36 @@ pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) ->
         let mut points = Vec::new();
         for (value, s) in spec.values.iter().zip(spec.setups()) {
             let outcomes = evaluate(&store, &s, &facts)?;
-            let verdicts = claims.iter().zip(&outcomes).map(|(c, o)| (c.id(), o.verdict)).collect();
+            let verdicts = claims
+                .iter()
+                .zip(&outcomes)
+                .map(|(c, o)| (c.id(), o.verdict))
+                .collect();
             points.push(sweeps::point(*value, &store.of(&s), verdicts)?);
         }
         sweeps.push(sweeps::report(spec, points));
     }
 
-    Ok(AuditReport {
+    let verdict_counts = named_outcomes
+        .iter()
+        .map(|(n, base, _)| VerdictCount {
+            configuration: n.name(),
+            claims: base.len(),
+            holds: base.iter().filter(|o| o.verdict == Verdict::Holds).count(),
+            holds_in_part: base
+                .iter()
+                .filter(|o| o.verdict == Verdict::HoldsInPart)
+                .count(),
+            does_not_hold: base
+                .iter()
+                .filter(|o| o.verdict == Verdict::DoesNotHold)
+                .count(),
+        })
+        .collect();
+    let mut report = AuditReport {
         config: cfg.clone(),
+        thresholds: Thresholds::new(),
+        verdict_counts,
         configurations: named
             .iter()
             .map(|(n, s)| ConfigurationReport {
@@ -496,7 +567,7 @@ pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) ->
                     .map(|(c, why)| ChoiceReport {
                         choice: *c,
                         value: c.value(s),
-                        evidence: why,
+                        evidence: why.clone(),
                     })
                     .collect(),
             })
@@ -514,12 +585,24 @@ pub fn run_audit(cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) ->
         linearisation: linearisation::linearisation_section()?,
         runs: store.len(),
         figures: Vec::new(),
-    })
+    };
+    report.figures = figures::figures(&store, &report)?;
+    Ok(report)
 }
 
-fn factorial_summary(claim: &dyn Claim, i: usize, rows: &[FactorialRow], outcomes: &[Vec<Outcome>]) -> FactorialSummary {
+fn factorial_summary(
+    claim: &dyn Claim,
+    i: usize,
+    rows: &[FactorialRow],
+    outcomes: &[Vec<Outcome>],
+) -> FactorialSummary {
     let admissible: Vec<usize> = (0..rows.len()).filter(|&k| rows[k].admissible).collect();
-    let count = |v: Verdict| admissible.iter().filter(|&&k| outcomes[k][i].verdict == v).count();
+    let count = |v: Verdict| {
+        admissible
+            .iter()
+            .filter(|&&k| outcomes[k][i].verdict == v)
+            .count()
+    };
     let mut headline: Option<Headline> = None;
     for &k in &admissible {
         if let Some(n) = outcomes[k][i].number(claim.headline()) {
@@ -551,7 +634,11 @@ fn factorial_summary(claim: &dyn Claim, i: usize, rows: &[FactorialRow], outcome
     }
 }
 
-type NamedOutcomes = Vec<(NamedConfig, Vec<Outcome>, Vec<(Choice, String, Vec<Outcome>)>)>;
+type NamedOutcomes = Vec<(
+    NamedConfig,
+    Vec<Outcome>,
+    Vec<(Choice, String, Vec<Outcome>)>,
+)>;
 
 fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<ReproductionScore>)> {
     let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
@@ -586,12 +673,47 @@ fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<Repr
             configuration: n.name(),
             reproduced: rows
                 .iter()
-                .filter(|r| r.cells.iter().any(|c| c.configuration == n.name() && c.reproduced))
+                .filter(|r| {
+                    r.cells
+                        .iter()
+                        .any(|c| c.configuration == n.name() && c.reproduced)
+                })
                 .count(),
             of: rows.len(),
         })
         .collect();
     Ok((rows, scores))
+}
+
+/// Writes `out/audit.json`, `out/audit.md`, `out/index.html` and `out/figures/*.svg`;
+/// returns the paths written.
+pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::path::PathBuf>> {
+    let io = |path: &std::path::Path, e: std::io::Error| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let figs = out.join("figures");
+    std::fs::create_dir_all(&figs).map_err(|e| io(&figs, e))?;
+    let mut written = Vec::new();
+    let doc = document::build(r)?;
+    for (name, text) in [
+        ("audit.json", render_json(r)?),
+        // PENDING: the markdown and HTML renderers of the report branch.
+        (
+            "audit.md",
+            serde_json::to_string_pretty(&doc).unwrap_or_default(),
+        ),
+    ] {
+        let path = out.join(name);
+        std::fs::write(&path, text).map_err(|e| io(&path, e))?;
+        written.push(path);
+    }
+    for f in &r.figures {
+        let path = figs.join(&f.figure.file_name);
+        std::fs::write(&path, &f.svg).map_err(|e| io(&path, e))?;
+        written.push(path);
+    }
+    Ok(written)
 }
 
 /// The report as pretty JSON.

@@ -14,7 +14,6 @@ use super::sweeps::SweepReport;
 use crate::frame::Frame;
 use crate::misprints::Misprint;
 use crate::paper::Quote;
-use crate::plot::Figure;
 use crate::scenario::ScenarioKind;
 
 /// One choice of a named configuration, with its evidence.
@@ -25,7 +24,7 @@ pub struct ChoiceReport {
     /// Its value, in words.
     pub value: String,
     /// Why.
-    pub evidence: &'static str,
+    pub evidence: String,
 }
 
 /// A named configuration.
@@ -211,9 +210,10 @@ impl StepMetricsRow {
             max_omega_r_change: run.max_omega_r_change,
             max_rotor_speed_rad_s: run.max_rotor_speed,
             saturated_time_s: run.saturated_time_s,
-            diverged: run.diverged.as_ref().map(|d| {
-                format!("t = {:.3} s, {} = {:e}", d.time_s, d.component, d.value)
-            }),
+            diverged: run
+                .diverged
+                .as_ref()
+                .map(|d| format!("t = {:.3} s, {} = {:e}", d.time_s, d.component, d.value)),
         }
     }
 }
@@ -266,11 +266,89 @@ pub struct UnitReport {
     pub consistent: bool,
 }
 
+/// The thresholds of the verdicts and the definitions of the metrics, as numbers.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Thresholds {
+    /// The plot resolution every threshold derives from, % of a plot's range.
+    pub plot_resolution_pct: f64,
+    /// A visible angle, % of the step.
+    pub visible_pct_of_step: f64,
+    /// The visible angle on the paper's 45° plots, degrees.
+    pub visible_angle_deg: f64,
+    /// Energies equal within, %.
+    pub energy_equal_pct: f64,
+    /// Rise from and to, % of the step.
+    pub rise_from_pct: f64,
+    /// See `rise_from_pct`.
+    pub rise_to_pct: f64,
+    /// Half-width of the settling band, % of the step.
+    pub settling_band_pct: f64,
+    /// A round figure matches within, %.
+    pub round_figure_pct: f64,
+    /// The thrust-to-weight ratio of the motor limits and of the admissibility bound.
+    pub thrust_to_weight: f64,
+    /// Ω_r is "very small" below, % of the hover rotor speed.
+    pub omega_r_small_pct_of_hover: f64,
+    /// "Caused by Ω_r": at least this % of the angle gone with J_r = 0.
+    pub cause_pct: f64,
+    /// "Small in the cross frame": at most this ratio of the plus frame's Ω_r.
+    pub omega_r_small_ratio: f64,
+    /// Ω_r "at trim": within this fraction of the hover rotor speed.
+    pub omega_r_at_trim_of_hover: f64,
+}
+
+impl Thresholds {
+    /// The audit's.
+    pub fn new() -> Self {
+        use super::thresholds::*;
+        Thresholds {
+            plot_resolution_pct: 100.0 * PLOT_RESOLUTION,
+            visible_pct_of_step: 100.0 * VISIBLE_FRACTION,
+            visible_angle_deg: VISIBLE_ANGLE_DEG,
+            energy_equal_pct: 100.0 * ENERGY_EQUAL_RELATIVE,
+            rise_from_pct: 100.0 * crate::response::RISE_FROM,
+            rise_to_pct: 100.0 * crate::response::RISE_TO,
+            settling_band_pct: 100.0 * crate::response::SETTLING_BAND,
+            round_figure_pct: 100.0 * ROUND_FIGURE_RELATIVE,
+            thrust_to_weight: ADMISSIBLE_THRUST_TO_WEIGHT,
+            omega_r_small_pct_of_hover: 100.0 * OMEGA_R_SMALL_OF_HOVER,
+            cause_pct: 100.0 * CAUSE_FRACTION,
+            omega_r_small_ratio: OMEGA_R_SMALL_RATIO,
+            omega_r_at_trim_of_hover: OMEGA_R_AT_TRIM_OF_HOVER,
+        }
+    }
+}
+
+impl Default for Thresholds {
+    fn default() -> Self {
+        Thresholds::new()
+    }
+}
+
+/// How many claims get each verdict under one configuration.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VerdictCount {
+    /// The configuration.
+    pub configuration: &'static str,
+    /// Claims checked.
+    pub claims: usize,
+    /// Holds.
+    pub holds: usize,
+    /// Holds in part.
+    pub holds_in_part: usize,
+    /// Does not hold.
+    pub does_not_hold: usize,
+}
+
 /// Everything the audit found.
 #[derive(Debug, Clone, Serialize)]
 pub struct AuditReport {
     /// What was run.
     pub config: AuditConfig,
+    /// The thresholds and metric definitions.
+    pub thresholds: Thresholds,
+    /// Per configuration, how many claims hold.
+    pub verdict_counts: Vec<VerdictCount>,
     /// The named configurations.
     pub configurations: Vec<ConfigurationReport>,
     /// The claims.
@@ -297,9 +375,9 @@ pub struct AuditReport {
     pub linearisation: LinearisationSection,
     /// Simulations run.
     pub runs: usize,
-    /// Figures (rendered by the writer).
+    /// The figures, rendered.
     #[serde(skip)]
-    pub figures: Vec<Figure>,
+    pub figures: Vec<super::figures::ReportFigure>,
 }
 
 impl AuditReport {
@@ -312,6 +390,8 @@ impl AuditReport {
 impl ClaimReport {
     /// The verdict under configuration `named`.
     pub fn under(&self, named: NamedConfig) -> Option<&VerdictReport> {
-        self.verdicts.iter().find(|v| v.configuration == named.name())
+        self.verdicts
+            .iter()
+            .find(|v| v.configuration == named.name())
     }
 }

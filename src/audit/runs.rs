@@ -14,7 +14,9 @@ use crate::closed_loop::Outputs;
 use crate::dynamics::{State, quaternion_from_euler};
 use crate::error::{Error, Result};
 use crate::frame::Frame;
-use crate::response::{StepMetrics, StepTracker, commanded_angle, cross_axis_angle, relative_rotation};
+use crate::response::{
+    StepMetrics, StepTracker, commanded_angle, cross_axis_angle, relative_rotation,
+};
 use crate::scenario::{Observer, ScenarioKind, build, simulate};
 use nalgebra::{Vector3, Vector4};
 use rayon::prelude::*;
@@ -128,6 +130,8 @@ pub struct RunMetrics {
     pub final_cross_axis_deg: f64,
     /// Largest |ψ|, degrees (the yaw angle the paper plots).
     pub max_abs_yaw_deg: f64,
+    /// Largest |φ|, |θ|, |ψ|, degrees (the Euler angles the paper plots).
+    pub max_abs_euler_deg: [f64; 3],
     /// Largest |yaw moment| the rotors deliver, N·m.
     pub max_abs_yaw_moment_nm: f64,
     /// Largest |Ω_r|, rad/s.
@@ -165,7 +169,7 @@ struct Probe {
     tracker: StepTracker,
     max_cross: f64,
     last_cross: f64,
-    max_yaw: f64,
+    max_euler: [f64; 3],
     max_yaw_moment: f64,
     max_omega_r: f64,
     omega_r0: Option<f64>,
@@ -181,7 +185,13 @@ struct Probe {
 }
 
 impl Probe {
-    fn new(initial: Vector4<f64>, setpoint: Vector4<f64>, stepped: bool, stride: usize, keep_trace: bool) -> Self {
+    fn new(
+        initial: Vector4<f64>,
+        setpoint: Vector4<f64>,
+        stepped: bool,
+        stride: usize,
+        keep_trace: bool,
+    ) -> Self {
         let (step, axis) = if stepped {
             relative_rotation(&initial, &setpoint)
         } else {
@@ -195,7 +205,7 @@ impl Probe {
             tracker: StepTracker::new(),
             max_cross: 0.0,
             last_cross: 0.0,
-            max_yaw: 0.0,
+            max_euler: [0.0; 3],
             max_yaw_moment: 0.0,
             max_omega_r: 0.0,
             omega_r0: None,
@@ -225,7 +235,9 @@ impl Observer<4> for Probe {
         };
         self.max_cross = self.max_cross.max(cross);
         self.last_cross = cross;
-        self.max_yaw = self.max_yaw.max(out.euler.z.abs().to_degrees());
+        for k in 0..3 {
+            self.max_euler[k] = self.max_euler[k].max(out.euler[k].abs().to_degrees());
+        }
         self.max_yaw_moment = self.max_yaw_moment.max(out.wrench[3].abs());
         self.max_omega_r = self.max_omega_r.max(out.omega_r.abs());
         let w0 = *self.omega_r0.get_or_insert(out.omega_r);
@@ -255,7 +267,12 @@ impl Observer<4> for Probe {
 }
 
 /// Runs `req` under `setup` and measures it; a divergence is a result, not an error.
-fn run_one(setup: &Setup, req: &RunRequest, keep_trace: bool, cfg: &AuditConfig) -> Result<RunMetrics> {
+fn run_one(
+    setup: &Setup,
+    req: &RunRequest,
+    keep_trace: bool,
+    cfg: &AuditConfig,
+) -> Result<RunMetrics> {
     let sim = setup.sim_config(req.frame, req.scenario, req.counterfactual, cfg)?;
     let (n, _) = sim.steps()?;
     let (sys, x0) = build::<4>(&sim)?;
@@ -294,7 +311,8 @@ fn run_one(setup: &Setup, req: &RunRequest, keep_trace: bool, cfg: &AuditConfig)
         diverged,
         max_cross_axis_deg: probe.max_cross,
         final_cross_axis_deg: probe.last_cross,
-        max_abs_yaw_deg: probe.max_yaw,
+        max_abs_yaw_deg: probe.max_euler[2],
+        max_abs_euler_deg: probe.max_euler,
         max_abs_yaw_moment_nm: probe.max_yaw_moment,
         max_abs_omega_r: probe.max_omega_r,
         max_omega_r_change: probe.max_omega_r_change,
@@ -349,7 +367,11 @@ impl RunPlan {
 
     /// Runs everything on the rayon pool (results in plan order, so they do not depend
     /// on the thread count); `progress(done, total)` after each run.
-    pub fn run(self, cfg: &AuditConfig, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<RunStore> {
+    pub fn run(
+        self,
+        cfg: &AuditConfig,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<RunStore> {
         let total = self.jobs.len();
         let done = AtomicUsize::new(0);
         let metrics: Vec<Result<RunMetrics>> = self

@@ -131,7 +131,13 @@ impl Choice {
             Choice::Limits => s.limits = !s.limits,
             Choice::C9 => s.c9 = !s.c9,
             Choice::Gyroscopic => s.gyroscopic = !s.gyroscopic,
-            Choice::Jr => s.jr = if s.jr == table_jr() { propeller_jr() } else { table_jr() },
+            Choice::Jr => {
+                s.jr = if s.jr == table_jr() {
+                    propeller_jr()
+                } else {
+                    table_jr()
+                }
+            }
             Choice::MotorLag => {
                 if s.tau_m > 0.0 {
                     s.tau_m = 0.0;
@@ -373,60 +379,75 @@ impl NamedConfig {
     }
 
     /// The evidence for every choice, in [`Choice::ALL`] order.
-    pub fn evidence(self) -> [(Choice, &'static str); 7] {
+    pub fn evidence(self) -> [(Choice, String); 7] {
+        let ratio = table_jr() / propeller_jr();
         match self {
             NamedConfig::PaperFaithful => [
                 (
                     Choice::Model,
-                    "the paper's own equations (Eqs 39–46 with their misprints corrected): Euler angles with η̇ = ω (the small-angle step after Eq 14) and the linear drag of Eq 42",
+                    "the paper's own equations (Eqs 39–46 with their misprints corrected): Euler angles with η̇ = ω (the small-angle step after Eq 14) and the linear drag of Eq 42".into(),
                 ),
                 (
                     Choice::Derivative,
-                    "the paper tuned a continuous-time PID with MATLAB's tuner in Simulink; Simulink's PID block differentiates the filtered error with N = 100 by default",
+                    format!(
+                        "the paper tuned a continuous-time PID with MATLAB's tuner in Simulink; Simulink's PID block differentiates the filtered error, with N = {DEFAULT_FILTER_N} 1/s by default"
+                    ),
                 ),
                 (
                     Choice::Limits,
-                    "the paper states no motor limits and plots no saturation",
+                    "the paper states no motor limits and plots no saturation".into(),
                 ),
                 (
                     Choice::C9,
-                    "Eq 41 has no J_r Ω_r term, and Eq 38 most plausibly reads [p q r] × [0 0 J_r Ω_r] with the × lost in print (the gyroscopic term); the other reading, Eq 9's J_r Ω_r added to the yaw row, is the c9 toggle",
+                    "Eq 41 has no J_r Ω_r term, and Eq 38 most plausibly reads [p q r] × [0 0 J_r Ω_r] with the × lost in print (the gyroscopic term); the other reading, Eq 9's J_r Ω_r added to the yaw row, is the c9 toggle".into(),
                 ),
                 (
                     Choice::Gyroscopic,
-                    "Eqs 39–40 carry the terms ∓(J_r/I) Ω_r of the gyroscopic moment",
+                    "Eqs 39–40 carry the terms ∓(J_r/I) Ω_r of the gyroscopic moment".into(),
                 ),
-                (Choice::Jr, "Table 1's value, 0.0045 kg·m²"),
+                (Choice::Jr, format!("Table 1's value, {} kg·m²", table_jr())),
                 (
                     Choice::MotorLag,
-                    "the paper's model sets the rotor speeds directly from the mixer (no motor dynamics)",
+                    "the paper's model sets the rotor speeds directly from the mixer (no motor dynamics)".into(),
                 ),
             ],
             NamedConfig::Physical => [
                 (
                     Choice::Model,
-                    "rigid-body physics: a quaternion attitude (no small-angle step) and drag quadratic in the body-frame speed",
+                    "rigid-body physics: a quaternion attitude (no small-angle step) and drag quadratic in the body-frame speed".into(),
                 ),
                 (
                     Choice::Derivative,
-                    "the paper's controller as in the paper-faithful configuration: the claims are about the frames under that controller",
+                    "the paper's controller as in the paper-faithful configuration: the claims are about the frames under that controller".into(),
                 ),
                 (
                     Choice::Limits,
-                    "real motors: Ω² between 0 and the speed of a thrust-to-weight ratio of 2 (an assumption; the paper gives none)",
+                    format!(
+                        "real motors: Ω² between 0 and the speed of a thrust-to-weight ratio of {} (an assumption; the paper gives none)",
+                        super::thresholds::ADMISSIBLE_THRUST_TO_WEIGHT
+                    ),
                 ),
                 (
                     Choice::C9,
-                    "J_r Ω_r is an angular momentum, not a moment (misprint E3): no such term exists",
+                    "J_r Ω_r is an angular momentum, not a moment (misprint E3): no such term exists".into(),
                 ),
-                (Choice::Gyroscopic, "the gyroscopic moment exists for spinning rotors"),
+                (
+                    Choice::Gyroscopic,
+                    "the gyroscopic moment exists for spinning rotors".into(),
+                ),
                 (
                     Choice::Jr,
-                    "a 10-inch propeller's inertia, (1/12) m d² of a 15 g, 0.254 m rod: Table 1's value is 56 times that",
+                    format!(
+                        "a propeller's inertia, (1/12) m d² of a {} kg, {} m rod: Table 1's value is {ratio:.0} times that",
+                        misprints::PROP_MASS_KG,
+                        misprints::PROP_DIAMETER_M
+                    ),
                 ),
                 (
                     Choice::MotorLag,
-                    "small brushless motors spin up with a time constant of tens of milliseconds; with a lag the rotor reaction torque J_r Ω̇_r acts",
+                    format!(
+                        "small brushless motors spin up with a time constant of tens of milliseconds ({PHYSICAL_MOTOR_LAG_S} s assumed); with a lag the rotor reaction torque J_r Ω̇_r acts"
+                    ),
                 ),
             ],
         }
@@ -472,7 +493,10 @@ mod tests {
             (Model::Paper, DerivativeMode::Error, false, false, 0.0)
         );
         let r = NamedConfig::Physical.setup();
-        assert_eq!((r.model, r.limits, r.jr), (Model::Reference, true, propeller_jr()));
+        assert_eq!(
+            (r.model, r.limits, r.jr),
+            (Model::Reference, true, propeller_jr())
+        );
         assert!(r.tau_m > 0.0 && r.reaction);
         for named in NamedConfig::ALL {
             let order: Vec<Choice> = named.evidence().iter().map(|(c, _)| *c).collect();

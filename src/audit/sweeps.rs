@@ -113,7 +113,11 @@ pub struct SweepReport {
 }
 
 /// The point of `runs` at `value`, with the claims' verdicts.
-pub fn point(value: f64, runs: &SetupRuns<'_>, verdicts: Vec<(&'static str, Verdict)>) -> Result<SweepPoint> {
+pub fn point(
+    value: f64,
+    runs: &SetupRuns<'_>,
+    verdicts: Vec<(&'static str, Verdict)>,
+) -> Result<SweepPoint> {
     let [p, c] = runs.pair(ScenarioKind::Roll45)?;
     Ok(SweepPoint {
         value,
@@ -121,7 +125,9 @@ pub fn point(value: f64, runs: &SetupRuns<'_>, verdicts: Vec<(&'static str, Verd
         plus_roll45_cross_axis_deg: p.max_cross_axis_deg,
         roll45_cross_axis_difference_deg: p.max_cross_axis_deg - c.max_cross_axis_deg,
         roll45_yaw_difference_deg: p.max_abs_yaw_deg - c.max_abs_yaw_deg,
-        plus_roll45_omega_r_change: runs.plain(Frame::Plus, ScenarioKind::Roll45)?.max_omega_r_change,
+        plus_roll45_omega_r_change: runs
+            .plain(Frame::Plus, ScenarioKind::Roll45)?
+            .max_omega_r_change,
     })
 }
 

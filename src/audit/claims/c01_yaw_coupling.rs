@@ -121,7 +121,9 @@ fn outcome(e: &Evidence) -> Outcome {
             "The plus frame's motors saturate for {sat}, and clipping the pair that carries the roll or pitch moment leaves a yaw moment of up to {pm} (cross: {cm}, since its clipped rotors come in pairs of opposite spin). "
         );
     } else {
-        m += &format!("The rotors deliver a yaw moment of up to {pm} in the plus frame and {cm} in the cross frame. ");
+        m += &format!(
+            "The rotors deliver a yaw moment of up to {pm} in the plus frame and {cm} in the cross frame. "
+        );
     }
     if e.c9 {
         m += "Eq 9's term (c9, dimensionally a momentum) turns the plus frame's change of Ω_r into a yaw acceleration. ";
@@ -185,7 +187,10 @@ impl Claim for YawCoupling {
         )
     }
     fn needs(&self) -> Vec<RunRequest> {
-        MANOEUVRES.iter().flat_map(|&s| RunRequest::both(s)).collect()
+        MANOEUVRES
+            .iter()
+            .flat_map(|&s| RunRequest::both(s))
+            .collect()
     }
     fn headline(&self) -> &'static str {
         "plus_max_abs_yaw_deg"
@@ -215,16 +220,29 @@ mod tests {
     #[test]
     fn holds_when_only_the_plus_frame_yaws_visibly_in_both_steps() {
         assert_eq!(decide(&evidence([2.0, 3.0], [0.0, 0.1])), Verdict::Holds);
-        assert_eq!(decide(&evidence([2.0, 0.1], [0.0, 0.1])), Verdict::HoldsInPart);
+        assert_eq!(
+            decide(&evidence([2.0, 0.1], [0.0, 0.1])),
+            Verdict::HoldsInPart
+        );
         // No visible plus yaw, or the cross frame yaws as well.
-        assert_eq!(decide(&evidence([0.1, 0.2], [0.0, 0.0])), Verdict::DoesNotHold);
-        assert_eq!(decide(&evidence([2.0, 3.0], [2.0, 3.0])), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence([0.1, 0.2], [0.0, 0.0])),
+            Verdict::DoesNotHold
+        );
+        assert_eq!(
+            decide(&evidence([2.0, 3.0], [2.0, 3.0])),
+            Verdict::DoesNotHold
+        );
     }
 
     #[test]
     fn the_mechanism_cites_its_numbers() {
         let o = outcome(&evidence([2.0, 3.0], [0.0, 0.1]));
-        assert!(o.mechanism.contains("2.000°") && o.mechanism.contains("3.000°"), "{}", o.mechanism);
+        assert!(
+            o.mechanism.contains("2.000°") && o.mechanism.contains("3.000°"),
+            "{}",
+            o.mechanism
+        );
         assert!(o.number("plus_roll45_max_abs_yaw_deg").is_some());
     }
 }

@@ -44,13 +44,18 @@ struct Evidence {
     cross_omega_r: [f64; 2],
     /// The plus frame's cross-axis angle at the end of the run, degrees.
     plus_final_deg: [f64; 2],
+    /// The plus frame's largest |θ| in roll45 and |φ| in pitch45 (the other tilt),
+    /// and its largest |ψ| in each, degrees.
+    plus_other_tilt_deg: [f64; 2],
+    plus_yaw_deg: [f64; 2],
 }
 
 /// Per manoeuvre: (visible, caused by Ω_r, cross calm, Ω_r small in cross).
 fn parts(e: &Evidence, k: usize) -> [bool; 4] {
     let visible = VISIBLE_FRACTION * e.step_deg;
     let shows = e.plus_cross_deg[k] >= visible;
-    let caused = e.plus_cross_deg[k] - e.plus_decoupled_deg[k] >= CAUSE_FRACTION * e.plus_cross_deg[k];
+    let caused =
+        e.plus_cross_deg[k] - e.plus_decoupled_deg[k] >= CAUSE_FRACTION * e.plus_cross_deg[k];
     let calm = e.cross_cross_deg[k] < visible;
     let small = e.cross_omega_r[k] <= OMEGA_R_SMALL_RATIO * e.plus_omega_r[k];
     [shows, caused, calm, small]
@@ -73,23 +78,70 @@ fn outcome(e: &Evidence) -> Outcome {
         e.plus_cross_deg[0].max(e.plus_cross_deg[1]),
         Unit::Deg,
     );
-    let vis = n.add("visible_angle_deg", "smallest visible angle", VISIBLE_FRACTION * e.step_deg, Unit::Deg);
+    let vis = n.add(
+        "visible_angle_deg",
+        "smallest visible angle",
+        VISIBLE_FRACTION * e.step_deg,
+        Unit::Deg,
+    );
     let mut cells = Vec::new();
     for (k, s) in MANOEUVRES.iter().enumerate() {
         let s = s.name();
         cells.push([
-            n.add(format!("plus_{s}_max_cross_axis_deg"), format!("plus: largest cross-axis angle in {s}"), e.plus_cross_deg[k], Unit::Deg),
-            n.add(format!("plus_{s}_decoupled_max_cross_axis_deg"), format!("plus: the same with J_r = 0 in {s}"), e.plus_decoupled_deg[k], Unit::Deg),
-            n.add(format!("cross_{s}_max_cross_axis_deg"), format!("cross: largest cross-axis angle in {s}"), e.cross_cross_deg[k], Unit::Deg),
-            n.add(format!("plus_{s}_max_omega_r_change"), format!("plus: largest |Ω_r − Ω_r,trim| in {s}"), e.plus_omega_r[k], Unit::RadPerS),
-            n.add(format!("cross_{s}_max_omega_r_change"), format!("cross: largest |Ω_r − Ω_r,trim| in {s}"), e.cross_omega_r[k], Unit::RadPerS),
-            n.add(format!("plus_{s}_final_cross_axis_deg"), format!("plus: cross-axis angle at the end of {s}"), e.plus_final_deg[k], Unit::Deg),
+            n.add(
+                format!("plus_{s}_max_cross_axis_deg"),
+                format!("plus: largest cross-axis angle in {s}"),
+                e.plus_cross_deg[k],
+                Unit::Deg,
+            ),
+            n.add(
+                format!("plus_{s}_decoupled_max_cross_axis_deg"),
+                format!("plus: the same with J_r = 0 in {s}"),
+                e.plus_decoupled_deg[k],
+                Unit::Deg,
+            ),
+            n.add(
+                format!("cross_{s}_max_cross_axis_deg"),
+                format!("cross: largest cross-axis angle in {s}"),
+                e.cross_cross_deg[k],
+                Unit::Deg,
+            ),
+            n.add(
+                format!("plus_{s}_max_omega_r_change"),
+                format!("plus: largest |Ω_r − Ω_r,trim| in {s}"),
+                e.plus_omega_r[k],
+                Unit::RadPerS,
+            ),
+            n.add(
+                format!("cross_{s}_max_omega_r_change"),
+                format!("cross: largest |Ω_r − Ω_r,trim| in {s}"),
+                e.cross_omega_r[k],
+                Unit::RadPerS,
+            ),
+            n.add(
+                format!("plus_{s}_final_cross_axis_deg"),
+                format!("plus: cross-axis angle at the end of {s}"),
+                e.plus_final_deg[k],
+                Unit::Deg,
+            ),
+            n.add(
+                format!("plus_{s}_max_other_tilt_deg"),
+                format!("plus: largest |{}| in {s}", if k == 0 { "θ" } else { "φ" }),
+                e.plus_other_tilt_deg[k],
+                Unit::Deg,
+            ),
+            n.add(
+                format!("plus_{s}_max_abs_yaw_deg"),
+                format!("plus: largest |ψ| in {s}"),
+                e.plus_yaw_deg[k],
+                Unit::Deg,
+            ),
         ]);
     }
     let [r, p] = [&cells[0], &cells[1]];
     let mut m = format!(
-        "In roll45 the plus frame's largest cross-axis angle is {} ({} with J_r = 0, Ω_r decoupled), in pitch45 {} ({}); the cross frame's are {} and {}, and a plot shows {vis}. ",
-        r[0], r[1], p[0], p[1], r[2], p[2]
+        "In roll45 the plus frame's largest cross-axis angle is {} ({} with J_r = 0, Ω_r decoupled; of it, pitch up to {} and yaw up to {}), in pitch45 {} ({}; roll up to {}, yaw up to {}); the cross frame's are {} and {}, and a plot shows {vis}. ",
+        r[0], r[1], r[6], r[7], p[0], p[1], p[6], p[7], r[2], p[2]
     );
     m += &format!(
         "Ω_r moves by up to {} and {} in the plus frame and {} and {} in the cross frame, whose rotor pairs change speed together under a pure roll or pitch command. ",
@@ -106,14 +158,28 @@ fn outcome(e: &Evidence) -> Outcome {
             ", more than half its peak in at least one run."
         }
     );
-    let names = ["visible", "caused by Ω_r", "absent in the cross frame", "with a small cross-frame Ω_r"];
+    let names = [
+        "visible",
+        "caused by Ω_r",
+        "absent in the cross frame",
+        "with a small cross-frame Ω_r",
+    ];
     let held: Vec<Vec<&str>> = (0..2)
         .map(|k| {
             let pk = parts(e, k);
-            names.iter().zip(pk).filter(|(_, b)| *b).map(|(s, _)| *s).collect()
+            names
+                .iter()
+                .zip(pk)
+                .filter(|(_, b)| *b)
+                .map(|(s, _)| *s)
+                .collect()
         })
         .collect();
-    m += &format!("The plus frame's transient is: in roll45 {}; in pitch45 {}.", words(&held[0]), words(&held[1]));
+    m += &format!(
+        "The plus frame's transient is: in roll45 {}; in pitch45 {}.",
+        words(&held[0]),
+        words(&held[1])
+    );
     Outcome {
         verdict: decide(e),
         numbers: n.into_vec(),
@@ -130,6 +196,8 @@ fn gather(runs: &SetupRuns<'_>) -> Result<Evidence> {
         plus_omega_r: [0.0; 2],
         cross_omega_r: [0.0; 2],
         plus_final_deg: [0.0; 2],
+        plus_other_tilt_deg: [0.0; 2],
+        plus_yaw_deg: [0.0; 2],
     };
     for (k, s) in MANOEUVRES.into_iter().enumerate() {
         let [p, c] = runs.pair(s)?;
@@ -145,6 +213,8 @@ fn gather(runs: &SetupRuns<'_>) -> Result<Evidence> {
         e.plus_omega_r[k] = p.max_omega_r_change;
         e.cross_omega_r[k] = c.max_omega_r_change;
         e.plus_final_deg[k] = p.final_cross_axis_deg;
+        e.plus_other_tilt_deg[k] = p.max_abs_euler_deg[1 - k];
+        e.plus_yaw_deg[k] = p.max_abs_euler_deg[2];
     }
     Ok(e)
 }
@@ -204,6 +274,8 @@ mod tests {
             plus_omega_r: [100.0; 2],
             cross_omega_r: [cross_wr; 2],
             plus_final_deg: [0.0; 2],
+            plus_other_tilt_deg: [0.0; 2],
+            plus_yaw_deg: [0.0; 2],
         }
     }
 

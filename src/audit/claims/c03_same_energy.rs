@@ -63,7 +63,12 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let tol = n.add("energy_equal_tolerance_pct", "energies equal within", 100.0 * ENERGY_EQUAL_RELATIVE, Unit::Pct);
+    let tol = n.add(
+        "energy_equal_tolerance_pct",
+        "energies equal within",
+        100.0 * ENERGY_EQUAL_RELATIVE,
+        Unit::Pct,
+    );
     let mut worst = (0usize, -1.0f64);
     let mut worst_table = (0usize, -1.0f64);
     for (k, s) in ScenarioKind::ALL.iter().enumerate() {
@@ -76,10 +81,30 @@ fn outcome(e: &Evidence) -> Outcome {
             worst_table = (k, rel_table);
         }
         let s = s.name();
-        n.add(format!("{s}_energy_difference_equal_drag_pct"), format!("|E_plus − E_cross| / E in {s}, equal drag constants"), 100.0 * rel, Unit::Pct);
-        n.add(format!("{s}_energy_difference_table_drag_pct"), format!("|E_plus − E_cross| / E in {s}, Table 1's drag constants"), 100.0 * rel_table, Unit::Pct);
-        n.add(format!("plus_{s}_energy_j"), format!("plus: energy in {s}"), e.plus_j[k], Unit::J);
-        n.add(format!("cross_{s}_energy_j"), format!("cross: energy in {s}"), e.cross_j[k], Unit::J);
+        n.add(
+            format!("{s}_energy_difference_equal_drag_pct"),
+            format!("|E_plus − E_cross| / E in {s}, equal drag constants"),
+            100.0 * rel,
+            Unit::Pct,
+        );
+        n.add(
+            format!("{s}_energy_difference_table_drag_pct"),
+            format!("|E_plus − E_cross| / E in {s}, Table 1's drag constants"),
+            100.0 * rel_table,
+            Unit::Pct,
+        );
+        n.add(
+            format!("plus_{s}_energy_j"),
+            format!("plus: energy in {s}"),
+            e.plus_j[k],
+            Unit::J,
+        );
+        n.add(
+            format!("cross_{s}_energy_j"),
+            format!("cross: energy in {s}"),
+            e.cross_j[k],
+            Unit::J,
+        );
     }
     n.add(
         "max_energy_difference_equal_drag_pct",
@@ -88,8 +113,18 @@ fn outcome(e: &Evidence) -> Outcome {
         Unit::Pct,
     );
     let shown = |v: f64| super::fmt_value(100.0 * v, Unit::Pct);
-    let same: Vec<&str> = ScenarioKind::ALL.iter().enumerate().filter(|(k, _)| equal(e, *k)).map(|(_, s)| s.name()).collect();
-    let differ: Vec<&str> = ScenarioKind::ALL.iter().enumerate().filter(|(k, _)| !equal(e, *k)).map(|(_, s)| s.name()).collect();
+    let same: Vec<&str> = ScenarioKind::ALL
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| equal(e, *k))
+        .map(|(_, s)| s.name())
+        .collect();
+    let differ: Vec<&str> = ScenarioKind::ALL
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| !equal(e, *k))
+        .map(|(_, s)| s.name())
+        .collect();
     let m = format!(
         "With the same drag constants the two frames' energies differ by at most {} ({}); with Table 1's drag constants by up to {} ({}). The frames share m, K_f, K_h and the hover trim, and both mixers spend the same power to second order in a moment command, so only the small inertia differences of Table 2 and the drag separate them. Same energy within {tol}: {}; different: {}.",
         shown(worst.1),
@@ -181,9 +216,18 @@ mod tests {
 
     #[test]
     fn holds_when_every_manoeuvre_costs_the_same_within_the_tolerance() {
-        assert_eq!(decide(&evidence(&[(100.0, 100.5), (50.0, 50.0)])), Verdict::Holds);
-        assert_eq!(decide(&evidence(&[(100.0, 100.5), (50.0, 60.0)])), Verdict::HoldsInPart);
-        assert_eq!(decide(&evidence(&[(100.0, 110.0), (50.0, 60.0)])), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence(&[(100.0, 100.5), (50.0, 50.0)])),
+            Verdict::Holds
+        );
+        assert_eq!(
+            decide(&evidence(&[(100.0, 100.5), (50.0, 60.0)])),
+            Verdict::HoldsInPart
+        );
+        assert_eq!(
+            decide(&evidence(&[(100.0, 110.0), (50.0, 60.0)])),
+            Verdict::DoesNotHold
+        );
     }
 
     #[test]

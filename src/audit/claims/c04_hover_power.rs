@@ -39,10 +39,30 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let p = n.add("plus_hover_mean_power_w", "plus: mean power of the simulated hover", e.simulated_w[0], Unit::W);
-    let c = n.add("cross_hover_mean_power_w", "cross: mean power of the simulated hover", e.simulated_w[1], Unit::W);
-    let a = n.add("hover_power_analytic_w", "4 K_h Ω_h³ at the hover trim (Eq 47)", e.analytic_w, Unit::W);
-    let paper = n.add("paper_hover_power_w", "the paper's hover power (Fig. 17)", PAPER_HOVER_POWER_W, Unit::W);
+    let p = n.add(
+        "plus_hover_mean_power_w",
+        "plus: mean power of the simulated hover",
+        e.simulated_w[0],
+        Unit::W,
+    );
+    let c = n.add(
+        "cross_hover_mean_power_w",
+        "cross: mean power of the simulated hover",
+        e.simulated_w[1],
+        Unit::W,
+    );
+    let a = n.add(
+        "hover_power_analytic_w",
+        "4 K_h Ω_h³ at the hover trim (Eq 47)",
+        e.analytic_w,
+        Unit::W,
+    );
+    let paper = n.add(
+        "paper_hover_power_w",
+        "the paper's hover power (Fig. 17)",
+        PAPER_HOVER_POWER_W,
+        Unit::W,
+    );
     let over = n.add(
         "hover_power_excess_pct",
         "the simulated hover power above the paper's",

@@ -50,32 +50,79 @@ impl Evidence {
 fn parts(e: &Evidence) -> (bool, bool, [bool; 2]) {
     let vertical = e.drag_plus[2] == e.drag_cross[2];
     let horizontal = e.drag_plus[0] > e.drag_cross[0] && e.drag_plus[1] > e.drag_cross[1];
-    (vertical, horizontal, e.extra().map(|x| x > ENERGY_EQUAL_RELATIVE))
+    (
+        vertical,
+        horizontal,
+        e.extra().map(|x| x > ENERGY_EQUAL_RELATIVE),
+    )
 }
 
 fn decide(e: &Evidence) -> Verdict {
     let (v, h, energy) = parts(e);
-    Verdict::of_parts(v && h && energy[0] && energy[1], v || h || energy[0] || energy[1])
+    Verdict::of_parts(
+        v && h && energy[0] && energy[1],
+        v || h || energy[0] || energy[1],
+    )
 }
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let kzp = n.add("plus_kdz", "plus: K_dz (Table 1)", e.drag_plus[2], Unit::KgPerM);
-    let kzc = n.add("cross_kdz", "cross: K_dz (Table 1)", e.drag_cross[2], Unit::KgPerM);
-    let kxp = n.add("plus_kdx", "plus: K_dx = K_dy (Table 1)", e.drag_plus[0], Unit::KgPerM);
-    let kxc = n.add("cross_kdx", "cross: K_dx = K_dy (Table 1)", e.drag_cross[0], Unit::KgPerM);
+    let kzp = n.add(
+        "plus_kdz",
+        "plus: K_dz (Table 1)",
+        e.drag_plus[2],
+        Unit::KgPerM,
+    );
+    let kzc = n.add(
+        "cross_kdz",
+        "cross: K_dz (Table 1)",
+        e.drag_cross[2],
+        Unit::KgPerM,
+    );
+    let kxp = n.add(
+        "plus_kdx",
+        "plus: K_dx = K_dy (Table 1)",
+        e.drag_plus[0],
+        Unit::KgPerM,
+    );
+    let kxc = n.add(
+        "cross_kdx",
+        "cross: K_dx = K_dy (Table 1)",
+        e.drag_cross[0],
+        Unit::KgPerM,
+    );
     let extra = e.extra();
     let mut shown = Vec::new();
     for (k, s) in FLIGHTS.iter().enumerate() {
         let s = s.name();
-        n.add(format!("plus_{s}_energy_j"), format!("plus: energy in {s}"), e.plus_j[k], Unit::J);
-        n.add(format!("plus_{s}_equal_drag_energy_j"), format!("plus: energy in {s} with the cross frame's drag constants"), e.plus_equal_drag_j[k], Unit::J);
-        shown.push(n.add(format!("plus_{s}_drag_extra_energy_pct"), format!("plus: extra energy from its larger drag in {s}"), 100.0 * extra[k], Unit::Pct));
+        n.add(
+            format!("plus_{s}_energy_j"),
+            format!("plus: energy in {s}"),
+            e.plus_j[k],
+            Unit::J,
+        );
+        n.add(
+            format!("plus_{s}_equal_drag_energy_j"),
+            format!("plus: energy in {s} with the cross frame's drag constants"),
+            e.plus_equal_drag_j[k],
+            Unit::J,
+        );
+        shown.push(n.add(
+            format!("plus_{s}_drag_extra_energy_pct"),
+            format!("plus: extra energy from its larger drag in {s}"),
+            100.0 * extra[k],
+            Unit::Pct,
+        ));
     }
-    let tol = n.add("energy_equal_tolerance_pct", "energies equal within", 100.0 * ENERGY_EQUAL_RELATIVE, Unit::Pct);
+    let tol = n.add(
+        "energy_equal_tolerance_pct",
+        "energies equal within",
+        100.0 * ENERGY_EQUAL_RELATIVE,
+        Unit::Pct,
+    );
     let m = format!(
-        "The drag constants are Table 1's inputs, not results: K_dz is {kzp} (plus) and {kzc} (cross), K_dx = K_dy is {kxp} and {kxc}. In level flight the collective must balance the drag as well as the weight, so the larger drag costs energy: the plus frame needs {} more in forward flight and {} more along the diagonal than with the cross frame's constants (equal within {tol})."
-        , shown[0], shown[1]
+        "The drag constants are Table 1's inputs, not results: K_dz is {kzp} (plus) and {kzc} (cross), K_dx = K_dy is {kxp} and {kxc}. In level flight the collective must balance the drag as well as the weight, so the larger drag costs energy: the plus frame needs {} more in forward flight and {} more along the diagonal than with the cross frame's constants (equal within {tol}).",
+        shown[0], shown[1]
     );
     Outcome {
         verdict: decide(e),
@@ -167,8 +214,17 @@ mod tests {
 
     #[test]
     fn holds_when_the_inputs_say_so_and_the_extra_drag_costs_energy() {
-        assert_eq!(decide(&evidence([0.4, 0.4], [0.15, 0.1], 0.05)), Verdict::Holds);
-        assert_eq!(decide(&evidence([0.4, 0.4], [0.15, 0.1], 0.001)), Verdict::HoldsInPart);
-        assert_eq!(decide(&evidence([0.5, 0.4], [0.1, 0.15], 0.0)), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence([0.4, 0.4], [0.15, 0.1], 0.05)),
+            Verdict::Holds
+        );
+        assert_eq!(
+            decide(&evidence([0.4, 0.4], [0.15, 0.1], 0.001)),
+            Verdict::HoldsInPart
+        );
+        assert_eq!(
+            decide(&evidence([0.5, 0.4], [0.1, 0.15], 0.0)),
+            Verdict::DoesNotHold
+        );
     }
 }

@@ -80,10 +80,23 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let t = n.add("alike_time_s", "times alike within", RESPONSE_ALIKE_FRACTION * e.duration_s, Unit::S);
-    let pp = n.add("alike_pct", "overshoot and final error alike within (percentage points)", 100.0 * RESPONSE_ALIKE_FRACTION, Unit::Pct);
+    let t = n.add(
+        "alike_time_s",
+        "times alike within",
+        RESPONSE_ALIKE_FRACTION * e.duration_s,
+        Unit::S,
+    );
+    let pp = n.add(
+        "alike_pct",
+        "overshoot and final error alike within (percentage points)",
+        100.0 * RESPONSE_ALIKE_FRACTION,
+        Unit::Pct,
+    );
     let score = |d: &[f64; 4]| {
-        let (t, pp) = (RESPONSE_ALIKE_FRACTION * e.duration_s, 100.0 * RESPONSE_ALIKE_FRACTION);
+        let (t, pp) = (
+            RESPONSE_ALIKE_FRACTION * e.duration_s,
+            100.0 * RESPONSE_ALIKE_FRACTION,
+        );
         (d[0] / t).max(d[1] / t).max(d[2] / pp).max(d[3] / pp)
     };
     let mut worst: Option<(usize, [f64; 4])> = None;
@@ -91,10 +104,30 @@ fn outcome(e: &Evidence) -> Outcome {
         if let [Some(a), Some(b)] = &e.metrics[k] {
             let d = differences(a, b, e.duration_s);
             let s = s.name();
-            n.add(format!("{s}_rise_time_difference_s"), format!("|Δ rise time| in {s}"), d[0], Unit::S);
-            n.add(format!("{s}_settling_time_difference_s"), format!("|Δ settling time| in {s}"), d[1], Unit::S);
-            n.add(format!("{s}_overshoot_difference_pct"), format!("|Δ overshoot| in {s} (percentage points)"), d[2], Unit::Pct);
-            n.add(format!("{s}_final_error_difference_pct"), format!("|Δ final error| in {s} (percentage points)"), d[3], Unit::Pct);
+            n.add(
+                format!("{s}_rise_time_difference_s"),
+                format!("|Δ rise time| in {s}"),
+                d[0],
+                Unit::S,
+            );
+            n.add(
+                format!("{s}_settling_time_difference_s"),
+                format!("|Δ settling time| in {s}"),
+                d[1],
+                Unit::S,
+            );
+            n.add(
+                format!("{s}_overshoot_difference_pct"),
+                format!("|Δ overshoot| in {s} (percentage points)"),
+                d[2],
+                Unit::Pct,
+            );
+            n.add(
+                format!("{s}_final_error_difference_pct"),
+                format!("|Δ final error| in {s} (percentage points)"),
+                d[3],
+                Unit::Pct,
+            );
             if worst.is_none_or(|(_, w)| score(&d) > score(&w)) {
                 worst = Some((k, d));
             }
@@ -108,12 +141,32 @@ fn outcome(e: &Evidence) -> Outcome {
     );
     let mut premise = Vec::new();
     for &(name, p, c, unit) in &e.differing {
-        let p = n.add(format!("plus_{}", name.to_lowercase()), format!("plus: {name}"), p, unit);
-        let c = n.add(format!("cross_{}", name.to_lowercase()), format!("cross: {name}"), c, unit);
+        let p = n.add(
+            format!("plus_{}", name.to_lowercase()),
+            format!("plus: {name}"),
+            p,
+            unit,
+        );
+        let c = n.add(
+            format!("cross_{}", name.to_lowercase()),
+            format!("cross: {name}"),
+            c,
+            unit,
+        );
         premise.push(format!("{name} {p} against {c}"));
     }
-    let same: Vec<&str> = STEPS.iter().enumerate().filter(|(k, _)| alike(e, *k)).map(|(_, s)| s.name()).collect();
-    let differ: Vec<&str> = STEPS.iter().enumerate().filter(|(k, _)| !alike(e, *k)).map(|(_, s)| s.name()).collect();
+    let same: Vec<&str> = STEPS
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| alike(e, *k))
+        .map(|(_, s)| s.name())
+        .collect();
+    let differ: Vec<&str> = STEPS
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| !alike(e, *k))
+        .map(|(_, s)| s.name())
+        .collect();
     let mut m = format!(
         "The premise \"no difference in the dynamic models\" does not hold for the paper's own parameters: the frames differ in {} (plus against cross). ",
         premise.join(", ")
@@ -128,7 +181,11 @@ fn outcome(e: &Evidence) -> Outcome {
             super::fmt_value(d[3], Unit::Pct)
         );
     }
-    m += &format!("Alike in {}; different in {}.", words(&same), words(&differ));
+    m += &format!(
+        "Alike in {}; different in {}.",
+        words(&same),
+        words(&differ)
+    );
     Outcome {
         verdict: decide(e),
         numbers: n.into_vec(),
@@ -171,7 +228,12 @@ impl Claim for SamePid {
         let mut differing = Vec::new();
         for (k, name) in ["I_x", "I_y", "I_z"].into_iter().enumerate() {
             if facts.inertia_plus[k] != facts.inertia_cross[k] {
-                differing.push((name, facts.inertia_plus[k], facts.inertia_cross[k], Unit::KgM2));
+                differing.push((
+                    name,
+                    facts.inertia_plus[k],
+                    facts.inertia_cross[k],
+                    Unit::KgM2,
+                ));
             }
         }
         for (k, name) in ["K_dx", "K_dy", "K_dz"].into_iter().enumerate() {
@@ -211,11 +273,20 @@ mod tests {
 
     #[test]
     fn holds_when_every_step_response_is_alike() {
-        assert_eq!(decide(&evidence(vec![[m(1.0, 5.0), m(1.02, 5.5)]; 4])), Verdict::Holds);
+        assert_eq!(
+            decide(&evidence(vec![[m(1.0, 5.0), m(1.02, 5.5)]; 4])),
+            Verdict::Holds
+        );
         let mut mixed = vec![[m(1.0, 5.0), m(1.02, 5.5)]; 4];
         mixed[2] = [m(1.0, 5.0), m(2.0, 5.0)];
         assert_eq!(decide(&evidence(mixed)), Verdict::HoldsInPart);
-        assert_eq!(decide(&evidence(vec![[m(1.0, 5.0), m(1.0, 9.0)]; 4])), Verdict::DoesNotHold);
-        assert_eq!(decide(&evidence(vec![[m(1.0, 5.0), None]; 4])), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence(vec![[m(1.0, 5.0), m(1.0, 9.0)]; 4])),
+            Verdict::DoesNotHold
+        );
+        assert_eq!(
+            decide(&evidence(vec![[m(1.0, 5.0), None]; 4])),
+            Verdict::DoesNotHold
+        );
     }
 }

@@ -73,20 +73,45 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let vis = n.add("visible_angle_deg", "smallest visible angle", VISIBLE_FRACTION * e.step_deg, Unit::Deg);
+    let vis = n.add(
+        "visible_angle_deg",
+        "smallest visible angle",
+        VISIBLE_FRACTION * e.step_deg,
+        Unit::Deg,
+    );
     let mut margins = Vec::new();
     for (k, s) in MANOEUVRES.iter().enumerate() {
         let s = s.name();
-        n.add(format!("plus_{s}_max_cross_axis_deg"), format!("plus: largest cross-axis angle in {s}"), e.cross_axis_deg[k][0], Unit::Deg);
-        n.add(format!("cross_{s}_max_cross_axis_deg"), format!("cross: largest cross-axis angle in {s}"), e.cross_axis_deg[k][1], Unit::Deg);
+        n.add(
+            format!("plus_{s}_max_cross_axis_deg"),
+            format!("plus: largest cross-axis angle in {s}"),
+            e.cross_axis_deg[k][0],
+            Unit::Deg,
+        );
+        n.add(
+            format!("cross_{s}_max_cross_axis_deg"),
+            format!("cross: largest cross-axis angle in {s}"),
+            e.cross_axis_deg[k][1],
+            Unit::Deg,
+        );
         margins.push(n.add(
             format!("{s}_cross_axis_margin_deg"),
             format!("plus − cross largest cross-axis angle in {s}"),
             e.cross_axis_deg[k][0] - e.cross_axis_deg[k][1],
             Unit::Deg,
         ));
-        n.add(format!("plus_{s}_max_omega_r_change"), format!("plus: largest |Ω_r − Ω_r,trim| in {s}"), e.omega_r_change[k][0], Unit::RadPerS);
-        n.add(format!("cross_{s}_max_omega_r_change"), format!("cross: largest |Ω_r − Ω_r,trim| in {s}"), e.omega_r_change[k][1], Unit::RadPerS);
+        n.add(
+            format!("plus_{s}_max_omega_r_change"),
+            format!("plus: largest |Ω_r − Ω_r,trim| in {s}"),
+            e.omega_r_change[k][0],
+            Unit::RadPerS,
+        );
+        n.add(
+            format!("cross_{s}_max_omega_r_change"),
+            format!("cross: largest |Ω_r − Ω_r,trim| in {s}"),
+            e.omega_r_change[k][1],
+            Unit::RadPerS,
+        );
     }
     let all: Vec<f64> = e.cross_axis_deg.iter().map(|c| c[0] - c[1]).collect();
     n.add(
@@ -102,7 +127,12 @@ fn outcome(e: &Evidence) -> Outcome {
         Unit::Deg,
     );
     let pick = |want: i8| -> Vec<&str> {
-        MANOEUVRES.iter().enumerate().filter(|(k, _)| ranking(e, *k) == want).map(|(_, s)| s.name()).collect()
+        MANOEUVRES
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| ranking(e, *k) == want)
+            .map(|(_, s)| s.name())
+            .collect()
     };
     let with_wr: Vec<&str> = MANOEUVRES
         .iter()
@@ -110,7 +140,10 @@ fn outcome(e: &Evidence) -> Outcome {
         .filter(|(k, _)| !cross_omega_r_at_trim(e, *k))
         .map(|(_, s)| s.name())
         .collect();
-    let diag = MANOEUVRES.iter().position(|s| *s == ScenarioKind::Diag45).unwrap_or(0);
+    let diag = MANOEUVRES
+        .iter()
+        .position(|s| *s == ScenarioKind::Diag45)
+        .unwrap_or(0);
     let diag_wr = super::fmt_value(e.omega_r_change[diag][1], Unit::RadPerS);
     let diag_plus_wr = super::fmt_value(e.omega_r_change[diag][0], Unit::RadPerS);
     let m = format!(
@@ -151,7 +184,10 @@ impl Claim for MoreStable {
         )
     }
     fn needs(&self) -> Vec<RunRequest> {
-        MANOEUVRES.iter().flat_map(|&s| RunRequest::both(s)).collect()
+        MANOEUVRES
+            .iter()
+            .flat_map(|&s| RunRequest::both(s))
+            .collect()
     }
     fn headline(&self) -> &'static str {
         "min_cross_axis_margin_deg"
@@ -166,8 +202,10 @@ impl Claim for MoreStable {
         for s in MANOEUVRES {
             let [p, c] = runs.pair(s)?;
             e.step_deg = e.step_deg.max(p.step_deg);
-            e.cross_axis_deg.push([p.max_cross_axis_deg, c.max_cross_axis_deg]);
-            e.omega_r_change.push([p.max_omega_r_change, c.max_omega_r_change]);
+            e.cross_axis_deg
+                .push([p.max_cross_axis_deg, c.max_cross_axis_deg]);
+            e.omega_r_change
+                .push([p.max_omega_r_change, c.max_omega_r_change]);
         }
         Ok(outcome(&e))
     }
@@ -194,6 +232,9 @@ mod tests {
         assert_eq!(decide(&evidence(calm, 5.0)), Verdict::HoldsInPart);
         let reversed = [[3.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.1, 0.1]];
         assert_eq!(decide(&evidence(reversed, 0.0)), Verdict::DoesNotHold);
-        assert_eq!(decide(&evidence([[0.1, 0.1]; 4], 0.0)), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence([[0.1, 0.1]; 4], 0.0)),
+            Verdict::DoesNotHold
+        );
     }
 }

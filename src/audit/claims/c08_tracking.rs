@@ -40,7 +40,12 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let lim = n.add("tracking_limit_pct", "overshoot and final error at most", 100.0 * TRACKING_FRACTION, Unit::Pct);
+    let lim = n.add(
+        "tracking_limit_pct",
+        "overshoot and final error at most",
+        100.0 * TRACKING_FRACTION,
+        Unit::Pct,
+    );
     let mut worst_final = 0.0f64;
     let mut worst_over = 0.0f64;
     let mut slowest = 0.0f64;
@@ -61,20 +66,60 @@ fn outcome(e: &Evidence) -> Outcome {
             let Some(m) = e.metrics[k][j] else { continue };
             let key = format!("{}_{}", f.name(), s.name());
             if let Some(r) = m.rise_time_s {
-                n.add(format!("{key}_rise_time_s"), format!("{}: rise time in {}", f.name(), s.name()), r, Unit::S);
+                n.add(
+                    format!("{key}_rise_time_s"),
+                    format!("{}: rise time in {}", f.name(), s.name()),
+                    r,
+                    Unit::S,
+                );
             }
-            n.add(format!("{key}_overshoot_pct"), format!("{}: overshoot in {}", f.name(), s.name()), m.overshoot_pct, Unit::Pct);
-            n.add(format!("{key}_settling_time_s"), format!("{}: settling time in {}", f.name(), s.name()), m.settling_time_s, Unit::S);
-            n.add(format!("{key}_final_error_pct"), format!("{}: final error in {}", f.name(), s.name()), m.final_error_pct, Unit::Pct);
+            n.add(
+                format!("{key}_overshoot_pct"),
+                format!("{}: overshoot in {}", f.name(), s.name()),
+                m.overshoot_pct,
+                Unit::Pct,
+            );
+            n.add(
+                format!("{key}_settling_time_s"),
+                format!("{}: settling time in {}", f.name(), s.name()),
+                m.settling_time_s,
+                Unit::S,
+            );
+            n.add(
+                format!("{key}_final_error_pct"),
+                format!("{}: final error in {}", f.name(), s.name()),
+                m.final_error_pct,
+                Unit::Pct,
+            );
             worst_final = worst_final.max(m.final_error_pct);
             worst_over = worst_over.max(m.overshoot_pct);
             slowest = slowest.max(m.settling_time_s);
         }
     }
-    let wf = n.add("worst_final_error_pct", "largest final error", worst_final, Unit::Pct);
-    let wo = n.add("worst_overshoot_pct", "largest overshoot", worst_over, Unit::Pct);
-    let ws = n.add("slowest_settling_time_s", "longest settling time", slowest, Unit::S);
-    let band = n.add("settling_band_pct", "settling band (±)", 100.0 * SETTLING_BAND, Unit::Pct);
+    let wf = n.add(
+        "worst_final_error_pct",
+        "largest final error",
+        worst_final,
+        Unit::Pct,
+    );
+    let wo = n.add(
+        "worst_overshoot_pct",
+        "largest overshoot",
+        worst_over,
+        Unit::Pct,
+    );
+    let ws = n.add(
+        "slowest_settling_time_s",
+        "longest settling time",
+        slowest,
+        Unit::S,
+    );
+    let band = n.add(
+        "settling_band_pct",
+        "settling band (±)",
+        100.0 * SETTLING_BAND,
+        Unit::Pct,
+    );
     let m = format!(
         "Over roll45, pitch45 and yaw45 in both frames the largest overshoot is {wo}, the largest final error {wf} and the longest settling time into the ±{band} band {ws} (\"identical\" read as overshoot and final error at most {lim}, settled). Tracks: {}; does not: {}.",
         words(&good),
@@ -139,8 +184,23 @@ mod tests {
 
     #[test]
     fn holds_only_when_every_step_is_followed_within_the_resolution() {
-        assert_eq!(decide(&Evidence { metrics: vec![[m(0.1), m(0.2)]; 3] }), Verdict::Holds);
-        assert_eq!(decide(&Evidence { metrics: vec![[m(0.1), m(20.0)]; 3] }), Verdict::HoldsInPart);
-        assert_eq!(decide(&Evidence { metrics: vec![[m(30.0), None]; 3] }), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&Evidence {
+                metrics: vec![[m(0.1), m(0.2)]; 3]
+            }),
+            Verdict::Holds
+        );
+        assert_eq!(
+            decide(&Evidence {
+                metrics: vec![[m(0.1), m(20.0)]; 3]
+            }),
+            Verdict::HoldsInPart
+        );
+        assert_eq!(
+            decide(&Evidence {
+                metrics: vec![[m(30.0), None]; 3]
+            }),
+            Verdict::DoesNotHold
+        );
     }
 }

@@ -50,17 +50,55 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let pp = n.add("plus_slowest_translational_pole", "plus: slowest translational pole (1/m) ∂F_drag/∂v", e.slowest_pole[0], Unit::PerS);
-    let pc = n.add("cross_slowest_translational_pole", "cross: slowest translational pole (1/m) ∂F_drag/∂v", e.slowest_pole[1], Unit::PerS);
-    let v = n.add("damping_trim_speed", "speed of the level-flight trim of the poles (m/s)", e.speed_m_s, Unit::One);
-    let xp = n.add("plus_level_flight_max_excursion_deg", "plus: largest attitude excursion from the trim in level flight", e.excursion_deg[0], Unit::Deg);
-    let xc = n.add("cross_level_flight_max_excursion_deg", "cross: largest attitude excursion from the trim in level flight", e.excursion_deg[1], Unit::Deg);
-    let vis = n.add("visible_angle_deg", "smallest visible angle", VISIBLE_ANGLE_DEG, Unit::Deg);
+    let pp = n.add(
+        "plus_slowest_translational_pole",
+        "plus: slowest translational pole (1/m) ∂F_drag/∂v",
+        e.slowest_pole[0],
+        Unit::PerS,
+    );
+    let pc = n.add(
+        "cross_slowest_translational_pole",
+        "cross: slowest translational pole (1/m) ∂F_drag/∂v",
+        e.slowest_pole[1],
+        Unit::PerS,
+    );
+    let v = n.add(
+        "damping_trim_speed",
+        "speed of the level-flight trim of the poles",
+        e.speed_m_s,
+        Unit::MPerS,
+    );
+    let xp = n.add(
+        "plus_level_flight_max_excursion_deg",
+        "plus: largest attitude excursion from the trim in level flight",
+        e.excursion_deg[0],
+        Unit::Deg,
+    );
+    let xc = n.add(
+        "cross_level_flight_max_excursion_deg",
+        "cross: largest attitude excursion from the trim in level flight",
+        e.excursion_deg[1],
+        Unit::Deg,
+    );
+    let vis = n.add(
+        "visible_angle_deg",
+        "smallest visible angle",
+        VISIBLE_ANGLE_DEG,
+        Unit::Deg,
+    );
     let [less, swings] = parts(e);
     let m = format!(
-        "Drag opposes the velocity, so a larger K_d damps the translational motion more: at {v} m/s the slowest translational pole is {pp} for the plus frame and {pc} for the cross frame ({}). In level flight the attitude stays within {xp} (plus) and {xc} (cross) of its trim ({} against the visible {vis}).",
-        if less { "the plus frame is the less damped" } else { "the plus frame is the more damped" },
-        if swings { "the plus frame swings visibly more" } else { "no visible swing" }
+        "Drag opposes the velocity, so a larger K_d damps the translational motion more: at {v} the slowest translational pole is {pp} for the plus frame and {pc} for the cross frame ({}). In level flight the attitude stays within {xp} (plus) and {xc} (cross) of its trim ({} against the visible {vis}).",
+        if less {
+            "the plus frame is the less damped"
+        } else {
+            "the plus frame is the more damped"
+        },
+        if swings {
+            "the plus frame swings visibly more"
+        } else {
+            "no visible swing"
+        }
     );
     Outcome {
         verdict: decide(e),
@@ -99,9 +137,9 @@ impl Claim for DragInstability {
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let model = runs.setup().model;
         let pole = |f: Frame| -> Result<(f64, f64)> {
-            let d = facts
-                .damping(model, f)
-                .ok_or_else(|| crate::audit::internal("no translational damping for the setup's model"))?;
+            let d = facts.damping(model, f).ok_or_else(|| {
+                crate::audit::internal("no translational damping for the setup's model")
+            })?;
             Ok((d.slowest(), d.speed_m_s))
         };
         let (pp, v) = pole(Frame::Plus)?;
@@ -135,9 +173,18 @@ mod tests {
     #[test]
     fn more_drag_means_more_damping_not_instability() {
         // The plus frame more damped and no swing: no.
-        assert_eq!(decide(&evidence([-0.17, -0.12], [0.0, 0.0])), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence([-0.17, -0.12], [0.0, 0.0])),
+            Verdict::DoesNotHold
+        );
         // A hypothetical plus frame with less damping and a visible swing: holds.
-        assert_eq!(decide(&evidence([-0.05, -0.12], [2.0, 0.0])), Verdict::Holds);
-        assert_eq!(decide(&evidence([-0.05, -0.12], [0.0, 0.0])), Verdict::HoldsInPart);
+        assert_eq!(
+            decide(&evidence([-0.05, -0.12], [2.0, 0.0])),
+            Verdict::Holds
+        );
+        assert_eq!(
+            decide(&evidence([-0.05, -0.12], [0.0, 0.0])),
+            Verdict::HoldsInPart
+        );
     }
 }

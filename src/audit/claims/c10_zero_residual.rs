@@ -57,9 +57,24 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let small = n.add("omega_r_small_rad_s", "Ω_r counts as very small below", OMEGA_R_SMALL_OF_HOVER * e.omega_h, Unit::RadPerS);
-    let vis = n.add("visible_angle_deg", "smallest visible angle", VISIBLE_FRACTION * e.step_deg, Unit::Deg);
-    let sens = n.add("omega_r_per_yaw_moment", "∂Ω_r/∂u4 at hover (both frames)", e.omega_r_per_yaw, Unit::RadPerSNm);
+    let small = n.add(
+        "omega_r_small_rad_s",
+        "Ω_r counts as very small below",
+        OMEGA_R_SMALL_OF_HOVER * e.omega_h,
+        Unit::RadPerS,
+    );
+    let vis = n.add(
+        "visible_angle_deg",
+        "smallest visible angle",
+        VISIBLE_FRACTION * e.step_deg,
+        Unit::Deg,
+    );
+    let sens = n.add(
+        "omega_r_per_yaw_moment",
+        "∂Ω_r/∂u4 at hover (both frames)",
+        e.omega_r_per_yaw,
+        Unit::RadPerSNm,
+    );
     let mut against = Vec::new();
     let mut for_ = Vec::new();
     let mut labels = Vec::new();
@@ -73,8 +88,18 @@ fn outcome(e: &Evidence) -> Outcome {
         for (j, f) in Frame::QUADS.iter().enumerate() {
             let (wr, c) = e.runs[k][j];
             let key = format!("{}_{}", f.name(), s.name());
-            let a = n.add(format!("{key}_max_omega_r_change"), format!("{}: largest |Ω_r − Ω_r,trim| in {}", f.name(), s.name()), wr, Unit::RadPerS);
-            let b = n.add(format!("{key}_max_cross_axis_deg"), format!("{}: largest cross-axis angle in {}", f.name(), s.name()), c, Unit::Deg);
+            let a = n.add(
+                format!("{key}_max_omega_r_change"),
+                format!("{}: largest |Ω_r − Ω_r,trim| in {}", f.name(), s.name()),
+                wr,
+                Unit::RadPerS,
+            );
+            let b = n.add(
+                format!("{key}_max_cross_axis_deg"),
+                format!("{}: largest cross-axis angle in {}", f.name(), s.name()),
+                c,
+                Unit::Deg,
+            );
             if *s == ScenarioKind::Yaw45 {
                 yaw.push((a, b));
             }
@@ -162,11 +187,17 @@ mod tests {
     #[test]
     fn a_large_omega_r_without_a_cross_axis_excursion_refutes_it() {
         // Every large Ω_r comes with a visible excursion: holds.
-        assert_eq!(decide(&evidence(vec![[(100.0, 3.0), (0.0, 0.0)]; 3])), Verdict::Holds);
+        assert_eq!(
+            decide(&evidence(vec![[(100.0, 3.0), (0.0, 0.0)]; 3])),
+            Verdict::Holds
+        );
         // One counterexample beside supporting runs: in part.
         let mut mixed = vec![[(100.0, 3.0), (0.0, 0.0)]; 3];
         mixed[2] = [(100.0, 0.1), (100.0, 0.1)];
         assert_eq!(decide(&evidence(mixed)), Verdict::HoldsInPart);
-        assert_eq!(decide(&evidence(vec![[(100.0, 0.1), (0.0, 0.0)]; 3])), Verdict::DoesNotHold);
+        assert_eq!(
+            decide(&evidence(vec![[(100.0, 0.1), (0.0, 0.0)]; 3])),
+            Verdict::DoesNotHold
+        );
     }
 }

@@ -41,9 +41,24 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let pen = n.add("plus_drag_energy_penalty_pct", "plus: extra energy from its larger drag (largest level flight)", 100.0 * e.energy_penalty, Unit::Pct);
-    let adv = n.add("cross_roll_authority_advantage_pct", "cross: roll and pitch authority above the plus frame's, same motors", 100.0 * e.authority_advantage, Unit::Pct);
-    let tol = n.add("energy_equal_tolerance_pct", "energies equal within", 100.0 * ENERGY_EQUAL_RELATIVE, Unit::Pct);
+    let pen = n.add(
+        "plus_drag_energy_penalty_pct",
+        "plus: extra energy from its larger drag (largest level flight)",
+        100.0 * e.energy_penalty,
+        Unit::Pct,
+    );
+    let adv = n.add(
+        "cross_roll_authority_advantage_pct",
+        "cross: roll and pitch authority above the plus frame's, same motors",
+        100.0 * e.authority_advantage,
+        Unit::Pct,
+    );
+    let tol = n.add(
+        "energy_equal_tolerance_pct",
+        "energies equal within",
+        100.0 * ENERGY_EQUAL_RELATIVE,
+        Unit::Pct,
+    );
     let m = format!(
         "The reason the paper names costs the plus frame {pen} more energy in level flight (Table 1's drag constants; equal within {tol}). With the same motors the cross frame has {adv} more roll and pitch moment, because each tilt axis uses all four rotors at a lever arm of L/√2 instead of two at L: the mixer gives this advantage to every cross frame, whatever its drag. (An unobstructed forward view, the other usual reason, is outside the model.)"
     );

@@ -142,6 +142,9 @@ pub enum Unit {
     /// kg/m (Table 1's drag constants).
     #[serde(rename = "kg/m")]
     KgPerM,
+    /// Metres per second.
+    #[serde(rename = "m/s")]
+    MPerS,
     /// kg·m² (Table 2's inertias).
     #[serde(rename = "kg·m²")]
     KgM2,
@@ -164,6 +167,7 @@ impl Unit {
             Unit::One => "",
             Unit::KgPerM => " kg/m",
             Unit::KgM2 => " kg·m²",
+            Unit::MPerS => " m/s",
         }
     }
 
@@ -171,7 +175,7 @@ impl Unit {
     fn decimals(self) -> usize {
         match self {
             Unit::Deg | Unit::RadPerS | Unit::S | Unit::PerS | Unit::Nm => 3,
-            Unit::J | Unit::W | Unit::Pct | Unit::RadPerSNm => 2,
+            Unit::J | Unit::W | Unit::Pct | Unit::RadPerSNm | Unit::MPerS => 2,
             Unit::MomentRatio | Unit::One | Unit::KgPerM => 4,
             Unit::KgM2 => 5,
         }
@@ -188,7 +192,11 @@ pub fn fmt_value(value: f64, unit: Unit) -> String {
         format!("{value:.d$}")
     };
     let s = match s.strip_prefix('-') {
-        Some(rest) if !rest.chars().any(|c| c.is_ascii_digit() && c != '0' && c != '.') => {
+        Some(rest)
+            if !rest
+                .chars()
+                .any(|c| c.is_ascii_digit() && c != '0' && c != '.') =>
+        {
             rest.to_string()
         }
         _ => s,
@@ -227,7 +235,13 @@ impl Numbers {
     }
 
     /// Adds a number and returns it printed, for the mechanism sentence.
-    pub fn add(&mut self, key: impl Into<String>, label: impl Into<String>, value: f64, unit: Unit) -> String {
+    pub fn add(
+        &mut self,
+        key: impl Into<String>,
+        label: impl Into<String>,
+        value: f64,
+        unit: Unit,
+    ) -> String {
         let n = Number {
             key: key.into(),
             label: label.into(),
@@ -264,7 +278,6 @@ impl Outcome {
     }
 }
 
-
 /// A list in words: "a", "a and b", "a, b and c"; "none" when empty.
 pub(crate) fn words(items: &[&str]) -> String {
     match items {
@@ -293,7 +306,9 @@ mod tests {
         let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
         assert_eq!(
             ids,
-            ["C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9", "C10", "C11"]
+            [
+                "C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8", "C9", "C10", "C11"
+            ]
         );
         for c in registry() {
             assert!(!c.quotes().is_empty(), "{}", c.id());
