@@ -25,6 +25,7 @@
 //! - conventions: positive roll lowers the right side, positive pitch lowers the nose, positive yaw turns the nose left, thrust is up.
 //! - conventions: clockwise rotors give +z hub torque and count negative in Ω_r = −Ω1 + Ω2 − Ω3 + Ω4; the rotor table of spec §2; the gyroscopic, Eq 9 and Euler-rate terms have the spec's signs; a positive angle error gives a positive moment.
 //! - linearisation: the analytic Jacobians A and B (paper and reference model, open and closed loop) equal num-dual forward-mode AD of a scalar-generic restatement and central differences of the production derivative, at hover, forward trims and random states; hover attitude poles are the roots of I s³ + Kd s² + Kp s + Ki; Σλ = trace, Πλ = det; the Ω_r sensitivity matches its closed form.
+//! - statistics: the 95 % Wilson interval of a proportion covers a known probability at its nominal rate (a synthetic claim on a uniform variable); a random stream depends only on (seed, index); Spearman's ρ finds a monotone dependence.
 //! - robustness: arbitrary finite (and, where typed, non-finite) parameters, layouts, states, commands, run settings and texts give a finite value or a typed error, never a panic.
 
 mod conventions;
@@ -35,5 +36,6 @@ mod integrators;
 mod linearise;
 mod mixer;
 mod robustness;
+mod statistics;
 mod strategies;
 mod symmetry;

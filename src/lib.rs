@@ -38,6 +38,7 @@ pub mod plot;
 pub mod replay;
 pub mod response;
 pub mod scenario;
+pub mod stats;
 pub mod units;
 
 pub use error::{Error, Result};

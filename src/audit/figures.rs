@@ -206,7 +206,7 @@ fn instability(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
         )
     };
     let change = |r: &RunMetrics| {
-        let w0 = r.trace.omega_r.first().copied().unwrap_or(0.0);
+        let w0 = r.omega_r_trim;
         Series::new(
             format!("{} frame", r.frame.name()),
             role(r.frame),

@@ -136,7 +136,9 @@ pub struct RunMetrics {
     pub max_abs_yaw_moment_nm: f64,
     /// Largest |Ω_r|, rad/s.
     pub max_abs_omega_r: f64,
-    /// Largest |Ω_r − Ω_r(0)|, rad/s (the change from the trim value).
+    /// Ω_r at the trim the run starts from (before the set-point step), rad/s.
+    pub omega_r_trim: f64,
+    /// Largest |Ω_r − Ω_r,trim|, rad/s.
     pub max_omega_r_change: f64,
     /// Largest |Ω_i| over the rotors, rad/s.
     pub max_rotor_speed: f64,
@@ -172,7 +174,7 @@ struct Probe {
     max_euler: [f64; 3],
     max_yaw_moment: f64,
     max_omega_r: f64,
-    omega_r0: Option<f64>,
+    omega_r_trim: f64,
     max_omega_r_change: f64,
     max_speed: f64,
     reversed: bool,
@@ -189,6 +191,7 @@ impl Probe {
         initial: Vector4<f64>,
         setpoint: Vector4<f64>,
         stepped: bool,
+        omega_r_trim: f64,
         stride: usize,
         keep_trace: bool,
     ) -> Self {
@@ -208,7 +211,7 @@ impl Probe {
             max_euler: [0.0; 3],
             max_yaw_moment: 0.0,
             max_omega_r: 0.0,
-            omega_r0: None,
+            omega_r_trim,
             max_omega_r_change: 0.0,
             max_speed: 0.0,
             reversed: false,
@@ -240,8 +243,9 @@ impl Observer<4> for Probe {
         }
         self.max_yaw_moment = self.max_yaw_moment.max(out.wrench[3].abs());
         self.max_omega_r = self.max_omega_r.max(out.omega_r.abs());
-        let w0 = *self.omega_r0.get_or_insert(out.omega_r);
-        self.max_omega_r_change = self.max_omega_r_change.max((out.omega_r - w0).abs());
+        self.max_omega_r_change = self
+            .max_omega_r_change
+            .max((out.omega_r - self.omega_r_trim).abs());
         self.max_speed = self.max_speed.max(out.speeds.amax());
         self.reversed |= out.mix.applied.iter().any(|&w| w < 0.0);
         if let Some((t0, saturated)) = self.last
@@ -280,7 +284,10 @@ fn run_one(
     let setpoint = quaternion_from_euler(&sys.setpoint());
     let stepped = req.scenario.step_setpoint().norm() > 0.0;
     let stride = (n as usize / TRACE_POINTS).max(1);
-    let mut probe = Probe::new(initial, setpoint, stepped, stride, keep_trace);
+    // The trim's rotor speeds are those of x0, before the controller's first sample
+    // (which already carries the set-point step) sets them.
+    let omega_r_trim = sys.plant().omega_r(&x0.rotor_speeds);
+    let mut probe = Probe::new(initial, setpoint, stepped, omega_r_trim, stride, keep_trace);
     let (diverged, energy) = match simulate::<4>(&sim, &mut probe) {
         Ok(s) => (None, s.energy_j),
         Err(Error::Diverged {
@@ -315,6 +322,7 @@ fn run_one(
         max_abs_euler_deg: probe.max_euler,
         max_abs_yaw_moment_nm: probe.max_yaw_moment,
         max_abs_omega_r: probe.max_omega_r,
+        omega_r_trim: probe.omega_r_trim,
         max_omega_r_change: probe.max_omega_r_change,
         max_rotor_speed: probe.max_speed,
         rotor_reversed: probe.reversed,

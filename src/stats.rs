@@ -1,0 +1,228 @@
+//! Small, exact statistics for the Monte Carlo study: a seeded random-number stream per
+//! draw, the log-uniform distribution, the Wilson score interval of a proportion, and
+//! Spearman's rank correlation.
+//!
+//! # Random numbers
+//! [`Stream::new`]`(seed, index)` starts an independent xoshiro256** stream (Blackman &
+//! Vigna, "Scrambled linear pseudorandom number generators", 2021) for draw `index`,
+//! its 256-bit state filled by SplitMix64 from `seed` and `index`. A draw's numbers
+//! therefore depend only on (seed, index): not on how many threads run, nor in which
+//! order the draws are made.
+//!
+//! # Wilson interval
+//! For k successes in n trials, p̂ = k/n and z the normal quantile of the confidence
+//! level, the Wilson score interval is
+//!
+//! $$ \frac{\hat p + \frac{z^2}{2n} \pm z \sqrt{\frac{\hat p (1-\hat p)}{n} + \frac{z^2}{4n^2}}}{1 + \frac{z^2}{n}} $$
+//!
+//! (Wilson 1927; Brown, Cai & DasGupta, Statistical Science 16, 2001, recommend it over
+//! the Wald interval: it stays inside [0, 1] and covers near its nominal rate also for
+//! p̂ near 0 or 1).
+//!
+//! # Rank correlation
+//! Spearman's ρ is Pearson's correlation of the ranks, ties given their average rank.
+
+/// z for a two-sided 95 % interval (the 0.975 quantile of the standard normal).
+pub const Z_95: f64 = 1.959_963_984_540_054;
+
+/// SplitMix64's step (Steele, Lea & Flood 2014): the seeding generator.
+fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A xoshiro256** stream.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Stream {
+    s: [u64; 4],
+}
+
+impl Stream {
+    /// The stream of draw `index` under `seed`.
+    pub fn new(seed: u64, index: u64) -> Stream {
+        let mut sm = seed ^ index.wrapping_mul(0xD1B5_4A32_D192_ED03);
+        let mut s = [0u64; 4];
+        for x in &mut s {
+            *x = splitmix64(&mut sm);
+        }
+        if s == [0; 4] {
+            s[0] = 1;
+        }
+        Stream { s }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        let s = &mut self.s;
+        let result = s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);
+        let t = s[1] << 17;
+        s[2] ^= s[0];
+        s[3] ^= s[1];
+        s[1] ^= s[2];
+        s[0] ^= s[3];
+        s[2] ^= t;
+        s[3] = s[3].rotate_left(45);
+        result
+    }
+
+    /// A uniform number in [0, 1) with 53 random bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A log-uniform number in [lo, hi) (0 < lo ≤ hi).
+    pub fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let u = self.uniform();
+        (lo.ln() + u * (hi.ln() - lo.ln())).exp().clamp(lo, hi)
+    }
+}
+
+/// A proportion with its Wilson score interval.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Proportion {
+    /// Successes.
+    pub k: usize,
+    /// Trials.
+    pub n: usize,
+    /// k / n.
+    pub estimate: f64,
+    /// Lower end of the interval.
+    pub lo: f64,
+    /// Upper end of the interval.
+    pub hi: f64,
+}
+
+/// The Wilson score interval of `k` successes in `n` trials at the normal quantile `z`
+/// (`None` for n = 0).
+pub fn wilson(k: usize, n: usize, z: f64) -> Option<Proportion> {
+    if n == 0 || k > n {
+        return None;
+    }
+    let nf = n as f64;
+    let p = k as f64 / nf;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / nf;
+    let centre = (p + z2 / (2.0 * nf)) / denom;
+    let half = z * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
+    Some(Proportion {
+        k,
+        n,
+        estimate: p,
+        lo: (centre - half).max(0.0),
+        hi: (centre + half).min(1.0),
+    })
+}
+
+/// The ranks of `x` (1-based), ties given their average rank.
+pub fn ranks(x: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..x.len()).collect();
+    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let mut r = vec![0.0; x.len()];
+    let mut i = 0;
+    while i < order.len() {
+        let mut j = i;
+        while j + 1 < order.len() && x[order[j + 1]] == x[order[i]] {
+            j += 1;
+        }
+        let avg = (i + j) as f64 / 2.0 + 1.0;
+        for &k in &order[i..=j] {
+            r[k] = avg;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+/// Pearson's correlation of `a` and `b` (0 when either is constant).
+pub fn pearson(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    if n < 2 {
+        return 0.0;
+    }
+    let ma = a[..n].iter().sum::<f64>() / n as f64;
+    let mb = b[..n].iter().sum::<f64>() / n as f64;
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        let (da, db) = (a[i] - ma, b[i] - mb);
+        sab += da * db;
+        saa += da * da;
+        sbb += db * db;
+    }
+    if saa == 0.0 || sbb == 0.0 {
+        0.0
+    } else {
+        sab / (saa * sbb).sqrt()
+    }
+}
+
+/// Spearman's rank correlation of `a` and `b`.
+pub fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    pearson(&ranks(a), &ranks(b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_abs_diff_eq;
+
+    #[test]
+    fn streams_depend_only_on_seed_and_index() {
+        let a: Vec<u64> = (0..4).map(|_| Stream::new(7, 3).next_u64()).collect();
+        assert!(a.windows(2).all(|w| w[0] == w[1]));
+        assert_ne!(Stream::new(7, 3).next_u64(), Stream::new(7, 4).next_u64());
+        assert_ne!(Stream::new(7, 3).next_u64(), Stream::new(8, 3).next_u64());
+    }
+
+    /// The reference output of xoshiro256** for the state (1, 2, 3, 4) (from the
+    /// authors' C code): 11520, 0, 1509978240, 1215971899390074240.
+    #[test]
+    fn xoshiro_matches_its_reference_sequence() {
+        let mut s = Stream { s: [1, 2, 3, 4] };
+        let got: Vec<u64> = (0..4).map(|_| s.next_u64()).collect();
+        assert_eq!(got, [11520, 0, 1509978240, 1215971899390074240]);
+    }
+
+    #[test]
+    fn uniform_numbers_have_the_moments_of_the_uniform_distribution() {
+        let mut s = Stream::new(1, 0);
+        let n = 100_000;
+        let x: Vec<f64> = (0..n).map(|_| s.uniform()).collect();
+        assert!(x.iter().all(|&v| (0.0..1.0).contains(&v)));
+        let mean = x.iter().sum::<f64>() / n as f64;
+        // Standard error of the mean 1/√(12 n) ≈ 9e-4: 5 of them.
+        assert_abs_diff_eq!(mean, 0.5, epsilon = 5e-3);
+        let lu: Vec<f64> = (0..n).map(|_| s.log_uniform(1e-5, 1e-2)).collect();
+        let ln_mean = lu.iter().map(|v| v.ln()).sum::<f64>() / n as f64;
+        // ln of a log-uniform variable is uniform on [ln lo, ln hi]: mean −8.06,
+        // standard error 6.9/√(12 n) ≈ 6.3e-3.
+        assert_abs_diff_eq!(ln_mean, 0.5 * (1e-5f64.ln() + 1e-2f64.ln()), epsilon = 0.04);
+    }
+
+    /// Known values: 0 of 10 gives [0, 0.2775]; 5 of 10 gives [0.2366, 0.7634]
+    /// (Newcombe, Statistics in Medicine 17, 1998, Table I).
+    #[test]
+    fn wilson_interval_matches_published_values() {
+        let a = wilson(0, 10, Z_95).expect("n > 0");
+        assert_abs_diff_eq!(a.lo, 0.0, epsilon = 1e-12);
+        assert_abs_diff_eq!(a.hi, 0.2775, epsilon = 1e-4);
+        let b = wilson(5, 10, Z_95).expect("n > 0");
+        assert_abs_diff_eq!(b.lo, 0.2366, epsilon = 1e-4);
+        assert_abs_diff_eq!(b.hi, 0.7634, epsilon = 1e-4);
+        assert_eq!(wilson(1, 0, Z_95), None);
+        assert_eq!(wilson(3, 2, Z_95), None);
+    }
+
+    #[test]
+    fn spearman_is_one_for_any_increasing_map_and_handles_ties() {
+        let a = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let b = a.map(|x: f64| x.powi(3) + 7.0);
+        assert_abs_diff_eq!(spearman(&a, &b), 1.0, epsilon = 1e-15);
+        let c = a.map(|x| -x);
+        assert_abs_diff_eq!(spearman(&a, &c), -1.0, epsilon = 1e-15);
+        assert_eq!(ranks(&[3.0, 1.0, 3.0, 2.0]), vec![3.5, 1.0, 3.5, 2.0]);
+        assert_eq!(spearman(&a, &[1.0; 5]), 0.0);
+    }
+}
