@@ -22,6 +22,7 @@ pub mod closed_form;
 pub mod closed_loop;
 pub mod config;
 pub mod controller;
+pub mod conventions;
 pub mod document;
 pub mod dynamics;
 pub mod eigen;

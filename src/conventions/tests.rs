@@ -1,0 +1,156 @@
+use super::*;
+use std::sync::OnceLock;
+
+fn paper() -> &'static ConventionSearch {
+    static S: OnceLock<ConventionSearch> = OnceLock::new();
+    S.get_or_init(|| search(&Constants::paper()).expect("the paper's constants are valid"))
+}
+
+fn count(frame: Frame, id: EquationId) -> usize {
+    paper()
+        .frame(frame)
+        .and_then(|f| f.equation(id))
+        .map(|e| e.consistent)
+        .expect("checked")
+}
+
+fn disjoint(frame: Frame, a: EquationId, b: EquationId) -> bool {
+    paper().frame(frame).and_then(|f| f.joint(a, b)) == Some(0)
+}
+
+/// Counts derived by hand from the symmetries of the labelling space.
+#[test]
+fn counts_match_their_hand_derivations() {
+    use EquationId::*;
+    for frame in Frame::QUADS {
+        // Ω_r fixes z_s s_i for every rotor: numbering, y and hub free, and for each z
+        // one spin assignment: 24 × 2 × 2 × 2.
+        assert_eq!(count(frame, Eq10), 24 * 2 * 2 * 2);
+        // The spins fixed, everything else free: 24 × 4 × 2.
+        assert_eq!(count(frame, SpinSentence), 24 * 4 * 2);
+    }
+    // Full B: the roll and pitch rows fix each rotor's place up to the mirror (2), the
+    // yaw row fixes the spins for each of the 4 (z, hub) choices: 2 × 4.
+    for (frame, id) in [
+        (Frame::Cross, Eq21),
+        (Frame::Cross, Eq22),
+        (Frame::Plus, Eq27),
+        (Frame::Plus, Eq29),
+    ] {
+        assert_eq!(count(frame, id), 8, "{}", id.label());
+    }
+    // Cross roll row alone: rotors 1, 2 on the right (2 orders), 3, 4 on the left (2),
+    // spins and conventions free: 4 × 16 × 8.
+    assert_eq!(count(Frame::Cross, Eq18), 4 * 16 * 8);
+    // Plus roll row: rotor 2 right, 4 left, 1 and 3 front and back in either order.
+    assert_eq!(count(Frame::Plus, Eq24), 2 * 16 * 8);
+    // Yaw row: spins fixed by (z, hub), numbering free: 24 × 2 (y) × 4.
+    assert_eq!(count(Frame::Plus, Eq26), 24 * 2 * 4);
+    assert_eq!(count(Frame::Cross, Eq20), 24 * 2 * 4);
+    // Plus roll recipe: 1 right, 3 left, s1 = s3 (no yaw): 2 numberings × 2 × 4 × 8.
+    assert_eq!(count(Frame::Plus, RollRecipe), 2 * 2 * 4 * 8);
+}
+
+#[test]
+fn proven_misprints_and_contradictions() {
+    use EquationId::*;
+    let s = paper();
+    assert_eq!(s.proven_misprints(), vec![("plus", "Eq 30")]);
+    for (frame, a, b) in [
+        (Frame::Cross, Eq18, Eq19),
+        (Frame::Cross, Eq21, Eq22),
+        (Frame::Cross, Eq22, Eq23),
+        (Frame::Plus, Eq25, Eq29),
+        (Frame::Plus, Eq27, Eq29),
+        (Frame::Plus, Eq24, RollRecipe),
+    ] {
+        assert!(disjoint(frame, a, b), "{} / {}", a.label(), b.label());
+    }
+    for (frame, a, b) in [
+        (Frame::Cross, Eq19, Eq22),
+        (Frame::Cross, Eq21, Eq23),
+        (Frame::Cross, Eq21, RollRecipe),
+        (Frame::Plus, Eq24, Eq29),
+    ] {
+        assert!(!disjoint(frame, a, b), "{} / {}", a.label(), b.label());
+    }
+}
+
+#[test]
+fn artefact_readings_and_repairs() {
+    let s = paper();
+    let cross = s.frame(Frame::Cross).unwrap();
+    let eq23 = cross.equation(EquationId::Eq23).unwrap();
+    let good: Vec<&str> = eq23
+        .readings
+        .iter()
+        .filter(|r| r.consistent > 0)
+        .map(|r| r.name.as_str())
+        .collect();
+    assert_eq!(
+        good,
+        ["row 1 completed as (1/K_f, −√2/(L K_f), −√2/(L K_f), 1/K_H), printed row 4 dropped"]
+    );
+    assert_eq!(eq23.set(), cross.equation(EquationId::Eq21).unwrap().set());
+    assert!(eq23.readings[0].shape_problem.is_some());
+    let plus = s.frame(Frame::Plus).unwrap();
+    let eq30 = plus.equation(EquationId::Eq30).unwrap();
+    assert!(eq30.proven_misprint && eq30.evaluable);
+    let repair = eq30.readings.last().unwrap();
+    assert!(!repair.origin.counts());
+    assert_eq!((repair.consistent, repair.up_to_column_gains), (0, Some(8)));
+}
+
+#[test]
+fn the_crate_conventions_are_among_the_best() {
+    for f in &paper().frames {
+        assert!(f.crate_among_best, "{}", f.frame);
+        assert_eq!(f.crate_convention.satisfied, f.best_satisfied);
+        // The best labellings are the crate's and its mirror image.
+        assert_eq!(f.best.len(), 2, "{}", f.frame);
+    }
+    let cross = paper().frame(Frame::Cross).unwrap();
+    assert_eq!(cross.crate_convention.violated, ["Eq 19", "Eq 22"]);
+}
+
+#[test]
+fn a_hand_made_contradiction_is_found() {
+    use Component::{Pitch, Roll};
+    let c = Constants::paper();
+    let row = |component, coefficients| Statement::Rows {
+        rows: vec![PrintedRow {
+            component,
+            coefficients,
+        }],
+    };
+    // The same pattern cannot be both the roll and the pitch row.
+    let a = consistent_set(Frame::Cross, &row(Roll, [-1, -1, 1, 1]), &c).unwrap();
+    let b = consistent_set(Frame::Cross, &row(Pitch, [-1, -1, 1, 1]), &c).unwrap();
+    assert!(!a.is_empty() && !b.is_empty());
+    assert!(a.intersection(&b).is_empty());
+    // A roll row whose coefficients do not sum to zero is never consistent.
+    assert!(
+        consistent_set(Frame::Plus, &row(Roll, [1, 0, 0, 1]), &c)
+            .unwrap()
+            .is_empty()
+    );
+    assert!(consistent_set(Frame::HexaPlus, &row(Roll, [1, 0, 0, 1]), &c).is_err());
+}
+
+#[test]
+fn results_serialize() {
+    let json = serde_json::to_value(paper()).unwrap();
+    let f = &json["frames"][0];
+    assert_eq!(f["frame"], "plus");
+    assert_eq!(f["labellings"], 3072);
+    assert_eq!(f["equations"][0]["id"], "Eq10");
+    assert_eq!(f["equations"][0]["label"], "Eq 10");
+    assert_eq!(
+        f["equations"][0]["readings"][0]["origin"]["kind"],
+        "as-printed"
+    );
+    assert_eq!(
+        f["crate_convention"]["labelling"]["y_axis"],
+        serde_json::json!("left")
+    );
+}
