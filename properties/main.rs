@@ -24,9 +24,11 @@
 //! - integrators: the quaternion stays unit to 4 ε in every run; hover stays hover for 60 s.
 //! - conventions: positive roll lowers the right side, positive pitch lowers the nose, positive yaw turns the nose left, thrust is up.
 //! - conventions: clockwise rotors give +z hub torque and count negative in Ω_r = −Ω1 + Ω2 − Ω3 + Ω4; the rotor table of spec §2; the gyroscopic, Eq 9 and Euler-rate terms have the spec's signs; a positive angle error gives a positive moment.
+//! - convention search: the crate's plus and cross conventions are found with their own B, mixer, Ω_r and spins; a randomly relabelled frame is found under exactly that relabelling and its mirror image (exactly it once the places are named); inconsistent hand-made rows, mixers and recipes are never found.
 //! - linearisation: the analytic Jacobians A and B (paper and reference model, open and closed loop) equal num-dual forward-mode AD of a scalar-generic restatement and central differences of the production derivative, at hover, forward trims and random states; hover attitude poles are the roots of I s³ + Kd s² + Kp s + Ki; Σλ = trace, Πλ = det; the Ω_r sensitivity matches its closed form.
 //! - robustness: arbitrary finite (and, where typed, non-finite) parameters, layouts, states, commands, run settings and texts give a finite value or a typed error, never a panic.
 
+mod convention_search;
 mod conventions;
 mod decoupling;
 mod energy;
