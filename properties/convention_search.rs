@@ -22,7 +22,7 @@ use crate::strategies::{self, cases, valid};
 use nalgebra::Matrix4;
 use proptest::prelude::*;
 use quadspec::conventions::{
-    Component, Constants, LABELLINGS, Labelling, LabellingSet, LabelledFrame, PrintedRow,
+    Component, Constants, LABELLINGS, LabelledFrame, Labelling, LabellingSet, PrintedRow,
     ROUND_OFF, Sense, Statement, consistent_set,
 };
 use quadspec::frame::Frame;

@@ -248,6 +248,18 @@ pub fn printed_equation_units() -> Vec<UnitCheck> {
     let u_moment = N_M;
     vec![
         check(
+            "Eq 4",
+            "Angular balance J W + W × J W + M_G = M_B − M_d, a moment balance (N·m)",
+            N_M,
+            &[
+                ("J W", inertia * rate),
+                ("W × J W", rate * inertia * rate),
+                ("M_G", N_M),
+                ("M_B", N_M),
+                ("M_d", N_M),
+            ],
+        ),
+        check(
             "Eq 9",
             "Gyroscopic moment M_G = (0, 0, J_r Ω_r), a moment (N·m) in Eq 4",
             N_M,
@@ -469,6 +481,15 @@ mod tests {
         assert_eq!(mm.len(), 1);
         assert_eq!(mm[0].1, N_M_S);
         assert_eq!(c.lhs, N_M);
+    }
+
+    #[test]
+    fn eq4_has_an_angular_momentum_among_moments() {
+        let c = find("Eq 4");
+        let mm = c.mismatches();
+        assert_eq!(mm.len(), 1);
+        assert_eq!((mm[0].0.as_str(), mm[0].1), ("J W", N_M_S));
+        assert_eq!(c.term("W × J W"), Some(N_M));
     }
 
     #[test]

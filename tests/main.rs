@@ -5,6 +5,7 @@ mod bad_input;
 mod cli;
 mod determinism;
 mod divergence;
+mod evidence;
 mod fuzz_regressions;
 mod kernel;
 mod model;
