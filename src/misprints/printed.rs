@@ -360,7 +360,7 @@ mod tests {
         let moments = Vector3::new(0.02, -0.015, 0.004);
         let omega_r = -80.0;
         let cons = rigid_body_angular_acceleration(&rates, omega_r, &moments, inertia, JR);
-        // Hand-expanded consistent equations (spec section 4).
+        // Hand-expanded rigid-body equations (Euler, with the rotors' gyroscopic term).
         let [ix, iy, iz] = inertia;
         let (p, q, r) = (rates[0], rates[1], rates[2]);
         let hand = Vector3::new(

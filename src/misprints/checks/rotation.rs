@@ -133,8 +133,16 @@ pub(super) fn eq38_right_side(_: &Context) -> Finding {
     .quoting(&[quotes::EQ38_TAIL])
 }
 
+/// One frame's angular accelerations at the test state, rad/s².
+struct Accelerations {
+    frame: &'static str,
+    printed: Vector3<f64>,
+    without_l: Vector3<f64>,
+    rigid_body: Vector3<f64>,
+}
+
 /// Per frame: the printed (φ̈, θ̈, ψ̈) with and without l, and the rigid body's.
-fn accelerations(ctx: &Context) -> Vec<(&'static str, Vector3<f64>, Vector3<f64>, Vector3<f64>)> {
+fn accelerations(ctx: &Context) -> Vec<Accelerations> {
     let i = ctx.inputs;
     let st = &ctx.state;
     let w = st.rotor_speeds.component_mul(&st.rotor_speeds);
@@ -143,15 +151,15 @@ fn accelerations(ctx: &Context) -> Vec<(&'static str, Vector3<f64>, Vector3<f64>
         ("cross", i.b_cross, i.inertia_cross),
     ]
     .iter()
-    .map(|(name, b, inertia)| {
+    .map(|(frame, b, inertia)| {
         let u = b * w;
         let m = Vector3::new(u[1], u[2], u[3]);
-        (
-            *name,
-            eq39_41_printed(&st.rates, st.omega_r, &m, *inertia, i.jr, i.arm_length),
-            eq39_41_printed_without_l(&st.rates, st.omega_r, &m, *inertia, i.jr),
-            rigid_body_angular_acceleration(&st.rates, st.omega_r, &m, *inertia, i.jr),
-        )
+        Accelerations {
+            frame,
+            printed: eq39_41_printed(&st.rates, st.omega_r, &m, *inertia, i.jr, i.arm_length),
+            without_l: eq39_41_printed_without_l(&st.rates, st.omega_r, &m, *inertia, i.jr),
+            rigid_body: rigid_body_angular_acceleration(&st.rates, st.omega_r, &m, *inertia, i.jr),
+        }
     })
     .collect()
 }
@@ -172,22 +180,23 @@ pub(super) fn eqs39_41(ctx: &Context) -> Finding {
     let acc = accelerations(ctx);
     let e = acc
         .iter()
-        .map(|(_, p, _, c)| (p - c).amax())
+        .map(|a| (a.printed - a.rigid_body).amax())
         .fold(0.0, f64::max);
     let mut no_l = [0.0_f64; 3];
-    for (_, _, n, c) in &acc {
-        for k in 0..3 {
-            no_l[k] = no_l[k].max((n[k] - c[k]).abs());
+    for a in &acc {
+        for (k, slot) in no_l.iter_mut().enumerate() {
+            *slot = slot.max((a.without_l[k] - a.rigid_body[k]).abs());
         }
     }
     let gaps = coefficient_gaps(ctx.inputs.inertia_plus);
     let parts: Vec<String> = acc
         .iter()
-        .map(|(name, p, _, c)| {
+        .map(|a| {
             format!(
-                "{name}: printed {} vs rigid body {} rad/s²",
-                fmt_vec(p),
-                fmt_vec(c)
+                "{}: printed {} vs rigid body {} rad/s²",
+                a.frame,
+                fmt_vec(&a.printed),
+                fmt_vec(&a.rigid_body)
             )
         })
         .collect();
@@ -225,7 +234,7 @@ pub(super) fn eqs39_41(ctx: &Context) -> Finding {
 pub(super) fn eq39_without_l(ctx: &Context) -> Finding {
     let v = accelerations(ctx)
         .iter()
-        .map(|(_, _, n, c)| (n[0] - c[0]).abs())
+        .map(|a| (a.without_l[0] - a.rigid_body[0]).abs())
         .fold(0.0, f64::max);
     Finding::new(
         [
