@@ -567,6 +567,15 @@ pub(crate) fn residual_verdict(value: f64) -> Verdict {
     }
 }
 
+/// Misprint when `bad`, else consistent.
+pub(crate) fn misprint_if(bad: bool) -> Verdict {
+    if bad {
+        Verdict::Misprint
+    } else {
+        Verdict::Consistent
+    }
+}
+
 /// "(0.1234, −0.5000, 1.0000)".
 pub(crate) fn fmt_vec(v: &Vector3<f64>) -> String {
     format!("({:.4}, {:.4}, {:.4})", v[0], v[1], v[2])

@@ -6,7 +6,7 @@ use crate::conventions::{
     EquationId, FrameSearch, LABELLINGS, LabelledFrame, Labelling, Origin, Statement,
 };
 use crate::frame::Frame;
-use crate::misprints::{Context, Finding, Verdict};
+use crate::misprints::{Context, Finding, Verdict, misprint_if};
 use crate::paper::Quote;
 use EquationId::*;
 use nalgebra::Matrix4;
@@ -83,19 +83,11 @@ fn frame_search<'a>(ctx: &'a Context, frame: Frame) -> Option<&'a FrameSearch> {
 }
 
 fn misprint_if_zero(n: usize) -> Verdict {
-    if n == 0 {
-        Verdict::Misprint
-    } else {
-        Verdict::Consistent
-    }
+    misprint_if(n == 0)
 }
 
 fn consistent_if(ok: bool) -> Verdict {
-    if ok {
-        Verdict::Consistent
-    } else {
-        Verdict::Misprint
-    }
+    misprint_if(!ok)
 }
 
 /// A pair of equations that must hold together: misprint when no labelling does.

@@ -6,17 +6,9 @@ use crate::misprints::quotes;
 use crate::misprints::{
     AIR_DENSITY, BLUFF_BODY_CD_RANGE, BLUFF_BODY_CD_SOURCE, CP_RANGE, CT_RANGE, Context,
     FIGURE_OF_MERIT_RANGE, Finding, JR_IMPLAUSIBLE_RATIO, PAPER_HOVER_POWER_W,
-    POWER_RELATIVE_TOLERANCE, PROP_DIAMETER_M, PROP_MASS_KG, Verdict, inertia_invariance,
+    POWER_RELATIVE_TOLERANCE, PROP_DIAMETER_M, PROP_MASS_KG, inertia_invariance, misprint_if,
     thin_rod_inertia,
 };
-
-fn misprint_if(bad: bool) -> Verdict {
-    if bad {
-        Verdict::Misprint
-    } else {
-        Verdict::Consistent
-    }
-}
 
 /// E14: the hover power of Table 1's values against the paper's 180 W.
 pub(super) fn hover_power_gap(ctx: &Context) -> Finding {

@@ -6,7 +6,7 @@ use crate::misprints::quotes;
 use crate::misprints::{
     Context, EQ38_PRINTED_ACCELERATION, EQ38_PRINTED_RHS, Finding, TEST_ROTOR_FACTORS, Verdict,
     eq9_printed_gyro, eq39_41_printed, eq39_41_printed_without_l, fmt_vec, gyroscopic_moment,
-    residual_verdict, rigid_body_angular_acceleration,
+    misprint_if, residual_verdict, rigid_body_angular_acceleration,
 };
 use crate::units::{self, Dim};
 use nalgebra::Vector3;
@@ -39,14 +39,6 @@ fn unit_distance(id: &str) -> (u32, String) {
             )
         }
         None => (0, format!("{id}: no unit check")),
-    }
-}
-
-fn misprint_if(bad: bool) -> Verdict {
-    if bad {
-        Verdict::Misprint
-    } else {
-        Verdict::Consistent
     }
 }
 

@@ -2,8 +2,8 @@
 
 use crate::frame::Frame;
 use crate::misprints::{
-    CONSISTENCY_TOLERANCE, Context, Finding, Motion, Verdict, axis_names as check_axes,
-    check_citations, paper_axis_namings, paper_captions, residual_speed_wording, results_citations,
+    CONSISTENCY_TOLERANCE, Context, Finding, Motion, axis_names as check_axes, check_citations,
+    misprint_if, paper_axis_namings, paper_captions, residual_speed_wording, results_citations,
 };
 use crate::paper::Quote;
 
@@ -59,11 +59,7 @@ pub(super) fn figure_references(_: &Context) -> Finding {
             "citations of the Results text that point at a wrong figure",
         ],
         r.wrong as f64,
-        if r.wrong > 0 {
-            Verdict::Misprint
-        } else {
-            Verdict::Consistent
-        },
+        misprint_if(r.wrong > 0),
         format!(
             "{} of {} citations point at a wrong figure: {}.",
             r.wrong,
@@ -108,11 +104,7 @@ pub(super) fn axis_names(_: &Context) -> Finding {
             "sentences naming an axis that is not their moment's",
         ],
         a.wrong.len() as f64,
-        if a.wrong.is_empty() {
-            Verdict::Consistent
-        } else {
-            Verdict::Misprint
-        },
+        misprint_if(!a.wrong.is_empty()),
         format!(
             "{} of {} namings are wrong: {}. The cross section names X for both roll and pitch.",
             a.wrong.len(),
@@ -146,11 +138,7 @@ pub(super) fn residual_speed_words(ctx: &Context) -> Finding {
             "the cross frame's largest |Ω_r| over the first command of the 45° steps, rad/s",
         ],
         w.cross_largest,
-        if w.cross_largest > CONSISTENCY_TOLERANCE {
-            Verdict::Misprint
-        } else {
-            Verdict::Consistent
-        },
+        misprint_if(w.cross_largest > CONSISTENCY_TOLERANCE),
         format!(
             "At the first instant of the 45° steps (hover collective plus K_p × 45°): cross Ω_r = {:.2e} (roll), {:.2e} (pitch), {:.2} rad/s (yaw); plus Ω_r = {:.3} (roll), {:.3} (pitch), {:.2} rad/s (yaw). 'Absent' holds for the cross frame's pure roll and pitch only; in yaw both frames make the same Ω_r, {:.0} times the plus frame's in its tilt steps.",
             of(Frame::Cross, Motion::Roll),

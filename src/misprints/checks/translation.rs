@@ -2,9 +2,9 @@
 //! direction's rows under every sign convention of the angles and the world y axis.
 
 use crate::misprints::{
-    Context, Finding, TEST_ANGLES_DEG, TEST_VELOCITY, Verdict, eq36_printed_drag,
+    Context, Finding, TEST_ANGLES_DEG, TEST_VELOCITY, eq36_printed_drag,
     eq43_printed_thrust_direction, eq44_printed, eq45_printed, eq46_printed, fmt_vec,
-    max_over_angles, residual_verdict, thrust_direction,
+    max_over_angles, misprint_if, residual_verdict, thrust_direction,
 };
 use crate::units;
 use nalgebra::Vector3;
@@ -82,11 +82,7 @@ pub(super) fn drag_units(_: &Context) -> Finding {
             "unit exponent distance between K_d ṙ (kg/m) and a force",
         ],
         f64::from(dist),
-        if dist > 0 {
-            Verdict::Misprint
-        } else {
-            Verdict::Consistent
-        },
+        misprint_if(dist > 0),
         format!("{detail} (exponent distance {dist})."),
         format!(
             "Eqs 36 and 42 use one K_d in a quadratic and a linear law; with Table 1's unit the linear one is not a force (distance {dist})"
@@ -106,11 +102,7 @@ pub(super) fn eq43_y_row(_: &Context) -> Finding {
             "sign conventions (angles' signs, world y) under which the printed y row is (R e_z)_y, of 16",
         ],
         f64::from(mask.count_ones()),
-        if mask == 0 {
-            Verdict::Misprint
-        } else {
-            Verdict::Consistent
-        },
+        misprint_if(mask == 0),
         format!(
             "The printed y component differs from (R e_z)_y by up to {e:.4} (per unit u1) over {} test attitudes, and matches it under {} of the 16 sign conventions: it has the x row's products Sφ Sψ and Cφ Sθ Cψ, which no sign change turns into the y row's.",
             TEST_ANGLES_DEG.len(),
@@ -136,11 +128,7 @@ pub(super) fn eq45(_: &Context) -> Finding {
             "sign conventions under which Eqs 44 and 45 both hold, of 16",
         ],
         f64::from(both),
-        if both == 0 {
-            Verdict::Misprint
-        } else {
-            Verdict::Consistent
-        },
+        misprint_if(both == 0),
         format!(
             "In the crate's convention the sign of Sφ Cψ is wrong (difference up to {e:.4}). Eq 45 alone holds under {} of the 16 sign conventions (roll measured the other way), Eq 44 under {}, both under {both}.",
             m45.count_ones(),
@@ -217,11 +205,7 @@ pub(super) fn drag_square_notation(_: &Context) -> Finding {
             "drag power −F_d · ṙ per unit K_d at the test velocity, magnitude reading, W per kg/m",
         ],
         p,
-        if p <= 0.0 {
-            Verdict::Consistent
-        } else {
-            Verdict::Misprint
-        },
+        misprint_if(p.is_nan() || p > 0.0),
         format!(
             "At ṙ = {} m/s: the magnitude reading −|ṙ| ṙ gives {} and power {p:.1}; per component, −|ṙ_i| ṙ_i gives {} and {:.1}; squaring each component (−K_d ṙ_i²) would give {} and {:.1}, feeding energy in on the negative axes.",
             fmt_vec(&v),
