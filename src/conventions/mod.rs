@@ -50,7 +50,7 @@
 //! y points the other way: [`LabelledFrame::mirrored`]) changes no row of B, no Ω_r
 //! coefficient and no spin: only a statement that names places tells the two apart.
 //! Reversing every spin together with z keeps B and Ω_r; reversing z together with the
-//! hub sign keeps B. The counts below are therefore multiples of 2.
+//! hub sign keeps B. Every count the search reports is therefore even.
 
 mod labelling;
 mod printed;
@@ -263,6 +263,46 @@ impl ConventionSearch {
     /// The search of `frame`.
     pub fn frame(&self, frame: Frame) -> Option<&FrameSearch> {
         self.frames.iter().find(|f| f.frame == frame.name())
+    }
+
+    /// One line per frame: the best labellings, the crate's convention, the proven
+    /// misprints and the contradictory pairs.
+    pub fn summary_lines(&self) -> Vec<String> {
+        self.frames
+            .iter()
+            .map(|f| {
+                let proven: Vec<&str> = f
+                    .equations
+                    .iter()
+                    .filter(|e| e.proven_misprint)
+                    .map(|e| e.label)
+                    .collect();
+                let pairs: Vec<String> = f
+                    .disjoint_pairs
+                    .iter()
+                    .map(|p| format!("{} / {}", p.a, p.b))
+                    .collect();
+                format!(
+                    "{}: at most {} of {} evaluable equations hold under one labelling ({} labellings reach it; the crate's convention {}, violating {}); consistent under no labelling: {}; never together: {}",
+                    f.frame,
+                    f.best_satisfied,
+                    f.evaluable,
+                    f.best.len(),
+                    if f.crate_among_best {
+                        "is one of them"
+                    } else {
+                        "is not"
+                    },
+                    f.crate_convention.violated.join(", "),
+                    if proven.is_empty() {
+                        "none".to_string()
+                    } else {
+                        proven.join(", ")
+                    },
+                    pairs.join("; ")
+                )
+            })
+            .collect()
     }
 
     /// The equations proven misprints (no labelling), as (frame, label).

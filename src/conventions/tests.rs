@@ -154,3 +154,16 @@ fn results_serialize() {
         serde_json::json!("left")
     );
 }
+
+#[test]
+fn summary_lines_carry_the_numbers() {
+    let lines = paper().summary_lines();
+    assert_eq!(lines.len(), 2);
+    assert!(
+        lines[0].starts_with("plus: at most 7 of 12"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[0].contains("consistent under no labelling: Eq 30"));
+    assert!(lines[1].contains("Eq 18 / Eq 19"), "{}", lines[1]);
+}

@@ -34,17 +34,21 @@ impl View<'_> {
         self.f.equation(id).map(|e| e.quote).into_iter().collect()
     }
 
-    /// The first labelling under which `id` holds, in words.
+    /// A labelling under which `id` holds, in words: the first with a full-rank B, else
+    /// the first.
     fn example(&self, id: EquationId) -> String {
-        let first = self
-            .f
-            .equation(id)
-            .and_then(|e| e.set().indices().next())
-            .and_then(Labelling::from_index);
-        match (first, &self.lf) {
-            (Some(l), Some(lf)) => lf.view(&l).summary,
-            _ => "none".into(),
-        }
+        let (Some(e), Some(lf)) = (self.f.equation(id), &self.lf) else {
+            return "none".into();
+        };
+        let all: Vec<Labelling> = e
+            .set()
+            .indices()
+            .filter_map(Labelling::from_index)
+            .collect();
+        let full_rank = all.iter().find(|l| lf.derive(l).is_ok_and(|d| d.full_rank));
+        full_rank
+            .or(all.first())
+            .map_or("none".into(), |l| lf.view(l).summary)
     }
 }
 
