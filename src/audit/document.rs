@@ -606,6 +606,7 @@ fn hover(r: &AuditReport) -> Block {
                 &["parameter", "Table 1", "needed", "change", "recomputed P_h"],
                 fixes,
             ),
+            para(r.hover_power_evidence.summary.clone()),
             para(format!(
                 "Momentum theory: four rotors of diameter {} m need at least {} to hover; Table 1's power implies a figure of merit of {} (with the paper's power: {}). The largest propeller that fits the frame ({} m) gives {}.",
                 fmt_value(h.diameter_m, Unit::One),
@@ -685,36 +686,133 @@ fn linearisation(r: &AuditReport) -> Block {
     section("linearisation", "Linearisation at hover", blocks)
 }
 
+fn class_tone(c: crate::misprints::Class) -> Tone {
+    use crate::misprints::Class;
+    match c {
+        Class::Misprint => Tone::Bad,
+        Class::ExtractionArtefact | Class::AmbiguousNotation => Tone::Mixed,
+        Class::ParameterPlausibility => Tone::Mixed,
+        Class::Consistent => Tone::Good,
+    }
+}
+
 fn misprints(r: &AuditReport) -> Block {
-    let mut blocks = Vec::new();
+    let mut blocks = vec![para(format!(
+        "{} entries: {}. A misprint is an equation wrong under every convention the paper could have meant (the convention search below decides the convention-dependent ones); an extraction artefact is a shape that a lost symbol or row break of the text explains; a parameter-plausibility finding is about a value, not an equation; ambiguous notation admits a consistent reading; a consistent entry is a control check. Merged entries keep their old ids as aliases.",
+        r.misprint_classes.total,
+        r.misprint_classes.line()
+    ))];
     for m in &r.misprints {
-        let verdict = match m.verdict {
-            crate::misprints::Verdict::Consistent => ("consistent", Tone::Good),
-            crate::misprints::Verdict::Misprint => ("misprint", Tone::Bad),
-            crate::misprints::Verdict::CannotEvaluateAsPrinted => {
-                ("cannot be evaluated as printed", Tone::Mixed)
-            }
-        };
+        let mut items = vec![
+            Text::plain(format!("printed: {}", m.printed)),
+            Text::plain(format!("consistent: {}", m.consistent)),
+            Text::plain(format!("check: {} = {:.6e}", m.check, m.value)),
+            Text::plain(m.detail.clone()),
+            Text::plain(format!("why {}: {}", m.class.name(), m.class_reason)),
+        ];
+        if !m.aliases.is_empty() {
+            items.push(Text::plain(format!(
+                "also known as {}",
+                m.aliases.join(", ")
+            )));
+        }
+        let mut section_blocks: Vec<Block> = m.quotes.iter().map(quote).collect();
+        section_blocks.insert(
+            0,
+            Block::Paragraph(Text(vec![Span::Badge {
+                tone: class_tone(m.class),
+                text: m.class.name().into(),
+            }])),
+        );
+        section_blocks.push(Block::List(items));
         blocks.push(section(
             m.id.clone(),
             format!("{}: {}", m.id, m.equation),
+            section_blocks,
+        ));
+        for alias in &m.aliases {
+            blocks.push(section(
+                alias.clone(),
+                format!("{alias}: merged into {}", m.id),
+                vec![Block::Paragraph(Text(vec![
+                    Span::Plain(format!("{alias} is now part of ")),
+                    link(m.id.clone(), m.id.clone()),
+                    Span::Plain(".".into()),
+                ]))],
+            ));
+        }
+    }
+    section("misprints", "Misprints", blocks)
+}
+
+fn conventions(r: &AuditReport) -> Block {
+    let c = &r.conventions;
+    let mut blocks = vec![para(
+        "Are the misprints really misprints, or another convention? Every labelling the paper could have meant is enumerated: the rotor numberings, the spin of each rotor, the body y axis (left or right), the body z axis (up or down) and the sign of the hub torque. For each printed equation that fixes a convention, the labellings under which it is consistent with the physics are counted; an evaluable equation consistent under none is a misprint under every convention.",
+    )];
+    for f in &c.frames {
+        let rows = f
+            .equations
+            .iter()
+            .map(|e| {
+                vec![
+                    Text::plain(e.label),
+                    Text::plain(format!("{} of {}", e.consistent, e.total)),
+                    Text(vec![if e.proven_misprint {
+                        Span::Badge {
+                            tone: Tone::Bad,
+                            text: "misprint under every convention".into(),
+                        }
+                    } else if !e.evaluable {
+                        Span::Badge {
+                            tone: Tone::Neutral,
+                            text: "not evaluable".into(),
+                        }
+                    } else {
+                        Span::Badge {
+                            tone: Tone::Good,
+                            text: "consistent under some".into(),
+                        }
+                    }]),
+                    Text::plain(if e.crate_convention { "yes" } else { "no" }),
+                    Text::plain(e.summary.clone()),
+                ]
+            })
+            .collect();
+        let pairs = f
+            .disjoint_pairs
+            .iter()
+            .map(|p| format!("{} and {}", p.a, p.b))
+            .collect::<Vec<_>>()
+            .join("; ");
+        blocks.push(section(
+            format!("conventions-{}", f.frame),
+            format!("{} frame", f.frame),
             vec![
-                Block::Paragraph(Text(vec![
-                    Span::Badge {
-                        tone: verdict.1,
-                        text: verdict.0.into(),
-                    },
-                    Span::Plain(format!(" {} = {:.6e}.", m.check, m.value)),
-                ])),
-                Block::List(vec![
-                    Text::plain(format!("printed: {}", m.printed)),
-                    Text::plain(format!("consistent: {}", m.consistent)),
-                    Text::plain(m.detail.clone()),
-                ]),
+                table(
+                    None,
+                    None,
+                    &["equation", "consistent labellings", "verdict", "under the crate's convention", "what it says"],
+                    rows,
+                ),
+                para(format!(
+                    "Never consistent together ({} pairs): {}. The most equations one labelling satisfies is {} of {}, reached by {} labellings; the crate's convention satisfies {} ({}among the best).",
+                    f.disjoint_pairs.len(),
+                    if pairs.is_empty() { "none".into() } else { pairs },
+                    f.best_satisfied,
+                    f.evaluable,
+                    f.best.len(),
+                    f.crate_convention.satisfied,
+                    if f.crate_among_best { "" } else { "not " }
+                )),
             ],
         ));
     }
-    section("misprints", "Misprints", blocks)
+    section(
+        "conventions",
+        "The paper's conventions, checked exhaustively",
+        blocks,
+    )
 }
 
 fn units(r: &AuditReport) -> Block {
@@ -797,6 +895,7 @@ pub fn build(r: &AuditReport) -> Result<Document> {
     blocks.push(sensitivity(r));
     blocks.push(hover(r));
     blocks.push(linearisation(r));
+    blocks.push(conventions(r));
     blocks.push(misprints(r));
     blocks.push(units(r));
     blocks.push(gallery(r));

@@ -40,6 +40,7 @@ pub mod thresholds;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::misprints::{self, PaperInputs};
+
 use crate::paper::Quote;
 use crate::params::Params;
 use crate::scenario::{DEFAULT_SPEED, ScenarioKind, SimConfig};
@@ -194,6 +195,8 @@ pub fn quotes() -> Vec<Quote> {
         .flat_map(|c| c.quotes().iter().copied())
         .collect();
     out.extend(DESCRIPTIONS.iter().map(|d| d.quote));
+    out.extend(misprints::quotes());
+    out.extend(crate::conventions::quotes());
     out
 }
 
@@ -217,29 +220,6 @@ fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcom
         .iter()
         .map(|c| c.evaluate(&runs, facts))
         .collect()
-}
-
-/// The inputs of the misprint checks, from the crate's parameters and geometries.
-pub fn paper_inputs() -> Result<PaperInputs> {
-    let (p, c) = (Params::paper_plus(), Params::paper_cross());
-    let bp = Frame::Plus
-        .geometry::<4>(p.arm_length)?
-        .effectiveness(p.kf, p.kh);
-    let bc = Frame::Cross
-        .geometry::<4>(c.arm_length)?
-        .effectiveness(c.kf, c.kh);
-    Ok(PaperInputs {
-        mass: p.mass,
-        gravity: p.gravity,
-        arm_length: p.arm_length,
-        kf: p.kf,
-        kh: p.kh,
-        jr: p.jr,
-        inertia_plus: p.inertia,
-        inertia_cross: c.inertia,
-        b_plus: bp,
-        b_cross: bc,
-    })
 }
 
 fn unit_reports() -> Vec<UnitReport> {
@@ -551,6 +531,7 @@ pub fn run_audit(
                 .count(),
         })
         .collect();
+    let evidence = misprints::evidence(&PaperInputs::paper()?)?;
     let mut report = AuditReport {
         config: cfg.clone(),
         thresholds: Thresholds::new(),
@@ -580,7 +561,15 @@ pub fn run_audit(
         sweeps,
         facts,
         hover_power: hover::hover_power()?,
-        misprints: misprints::audit_misprints(&paper_inputs()?),
+        misprints: evidence.misprints,
+        misprint_classes: evidence.classes,
+        conventions: evidence.conventions,
+        hover_power_evidence: evidence.hover_power,
+        drag_coefficients: evidence.drag,
+        inertia_invariance: evidence.inertia,
+        figure_references: evidence.figures,
+        axis_names: evidence.axis_names,
+        residual_speed_wording: evidence.residual_speed_wording,
         units: unit_reports(),
         linearisation: linearisation::linearisation_section()?,
         runs: store.len(),

@@ -11,8 +11,12 @@ use super::linearisation::LinearisationSection;
 use super::runs::RunMetrics;
 use super::setup::{Choice, NamedConfig, Setup};
 use super::sweeps::SweepReport;
+use crate::conventions::ConventionSearch;
 use crate::frame::Frame;
-use crate::misprints::Misprint;
+use crate::misprints::{
+    AxisNames, DragCoefficients, FigureReferences, InertiaInvariance, ResidualSpeedWording,
+};
+use crate::misprints::{ClassCounts, HoverPowerEvidence, Misprint};
 use crate::paper::Quote;
 use crate::scenario::ScenarioKind;
 
@@ -367,8 +371,27 @@ pub struct AuditReport {
     pub facts: Facts,
     /// Hover power.
     pub hover_power: HoverPower,
-    /// The misprint checks.
+    /// The misprint checks, each with its class (merged entries keep their old ids as
+    /// aliases).
     pub misprints: Vec<Misprint>,
+    /// How many entries fall in each class.
+    pub misprint_classes: ClassCounts,
+    /// The model check of the conventions: per printed equation, the labellings
+    /// under which it is consistent.
+    pub conventions: ConventionSearch,
+    /// Which Table 1 parameter the hover power points at, and whether 180 W is
+    /// plausible.
+    pub hover_power_evidence: HoverPowerEvidence,
+    /// Eq 37 with the Results text's effective areas.
+    pub drag_coefficients: DragCoefficients,
+    /// Table 2 against the same frame turned by 45°.
+    pub inertia_invariance: InertiaInvariance,
+    /// The Results text's figure references against the captions.
+    pub figure_references: FigureReferences,
+    /// The axes the text names for each moment.
+    pub axis_names: AxisNames,
+    /// Ω_r called "small" and "absent".
+    pub residual_speed_wording: ResidualSpeedWording,
     /// The unit checks of the printed equations.
     pub units: Vec<UnitReport>,
     /// The linearisation at hover.

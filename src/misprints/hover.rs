@@ -156,8 +156,20 @@ pub fn hover_power_evidence(inputs: &PaperInputs) -> HoverPowerEvidence {
     let fm_best = ideal_best / paper;
     let kh_paper = kh * paper / p_table;
     let kf_paper = kf * (p_table / paper).powf(2.0 / 3.0);
+    let typical = |inside: bool| if inside { "typical" } else { "outside" };
+    let verdict = match likely_error {
+        LikelyError::Kh => "K_h is the likely error".to_string(),
+        LikelyError::Kf => "K_f is the likely error".to_string(),
+        LikelyError::Undecided => "neither K_h nor K_f stands out".to_string(),
+    };
+    let plausible = if fm_best >= FIGURE_OF_MERIT_RANGE[0] {
+        "180 W is plausible as shaft power"
+    } else {
+        "180 W is not plausible as shaft power either"
+    };
     let summary = format!(
-        "C_T = {ct:.3} is typical ({:.2}–{:.2}) but C_P = {cp:.3} is {:.1} times the typical top ({:.3}) at D = {d:.3} m, and K_h/K_f = {ratio:.4} m would need D = {:.2}–{:.2} m (the frame allows {:.3} m): K_h is the likely error. 180 W is not plausible as shaft power either: its figure of merit is {:.3} at D = {d:.3} m and at most {fm_best:.3} at any diameter where Table 1's K_f has a typical C_T (typical {:.2}–{:.2}); a typical propeller would hover on {:.0}–{:.0} W.",
+        "C_T = {ct:.3} is {} ({:.2}–{:.2}) and C_P = {cp:.3} is {:.1} times the typical top ({:.3}) at D = {d:.3} m, and K_h/K_f = {ratio:.4} m would need D = {:.2}–{:.2} m (the frame allows {:.3} m): {verdict}. {plausible}: its figure of merit is {:.3} at D = {d:.3} m and at most {fm_best:.3} at any diameter where Table 1's K_f has a typical C_T (typical {:.2}–{:.2}); a typical propeller would hover on {:.0}–{:.0} W.",
+        typical(inside(ct, CT_RANGE)),
         CT_RANGE[0],
         CT_RANGE[1],
         cp / CP_RANGE[1],
