@@ -2732,7 +2732,8 @@ pub fn render_json(r: &AuditReport) -> Result<String> {
     })
 }
 
-/// Writes `out/audit.md`, `out/audit.json` and `out/figures/*.svg`; returns the paths.
+/// Writes `out/audit.md`, `out/audit.json`, `out/figures/*.svg` and `out/index.html`;
+/// returns the paths.
 pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::path::PathBuf>> {
     let io = |path: &std::path::Path, e: std::io::Error| Error::Io {
         path: path.display().to_string(),
@@ -2742,14 +2743,25 @@ pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::
     std::fs::create_dir_all(&figs).map_err(|e| io(&figs, e))?;
     let mut written = Vec::new();
     let md = out.join("audit.md");
-    std::fs::write(&md, render_markdown(r)).map_err(|e| io(&md, e))?;
+    let markdown = render_markdown(r);
+    std::fs::write(&md, &markdown).map_err(|e| io(&md, e))?;
     written.push(md);
     let json = out.join("audit.json");
     std::fs::write(&json, render_json(r)?).map_err(|e| io(&json, e))?;
     written.push(json);
+    let mut inline = Vec::new();
     for f in &r.figures {
-        written.push(crate::plot::write_svg(f, &figs)?);
+        let fig = f.to_document(f.file_name.trim_end_matches(".svg"))?;
+        let path = figs.join(&f.file_name);
+        std::fs::write(&path, &fig.svg).map_err(|e| io(&path, e))?;
+        written.push(path);
+        inline.push(fig);
     }
+    // The page: the markdown's sections with the figures inlined.
+    let html = out.join("index.html");
+    let page = crate::document::Document::from_markdown(&markdown, inline).to_html();
+    std::fs::write(&html, page).map_err(|e| io(&html, e))?;
+    written.push(html);
     Ok(written)
 }
 

@@ -8,6 +8,98 @@
 
 use serde::Serialize;
 
+pub mod from_markdown;
+pub mod html;
+pub mod markdown;
+
+pub use markdown::escape as escape_markdown;
+
+impl Document {
+    /// The document as GitHub markdown (the module docs of [`markdown`] say how each
+    /// block is written).
+    pub fn to_markdown(&self) -> String {
+        markdown::render(self)
+    }
+
+    /// The document as one self-contained HTML page (see [`html`]).
+    pub fn to_html(&self) -> String {
+        html::render(self)
+    }
+
+    /// A document from the markdown of a report: its `#` title, its `##`/`###`
+    /// sections, paragraphs, lists and tables, with `figures` in a last section
+    /// (see [`from_markdown`]).
+    pub fn from_markdown(md: &str, figures: Vec<Figure>) -> Document {
+        from_markdown::parse(md, figures)
+    }
+
+    /// Checks the anchors: every id is made of letters, digits, `-` and `_`, no id is
+    /// used twice, and every [`Target::Anchor`] names one.
+    pub fn check_anchors(&self) -> Result<(), AnchorError> {
+        let mut ids: Vec<&str> = Vec::new();
+        let mut links: Vec<&str> = Vec::new();
+        collect(&self.blocks, &mut ids, &mut links);
+        for (i, id) in ids.iter().enumerate() {
+            let legal = |c: char| c.is_ascii_alphanumeric() || c == '-' || c == '_';
+            if id.is_empty() || !id.chars().all(legal) {
+                return Err(AnchorError::Invalid(id.to_string()));
+            }
+            if ids[..i].contains(id) {
+                return Err(AnchorError::Duplicate(id.to_string()));
+            }
+        }
+        match links.into_iter().find(|l| !ids.contains(l)) {
+            Some(l) => Err(AnchorError::Dangling(l.to_string())),
+            None => Ok(()),
+        }
+    }
+}
+
+/// What is wrong with a document's anchors.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum AnchorError {
+    /// An id with a character other than ASCII letters, digits, `-` and `_`, or empty.
+    #[error("anchor id {0:?} may hold only ASCII letters, digits, '-' and '_'")]
+    Invalid(String),
+    /// Two elements with one id.
+    #[error("anchor id {0:?} is used twice")]
+    Duplicate(String),
+    /// A link to an id that no element has.
+    #[error("a link goes to #{0}, which no section, figure or table has")]
+    Dangling(String),
+}
+
+fn collect<'a>(blocks: &'a [Block], ids: &mut Vec<&'a str>, links: &mut Vec<&'a str>) {
+    let spans = |t: &'a Text, links: &mut Vec<&'a str>| {
+        for s in &t.0 {
+            if let Span::Link {
+                target: Target::Anchor(a),
+                ..
+            } = s
+            {
+                links.push(a);
+            }
+        }
+    };
+    for b in blocks {
+        match b {
+            Block::Section(s) => {
+                ids.push(&s.id);
+                collect(&s.blocks, ids, links);
+            }
+            Block::Paragraph(t) => spans(t, links),
+            Block::List(items) => items.iter().for_each(|t| spans(t, links)),
+            Block::Table(t) => {
+                ids.extend(t.id.as_deref());
+                t.rows.iter().flatten().for_each(|c| spans(c, links));
+            }
+            Block::Figure(f) => ids.push(&f.id),
+            Block::Details { blocks, .. } => collect(blocks, ids, links),
+            Block::Quote { .. } | Block::Code(_) => {}
+        }
+    }
+}
+
 /// A whole report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Document {

@@ -107,7 +107,7 @@ fn audit(args: &AuditArgs) -> Result<()> {
     eprintln!();
     let written = write_outputs(&report, std::path::Path::new(&args.out))?;
     eprintln!(
-        "audit: {} simulations in {:.1} s; wrote {} files under {}/ (audit.md, audit.json, figures/)",
+        "audit: {} simulations in {:.1} s; wrote {} files under {}/ (index.html to open in a browser, audit.md, audit.json, figures/)",
         report.runs,
         start.elapsed().as_secs_f64(),
         written.len(),
