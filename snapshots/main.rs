@@ -4,7 +4,9 @@
 //! --test snapshots` and `git diff snapshots/`).
 
 mod audit;
+mod document;
 mod mixers;
+mod plot;
 mod poles;
 
 /// insta settings shared by every snapshot: files under `snapshots/`, named by the

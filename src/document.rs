@@ -11,6 +11,7 @@ use serde::Serialize;
 pub mod from_markdown;
 pub mod html;
 pub mod markdown;
+pub mod sample;
 
 pub use markdown::escape as escape_markdown;
 

@@ -242,3 +242,117 @@ pub fn render(doc: &Document) -> String {
     }
     .into_string()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::sample::sample;
+    use super::super::{AnchorError, Block, Document, Figure, Section, Text};
+
+    #[test]
+    fn text_is_escaped_and_svg_is_inlined() {
+        let html = sample().to_html();
+        assert!(html.starts_with("<!DOCTYPE html>"));
+        assert!(html.contains("<title>Audit &lt;sample&gt; &amp; checks</title>"));
+        assert!(html.contains("2 &lt; 3 | 4."), "plain text escaped");
+        // The SVG is inlined verbatim, inside the figure, without an <img>.
+        assert!(html.contains(r#"<figure class="plot" id="fig-roll"><div class="svg" role="img" aria-label="Roll of both frames [deg]."><svg width="120""#));
+        assert!(html.contains("Ω_r &lt; 1</text></svg>"));
+        assert!(!html.contains("<img"));
+        assert!(!html.contains("<script"), "no script");
+        assert!(
+            !html.contains("http://")
+                || html.matches("http://").count()
+                    == html.matches("http://www.w3.org/2000/svg").count(),
+            "no request off the page"
+        );
+    }
+
+    #[test]
+    fn every_section_figure_and_table_is_an_anchor() {
+        let html = sample().to_html();
+        for id in ["claims", "C2", "E13", "fig-roll", "t-verdicts"] {
+            assert_eq!(html.matches(&format!("id=\"{id}\"")).count(), 1, "{id}");
+        }
+        assert!(html.contains(r##"<a href="#fig-roll">the figure</a>"##));
+        // Contents: the top two levels, nested.
+        assert!(html.contains(r##"<li><a href="#claims">Claims</a><ol><li><a href="#C2">C2: the plus frame couples</a></li></ol></li>"##), "{html}");
+    }
+
+    #[test]
+    fn nesting_gives_heading_levels_and_details() {
+        let html = sample().to_html();
+        assert!(
+            html.contains(r##"<section id="claims"><h2>Claims<a class="self" href="#claims""##)
+        );
+        assert!(html.contains(r##"<section id="C2"><h3>C2: the plus frame couples"##));
+        assert!(html.contains("<details><summary>Every combination</summary><ul><li>c9 on</li>"));
+        assert!(html.contains("<pre><code>ψ = q sφ/cθ\n`raw`</code></pre>"));
+        assert!(html.contains(r#"<blockquote><p>the plus quadcopter is exposed to a greater drag force</p><footer>— <cite>Section 5, line 12</cite></footer></blockquote>"#));
+    }
+
+    #[test]
+    fn badges_carry_symbol_words_and_tone() {
+        let html = sample().to_html();
+        assert!(html.contains(r#"<span class="badge bad"><span class="sym" aria-hidden="true">✗</span> does not hold</span>"#));
+        assert!(html.contains(
+            r#"<span class="badge good"><span class="sym" aria-hidden="true">✓</span> holds</span>"#
+        ));
+    }
+
+    #[test]
+    fn numeric_columns_are_right_aligned() {
+        let html = sample().to_html();
+        assert!(html.contains(r#"<th scope="col" class="num">|Ω_r| (rad/s)</th>"#));
+        assert!(html.contains(r#"<td class="num">230.441</td>"#));
+        assert!(html.contains(r#"<th scope="col">verdict</th>"#));
+    }
+
+    #[test]
+    fn a_figure_without_svg_links_its_file() {
+        let doc = Document {
+            title: "t".into(),
+            blocks: vec![Block::Figure(Figure {
+                id: "f".into(),
+                file: "a b.svg".into(),
+                svg: String::new(),
+                caption: "c".into(),
+            })],
+        };
+        assert!(
+            doc.to_html()
+                .contains(r#"<img src="figures/a b.svg" alt="c">"#)
+        );
+    }
+
+    #[test]
+    fn anchors_are_checked() {
+        assert_eq!(sample().check_anchors(), Ok(()));
+        let section = |id: &str, blocks: Vec<Block>| {
+            Block::Section(Section {
+                id: id.into(),
+                title: id.into(),
+                blocks,
+            })
+        };
+        let doc = |blocks| Document {
+            title: "t".into(),
+            blocks,
+        };
+        assert_eq!(
+            doc(vec![section("a", vec![section("a", vec![])])]).check_anchors(),
+            Err(AnchorError::Duplicate("a".into()))
+        );
+        assert_eq!(
+            doc(vec![section("a b", vec![])]).check_anchors(),
+            Err(AnchorError::Invalid("a b".into()))
+        );
+        let link = Block::Paragraph(Text::plain("x").push(super::super::Span::Link {
+            text: "y".into(),
+            target: super::super::Target::Anchor("nowhere".into()),
+        }));
+        assert_eq!(
+            doc(vec![link]).check_anchors(),
+            Err(AnchorError::Dangling("nowhere".into()))
+        );
+    }
+}

@@ -150,7 +150,7 @@ fn table(md: &mut String, t: &Table) {
 }
 
 fn figure(md: &mut String, f: &Figure) {
-    let alt = f.caption.replace(['[', ']', '\n'], " ");
+    let alt = escape(&f.caption.replace('\n', " "));
     let _ = writeln!(
         md,
         "<a id=\"{}\"></a>\n\n![{}]({})\n\n*{}*\n",
@@ -253,5 +253,31 @@ mod tests {
             md,
             "<a id=\"t1\"></a>\n\n**a | b**\n\n| x\\|y |\n|---|\n| 1 \\| 2 3 |\n\n"
         );
+    }
+}
+
+#[cfg(test)]
+mod document_tests {
+    use super::super::sample::sample;
+
+    #[test]
+    fn sections_carry_explicit_anchors_at_their_depth() {
+        let md = sample().to_markdown();
+        assert!(md.starts_with("# Audit \\<sample> & checks\n\n"));
+        assert!(md.contains("\n## <a id=\"claims\"></a>Claims\n"));
+        assert!(md.contains("\n### <a id=\"C2\"></a>C2: the plus frame couples\n"));
+        assert!(md.contains("\n## <a id=\"E13\"></a>E13: Eq 20\n\n\\# not a heading"));
+    }
+
+    #[test]
+    fn figures_quotes_details_and_badges() {
+        let md = sample().to_markdown();
+        assert!(md.contains("<a id=\"fig-roll\"></a>\n\n![Roll of both frames \\[deg\\].](figures/roll45_plus.svg)\n\n*Roll of both frames \\[deg\\].*"));
+        assert!(md.contains(
+            "> the plus quadcopter is exposed to a greater drag force\n>\n> — Section 5, line 12\n"
+        ));
+        assert!(md.contains("**Every combination**\n\n- c9 on\n- J_r = 0[ (E13)](#E13)\n"));
+        assert!(md.contains("**✗ does not hold**") && md.contains("| **◐ partly** |"));
+        assert!(md.contains("```\nψ = q sφ/cθ\n`raw`\n```"));
     }
 }
