@@ -550,7 +550,42 @@ mod tests {
                 ],
             }),
         };
-        vec![attitude, log_time, bars, hist]
+        let jr: Vec<f64> = (0..=8)
+            .map(|i| 1e-6 * 10f64.powf(f64::from(i) * 0.5))
+            .collect();
+        let sweep = Figure {
+            file_name: "gallery_sweep.svg".into(),
+            title: "largest |Ω_r| against the rotor inertia J_r".into(),
+            subtitle: String::new(),
+            caption: "A sweep over four decades on log axes.".into(),
+            chart: Chart::Lines(Lines {
+                x: Axis::log("rotor inertia J_r", "kg·m²"),
+                view: TimeView::Full,
+                panels: vec![Panel {
+                    y: Axis::log("largest |Ω_r|", "rad/s"),
+                    series: vec![
+                        Series::new(
+                            "plus",
+                            Role::Plus,
+                            Dash::Solid,
+                            jr.iter().map(|&j| (j, 3e-3 / j)).collect(),
+                        ),
+                        Series::new(
+                            "cross",
+                            Role::Cross,
+                            Dash::Dashed,
+                            jr.iter().map(|&j| (j, 1e-4 / j.sqrt())).collect(),
+                        ),
+                    ],
+                    marks: vec![Mark::Time {
+                        x: 4.5e-3,
+                        label: "Table 1's J_r".into(),
+                        role: Role::SetPoint,
+                    }],
+                }],
+            }),
+        };
+        vec![attitude, log_time, bars, hist, sweep]
     }
 
     /// Draws the gallery into the temp dir (to look at) and checks what a reader sees.

@@ -341,6 +341,11 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
                         Key::None
                     },
                     label: match s.peak {
+                        Some(_) if s.peak_at_end() => format!(
+                            "{}: overshoot at least {}\u{a0}% (largest at the end of the run)",
+                            s.label,
+                            sig(s.overshoot_pct(), 3)
+                        ),
                         Some(_) => format!(
                             "{}: overshoot {}\u{a0}%",
                             s.label,

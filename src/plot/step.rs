@@ -36,6 +36,8 @@ pub struct StepMarks {
     /// Time from which the response stays inside the band (absolute, not from
     /// `start`); `None` when it has not settled by the last sample.
     pub settled_at: Option<f64>,
+    /// Time of the last sample: a peak there is a lower bound of the overshoot.
+    pub end: f64,
 }
 
 /// The time at which the segment from `a` to `b` reaches `level` (linear
@@ -105,7 +107,9 @@ impl StepMarks {
                 Some(crossing(a, b, level))
             }
         };
+        let end = norm.last().map_or(start, |p| p.0);
         Some(StepMarks {
+            end,
             label: label.into(),
             role,
             start,
@@ -128,6 +132,12 @@ impl StepMarks {
         self.peak.map_or(0.0, |(_, v)| {
             100.0 * ((v - self.initial) / (self.target - self.initial) - 1.0)
         })
+    }
+
+    /// Whether the largest excursion is the last sample (the response may go higher
+    /// after the run: the overshoot is a lower bound).
+    pub fn peak_at_end(&self) -> bool {
+        self.peak.is_some_and(|(t, _)| t >= self.end)
     }
 
     /// Settling time from the step, when the response settles within the run.
@@ -202,6 +212,9 @@ mod tests {
         let m = StepMarks::measure("ramp", Role::Plus, &pts, 0.0, 0.0, 2.0, 0.02).expect("a step");
         assert_eq!(m.settling_time(), None);
         assert_eq!(m.rise, None);
+        // Still rising past the target at the end: the peak is the last sample.
+        let m = StepMarks::measure("ramp", Role::Plus, &pts, 0.0, 0.0, 0.5, 0.02).expect("a step");
+        assert!(m.peak_at_end() && (m.overshoot_pct() - 100.0).abs() < 1e-9);
         assert_eq!(
             StepMarks::measure("flat", Role::Plus, &pts, 0.0, 1.0, 1.0, 0.02),
             None
