@@ -296,6 +296,14 @@ fn check_page(exe: &Path, page: &Path, shot: &Path) -> Findings {
         .expect("screenshot");
     let bytes = cdp::base64_decode(png["data"].as_str().unwrap_or("")).expect("base64 PNG");
     std::fs::write(shot, bytes).expect("screenshot written");
+    if f.cut {
+        let _ = writeln!(
+            std::io::stderr(),
+            "NOTE {}: the screenshot shows the first {MAX_SHOT_HEIGHT} px of a {}-px page",
+            shot.display(),
+            f.height
+        );
+    }
     f.screenshot = shot.to_path_buf();
     let _ = b.call(
         None,
