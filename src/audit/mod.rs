@@ -685,13 +685,12 @@ pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::
     std::fs::create_dir_all(&figs).map_err(|e| io(&figs, e))?;
     let mut written = Vec::new();
     let doc = document::build(r)?;
+    doc.check_anchors()
+        .map_err(|e| internal(format!("the report's anchors: {e}")))?;
     for (name, text) in [
         ("audit.json", render_json(r)?),
-        // PENDING: the markdown and HTML renderers of the report branch.
-        (
-            "audit.md",
-            serde_json::to_string_pretty(&doc).unwrap_or_default(),
-        ),
+        ("audit.md", doc.to_markdown()),
+        ("index.html", doc.to_html()),
     ] {
         let path = out.join(name);
         std::fs::write(&path, text).map_err(|e| io(&path, e))?;
