@@ -108,11 +108,17 @@ fn summary_words(r: &AuditReport) -> Result<Vec<Block>> {
             .count()
     };
     let tally = |n: NamedConfig| {
-        format!(
-            "{} hold, {} hold in part and {} do not",
+        let (h, p, d) = (
             count(n, Verdict::Holds),
             count(n, Verdict::HoldsInPart),
-            count(n, Verdict::DoesNotHold)
+            count(n, Verdict::DoesNotHold),
+        );
+        let s = |k: usize| if k == 1 { "s" } else { "" };
+        format!(
+            "{h} hold{}, {p} hold{} in part and {d} do{} not",
+            s(h),
+            s(p),
+            if d == 1 { "es" } else { "" }
         )
     };
     let s1 = format!(

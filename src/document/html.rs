@@ -3,7 +3,7 @@
 //!
 //! - Every section, figure and table is an element with its anchor as `id`, so that
 //!   `index.html#C2` lands on it; each heading carries a `#` link to itself, and the
-//!   page opens with a table of contents of the top two levels.
+//!   page opens with one line of links to the top-level sections.
 //! - Badges are coloured and also readable without colour: a symbol before the words
 //!   (✓ ◐ ✗ ○), dark text on a light tint (contrast above 7:1).
 //! - Tables sit in a container that scrolls sideways when they are wider than the
@@ -39,8 +39,7 @@ pre { background: var(--head); padding: 0.8rem 1rem; overflow-x: auto; border-ra
 pre code { background: none; padding: 0; }
 nav.toc { background: var(--head); border: 1px solid var(--line); border-radius: 6px; padding: 0.6rem 1rem; margin: 1rem 0 1.5rem; }
 nav.toc > strong { display: block; margin-bottom: 0.2rem; }
-nav.toc ol { margin: 0; padding-left: 1.3rem; }
-nav.toc ol ol { padding-left: 1.1rem; font-size: 0.93em; }
+nav.toc ol { display: flex; flex-wrap: wrap; gap: 0.2rem 1rem; margin: 0; padding: 0; list-style: none; }
 blockquote { margin: 1rem 0; padding: 0.5rem 1rem; border-left: 4px solid #8c959f; background: #f6f8fa; }
 blockquote p { margin: 0.2rem 0; }
 blockquote footer { color: var(--muted); font-size: 0.92em; }
@@ -198,6 +197,8 @@ fn sections(bs: &[Block]) -> impl Iterator<Item = &Section> {
     })
 }
 
+/// The contents: one line of links to the top-level sections (the summary table links
+/// every claim), so that the page opens with its result.
 fn contents(doc: &Document) -> Markup {
     html! {
         @if sections(&doc.blocks).next().is_some() {
@@ -205,12 +206,7 @@ fn contents(doc: &Document) -> Markup {
                 strong { "Contents" }
                 ol {
                     @for s in sections(&doc.blocks) {
-                        li {
-                            a href={ "#" (s.id) } { (s.title) }
-                            @if sections(&s.blocks).next().is_some() {
-                                ol { @for sub in sections(&s.blocks) { li { a href={ "#" (sub.id) } { (sub.title) } } } }
-                            }
-                        }
+                        li { a href={ "#" (s.id) } { (s.title) } }
                     }
                 }
             }
@@ -274,8 +270,12 @@ mod tests {
             assert_eq!(html.matches(&format!("id=\"{id}\"")).count(), 1, "{id}");
         }
         assert!(html.contains(r##"<a href="#fig-roll">the figure</a>"##));
-        // Contents: the top two levels, nested.
-        assert!(html.contains(r##"<li><a href="#claims">Claims</a><ol><li><a href="#C2">C2: the plus frame couples</a></li></ol></li>"##), "{html}");
+        // Contents: one line of the top-level sections only.
+        assert!(
+            html.contains(r##"<li><a href="#claims">Claims</a></li>"##),
+            "{html}"
+        );
+        assert!(!html.contains(r##"<li><a href="#C2">"##), "{html}");
     }
 
     #[test]
