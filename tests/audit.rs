@@ -79,7 +79,7 @@ fn json_has_quotes_readings_and_a_verdict_per_named_configuration() {
             .iter()
             .filter_map(|x| x["configuration"].as_str())
             .collect();
-        assert_eq!(names, ["paper-faithful", "physical"]);
+        assert_eq!(names, ["paper-faithful", "physical", "as-printed"]);
         for x in v {
             assert!(
                 ["holds", "holds_in_part", "does_not_hold"]
@@ -93,7 +93,7 @@ fn json_has_quotes_readings_and_a_verdict_per_named_configuration() {
         }
     }
     let rows = j["step_metrics"].as_array().expect("step metrics");
-    assert_eq!(rows.len(), 2 * 2 * 4, "configuration × frame × manoeuvre");
+    assert_eq!(rows.len(), 3 * 2 * 4, "configuration × frame × manoeuvre");
     for key in [
         "rise_time_s",
         "overshoot_pct",

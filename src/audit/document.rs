@@ -247,7 +247,61 @@ fn configurations(r: &AuditReport) -> Block {
             vec![table(None, None, &["choice", "value", "evidence"], rows)],
         ));
     }
+    blocks.push(misprints_needed(r));
     section("configurations", "Named configurations", blocks)
+}
+
+/// Whether the paper's plus-versus-cross differences need its misprints.
+fn misprints_needed(r: &AuditReport) -> Block {
+    let a = &r.as_printed;
+    let rotor = |frame: crate::frame::Frame| {
+        a.hover_rotor_squared
+            .iter()
+            .find(|(f, _)| *f == frame)
+            .map(|(_, w)| *w)
+            .unwrap_or([f64::NAN; 4])
+    };
+    let thrust = |frame: crate::frame::Frame| {
+        a.hover_thrust_n
+            .iter()
+            .find(|(f, _)| *f == frame)
+            .map_or(f64::NAN, |(_, t)| *t)
+    };
+    let plus = rotor(crate::frame::Frame::Plus);
+    let stopped: Vec<String> = (0..4)
+        .filter(|&i| plus[i] <= 0.0)
+        .map(|i| format!("rotor {}", i + 1))
+        .collect();
+    let mut s = format!(
+        "Do the plus-versus-cross differences need the misprints? At hover the printed plus mixer (Eq 30) asks for Ω² = {} rad²/s² on rotors 1 to 4{}, and the printed wrench rows then deliver a collective of {} against the weight's {}; the printed cross mixer and wrench rows deliver {}. ",
+        plus.iter()
+            .map(|w| format!("{w:.1}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        if stopped.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} without collective thrust)", stopped.join(", "))
+        },
+        fmt_value(thrust(crate::frame::Frame::Plus), Unit::N),
+        fmt_value(a.weight_n, Unit::N),
+        fmt_value(thrust(crate::frame::Frame::Cross), Unit::N)
+    );
+    s += &format!(
+        "Flown, {} of the as-printed configuration's {} runs diverge{}",
+        a.diverged,
+        a.runs,
+        match a.earliest_divergence_s {
+            Some(t) => format!(", the first after {}", fmt_value(t, Unit::S)),
+            None => String::new(),
+        }
+    );
+    s += if a.diverged > 0 {
+        ": the printed equations do not describe a vehicle that flies, so the differences the paper reports for its figures cannot come from them; under the paper-faithful configuration (the corrected equations) the claims' numbers are in the sections below."
+    } else {
+        "; the claims' sections compare its verdicts with the corrected equations'."
+    };
+    para(s)
 }
 
 fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {

@@ -40,6 +40,7 @@ fn config_role(n: NamedConfig) -> Role {
     match n {
         NamedConfig::PaperFaithful => Role::Other(0),
         NamedConfig::Physical => Role::Other(1),
+        NamedConfig::AsPrinted => Role::Other(2),
     }
 }
 

@@ -31,6 +31,7 @@ pub mod facts;
 pub mod figures;
 pub mod hover;
 pub mod linearisation;
+pub mod printed;
 pub mod report;
 pub mod runs;
 pub mod setup;
@@ -47,7 +48,7 @@ use crate::scenario::{DEFAULT_SPEED, ScenarioKind, SimConfig};
 use crate::units;
 use serde::Serialize;
 
-use claims::{Claim, Outcome, Verdict, registry};
+use claims::{Claim, Outcome, Unit, Verdict, registry};
 use facts::Facts;
 use report::*;
 use runs::{RunPlan, RunRequest, RunStore};
@@ -213,12 +214,61 @@ fn needs() -> Vec<RunRequest> {
     out
 }
 
-/// Every claim's outcome on the runs of `setup`.
+/// Every claim's outcome on the runs of `setup`; a claim whose runs diverged says so
+/// before its mechanism.
 fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcome>> {
     let runs = store.of(setup);
     registry()
         .iter()
-        .map(|c| c.evaluate(&runs, facts))
+        .map(|c| {
+            let mut o = c.evaluate(&runs, facts)?;
+            let mut first: Option<(f64, f64)> = None;
+            let mut seen = Vec::new();
+            for req in c.needs() {
+                if seen.contains(&req) {
+                    continue;
+                }
+                seen.push(req);
+                let r = runs.get(req)?;
+                if let Some(d) = &r.diverged {
+                    o.diverged.push(format!(
+                        "{} {}{} at t = {} s: {} = {:e}",
+                        r.frame.name(),
+                        r.scenario.name(),
+                        match r.counterfactual {
+                            runs::Counterfactual::None => "",
+                            runs::Counterfactual::NoRotorInertia => " with J_r = 0",
+                            runs::Counterfactual::EqualDrag => " with equal drag",
+                        },
+                        d.time_s,
+                        d.component,
+                        d.value
+                    ));
+                    if first.is_none_or(|(t, _)| d.time_s < t) {
+                        first = Some((d.time_s, d.value));
+                    }
+                }
+            }
+            if let Some((t, v)) = first {
+                let n = o.diverged.len();
+                let mut numbers = claims::Numbers::new();
+                let shown_n = numbers.add("diverged_runs", "runs of the claim that diverged", n as f64, Unit::Count);
+                let shown_t = numbers.add("first_divergence_s", "time of the first divergence", t, Unit::S);
+                o.mechanism = format!(
+                    "{shown_n} of the claim's runs diverged, the first after {shown_t} (|body rate| or an integral beyond the envelope, or a non-finite state: value {v:.3e}); their numbers cover the time before. {}",
+                    o.mechanism
+                );
+                let mut all = numbers.into_vec();
+                all.push(claims::Number {
+                    key: "first_divergence_value".into(),
+                    label: "the diverging component's value".into(),
+                    value: v,
+                    unit: Unit::One,
+                });
+                o.numbers.extend(all);
+            }
+            Ok(o)
+        })
         .collect()
 }
 
@@ -390,7 +440,7 @@ pub fn run_audit(
     let mut plan = RunPlan::default();
     for (_, s) in &named {
         plan.add(s, &needs, true);
-        for c in Choice::ALL {
+        for c in Choice::ALL.iter().filter(|c| c.applies(s)) {
             plan.add(&c.toggled(s), &needs, false);
         }
     }
@@ -410,7 +460,7 @@ pub fn run_audit(
     for (n, s) in &named {
         let base = evaluate(&store, s, &facts)?;
         let mut toggled = Vec::new();
-        for c in Choice::ALL {
+        for c in Choice::ALL.into_iter().filter(|c| c.applies(s)) {
             let t = c.toggled(s);
             toggled.push((c, c.value(&t), evaluate(&store, &t, &facts)?));
         }
@@ -532,6 +582,7 @@ pub fn run_audit(
         })
         .collect();
     let evidence = misprints::evidence(&PaperInputs::paper()?)?;
+    let as_printed = as_printed_report(&store, &needs)?;
     let mut report = AuditReport {
         config: cfg.clone(),
         thresholds: Thresholds::new(),
@@ -572,11 +623,47 @@ pub fn run_audit(
         residual_speed_wording: evidence.residual_speed_wording,
         units: unit_reports(),
         linearisation: linearisation::linearisation_section()?,
+        as_printed,
         runs: store.len(),
         figures: Vec::new(),
     };
     report.figures = figures::figures(&store, &report)?;
     Ok(report)
+}
+
+/// The printed equations at hover and in the as-printed runs.
+fn as_printed_report(store: &RunStore, needs: &[RunRequest]) -> Result<AsPrintedReport> {
+    let mut hover_rotor_squared = Vec::new();
+    let mut hover_thrust_n = Vec::new();
+    let weight = Params::paper_plus().weight();
+    for frame in Frame::QUADS {
+        let p = frame.paper_params();
+        let w =
+            printed::printed_mixer(frame, &p)? * nalgebra::Vector4::new(p.weight(), 0.0, 0.0, 0.0);
+        hover_rotor_squared.push((frame, [w[0], w[1], w[2], w[3]]));
+        hover_thrust_n.push((frame, (printed::printed_wrench(frame, &p)? * w)[0]));
+    }
+    let runs = store.of(&NamedConfig::AsPrinted.setup());
+    let plain: Vec<&RunRequest> = needs
+        .iter()
+        .filter(|r| r.counterfactual == runs::Counterfactual::None)
+        .collect();
+    let mut diverged = 0;
+    let mut earliest: Option<f64> = None;
+    for req in &plain {
+        if let Some(d) = &runs.get(**req)?.diverged {
+            diverged += 1;
+            earliest = Some(earliest.map_or(d.time_s, |e| e.min(d.time_s)));
+        }
+    }
+    Ok(AsPrintedReport {
+        hover_rotor_squared,
+        hover_thrust_n,
+        weight_n: weight,
+        runs: plain.len(),
+        diverged,
+        earliest_divergence_s: earliest,
+    })
 }
 
 fn factorial_summary(
@@ -646,7 +733,7 @@ fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<Repr
                 .ok_or_else(|| internal(format!("{} has no number {}", d.claim, d.key)))?;
             cells.push(ReproductionCell {
                 configuration: n.name(),
-                reproduced: (d.test)(o),
+                reproduced: o.diverged.is_empty() && (d.test)(o),
                 evidence,
             });
         }

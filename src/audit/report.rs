@@ -255,6 +255,24 @@ pub struct ReproductionScore {
     pub of: usize,
 }
 
+/// What the paper's printed equations do when flown.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AsPrintedReport {
+    /// Per frame (plus, cross): the printed mixer's Ω² per rotor for the hover
+    /// collective m g alone, rad²/s².
+    pub hover_rotor_squared: Vec<(Frame, [f64; 4])>,
+    /// Per frame: the collective the printed wrench rows deliver for that Ω², N.
+    pub hover_thrust_n: Vec<(Frame, f64)>,
+    /// The weight m g, N.
+    pub weight_n: f64,
+    /// Runs of the as-printed configuration (its plain runs) and how many diverged.
+    pub runs: usize,
+    /// See `runs`.
+    pub diverged: usize,
+    /// The earliest divergence, s (`null` when none diverged).
+    pub earliest_divergence_s: Option<f64>,
+}
+
 /// A unit check of a printed equation.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct UnitReport {
@@ -396,6 +414,8 @@ pub struct AuditReport {
     pub units: Vec<UnitReport>,
     /// The linearisation at hover.
     pub linearisation: LinearisationSection,
+    /// The printed equations, flown.
+    pub as_printed: AsPrintedReport,
     /// Simulations run.
     pub runs: usize,
     /// The figures, rendered.

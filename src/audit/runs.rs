@@ -17,7 +17,7 @@ use crate::frame::Frame;
 use crate::response::{
     StepMetrics, StepTracker, commanded_angle, cross_axis_angle, relative_rotation,
 };
-use crate::scenario::{Observer, ScenarioKind, build, simulate};
+use crate::scenario::{Observer, ScenarioKind, build, run_loop, simulate};
 use nalgebra::{Vector3, Vector4};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -25,6 +25,7 @@ use std::collections::HashMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::AuditConfig;
+use super::printed::PrintedLoop;
 use super::setup::Setup;
 
 /// Seconds at the start of a run whose every sample the trace keeps (the derivative
@@ -172,6 +173,7 @@ struct Probe {
     max_cross: f64,
     last_cross: f64,
     max_euler: [f64; 3],
+    energy: f64,
     max_yaw_moment: f64,
     max_omega_r: f64,
     omega_r_trim: f64,
@@ -209,6 +211,7 @@ impl Probe {
             max_cross: 0.0,
             last_cross: 0.0,
             max_euler: [0.0; 3],
+            energy: 0.0,
             max_yaw_moment: 0.0,
             max_omega_r: 0.0,
             omega_r_trim,
@@ -226,7 +229,8 @@ impl Probe {
 }
 
 impl Observer<4> for Probe {
-    fn observe(&mut self, t: f64, _x: &State<4>, out: &Outputs<4>) -> Result<()> {
+    fn observe(&mut self, t: f64, x: &State<4>, out: &Outputs<4>) -> Result<()> {
+        self.energy = x.energy;
         let q = quaternion_from_euler(&out.euler);
         let cross = cross_axis_angle(&self.setpoint, &q, &self.axis).to_degrees();
         let along = if self.step > 0.0 {
@@ -288,8 +292,24 @@ fn run_one(
     // (which already carries the set-point step) sets them.
     let omega_r_trim = sys.plant().omega_r(&x0.rotor_speeds);
     let mut probe = Probe::new(initial, setpoint, stepped, omega_r_trim, stride, keep_trace);
-    let (diverged, energy) = match simulate::<4>(&sim, &mut probe) {
-        Ok(s) => (None, s.energy_j),
+    let result = if setup.printed {
+        let mut printed = PrintedLoop::new(req.frame, &sys)?;
+        run_loop(
+            &mut printed,
+            x0,
+            n,
+            sim.dt,
+            sim.duration,
+            sim.integrator,
+            |_, _, _, _| {},
+            &mut probe,
+        )
+        .map(|_| ())
+    } else {
+        simulate::<4>(&sim, &mut probe).map(|_| ())
+    };
+    let (diverged, energy) = match result {
+        Ok(()) => (None, probe.energy),
         Err(Error::Diverged {
             time,
             component,
@@ -300,7 +320,7 @@ fn run_one(
                 component,
                 value,
             }),
-            0.0,
+            probe.energy,
         ),
         Err(e) => return Err(e),
     };
@@ -334,7 +354,7 @@ fn run_one(
 }
 
 /// The identity of a run: the setup's key, the frame, the scenario, the counterfactual.
-type RunKey = ([u64; 9], Frame, ScenarioKind, Counterfactual);
+type RunKey = ([u64; 10], Frame, ScenarioKind, Counterfactual);
 
 fn key_of(setup: &Setup, req: &RunRequest) -> RunKey {
     (setup.key(), req.frame, req.scenario, req.counterfactual)

@@ -54,6 +54,9 @@ pub struct Setup {
     pub tau_m: f64,
     /// The rotor reaction torque −J_r Ω̇_r e_z (acts only when τ_m > 0).
     pub reaction: bool,
+    /// The paper's equations exactly as printed ([`super::printed`]) instead of the
+    /// corrected paper model.
+    pub printed: bool,
 }
 
 /// A modelling choice, by name (the columns of the factorial and the one-at-a-time
@@ -156,6 +159,7 @@ impl Choice {
     pub fn value(self, s: &Setup) -> String {
         let on_off = |b: bool| if b { "on" } else { "off" };
         match self {
+            Choice::Model if s.printed => "the paper's equations as printed".into(),
             Choice::Model => format!("{} model", s.model.name()),
             Choice::Derivative => match s.derivative {
                 DerivativeMode::Measurement => "derivative on measurement".into(),
@@ -187,6 +191,12 @@ impl Choice {
                 }
             }
         }
+    }
+
+    /// Whether this choice exists under `s` (the printed equations have no reference
+    /// model, no motor lag and no separate Eq 9 term: Eq 41 as printed has none).
+    pub fn applies(self, s: &Setup) -> bool {
+        !(s.printed && matches!(self, Choice::Model | Choice::MotorLag | Choice::C9))
     }
 
     /// The short cell of the factorial table ("paper", "error", "on", …).
@@ -248,7 +258,7 @@ impl Setup {
     /// A key equal for two setups exactly when every choice is equal, once the values
     /// a run cannot see are normalised: N without derivative on error, the reaction
     /// torque without a motor lag, c9 and the gyroscopic term without rotor inertia.
-    pub fn key(&self) -> [u64; 9] {
+    pub fn key(&self) -> [u64; 10] {
         let mut s = *self;
         if s.derivative == DerivativeMode::Measurement {
             s.filter_n = DEFAULT_FILTER_N;
@@ -271,6 +281,7 @@ impl Setup {
             s.jr.to_bits(),
             s.tau_m.to_bits(),
             u64::from(s.reaction),
+            u64::from(s.printed),
         ]
     }
 
@@ -324,17 +335,24 @@ pub enum NamedConfig {
     PaperFaithful,
     /// A real vehicle of the paper's size flown with the paper's controller.
     Physical,
+    /// The paper's equations exactly as printed, misprints included.
+    AsPrinted,
 }
 
 impl NamedConfig {
     /// Every named configuration, in report order.
-    pub const ALL: [NamedConfig; 2] = [NamedConfig::PaperFaithful, NamedConfig::Physical];
+    pub const ALL: [NamedConfig; 3] = [
+        NamedConfig::PaperFaithful,
+        NamedConfig::Physical,
+        NamedConfig::AsPrinted,
+    ];
 
     /// The name used in the report and the JSON.
     pub fn name(self) -> &'static str {
         match self {
             NamedConfig::PaperFaithful => "paper-faithful",
             NamedConfig::Physical => "physical",
+            NamedConfig::AsPrinted => "as-printed",
         }
     }
 
@@ -346,6 +364,9 @@ impl NamedConfig {
             }
             NamedConfig::Physical => {
                 "a real vehicle of the paper's size and mass flown with the paper's controller: rigid-body physics, motors with limits and a lag, a propeller's rotor inertia"
+            }
+            NamedConfig::AsPrinted => {
+                "the paper's equations exactly as printed, misprints included (its mixers, wrench rows, angular and translational equations), with the paper-faithful choices elsewhere"
             }
         }
     }
@@ -363,6 +384,11 @@ impl NamedConfig {
                 jr: table_jr(),
                 tau_m: 0.0,
                 reaction: false,
+                printed: false,
+            },
+            NamedConfig::AsPrinted => Setup {
+                printed: true,
+                ..NamedConfig::PaperFaithful.setup()
             },
             NamedConfig::Physical => Setup {
                 model: Model::Reference,
@@ -374,6 +400,7 @@ impl NamedConfig {
                 jr: propeller_jr(),
                 tau_m: PHYSICAL_MOTOR_LAG_S,
                 reaction: true,
+                printed: false,
             },
         }
     }
@@ -411,6 +438,12 @@ impl NamedConfig {
                     "the paper's model sets the rotor speeds directly from the mixer (no motor dynamics)".into(),
                 ),
             ],
+            NamedConfig::AsPrinted => {
+                let mut e = NamedConfig::PaperFaithful.evidence();
+                e[0].1 = "the paper's equations as printed: the mixers of Eqs 23 and 30, the wrench rows of Eqs 22 and 29, Eqs 39–41 with the factor l on the moments, Eqs 44–45 and Eq 43's z row (the printed-model table says where a printed form could not be evaluated and which reading is used)".into();
+                e[3].1 = "Eq 41 as printed has no J_r Ω_r term".into();
+                e
+            }
             NamedConfig::Physical => [
                 (
                     Choice::Model,
@@ -476,7 +509,7 @@ mod tests {
     fn every_toggle_changes_its_choice_and_toggling_twice_is_the_identity() {
         for named in NamedConfig::ALL {
             let s = named.setup();
-            for c in Choice::ALL {
+            for c in Choice::ALL.into_iter().filter(|c| c.applies(&s)) {
                 let t = c.toggled(&s);
                 assert_ne!(t.key(), s.key(), "{} from {}", c.name(), named.name());
                 assert_ne!(c.value(&t), c.value(&s));

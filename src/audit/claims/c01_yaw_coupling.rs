@@ -137,6 +137,7 @@ fn outcome(e: &Evidence) -> Outcome {
         verdict,
         numbers: n.into_vec(),
         mechanism: m,
+        diverged: Vec::new(),
     }
 }
 

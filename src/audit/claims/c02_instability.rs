@@ -144,8 +144,16 @@ fn outcome(e: &Evidence) -> Outcome {
         r[0], r[1], r[6], r[7], p[0], p[1], p[6], p[7], r[2], p[2]
     );
     m += &format!(
-        "Ω_r moves by up to {} and {} in the plus frame and {} and {} in the cross frame, whose rotor pairs change speed together under a pure roll or pitch command. ",
-        r[3], p[3], r[4], p[4]
+        "Ω_r moves by up to {} and {} in the plus frame and {} and {} in the cross frame{}. ",
+        r[3],
+        p[3],
+        r[4],
+        p[4],
+        if (0..2).all(|k| e.cross_omega_r[k] <= OMEGA_R_SMALL_RATIO * e.plus_omega_r[k]) {
+            ", whose rotor pairs change speed together under a pure roll or pitch command"
+        } else {
+            ""
+        }
     );
     let decays = (0..2).all(|k| e.plus_final_deg[k] <= 0.5 * e.plus_cross_deg[k]);
     m += &format!(
@@ -184,6 +192,7 @@ fn outcome(e: &Evidence) -> Outcome {
         verdict: decide(e),
         numbers: n.into_vec(),
         mechanism: m,
+        diverged: Vec::new(),
     }
 }
 

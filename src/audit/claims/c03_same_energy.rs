@@ -138,6 +138,7 @@ fn outcome(e: &Evidence) -> Outcome {
         verdict: decide(e),
         numbers: n.into_vec(),
         mechanism: m,
+        diverged: Vec::new(),
     }
 }
 

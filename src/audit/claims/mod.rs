@@ -142,6 +142,12 @@ pub enum Unit {
     /// kg/m (Table 1's drag constants).
     #[serde(rename = "kg/m")]
     KgPerM,
+    /// A count.
+    #[serde(rename = "count")]
+    Count,
+    /// Newtons.
+    #[serde(rename = "N")]
+    N,
     /// Metres per second.
     #[serde(rename = "m/s")]
     MPerS,
@@ -168,6 +174,8 @@ impl Unit {
             Unit::KgPerM => " kg/m",
             Unit::KgM2 => " kg·m²",
             Unit::MPerS => " m/s",
+            Unit::N => " N",
+            Unit::Count => "",
         }
     }
 
@@ -176,6 +184,8 @@ impl Unit {
         match self {
             Unit::Deg | Unit::RadPerS | Unit::S | Unit::PerS | Unit::Nm => 3,
             Unit::J | Unit::W | Unit::Pct | Unit::RadPerSNm | Unit::MPerS => 2,
+            Unit::N => 3,
+            Unit::Count => 0,
             Unit::MomentRatio | Unit::One | Unit::KgPerM => 4,
             Unit::KgM2 => 5,
         }
@@ -269,6 +279,9 @@ pub struct Outcome {
     /// The mechanism, in one or two sentences; every number in it is one of
     /// `numbers`, printed at its unit's precision.
     pub mechanism: String,
+    /// The runs of the claim that diverged ("plus roll45 at t = 3.338 s: …"); their
+    /// numbers cover the time before.
+    pub diverged: Vec<String>,
 }
 
 impl Outcome {

@@ -1,0 +1,286 @@
+//! The paper's equations exactly as printed, flown: the `as-printed` configuration.
+//!
+//! Where a printed equation can be evaluated it is used as printed, misprints
+//! included; where it cannot, the nearest evaluable reading is used and said:
+//!
+//! | part | as printed | nearest evaluable reading where needed |
+//! |---|---|---|
+//! | cross mixer (Eq 23) | five rows, the first with three entries | row 1 completed with −√2/(L K_f), the printed row 4 dropped (a lost entry and a repeated row: the one reading of the extraction that is a 4 × 4 matrix the convention search finds an inverse) |
+//! | plus mixer (Eq 30) | four rows for three rotors on the left side; −K_h where 1/K_h belongs in row 4; no 1/K_f in row 2 | Ω₃² restored as the left side's third entry; the entries as printed |
+//! | cross wrench (Eq 22) | u2 and u3 rows as printed (swapped against Eq 21) | – |
+//! | plus wrench (Eq 29) | the printed matrix (u3 = L K_f (Ω₁² − Ω₃²)) | – |
+//! | rotation (Eqs 39–41) | φ̈ = ψ̇θ̇ (I_y − I_z)/I_x − (J_r/I_x) θ̇ Ω_r + (l/I_x) u2; θ̈ = ψ̇φ̇ (I_y − I_x)/I_z + (J_r/I_x) θ̇ Ω_r + (l/I_y) u3; ψ̈ = φ̇θ̇ (I_y − I_z)/I_x + (l/I_z) u4, with l = L and η̇ = ω | – |
+//! | translation (Eqs 44–46) | ẍ by Eq 44, ÿ by Eq 45; Eq 46 repeats Eq 45, so there is no z equation | z̈ from Eq 43's third row: (u1/m) cφ cθ − g − (K_dz/m) ż |
+//!
+//! The residual speed is Eq 10's, Ω_r = −Ω₁ + Ω₂ − Ω₃ + Ω₄, the power Eq 47's, the
+//! controller the paper's PID ([`crate::controller`]), the rotor speeds the signed
+//! square roots of the mixer's Ω² (instantaneous motors; with the limits off a rotor
+//! may reverse).
+
+use nalgebra::{Matrix4, SVector, Vector3, Vector4};
+
+use crate::closed_loop::{ClosedLoop, Outputs};
+use crate::controller::{CollectiveTrim, Controller};
+use crate::conventions::{EQ23_PRINTED, EQ30_PRINTED, Entry, RowUnits};
+use crate::dynamics::{State, quaternion_from_euler};
+use crate::error::Result;
+use crate::frame::Frame;
+use crate::integrate::System;
+use crate::mixer::{Mix, signed_sqrt};
+use crate::params::Params;
+use crate::scenario::Instrumented;
+
+/// Eq 10's residual speed coefficients (rotor 1..4).
+const RESIDUAL: [f64; 4] = [-1.0, 1.0, -1.0, 1.0];
+
+/// The printed mixer of `frame` (Ω² = M u), at its nearest evaluable reading.
+pub fn printed_mixer(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
+    let lever = match frame {
+        Frame::Plus => p.arm_length * p.kf,
+        _ => p.arm_length * p.kf / std::f64::consts::SQRT_2,
+    };
+    let units = RowUnits {
+        kf: p.kf,
+        lever,
+        kh: p.kh,
+    };
+    let rows: [[Entry; 4]; 4] = match frame {
+        Frame::Plus => EQ30_PRINTED,
+        Frame::Cross => {
+            let mut first = EQ23_PRINTED[0];
+            first[2] = Entry::InvLever(-1);
+            [first, EQ23_PRINTED[1], EQ23_PRINTED[2], EQ23_PRINTED[4]]
+        }
+        other => {
+            return Err(crate::error::Error::Geometry {
+                frame: other.name().into(),
+                reason: "the paper prints mixers for the plus and cross frames only".into(),
+            });
+        }
+    };
+    let mut m = Matrix4::zeros();
+    for (i, row) in rows.iter().enumerate() {
+        for (j, e) in row.iter().enumerate() {
+            m[(i, j)] = 0.25
+                * e.value(&units).ok_or_else(|| {
+                    super::internal(format!(
+                        "an entry of the printed mixer is missing (row {i})"
+                    ))
+                })?;
+        }
+    }
+    Ok(m)
+}
+
+/// The printed wrench rows of `frame` (u = B Ω²): Eq 29 (plus) and Eq 22 (cross).
+pub fn printed_wrench(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
+    let (kf, kh, l) = (p.kf, p.kh, p.arm_length);
+    match frame {
+        Frame::Plus => Ok(Matrix4::new(
+            kf,
+            kf,
+            kf,
+            kf, //
+            0.0,
+            -l * kf,
+            0.0,
+            l * kf, //
+            l * kf,
+            0.0,
+            -l * kf,
+            0.0, //
+            kh,
+            -kh,
+            kh,
+            -kh,
+        )),
+        Frame::Cross => {
+            let a = l * kf / std::f64::consts::SQRT_2;
+            Ok(Matrix4::new(
+                kf, kf, kf, kf, //
+                -a, a, a, -a, // u2 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2
+                -a, -a, a, a, // u3 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2
+                kh, -kh, kh, -kh,
+            ))
+        }
+        other => Err(crate::error::Error::Geometry {
+            frame: other.name().into(),
+            reason: "the paper prints wrench rows for the plus and cross frames only".into(),
+        }),
+    }
+}
+
+/// The closed loop of the paper's printed equations.
+#[derive(Debug, Clone)]
+pub struct PrintedLoop {
+    params: Params,
+    controller: Controller,
+    setpoint: Vector3<f64>,
+    trim: CollectiveTrim,
+    mixer: Matrix4<f64>,
+    wrench: Matrix4<f64>,
+    /// Ω² limits when the limits are on.
+    limits: Option<(f64, f64)>,
+    gyroscopic: bool,
+}
+
+impl PrintedLoop {
+    /// The printed loop flying what `reference` (the corrected closed loop of the same
+    /// run) flies: its parameters, controller, set-point and collective trim.
+    pub fn new(frame: Frame, reference: &ClosedLoop<4>) -> Result<Self> {
+        let params = *reference.plant().params();
+        let lim = reference.mixer().limits();
+        let o = reference.plant().options();
+        Ok(PrintedLoop {
+            params,
+            controller: *reference.controller(),
+            setpoint: reference.setpoint(),
+            trim: *reference.trim(),
+            mixer: printed_mixer(frame, &params)?,
+            wrench: printed_wrench(frame, &params)?,
+            limits: o.limits.then_some((lim.w_min, lim.w_max)),
+            gyroscopic: o.gyroscopic,
+        })
+    }
+
+    fn command(&self, x: &State<4>) -> (Vector4<f64>, Vector3<f64>, Vector3<f64>) {
+        let out = self.controller.attitude(
+            &self.setpoint,
+            &x.euler,
+            &x.body_rates,
+            &x.integral,
+            &x.filter,
+        );
+        let u1 = self.controller.collective(
+            &self.params,
+            &self.trim,
+            &x.euler,
+            x.position.z,
+            x.velocity.z,
+        );
+        let m = out.moments;
+        (
+            Vector4::new(u1, m.x, m.y, m.z),
+            out.d_integral,
+            out.d_filter,
+        )
+    }
+
+    fn mix(&self, u: &Vector4<f64>) -> Mix<4> {
+        let requested = self.mixer * u;
+        let applied = match self.limits {
+            Some((lo, hi)) => requested.map(|w| w.clamp(lo, hi)),
+            None => requested,
+        };
+        let clipped = (requested - applied).amax();
+        Mix {
+            requested,
+            applied,
+            saturated: clipped > 0.0,
+            clipped,
+        }
+    }
+
+    fn signals(&self, x: &State<4>) -> (Outputs<4>, Vector3<f64>, Vector3<f64>) {
+        let (command, d_integral, d_filter) = self.command(x);
+        let mix = self.mix(&command);
+        let speeds: SVector<f64, 4> = mix.applied.map(signed_sqrt);
+        let w = mix.applied;
+        let omega_r = (0..4).map(|i| RESIDUAL[i] * speeds[i]).sum();
+        let power = self.params.kh * speeds.iter().map(|s| s.abs().powi(3)).sum::<f64>();
+        let out = Outputs {
+            euler: x.euler,
+            command,
+            mix,
+            speeds,
+            omega_r,
+            power,
+            wrench: self.wrench * w,
+        };
+        (out, d_integral, d_filter)
+    }
+}
+
+impl System for PrintedLoop {
+    type State = State<4>;
+
+    fn derivative(&self, _t: f64, x: &State<4>) -> State<4> {
+        let p = &self.params;
+        let (out, d_integral, d_filter) = self.signals(x);
+        let u = out.wrench;
+        let [ix, iy, iz] = p.inertia;
+        let jr = if self.gyroscopic { p.jr } else { 0.0 };
+        let l = p.arm_length;
+        let (dphi, dtheta, dpsi) = (x.body_rates.x, x.body_rates.y, x.body_rates.z);
+        let wr = out.omega_r;
+        let (e, m) = (x.euler, p.mass);
+        let (sf, cf) = e.x.sin_cos();
+        let (st, ct) = e.y.sin_cos();
+        let (sp, cp) = e.z.sin_cos();
+        let mut d = State::zeros();
+        d.position = x.velocity;
+        d.velocity = Vector3::new(
+            u[0] / m * (sf * sp + cf * st * cp) - p.drag[0] / m * x.velocity.x,
+            u[0] / m * (cf * sp * st + sf * cp) - p.drag[1] / m * x.velocity.y,
+            u[0] / m * cf * ct - p.gravity - p.drag[2] / m * x.velocity.z,
+        );
+        d.euler = x.body_rates;
+        d.body_rates = Vector3::new(
+            dpsi * dtheta * (iy - iz) / ix - jr / ix * dtheta * wr + l / ix * u[1],
+            dpsi * dphi * (iy - ix) / iz + jr / ix * dtheta * wr + l / iy * u[2],
+            dphi * dtheta * (iy - iz) / ix + l / iz * u[3],
+        );
+        d.energy = out.power;
+        d.integral = d_integral;
+        d.filter = d_filter;
+        d
+    }
+
+    fn project(&self, _t: f64, x: &mut State<4>) {
+        x.quaternion = quaternion_from_euler(&x.euler);
+        x.rotor_speeds = self.signals(x).0.speeds;
+    }
+}
+
+impl Instrumented<4> for PrintedLoop {
+    fn signals(&self, _t: f64, x: &State<4>) -> Outputs<4> {
+        PrintedLoop::signals(self, x).0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// The cross frame's mixer at its reading is the inverse of Eq 21's wrench rows
+    /// (the crate's B): only its wrench rows (Eq 22) are misprinted.
+    #[test]
+    fn the_cross_mixer_reading_inverts_the_consistent_cross_b() {
+        let p = Params::paper_cross();
+        let b = Frame::Cross
+            .geometry::<4>(p.arm_length)
+            .expect("geometry")
+            .effectiveness(p.kf, p.kh);
+        let m = printed_mixer(Frame::Cross, &p).expect("mixer");
+        assert_relative_eq!(b * m, Matrix4::identity(), epsilon = 1e-9);
+        // Eq 22 swaps the roll and pitch rows of that B.
+        let w = printed_wrench(Frame::Cross, &p).expect("wrench");
+        assert_relative_eq!(w.row(1), b.row(2), epsilon = 1e-12);
+        assert_relative_eq!(w.row(2), b.row(1), epsilon = 1e-12);
+    }
+
+    /// The printed plus mixer cannot hover: its row for rotor 2 has no collective
+    /// entry, so a pure collective command leaves rotor 2 stopped.
+    #[test]
+    fn the_printed_plus_mixer_gives_rotor_2_no_collective() {
+        let p = Params::paper_plus();
+        let m = printed_mixer(Frame::Plus, &p).expect("mixer");
+        let w = m * Vector4::new(p.weight(), 0.0, 0.0, 0.0);
+        assert_eq!(w[1], 0.0);
+        assert!(w[0] > 0.0 && w[2] > 0.0 && w[3] > 0.0);
+        // And the printed Eq 29 wrench of Eq 30's output is not the command.
+        let b = printed_wrench(Frame::Plus, &p).expect("wrench");
+        assert!((b * w)[0] < p.weight());
+    }
+}
