@@ -617,6 +617,121 @@ fn sensitivity(r: &AuditReport) -> Block {
     section("sensitivity", "Sensitivity", blocks)
 }
 
+fn uncertainty(r: &AuditReport) -> Option<Block> {
+    let u = r.uncertainty.as_ref()?;
+    let pct = |x: f64| fmt_value(100.0 * x, Unit::Pct);
+    let rows = u
+        .claims
+        .iter()
+        .filter_map(|c| {
+            let last = c.convergence.last()?;
+            let infl = c
+                .influential
+                .iter()
+                .map(|i| format!("{} (ρ = {})", i.parameter, fmt_value(i.spearman, Unit::One)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            Some(vec![
+                Text(vec![link(c.claim, c.claim)]),
+                Text::plain(c.configuration),
+                Text::plain(format!(
+                    "{} [{}, {}]",
+                    pct(last.holds.estimate),
+                    pct(last.holds.lo),
+                    pct(last.holds.hi)
+                )),
+                Text::plain(format!(
+                    "{} [{}, {}]",
+                    pct(last.at_least_in_part.estimate),
+                    pct(last.at_least_in_part.lo),
+                    pct(last.at_least_in_part.hi)
+                )),
+                Text::plain(infl),
+                Text::plain(format!(
+                    "{}: {} / {} / {}",
+                    c.deciding,
+                    fmt_value(c.quantiles[0], Unit::One),
+                    fmt_value(c.quantiles[1], Unit::One),
+                    fmt_value(c.quantiles[2], Unit::One)
+                )),
+            ])
+        })
+        .collect();
+    let conv = u
+        .claims
+        .iter()
+        .map(|c| {
+            let mut row = vec![Text::plain(c.claim), Text::plain(c.configuration)];
+            row.extend(c.convergence.iter().map(|x| {
+                Text::plain(format!(
+                    "{}: {} [{}, {}]",
+                    x.draws,
+                    pct(x.holds.estimate),
+                    pct(x.holds.lo),
+                    pct(x.holds.hi)
+                ))
+            }));
+            row
+        })
+        .collect();
+    let dists = u
+        .distributions
+        .distributions
+        .iter()
+        .map(|(d, dist)| {
+            vec![
+                Text::plain(d.key()),
+                Text::plain(match dist {
+                    super::uncertainty::Distribution::Fixed => "fixed".to_string(),
+                    super::uncertainty::Distribution::Relative(f) => {
+                        format!("log-uniform within ±{}", pct(*f))
+                    }
+                    super::uncertainty::Distribution::Range(lo, hi) => {
+                        format!("log-uniform over [{lo:.1e}, {hi:.1e}]")
+                    }
+                }),
+            ]
+        })
+        .collect();
+    let mut blocks = vec![
+        para(format!(
+            "Every claim decided again on {} paired draws of the paper's parameters per configuration (seed {}; configurations: {}; the as-printed equations are left out: they do not fly). The plus and cross frames of a draw share every parameter except the frame's own Table 1/2 entries. Holds: the fraction of draws in which the claim holds, with its 95 % Wilson interval; most influential: the two drawn parameters with the largest Spearman rank correlation with the claim's deciding number; its 5 %, 50 % and 95 % quantiles.",
+            u.draws,
+            u.seed,
+            u.configurations.join(", ")
+        )),
+        table(
+            Some("uncertainty-table"),
+            None,
+            &[
+                "claim",
+                "configuration",
+                "holds (95 % interval)",
+                "holds at least in part",
+                "most influential",
+                "deciding number (5 % / 50 % / 95 %)",
+            ],
+            rows,
+        ),
+    ];
+    for f in r.figures.iter().filter(|f| f.id.starts_with("mc-")) {
+        blocks.push(Block::Figure(doc_figure(f)));
+    }
+    blocks.push(Block::Details {
+        summary: "Distributions and convergence (the fraction at N/4, N/2 and N draws)".into(),
+        blocks: vec![
+            table(None, None, &["parameter", "distribution"], dists),
+            table(
+                None,
+                None,
+                &["claim", "configuration", "N/4", "N/2", "N"],
+                conv,
+            ),
+        ],
+    });
+    Some(section("uncertainty", "Verdicts under uncertainty", blocks))
+}
+
 fn hover(r: &AuditReport) -> Block {
     let h = &r.hover_power;
     let rows = h
@@ -920,16 +1035,26 @@ fn doc_figure(f: &super::figures::ReportFigure) -> DocFigure {
     }
 }
 
-/// The figures: those of a claim are shown in its section and linked here, the others
-/// shown here.
+/// Where a figure is shown: in its claim's section, in the uncertainty section, or in
+/// the gallery.
+fn shown_elsewhere(f: &super::figures::ReportFigure) -> Option<String> {
+    match f.claim {
+        Some(c) => Some(c.to_string()),
+        None if f.id.starts_with("mc-") => Some("uncertainty".to_string()),
+        None => None,
+    }
+}
+
+/// The figures: those shown in a claim's or the uncertainty section are linked here, the
+/// others shown here.
 fn gallery(r: &AuditReport) -> Block {
     let mut blocks = vec![Block::List(
         r.figures
             .iter()
             .filter_map(|f| {
-                f.claim.map(|c| {
+                shown_elsewhere(f).map(|home| {
                     Text(vec![
-                        link(format!("{c}: {}", f.figure.title), f.id.clone()),
+                        link(format!("{home}: {}", f.figure.title), f.id.clone()),
                         Span::Plain(format!(" ({})", f.figure.file_name)),
                     ])
                 })
@@ -939,7 +1064,7 @@ fn gallery(r: &AuditReport) -> Block {
     blocks.extend(
         r.figures
             .iter()
-            .filter(|f| f.claim.is_none())
+            .filter(|f| shown_elsewhere(f).is_none())
             .map(|f| Block::Figure(doc_figure(f))),
     );
     section("figures", "Figures", blocks)
@@ -972,6 +1097,7 @@ pub fn build(r: &AuditReport) -> Result<Document> {
     ));
     blocks.push(step_metrics(r));
     blocks.push(reproduction(r));
+    blocks.extend(uncertainty(r));
     blocks.push(sensitivity(r));
     blocks.push(hover(r));
     blocks.push(linearisation(r));

@@ -7,12 +7,14 @@
 use crate::dynamics::{DragLaw, Model, ModelOptions};
 use crate::error::Result;
 use crate::frame::Frame;
-use crate::linearise::{drag_jacobian, omega_r_sensitivity};
+use crate::linearise::{LinSpec, drag_jacobian, linearise};
 use crate::mixer::Mixer;
 use crate::params::Params;
 use crate::scenario::{ScenarioKind, SimConfig, build};
 use nalgebra::{Vector3, Vector4};
 use serde::Serialize;
+
+use super::setup::Vehicle;
 
 /// What the mixer of one frame does.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -77,11 +79,21 @@ impl Facts {
     /// Computes the facts; `speed` is the level-flight speed of the damping trim,
     /// `duration` the runs' duration.
     pub fn new(speed: f64, duration: f64) -> Result<Facts> {
-        let (plus, cross) = (Params::paper_plus(), Params::paper_cross());
+        Facts::for_vehicle(&Vehicle::paper(), speed, duration)
+    }
+
+    /// The facts of `vehicle`'s parameters.
+    pub fn for_vehicle(vehicle: &Vehicle, speed: f64, duration: f64) -> Result<Facts> {
+        let (plus, cross) = (vehicle.plus, vehicle.cross);
         let mut damping = Vec::new();
         for model in Model::ALL {
             for frame in Frame::QUADS {
-                damping.push(translational_damping(model, frame, speed)?);
+                damping.push(translational_damping(
+                    model,
+                    frame,
+                    &vehicle.params(frame),
+                    speed,
+                )?);
             }
         }
         Ok(Facts {
@@ -91,7 +103,10 @@ impl Facts {
             drag_cross: cross.drag,
             inertia_plus: plus.inertia,
             inertia_cross: cross.inertia,
-            mixers: [mixer_facts(Frame::Plus)?, mixer_facts(Frame::Cross)?],
+            mixers: [
+                mixer_facts(Frame::Plus, &plus)?,
+                mixer_facts(Frame::Cross, &cross)?,
+            ],
             damping,
         })
     }
@@ -130,8 +145,8 @@ fn authority(mixer: &Mixer<4>, weight: f64, direction: Vector4<f64>) -> f64 {
     t
 }
 
-fn mixer_facts(frame: Frame) -> Result<MixerFacts> {
-    let params = frame.paper_params();
+fn mixer_facts(frame: Frame, params: &Params) -> Result<MixerFacts> {
+    let params = *params;
     let g = frame.geometry::<4>(params.arm_length)?;
     let mixer = Mixer::new(&g, &params)?;
     let hover = Vector4::new(params.weight(), 0.0, 0.0, 0.0);
@@ -145,7 +160,12 @@ fn mixer_facts(frame: Frame) -> Result<MixerFacts> {
         yaw_per_pitch: yaw_per(Vector4::z()),
         roll_authority_nm: authority(&mixer, params.weight(), Vector4::y()),
         pitch_authority_nm: authority(&mixer, params.weight(), Vector4::z()),
-        omega_r_per_yaw_moment: omega_r_sensitivity(frame)?[2],
+        omega_r_per_yaw_moment: {
+            let mut spec = LinSpec::new(frame, Model::Paper);
+            spec.params = params;
+            spec.outputs = vec!["omega_r".into()];
+            linearise(&spec)?.d[(0, 3)]
+        },
     })
 }
 
@@ -153,8 +173,14 @@ fn mixer_facts(frame: Frame) -> Result<MixerFacts> {
 /// `speed` along body x: for the paper model's linear world drag −K_d/m per axis; for
 /// the reference model's quadratic body drag −(K_d/m)(‖v‖ I + v vᵀ/‖v‖) in the body
 /// axes of the trim (zero at rest: a quadratic law has no damping at zero speed).
-fn translational_damping(model: Model, frame: Frame, speed: f64) -> Result<Damping> {
+fn translational_damping(
+    model: Model,
+    frame: Frame,
+    params: &Params,
+    speed: f64,
+) -> Result<Damping> {
     let mut cfg = SimConfig::new(frame, model, ScenarioKind::Forward);
+    cfg.params = *params;
     cfg.speed = speed;
     let (sys, x0) = build::<4>(&cfg)?;
     let plant = sys.plant();

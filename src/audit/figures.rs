@@ -373,6 +373,92 @@ fn yaw_step(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
     )
 }
 
+/// The Monte Carlo figures: the fraction of draws in which each claim holds, with its
+/// Wilson interval, per configuration; and the distribution of each claim's deciding
+/// number, one series per configuration.
+fn uncertainty_figures(u: &super::uncertainty::UncertaintyReport) -> Result<Vec<ReportFigure>> {
+    use crate::plot::{HistSeries, Histogram};
+    let ids: Vec<&str> = {
+        let mut v: Vec<&str> = u.claims.iter().map(|c| c.claim).collect();
+        v.dedup();
+        v
+    };
+    let series = NamedConfig::ALL
+        .iter()
+        .filter(|n| u.configurations.contains(&n.name()))
+        .map(|n| BarSeries {
+            label: n.name().into(),
+            role: config_role(*n),
+            bars: ids
+                .iter()
+                .map(|id| {
+                    u.claims
+                        .iter()
+                        .find(|c| c.claim == *id && c.configuration == n.name())
+                        .and_then(|c| c.convergence.last())
+                        .map_or(
+                            Bar {
+                                value: f64::NAN,
+                                interval: None,
+                            },
+                            |x| Bar {
+                                value: 100.0 * x.holds.estimate,
+                                interval: Some((100.0 * x.holds.lo, 100.0 * x.holds.hi)),
+                            },
+                        )
+                })
+                .collect(),
+        })
+        .collect();
+    let mut out = vec![fig(
+        "mc-fractions",
+        None,
+        format!("Fraction of {} draws in which each claim holds", u.draws),
+        String::new(),
+        "The share of random draws of the paper's parameters under which each claim holds, per configuration, with the 95 % Wilson interval as a whisker.".into(),
+        Chart::Bars(Bars {
+            categories: ids.iter().map(|s| s.to_string()).collect(),
+            y: Axis::linear("draws in which the claim holds", "%").with_range(0.0, 100.0),
+            series,
+            intervals: "95 % Wilson interval".into(),
+            values: false,
+        }),
+    )?];
+    for id in &ids {
+        let hist: Vec<HistSeries> = NamedConfig::ALL
+            .iter()
+            .filter_map(|n| {
+                let c = u
+                    .claims
+                    .iter()
+                    .find(|c| c.claim == *id && c.configuration == n.name())?;
+                Some(HistSeries {
+                    label: n.name().into(),
+                    role: config_role(*n),
+                    values: c.values.clone(),
+                })
+            })
+            .collect();
+        let Some(first) = u.claims.iter().find(|c| c.claim == *id) else {
+            continue;
+        };
+        let deciding = first.deciding;
+        out.push(fig(
+            &format!("mc-{}", id.to_lowercase()),
+            None,
+            format!("{id}: the deciding number over the draws"),
+            String::new(),
+            format!("The distribution of {id}'s deciding number ({deciding}) over the draws, per configuration."),
+            Chart::Histogram(Histogram {
+                x: Axis::linear(first.deciding_label.clone(), first.unit.axis()),
+                bins: 30,
+                series: hist,
+            }),
+        )?);
+    }
+    Ok(out)
+}
+
 /// Every figure of the report.
 pub fn figures(store: &RunStore, r: &AuditReport) -> Result<Vec<ReportFigure>> {
     let mut out = Vec::new();
@@ -440,6 +526,9 @@ pub fn figures(store: &RunStore, r: &AuditReport) -> Result<Vec<ReportFigure>> {
         vec!["drag energy penalty of plus".into(), "roll authority of cross".into()],
         per_config(r, "C11", &["plus_drag_energy_penalty_pct".into(), "cross_roll_authority_advantage_pct".into()]),
     )?);
+    if let Some(u) = &r.uncertainty {
+        out.extend(uncertainty_figures(u)?);
+    }
     for s in &r.sweeps {
         if s.parameter != super::sweeps::Swept::Jr {
             continue;

@@ -37,6 +37,7 @@ pub mod runs;
 pub mod setup;
 pub mod sweeps;
 pub mod thresholds;
+pub mod uncertainty;
 
 use crate::error::{Error, Result};
 use crate::frame::Frame;
@@ -83,7 +84,15 @@ pub struct AuditConfig {
     pub n_sweep: Vec<f64>,
     /// Motor time constants of the sweep, s.
     pub tau_sweep: Vec<f64>,
+    /// The Monte Carlo study over the parameters (no study with 0 draws).
+    pub mc: uncertainty::McConfig,
 }
+
+/// Draws per configuration of the Monte Carlo study in the full audit.
+pub const DEFAULT_DRAWS: usize = 10_000;
+
+/// Draws per configuration in the quick audit.
+pub const QUICK_DRAWS: usize = 32;
 
 /// 10^(k / per_decade) for k from lo·per_decade to hi·per_decade.
 fn log_grid(lo_exp: i32, hi_exp: i32, per_decade: i32) -> Vec<f64> {
@@ -127,6 +136,11 @@ impl AuditConfig {
             jr_sweep: jr,
             n_sweep: one_two_five(1, 3),
             tau_sweep: vec![0.0, 0.005, 0.01, 0.02, 0.03, 0.05, 0.1],
+            mc: uncertainty::McConfig {
+                draws: DEFAULT_DRAWS,
+                seed: uncertainty::DEFAULT_SEED,
+                uncertainty: uncertainty::Uncertainty::paper(),
+            },
         }
     }
 
@@ -142,6 +156,10 @@ impl AuditConfig {
             jr_sweep: log_grid(-5, -3, 1),
             n_sweep: log_grid(1, 3, 1),
             tau_sweep: vec![0.0, 0.03, 0.1],
+            mc: uncertainty::McConfig {
+                draws: QUICK_DRAWS,
+                ..full.mc
+            },
         }
     }
 
@@ -582,6 +600,11 @@ pub fn run_audit(
         })
         .collect();
     let evidence = misprints::evidence(&PaperInputs::paper()?)?;
+    let uncertainty = if cfg.mc.draws > 0 {
+        Some(uncertainty::run(cfg, &cfg.mc, &needs, progress)?)
+    } else {
+        None
+    };
     let as_printed = as_printed_report(&store, &needs)?;
     let mut report = AuditReport {
         config: cfg.clone(),
@@ -624,6 +647,7 @@ pub fn run_audit(
         units: unit_reports(),
         linearisation: linearisation::linearisation_section()?,
         as_printed,
+        uncertainty,
         runs: store.len(),
         figures: Vec::new(),
     };

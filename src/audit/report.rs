@@ -416,6 +416,8 @@ pub struct AuditReport {
     pub linearisation: LinearisationSection,
     /// The printed equations, flown.
     pub as_printed: AsPrintedReport,
+    /// The verdicts over random draws of the parameters (absent with 0 draws).
+    pub uncertainty: Option<super::uncertainty::UncertaintyReport>,
     /// Simulations run.
     pub runs: usize,
     /// The figures, rendered.

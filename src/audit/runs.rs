@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::AuditConfig;
 use super::printed::PrintedLoop;
-use super::setup::Setup;
+use super::setup::{Setup, Vehicle};
 
 /// Seconds at the start of a run whose every sample the trace keeps (the derivative
 /// kick and the first transient live here).
@@ -277,11 +277,12 @@ impl Observer<4> for Probe {
 /// Runs `req` under `setup` and measures it; a divergence is a result, not an error.
 fn run_one(
     setup: &Setup,
+    vehicle: &Vehicle,
     req: &RunRequest,
     keep_trace: bool,
     cfg: &AuditConfig,
 ) -> Result<RunMetrics> {
-    let sim = setup.sim_config(req.frame, req.scenario, req.counterfactual, cfg)?;
+    let sim = setup.sim_config(req.frame, req.scenario, req.counterfactual, vehicle, cfg)?;
     let (n, _) = sim.steps()?;
     let (sys, x0) = build::<4>(&sim)?;
     let initial = quaternion_from_euler(&sys.plant().euler(&x0));
@@ -354,16 +355,22 @@ fn run_one(
 }
 
 /// The identity of a run: the setup's key, the frame, the scenario, the counterfactual.
-type RunKey = ([u64; 10], Frame, ScenarioKind, Counterfactual);
+type RunKey = ([u64; 10], u64, Frame, ScenarioKind, Counterfactual);
 
-fn key_of(setup: &Setup, req: &RunRequest) -> RunKey {
-    (setup.key(), req.frame, req.scenario, req.counterfactual)
+fn key_of(setup: &Setup, tag: u64, req: &RunRequest) -> RunKey {
+    (
+        setup.key(),
+        tag,
+        req.frame,
+        req.scenario,
+        req.counterfactual,
+    )
 }
 
 /// Every run to do, each once.
 #[derive(Debug, Default)]
 pub struct RunPlan {
-    jobs: Vec<(Setup, RunRequest, bool)>,
+    jobs: Vec<(Setup, Vehicle, RunRequest, bool)>,
     index: HashMap<RunKey, usize>,
 }
 
@@ -371,13 +378,24 @@ impl RunPlan {
     /// Adds the runs `reqs` of `setup` (those already planned are kept once; `trace`
     /// asks for the traces of the figures).
     pub fn add(&mut self, setup: &Setup, reqs: &[RunRequest], trace: bool) {
+        self.add_vehicle(setup, &Vehicle::paper(), reqs, trace);
+    }
+
+    /// As [`RunPlan::add`], flown with `vehicle`'s parameters.
+    pub fn add_vehicle(
+        &mut self,
+        setup: &Setup,
+        vehicle: &Vehicle,
+        reqs: &[RunRequest],
+        trace: bool,
+    ) {
         for req in reqs {
-            let key = key_of(setup, req);
+            let key = key_of(setup, vehicle.tag, req);
             match self.index.get(&key) {
-                Some(&i) => self.jobs[i].2 |= trace,
+                Some(&i) => self.jobs[i].3 |= trace,
                 None => {
                     self.index.insert(key, self.jobs.len());
-                    self.jobs.push((*setup, *req, trace));
+                    self.jobs.push((*setup, *vehicle, *req, trace));
                 }
             }
         }
@@ -405,8 +423,8 @@ impl RunPlan {
         let metrics: Vec<Result<RunMetrics>> = self
             .jobs
             .par_iter()
-            .map(|(setup, req, trace)| {
-                let r = run_one(setup, req, *trace, cfg);
+            .map(|(setup, vehicle, req, trace)| {
+                let r = run_one(setup, vehicle, req, *trace, cfg);
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                 r
             })
@@ -438,9 +456,15 @@ impl RunStore {
 
     /// The runs of `setup`.
     pub fn of<'a>(&'a self, setup: &Setup) -> SetupRuns<'a> {
+        self.of_vehicle(setup, 0)
+    }
+
+    /// The runs of `setup` flown with the vehicle tagged `tag`.
+    pub fn of_vehicle<'a>(&'a self, setup: &Setup, tag: u64) -> SetupRuns<'a> {
         SetupRuns {
             store: self,
             setup: *setup,
+            tag,
         }
     }
 }
@@ -450,6 +474,7 @@ impl RunStore {
 pub struct SetupRuns<'a> {
     store: &'a RunStore,
     setup: Setup,
+    tag: u64,
 }
 
 impl<'a> SetupRuns<'a> {
@@ -462,7 +487,7 @@ impl<'a> SetupRuns<'a> {
     pub fn get(&self, req: RunRequest) -> Result<&'a RunMetrics> {
         self.store
             .index
-            .get(&key_of(&self.setup, &req))
+            .get(&key_of(&self.setup, self.tag, &req))
             .map(|&i| &self.store.metrics[i])
             .ok_or_else(|| {
                 super::internal(format!(

@@ -303,15 +303,18 @@ impl Setup {
         frame: Frame,
         scenario: ScenarioKind,
         cf: Counterfactual,
+        vehicle: &Vehicle,
         cfg: &AuditConfig,
     ) -> Result<SimConfig> {
         let mut c = SimConfig::new(frame, self.model, scenario);
         c.model = self.model_options();
         c.controller.derivative = self.derivative;
         c.controller.filter_n = self.filter_n;
-        let cross_drag = Params::paper_cross().drag;
-        c.params = c.params.with(|p| {
-            p.jr = self.jr;
+        let cross_drag = vehicle.cross.drag;
+        c.params = vehicle.params(frame).with(|p| {
+            if vehicle.jr_from_setup {
+                p.jr = self.jr;
+            }
             p.tau_m = self.tau_m;
             match cf {
                 Counterfactual::None => {}
@@ -323,6 +326,43 @@ impl Setup {
         c.dt = cfg.dt;
         c.speed = cfg.speed;
         Ok(c)
+    }
+}
+
+/// The parameters of both frames a setup is flown with: the paper's (Tables 1–3), or
+/// one draw of the Monte Carlo study.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Vehicle {
+    /// 0 for the paper's values; 1 + the draw's index for a draw.
+    pub tag: u64,
+    /// The plus frame's parameters.
+    pub plus: Params,
+    /// The cross frame's parameters.
+    pub cross: Params,
+    /// True when the setup's J_r replaces the vehicle's (the paper's vehicle: the
+    /// configurations choose J_r); false for a draw, which draws J_r itself.
+    pub jr_from_setup: bool,
+}
+
+impl Vehicle {
+    /// Tables 1–3.
+    pub fn paper() -> Vehicle {
+        Vehicle {
+            tag: 0,
+            plus: Params::paper_plus(),
+            cross: Params::paper_cross(),
+            jr_from_setup: true,
+        }
+    }
+
+    /// The parameters of `frame` (the cross frame's for cross, the plus frame's for the
+    /// other presets).
+    pub fn params(&self, frame: Frame) -> Params {
+        if frame == Frame::Cross {
+            self.cross
+        } else {
+            self.plus
+        }
     }
 }
 

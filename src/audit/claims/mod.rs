@@ -157,6 +157,11 @@ pub enum Unit {
 }
 
 impl Unit {
+    /// The unit as an axis label writes it ("deg", "rad/s"; "" for a pure number).
+    pub fn axis(self) -> &'static str {
+        self.symbol().trim()
+    }
+
     /// The symbol printed after the value ("" for a pure number).
     pub fn symbol(self) -> &'static str {
         match self {
