@@ -1,12 +1,12 @@
-//! Suite 6: conventions. Each sign of spec §1–2 pinned, for random valid parameters,
+//! Suite 6: conventions. Each sign of `docs/model.md` (frames, angles, rotors) pinned, for random valid parameters,
 //! both quads and both models:
 //! - a positive roll moment lowers the right side (body −y), positive pitch lowers the
 //!   nose, positive yaw turns the nose left; thrust pushes up, gravity pulls down;
 //! - a clockwise rotor (seen from above) gives a +z hub torque, a counter-clockwise one
 //!   −z; Ω_r counts clockwise rotors negative, Ω_r = −Ω1 + Ω2 − Ω3 + Ω4 for the quads;
-//! - the rotor table of spec §2 (rotor 1 front or front-right, numbering clockwise);
+//! - the rotor table of `docs/model.md` (rotor 1 front or front-right, numbering clockwise);
 //! - the gyroscopic moment −ω × (J_r Ω_r e_z) and the Eq 9 term −J_r Ω_r e_z enter with
-//!   the spec's signs; η̇ = T(φ, θ) ω with T's corrected third row;
+//!   the documented signs; η̇ = T(φ, θ) ω with T's corrected third row;
 //! - a positive angle error gives a positive moment command.
 
 use crate::harness::{OpenLoop, run};

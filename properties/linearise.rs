@@ -110,7 +110,7 @@ fn drag<D: DualNum<Primitive = f64> + Copy>(law: DragLaw, kd: [f64; 3], v: [D; 3
     }
 }
 
-/// R = R_z(ψ) R_y(θ) R_x(φ), entry by entry (spec §1).
+/// R = R_z(ψ) R_y(θ) R_x(φ), entry by entry (`docs/model.md`).
 fn rot<D: DualNum<Primitive = f64> + Copy>(e: [D; 3]) -> [[D; 3]; 3] {
     let (sf, cf) = e[0].sin_cos();
     let (st, ct) = e[1].sin_cos();
@@ -122,7 +122,7 @@ fn rot<D: DualNum<Primitive = f64> + Copy>(e: [D; 3]) -> [[D; 3]; 3] {
     ]
 }
 
-/// The open-loop equations of the spec (§4), per axis, in Euler angles.
+/// The open-loop equations of `docs/model.md` (dynamics), per axis, in Euler angles.
 fn open<D: DualNum<Primitive = f64> + Copy>(k: &Cfg, x: &[D], w: &[D]) -> Vec<D> {
     let omega: Vec<D> = w.iter().map(|wi| wi.sqrt()).collect();
     let omega_r = (0..4).fold(c::<D>(0.0), |a, i| a + omega[i] * k.spin[i]);
@@ -174,7 +174,7 @@ fn open<D: DualNum<Primitive = f64> + Copy>(k: &Cfg, x: &[D], w: &[D]) -> Vec<D>
     ]
 }
 
-/// The closed loop of the spec (§5): PID per axis, constant or altitude-hold
+/// The closed loop of `docs/model.md` (controller): PID per axis, constant or altitude-hold
 /// collective, mixer B⁺ (limits inactive), then the open loop.
 fn closed<D: DualNum<Primitive = f64> + Copy>(k: &Cfg, x: &[D], sp: &[D]) -> Vec<D> {
     let mut u = [c::<D>(0.0); 4];

@@ -13,7 +13,7 @@
 //!   P_h = n K_h Ω_h³ = n K_h (m g / (n K_f))^{3/2} (Eq 47 at hover; 4 K_h (m g/4 K_f)^{3/2}
 //!   for a quad).
 //! - [`QuadCommand`]: the rotor speeds of the plus and cross quads for a thrust, roll
-//!   and pitch command, written out by hand from the spec's B (§2), and from them the
+//!   and pitch command, written out by hand from B (`docs/model.md`), and from them the
 //!   change of the residual rotor speed Ω_r (Eq 10) and of the power, exactly and to
 //!   leading order in the command.
 //!
@@ -23,7 +23,7 @@
 //! √(1 + x) = 1 + x/2 − x²/8 + x³/16 − 5x⁴/128 + …, the odd powers cancel in the pair and
 //! f(s) = −s²/(4 Ω_0³) − 5 s⁴/(64 Ω_0⁷) + O(s⁶).
 //!
-//! Plus (B of spec §2): a roll moment u2 moves the counter-clockwise pair (2, 4) by
+//! Plus (B of `docs/model.md`): a roll moment u2 moves the counter-clockwise pair (2, 4) by
 //! ±a_2 with a_2 = u2 / (2 L K_f), a pitch moment u3 the clockwise pair (1, 3) by ±a_3,
 //! a_3 = u3 / (2 L K_f). With Ω_r = −Ω1 + Ω2 − Ω3 + Ω4,
 //! ΔΩ_r = f(a_2) − f(a_3) = (a_3² − a_2²) / (4 Ω_0³) + O(a⁴): a roll command lowers
@@ -341,7 +341,7 @@ impl QuadCommand {
         }
     }
 
-    /// Ω² per rotor (1..4), rad²/s², by hand from B (spec §2).
+    /// Ω² per rotor (1..4), rad²/s², by hand from B (`docs/model.md`).
     pub fn squared_speeds(&self, quad: Quad) -> Vector4<f64> {
         let (cw, ccw) = self.pair_offsets(quad);
         let w0 = self.w0();

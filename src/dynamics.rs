@@ -23,7 +23,7 @@
 //! (ω × (J_r Ω_r e_z) = J_r Ω_r (q, −p, 0), Eqs 39–40 with their typos corrected),
 //! g_R the rotor reaction torque (needs τ_m > 0, else Ω̇_r = 0), and c9 the yaw row of
 //! Eq 9 as printed (M_G = (0, 0, J_r Ω_r), dimensionally a momentum: an audit option).
-//! Written out per axis this is the paper model of the spec:
+//! Written out per axis (the paper model of `docs/model.md`):
 //! ṗ = [q r (I_y − I_z) − J_r q Ω_r + u2]/I_x, q̇ = [p r (I_z − I_x) + J_r p Ω_r + u3]/I_y,
 //! ṙ = [p q (I_x − I_y) + u4 − c9 J_r Ω_r]/I_z.
 //!

@@ -11,3 +11,4 @@ mod kernel;
 mod model;
 mod paper_quotes;
 mod replay;
+mod standalone;
