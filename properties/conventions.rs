@@ -180,7 +180,7 @@ proptest! {
             let opts = ModelOptions { gyroscopic: gyro, c9, ..ModelOptions::defaults(model) };
             let d = Plant::new(p, &g, opts).rigid_body(&x, &speeds, &SVector::zeros());
             let (pp, qq) = (pq[0], pq[1]);
-            // Spec §4: ṗ = [q r (I_y − I_z) − J_r q Ω_r + u2]/I_x, q̇ = [p r (I_z − I_x) + J_r p Ω_r + u3]/I_y,
+            // docs/model.md: ṗ = [q r (I_y − I_z) − J_r q Ω_r + u2]/I_x, q̇ = [p r (I_z − I_x) + J_r p Ω_r + u3]/I_y,
             // ṙ = [p q (I_x − I_y) + u4 − c9 J_r Ω_r]/I_z, here with r = 0, u2 = u3 = 0.
             let g_on = if gyro { 1.0 } else { 0.0 };
             let c = if c9 { 1.0 } else { 0.0 };
