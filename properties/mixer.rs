@@ -14,7 +14,7 @@
 use crate::strategies::{self, cases, ranges, valid};
 use nalgebra::{DMatrix, Matrix4, SMatrix, SVector, Vector4};
 use proptest::prelude::*;
-use quadspec::Error;
+use quadspec::error::{Error, LayoutFault};
 use quadspec::frame::{Frame, Geometry, Rotor, Spin};
 use quadspec::mixer::{Limits, Mixer};
 use quadspec::params::Params;
@@ -177,7 +177,7 @@ proptest! {
     #[test]
     fn rank_deficient_layouts_are_rejected((g, kind) in strategies::rank_deficient(), p in strategies::params()) {
         match Mixer::new(&g, &p) {
-            Err(Error::Geometry { reason, .. }) => prop_assert!(reason.contains("rank") || reason.contains("singular"), "{kind:?}: {reason}"),
+            Err(Error::Layout { fault: LayoutFault::OneSpin { .. } | LayoutFault::RankDeficient { .. } | LayoutFault::NoAuthority { .. }, .. }) => {}
             Err(e) => prop_assert!(false, "{kind:?}: wrong error {e}"),
             Ok(m) => prop_assert!(false, "{kind:?} accepted with κ = {:e}", m.condition_number()),
         }

@@ -1,5 +1,12 @@
 //! Run settings from a TOML file and from command-line flags (flags override the file).
 //!
+//! One [`Settings`] type serves both run subcommands: `simulate` resolves it with
+//! [`Settings::resolve`], `replay` with [`crate::replay::ReplayConfig::from_settings`];
+//! a key of the other subcommand (`scenario`, `speed`, `[controller]` and `[[rotors]]`
+//! for `simulate`; `[input]` and `[initial]` for `replay`, documented in
+//! [`crate::replay`]) is an error. Every table is declared once
+//! (`settings_table!` in [`crate::params`]) with its keys and its merge.
+//!
 //! A file holds any subset of:
 //!
 //! ```toml
@@ -59,43 +66,73 @@
 
 use crate::controller::{Collective, DerivativeMode, Timing};
 use crate::dynamics::{DragLaw, Model, ModelOptions};
-use crate::error::{Error, Result};
+use crate::error::{Error, FileKind, Result};
 use crate::frame::{Frame, Rotor, Spin};
 use crate::integrate::Integrator;
-use crate::params::{ParamsPatch, toml_error};
+use crate::params::{Merge, Params, ParamsPatch, settings_table, toml_error};
+use crate::run::DEFAULT_INTEGRATOR;
 use crate::scenario::{ScenarioKind, SimConfig};
 use serde::Deserialize;
 
-/// Modelling switches, each optional.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OptionsPatch {
-    /// Drag law name.
-    pub drag: Option<String>,
-    /// Eq 9 yaw term.
-    pub c9: Option<bool>,
-    /// Gyroscopic term.
-    pub gyroscopic: Option<bool>,
-    /// Reaction torque.
-    pub reaction: Option<bool>,
-    /// Motor limits.
-    pub limits: Option<bool>,
-    /// Paper model: η̇ = T ω.
-    pub exact_euler_rates: Option<bool>,
+settings_table! {
+    /// Modelling switches, each optional.
+    pub struct OptionsPatch {
+        /// Drag law name.
+        pub drag: Option<String>,
+        /// Eq 9 yaw term.
+        pub c9: Option<bool>,
+        /// Gyroscopic term.
+        pub gyroscopic: Option<bool>,
+        /// Reaction torque.
+        pub reaction: Option<bool>,
+        /// Motor limits.
+        pub limits: Option<bool>,
+        /// Paper model: η̇ = T ω.
+        pub exact_euler_rates: Option<bool>,
+    }
 }
 
-/// Controller options, each optional.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ControllerPatch {
-    /// `measurement` or `error`.
-    pub derivative: Option<String>,
-    /// Filter coefficient N, 1/s.
-    pub filter_n: Option<f64>,
-    /// `constant` or `altitude-hold`.
-    pub collective: Option<String>,
-    /// `continuous` or a sample rate in Hz.
-    pub timing: Option<String>,
+impl OptionsPatch {
+    /// The switches given, applied over `m`.
+    pub fn apply(&self, m: &mut ModelOptions) -> Result<()> {
+        let OptionsPatch {
+            drag,
+            c9,
+            gyroscopic,
+            reaction,
+            limits,
+            exact_euler_rates,
+        } = self;
+        if let Some(v) = drag {
+            m.drag = v.parse::<DragLaw>()?;
+        }
+        for (given, switch) in [
+            (c9, &mut m.c9),
+            (gyroscopic, &mut m.gyroscopic),
+            (reaction, &mut m.reaction),
+            (limits, &mut m.limits),
+            (exact_euler_rates, &mut m.exact_euler_rates),
+        ] {
+            if let Some(v) = given {
+                *switch = *v;
+            }
+        }
+        Ok(())
+    }
+}
+
+settings_table! {
+    /// Controller options, each optional.
+    pub struct ControllerPatch {
+        /// `measurement` or `error`.
+        pub derivative: Option<String>,
+        /// Filter coefficient N, 1/s.
+        pub filter_n: Option<f64>,
+        /// `constant` or `altitude-hold`.
+        pub collective: Option<String>,
+        /// `continuous` or a sample rate in Hz.
+        pub timing: Option<String>,
+    }
 }
 
 /// Spin of a user-defined rotor, as written in a file.
@@ -134,74 +171,146 @@ impl RotorEntry {
     }
 }
 
-/// Every run setting, each optional: what a file or the flags say.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Settings {
-    /// Frame name.
-    pub frame: Option<String>,
-    /// Model name.
-    pub model: Option<String>,
-    /// Scenario name.
-    pub scenario: Option<String>,
-    /// Duration, s.
-    pub duration: Option<f64>,
-    /// Step, s.
-    pub dt: Option<f64>,
-    /// Integrator name.
-    pub integrator: Option<String>,
-    /// Forward speed, m/s.
-    pub speed: Option<f64>,
-    /// Modelling switches.
-    #[serde(default)]
-    pub options: OptionsPatch,
-    /// Controller options.
-    #[serde(default)]
-    pub controller: ControllerPatch,
-    /// Parameters over the frame's paper values.
-    #[serde(default)]
-    pub params: ParamsPatch,
-    /// A user-defined rotor layout (`[[rotors]]` tables) instead of a preset frame.
-    pub rotors: Option<Vec<RotorEntry>>,
+settings_table! {
+    /// The `[input]` table of a replay (each key optional; see [`crate::replay`]).
+    pub struct InputPatch {
+        /// `rotor-speeds`, `omega-squared` or `wrench`.
+        pub kind: Option<String>,
+        /// Constant values.
+        pub values: Option<Vec<f64>>,
+        /// A CSV time series.
+        pub file: Option<String>,
+        /// `zoh` or `linear`.
+        pub hold: Option<String>,
+    }
 }
 
-fn pick<T: Clone>(over: &Option<T>, base: &Option<T>) -> Option<T> {
-    over.clone().or_else(|| base.clone())
+settings_table! {
+    /// The `[initial]` table of a replay (each key optional; see [`crate::replay`]).
+    pub struct InitialPatch {
+        /// x, y, z, m.
+        pub position: Option<Vec<f64>>,
+        /// vx, vy, vz, m/s.
+        pub velocity: Option<Vec<f64>>,
+        /// roll, pitch, yaw, degrees.
+        pub euler_deg: Option<Vec<f64>>,
+        /// w, x, y, z.
+        pub quaternion: Option<Vec<f64>>,
+        /// p, q, r, rad/s.
+        pub body_rates: Option<Vec<f64>>,
+        /// rad/s, one per rotor.
+        pub rotor_speeds: Option<Vec<f64>>,
+    }
+}
+
+/// The run subcommands, for the keys that belong to one of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Command {
+    /// `quadspec simulate`: a closed-loop scenario.
+    Simulate,
+    /// `quadspec replay`: an open-loop input.
+    Replay,
+}
+
+impl Command {
+    /// The subcommand's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Command::Simulate => "simulate",
+            Command::Replay => "replay",
+        }
+    }
+}
+
+settings_table! {
+    /// Every run setting, each optional: what a file or the flags say. One type for
+    /// both run subcommands: the keys of the other one are errors
+    /// ([`Settings::reject_keys_of_other_commands`]).
+    pub struct Settings {
+        /// Frame name.
+        pub frame: Option<String>,
+        /// Model name.
+        pub model: Option<String>,
+        /// Scenario name.
+        pub scenario: Option<String>,
+        /// Duration, s.
+        pub duration: Option<f64>,
+        /// Step, s.
+        pub dt: Option<f64>,
+        /// Integrator name.
+        pub integrator: Option<String>,
+        /// Forward speed, m/s.
+        pub speed: Option<f64>,
+        /// Modelling switches.
+        pub options: OptionsPatch,
+        /// Controller options.
+        pub controller: ControllerPatch,
+        /// Parameters over the frame's paper values.
+        pub params: ParamsPatch,
+        /// A user-defined rotor layout (`[[rotors]]` tables) instead of a preset frame.
+        pub rotors: Option<Vec<RotorEntry>>,
+        /// The open-loop input (replay).
+        pub input: InputPatch,
+        /// The initial state (replay).
+        pub initial: InitialPatch,
+    }
+}
+
+/// What the settings of every run resolve to, besides the run's own keys.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Common {
+    /// Frame preset.
+    pub frame: Frame,
+    /// The model and its switches.
+    pub model: ModelOptions,
+    /// Parameters.
+    pub params: Params,
+    /// Integration method.
+    pub integrator: Integrator,
+}
+
+/// Reads a UTF-8 text file; `kind` names it in errors, and a byte that is not UTF-8
+/// is reported with its line and column.
+pub fn read_text(path: &str, kind: FileKind) -> Result<String> {
+    let bytes = std::fs::read(path).map_err(|e| Error::Unreadable {
+        kind,
+        path: path.into(),
+        message: e.to_string(),
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = at
+            - bytes[..at]
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |i| i + 1)
+            + 1;
+        Error::NotUtf8 {
+            kind,
+            path: path.into(),
+            byte: bytes.get(at).copied().unwrap_or(0),
+            line,
+            column,
+        }
+    })
 }
 
 /// Parses a TOML document into `T`; an empty document is an error; `origin` names the
 /// source in messages (a path, or `<string>`).
 pub fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<T> {
     if text.trim().is_empty() {
-        return Err(Error::Config {
+        return Err(Error::EmptyConfig {
             path: origin.into(),
-            message: "the file is empty".into(),
         });
     }
     toml::from_str(text).map_err(|e| toml_error(origin, text, &e))
 }
 
-/// Reads a UTF-8 TOML file into `T`; a non-UTF-8 byte is reported with its line and
-/// column.
+/// Reads a UTF-8 TOML file into `T`.
 pub fn read_toml<T: serde::de::DeserializeOwned>(path: &str) -> Result<T> {
-    let bytes = std::fs::read(path).map_err(|e| Error::Config {
-        path: path.into(),
-        message: format!("cannot read it: {e}"),
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        let line = bytes[..at].iter().filter(|&&b| b == b'\n').count() + 1;
-        let col = at - bytes[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1) + 1;
-        Error::Config {
-            path: path.into(),
-            message: format!(
-                "not UTF-8 text: byte 0x{:02x} at line {line}, column {col} (save the file as UTF-8)",
-                bytes.get(at).copied().unwrap_or(0)
-            ),
-        }
-    })?;
-    parse_toml(&text, path)
+    parse_toml(&read_text(path, FileKind::Config)?, path)
 }
 
 impl Settings {
@@ -215,63 +324,85 @@ impl Settings {
         read_toml(path)
     }
 
-    /// `self` with every setting of `over` that is given taking precedence.
+    /// `self` with every setting of `over` that is given taking precedence (tables
+    /// merge key by key). A choice made in `over` replaces the whole choice in `self`:
+    /// a preset `frame` replaces a layout, an input source (values or file) the other
+    /// source, an attitude (Euler angles or quaternion) the other form.
     pub fn overridden_by(&self, over: &Settings) -> Settings {
-        let o = &over.options;
-        let b = &self.options;
-        let oc = &over.controller;
-        let bc = &self.controller;
-        let op = &over.params;
-        let bp = &self.params;
-        Settings {
-            frame: pick(&over.frame, &self.frame),
-            // A preset frame given on top replaces the layout underneath.
-            rotors: if over.frame.is_some() || over.rotors.is_some() {
-                over.rotors.clone()
-            } else {
-                self.rotors.clone()
-            },
-            model: pick(&over.model, &self.model),
-            scenario: pick(&over.scenario, &self.scenario),
-            duration: pick(&over.duration, &self.duration),
-            dt: pick(&over.dt, &self.dt),
-            integrator: pick(&over.integrator, &self.integrator),
-            speed: pick(&over.speed, &self.speed),
-            options: OptionsPatch {
-                drag: pick(&o.drag, &b.drag),
-                c9: pick(&o.c9, &b.c9),
-                gyroscopic: pick(&o.gyroscopic, &b.gyroscopic),
-                reaction: pick(&o.reaction, &b.reaction),
-                limits: pick(&o.limits, &b.limits),
-                exact_euler_rates: pick(&o.exact_euler_rates, &b.exact_euler_rates),
-            },
-            controller: ControllerPatch {
-                derivative: pick(&oc.derivative, &bc.derivative),
-                filter_n: pick(&oc.filter_n, &bc.filter_n),
-                collective: pick(&oc.collective, &bc.collective),
-                timing: pick(&oc.timing, &bc.timing),
-            },
-            params: ParamsPatch {
-                mass: pick(&op.mass, &bp.mass),
-                gravity: pick(&op.gravity, &bp.gravity),
-                arm_length: pick(&op.arm_length, &bp.arm_length),
-                kf: pick(&op.kf, &bp.kf),
-                kh: pick(&op.kh, &bp.kh),
-                jr: pick(&op.jr, &bp.jr),
-                inertia: pick(&op.inertia, &bp.inertia),
-                drag: pick(&op.drag, &bp.drag),
-                tau_m: pick(&op.tau_m, &bp.tau_m),
-                omega_min: pick(&op.omega_min, &bp.omega_min),
-                thrust_to_weight: pick(&op.thrust_to_weight, &bp.thrust_to_weight),
-                gains: pick(&op.gains, &bp.gains),
-            },
+        let mut merged = over.clone().merge(self.clone());
+        if over.frame.is_some() || over.rotors.is_some() {
+            merged.rotors = over.rotors.clone();
+        }
+        let (oi, on) = (&over.input, &over.initial);
+        if oi.values.is_some() || oi.file.is_some() {
+            merged.input.values = oi.values.clone();
+            merged.input.file = oi.file.clone();
+        }
+        if on.euler_deg.is_some() || on.quaternion.is_some() {
+            merged.initial.euler_deg = on.euler_deg.clone();
+            merged.initial.quaternion = on.quaternion.clone();
+        }
+        merged
+    }
+
+    /// An error naming the first key given here that belongs to the other run
+    /// subcommand than `command`.
+    pub fn reject_keys_of_other_commands(&self, command: Command) -> Result<()> {
+        let given = match command {
+            Command::Simulate => [
+                ("input", self.input != InputPatch::default()),
+                ("initial", self.initial != InitialPatch::default()),
+            ]
+            .to_vec(),
+            Command::Replay => [
+                ("scenario", self.scenario.is_some()),
+                ("speed", self.speed.is_some()),
+                ("controller", self.controller != ControllerPatch::default()),
+                ("rotors", self.rotors.is_some()),
+            ]
+            .to_vec(),
+        };
+        match given.into_iter().find(|(_, given)| *given) {
+            Some((key, _)) => Err(Error::NotForCommand {
+                key,
+                command: command.name(),
+            }),
+            None => Ok(()),
         }
     }
 
     /// The run these settings describe, over the defaults of [`SimConfig::new`]
-    /// (frame plus, paper model, scenario hover).
+    /// (frame plus, paper model, scenario hover); checked ([`SimConfig::check`]).
     pub fn resolve(&self) -> Result<SimConfig> {
+        self.reject_keys_of_other_commands(Command::Simulate)?;
+        let cfg = self.unchecked()?;
+        cfg.check()?;
+        Ok(cfg)
+    }
+
+    /// The settings every run shares, resolved: the frame preset, the model and its
+    /// switches, the parameters over the frame's paper values, the integrator.
+    pub fn common(&self) -> Result<Common> {
         let frame: Frame = self.frame.as_deref().unwrap_or("plus").parse()?;
+        let model: Model = self.model.as_deref().unwrap_or("paper").parse()?;
+        let mut options = ModelOptions::defaults(model);
+        self.options.apply(&mut options)?;
+        let params = self.params.apply(&frame.paper_params())?;
+        let integrator = match &self.integrator {
+            Some(v) => v.parse::<Integrator>()?,
+            None => DEFAULT_INTEGRATOR,
+        };
+        Ok(Common {
+            frame,
+            model: options,
+            params,
+            integrator,
+        })
+    }
+
+    /// The run these settings describe, its grid and vehicle not yet checked.
+    pub(crate) fn unchecked(&self) -> Result<SimConfig> {
+        let common = self.common()?;
         if let (Some(name), Some(_)) = (&self.frame, &self.rotors) {
             return Err(Error::invalid(
                 "frame",
@@ -279,14 +410,15 @@ impl Settings {
                 "give either a preset `frame` or a `[[rotors]]` layout, not both",
             ));
         }
-        let model: Model = self.model.as_deref().unwrap_or("paper").parse()?;
         let scenario: ScenarioKind = self.scenario.as_deref().unwrap_or("hover").parse()?;
-        let mut cfg = SimConfig::new(frame, model, scenario);
+        let mut cfg = SimConfig::new(common.frame, common.model.model, scenario);
+        cfg.model = common.model;
+        cfg.params = common.params;
+        cfg.integrator = common.integrator;
         cfg.rotors = self
             .rotors
             .as_ref()
             .map(|list| list.iter().map(RotorEntry::rotor).collect());
-        cfg.params = self.params.apply(&cfg.params)?;
         if let Some(v) = self.duration {
             cfg.duration = v;
         }
@@ -296,18 +428,6 @@ impl Settings {
         if let Some(v) = self.speed {
             cfg.speed = v;
         }
-        if let Some(v) = &self.integrator {
-            cfg.integrator = v.parse::<Integrator>()?;
-        }
-        let o = &self.options;
-        let m: &mut ModelOptions = &mut cfg.model;
-        if let Some(v) = &o.drag {
-            m.drag = v.parse::<DragLaw>()?;
-        }
-        macro_rules! flag {
-            ($($f:ident),*) => { $( if let Some(v) = o.$f { m.$f = v; } )* };
-        }
-        flag!(c9, gyroscopic, reaction, limits, exact_euler_rates);
         let c = &self.controller;
         if let Some(v) = &c.derivative {
             cfg.controller.derivative = v.parse::<DerivativeMode>()?;
@@ -331,7 +451,6 @@ impl Settings {
         if let Some(v) = &c.timing {
             cfg.controller.timing = v.parse::<Timing>()?;
         }
-        cfg.check()?;
         Ok(cfg)
     }
 }

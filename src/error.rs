@@ -1,17 +1,302 @@
 //! The crate's one error type.
 //!
-//! Every failure a user can cause (a bad parameter, an unknown name, a malformed file,
-//! a step size that does not fit the duration) is a variant with structured fields that
-//! name the offending field, the value and the rule it breaks, so that the CLI can print
-//! it on one line and a caller can match on it. Failures inside a valid run (the state
-//! became non-finite, an adaptive integrator could not meet its tolerance) are separate
-//! variants, so that the CLI can tell "fix your input" (exit 2) from "the run failed"
-//! (exit 1): see [`Error::is_bad_input`].
+//! Every cause of failure is its own variant with the fields a person (or a caller's
+//! `match`) needs: a value that breaks a rule names the field, the value and the rule; a
+//! rotor layout that cannot be flown says which rotor or which wrench axis
+//! ([`LayoutFault`]); a malformed input CSV names the line, the column and the cell
+//! ([`InputFault`]); a run that left the envelope names the time, the state component and
+//! its value. The messages are one line each, so that the CLI can print them as they are.
+//!
+//! # Whose fault
+//! [`Error::kind`] sorts every variant, by an exhaustive `match` (a new variant does not
+//! compile until it is sorted), into one of three [`ErrorKind`]s:
+//!
+//! | kind | meaning | CLI exit status |
+//! |---|---|---|
+//! | [`ErrorKind::BadInput`] | the user fixes it by changing the input | 2 |
+//! | [`ErrorKind::RunFailed`] | the input was valid, the run failed (divergence, an adaptive step below its floor, an output file that cannot be written) | 1 |
+//! | [`ErrorKind::Internal`] | an invariant of the code broke: a bug, to be reported | 1, with a line asking for a report |
 
 use std::fmt;
 
 /// The result type of every fallible function in the crate.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// Whose fault an error is: see the module docs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ErrorKind {
+    /// The user's: fix the input (exit status 2).
+    BadInput,
+    /// A valid input whose run failed (exit status 1).
+    RunFailed,
+    /// A bug in quadspec (exit status 1, with a request for a report).
+    Internal,
+}
+
+impl ErrorKind {
+    /// The CLI's exit status for this kind.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            ErrorKind::BadInput => 2,
+            ErrorKind::RunFailed | ErrorKind::Internal => 1,
+        }
+    }
+}
+
+/// The kind of file an error is about, as its messages name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FileKind {
+    /// A TOML settings file (`--config`).
+    Config,
+    /// An input time series (`replay --input`).
+    Input,
+}
+
+impl fmt::Display for FileKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            FileKind::Config => "config",
+            FileKind::Input => "input",
+        })
+    }
+}
+
+/// A component of the wrench u = (u1, u2, u3, u4): a row of the effectiveness matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum WrenchAxis {
+    /// u1, N.
+    Thrust,
+    /// u2, N·m.
+    Roll,
+    /// u3, N·m.
+    Pitch,
+    /// u4, N·m.
+    Yaw,
+}
+
+impl WrenchAxis {
+    /// The four rows in order.
+    pub const ALL: [WrenchAxis; 4] = [
+        WrenchAxis::Thrust,
+        WrenchAxis::Roll,
+        WrenchAxis::Pitch,
+        WrenchAxis::Yaw,
+    ];
+}
+
+impl fmt::Display for WrenchAxis {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            WrenchAxis::Thrust => "collective thrust",
+            WrenchAxis::Roll => "roll moment",
+            WrenchAxis::Pitch => "pitch moment",
+            WrenchAxis::Yaw => "yaw moment",
+        })
+    }
+}
+
+/// Why a rotor layout cannot be flown (rotors are numbered from 1).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LayoutFault {
+    /// A layout without rotors.
+    #[error("a frame needs at least one rotor")]
+    NoRotors,
+    /// A hub position that is not a finite number.
+    #[error("rotor {rotor} position ({x}, {y}) must be finite")]
+    NonFinitePosition {
+        /// The rotor.
+        rotor: usize,
+        /// Its x, m.
+        x: f64,
+        /// Its y, m.
+        y: f64,
+    },
+    /// A rotor at the centre (within the coincidence tolerance of the frame's reach).
+    #[error("rotor {rotor} sits at the centre ({x}, {y}): it gives no roll or pitch moment")]
+    AtCentre {
+        /// The rotor.
+        rotor: usize,
+        /// Its x, m.
+        x: f64,
+        /// Its y, m.
+        y: f64,
+    },
+    /// Two rotors at one place.
+    #[error("rotors {first} and {second} coincide at ({x}, {y})")]
+    Coincident {
+        /// The first rotor.
+        first: usize,
+        /// The second rotor.
+        second: usize,
+        /// The first one's x, m.
+        x: f64,
+        /// The first one's y, m.
+        y: f64,
+    },
+    /// A row of the effectiveness matrix overflowed.
+    #[error(
+        "the {axis} row of the effectiveness matrix is not finite (norm {norm}): K_f, K_h or a rotor position is too large"
+    )]
+    NonFiniteEffectiveness {
+        /// The row.
+        axis: WrenchAxis,
+        /// Its norm.
+        norm: f64,
+    },
+    /// A wrench component no rotor produces (a zero row of the effectiveness matrix).
+    #[error("no rotor produces a {axis}: rank below 4")]
+    NoAuthority {
+        /// The component.
+        axis: WrenchAxis,
+    },
+    /// Every rotor spins the same way: the yaw moment is tied to the thrust.
+    #[error(
+        "all {rotors} rotors spin {}: the yaw moment is tied to the thrust (rank-deficient effectiveness matrix, yaw uncontrollable); make half of them spin the other way",
+        if *.clockwise { "clockwise" } else { "counter-clockwise" }
+    )]
+    OneSpin {
+        /// Number of rotors.
+        rotors: usize,
+        /// True when they all spin clockwise (seen from above).
+        clockwise: bool,
+    },
+    /// Fewer than four rotors cannot command four wrench components.
+    #[error(
+        "{rotors} rotors give rank below 4: thrust, roll, pitch and yaw cannot all be commanded independently"
+    )]
+    TooFewRotors {
+        /// Number of rotors.
+        rotors: usize,
+    },
+    /// The row-scaled effectiveness matrix is (numerically) rank-deficient.
+    #[error(
+        "effectiveness matrix is rank-deficient or badly conditioned (condition number {condition:.3e} > {limit:e}): thrust, roll, pitch and yaw cannot all be commanded independently"
+    )]
+    RankDeficient {
+        /// Its condition number (infinite for an exactly singular matrix).
+        condition: f64,
+        /// The largest accepted.
+        limit: f64,
+    },
+    /// The hover command of a rotor lies outside the motor limits.
+    #[error(
+        "cannot hover inside the motor limits: rotor {rotor} needs Ω² = {w:.6e} outside [{w_min:.6e}, {w_max:.6e}] rad²/s² ({})",
+        hover_fix(*.w, *.w_min, *.w_max)
+    )]
+    CannotHover {
+        /// The rotor.
+        rotor: usize,
+        /// Its hover command Ω², rad²/s².
+        w: f64,
+        /// The lower limit Ω_min², rad²/s².
+        w_min: f64,
+        /// The upper limit Ω_max², rad²/s².
+        w_max: f64,
+    },
+}
+
+/// What to change when a rotor's hover command `w` lies outside [w_min, w_max].
+fn hover_fix(w: f64, w_min: f64, w_max: f64) -> &'static str {
+    if !w.is_finite() {
+        "the parameters are out of range"
+    } else if w < 0.0 {
+        "it would need negative thrust: the centre of mass must lie inside the rotors"
+    } else if w < w_min {
+        "lower `omega_min`"
+    } else if w > w_max {
+        "raise `thrust_to_weight`"
+    } else {
+        "inside the limits"
+    }
+}
+
+/// What is wrong at one place of an input CSV.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InputFault {
+    /// Nothing but blanks.
+    #[error("the file is empty: expected a header line naming `t_s` and {expected}")]
+    Empty {
+        /// The value columns expected, comma-separated.
+        expected: String,
+    },
+    /// A header field without a name.
+    #[error("empty column name")]
+    EmptyColumnName,
+    /// A column named twice.
+    #[error("column `{name}` appears twice")]
+    DuplicateColumn {
+        /// Its name.
+        name: String,
+    },
+    /// No time column.
+    #[error("missing time column `t_s` (the header has: {header})")]
+    MissingTime {
+        /// The header's columns, comma-separated.
+        header: String,
+    },
+    /// A value column the input kind needs is missing.
+    #[error("missing column `{name}` for input kind {kind} (the header has: {header})")]
+    MissingColumn {
+        /// The missing column.
+        name: String,
+        /// The input kind.
+        kind: &'static str,
+        /// The header's columns, comma-separated.
+        header: String,
+    },
+    /// A blank line before the last data row.
+    #[error("empty line among the data rows")]
+    EmptyLine,
+    /// A row with a different number of fields than the header.
+    #[error("{found} fields, the header has {expected}")]
+    FieldCount {
+        /// Fields in the row.
+        found: usize,
+        /// Fields in the header.
+        expected: usize,
+    },
+    /// A cell that does not parse as a number.
+    #[error("`{column}`: `{text}` is not a number")]
+    NotANumber {
+        /// The column's name.
+        column: String,
+        /// The cell as written.
+        text: String,
+    },
+    /// A cell that parses to NaN or an infinity.
+    #[error("`{column}`: `{text}` is not a finite number")]
+    NotFinite {
+        /// The column's name.
+        column: String,
+        /// The cell as written.
+        text: String,
+    },
+    /// The first row is after t = 0, so the input is undefined at the start.
+    #[error(
+        "`{column}`: the first row is at {time} s; it must be at or before 0 s so that the input is defined from the start (shift the times)"
+    )]
+    LateStart {
+        /// The time column's name.
+        column: String,
+        /// The first row's time, s.
+        time: f64,
+    },
+    /// A time not after the previous row's.
+    #[error(
+        "`{column}`: time {time} s is not after the previous row's {previous} s (times must increase strictly)"
+    )]
+    NotIncreasing {
+        /// The time column's name.
+        column: String,
+        /// This row's time, s.
+        time: f64,
+        /// The previous row's time, s.
+        previous: f64,
+    },
+    /// A header without data rows.
+    #[error("no data rows after the header")]
+    NoRows,
+}
 
 /// What went wrong, with the fields a person needs to fix it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -36,21 +321,115 @@ pub enum Error {
         /// The accepted names, comma-separated.
         expected: String,
     },
-    /// A rotor geometry that cannot be flown (rank-deficient, degenerate, ...).
-    #[error("frame `{frame}`: {reason}")]
-    Geometry {
-        /// Frame name.
+    /// A rotor layout that cannot be flown.
+    #[error("frame `{frame}`: {fault}")]
+    Layout {
+        /// Frame name (`custom` for a user-defined layout).
         frame: String,
         /// What is wrong with it.
-        reason: String,
+        fault: LayoutFault,
     },
-    /// A configuration file that cannot be read or parsed.
+    /// A user-defined layout with a number of rotors the simulator has no size for.
+    #[error("invalid `rotors` = [{count} entries]: a user-defined frame needs {} [[rotors]] entries", sizes(.supported))]
+    RotorCount {
+        /// Rotors given.
+        count: usize,
+        /// The sizes the simulator has.
+        supported: &'static [usize],
+    },
+    /// dt longer than the run.
+    #[error("invalid `dt` = {}: must not exceed the duration ({} s)", num(*.dt), num(*.duration))]
+    StepLongerThanRun {
+        /// Step, s.
+        dt: f64,
+        /// Duration, s.
+        duration: f64,
+    },
+    /// More steps than the step budget.
+    #[error(
+        "invalid `duration` = {}: needs {} steps of dt = {} s, more than the budget of {budget} steps (shorten the run or raise dt)",
+        num(*.duration), num(*.steps), num(*.dt)
+    )]
+    StepBudget {
+        /// Duration, s.
+        duration: f64,
+        /// Step, s.
+        dt: f64,
+        /// Steps the run would need.
+        steps: f64,
+        /// The budget.
+        budget: u64,
+    },
+    /// A controller sample period that is not a whole number of steps.
+    #[error(
+        "invalid `sample_rate_hz` = {rate_hz}: the sample period must be a whole multiple of dt = {dt} s"
+    )]
+    SamplePeriod {
+        /// The sample rate, Hz.
+        rate_hz: f64,
+        /// The step, s.
+        dt: f64,
+    },
+    /// A file that cannot be read.
+    #[error("{kind} `{path}`: cannot read it: {message}")]
+    Unreadable {
+        /// What the file is.
+        kind: FileKind,
+        /// The file.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// A file that is not UTF-8 text.
+    #[error(
+        "{kind} `{path}`: not UTF-8 text: byte 0x{byte:02x} at line {line}, column {column} (save the file as UTF-8)"
+    )]
+    NotUtf8 {
+        /// What the file is.
+        kind: FileKind,
+        /// The file.
+        path: String,
+        /// The first invalid byte.
+        byte: u8,
+        /// Its line, from 1.
+        line: usize,
+        /// Its column (byte in the line), from 1.
+        column: usize,
+    },
+    /// A setting of one run subcommand given to the other.
+    #[error("`{key}` does not apply to `{command}`")]
+    NotForCommand {
+        /// The key (a TOML key; the flag of the same name).
+        key: &'static str,
+        /// The subcommand.
+        command: &'static str,
+    },
+    /// A settings file with nothing but blanks.
+    #[error("config `{path}`: the file is empty")]
+    EmptyConfig {
+        /// The file.
+        path: String,
+    },
+    /// A settings file the TOML parser rejects (syntax, unknown key, wrong type).
     #[error("config `{path}`: {message}")]
     Config {
         /// The file.
         path: String,
-        /// What is wrong, with line and column where the parser gives them.
+        /// The parser's message, with the key, line and column where it gives them.
         message: String,
+    },
+    /// A malformed input CSV, at a line and column (both from 1; the column is the
+    /// field number).
+    #[error("input `{path}`: line {line}, column {column}: {fault}")]
+    Input {
+        /// The file.
+        path: String,
+        /// Line.
+        line: usize,
+        /// Column (field number).
+        column: usize,
+        /// What is wrong there.
+        fault: InputFault,
     },
     /// Writing an output file failed.
     #[error("cannot write `{path}`: {message}")]
@@ -80,7 +459,7 @@ pub enum Error {
         /// Why.
         reason: String,
     },
-    /// A numerical routine (eigen-decomposition, SVD) did not converge.
+    /// A numerical routine (eigen-decomposition, SVD) failed on finite input.
     #[error("{routine} failed: {reason}")]
     Numerical {
         /// The routine, e.g. `eigen-decomposition`.
@@ -88,19 +467,47 @@ pub enum Error {
         /// Why.
         reason: String,
     },
+    /// An invariant of the code does not hold: a bug in quadspec.
+    #[error("internal error: {invariant}")]
+    Internal {
+        /// The invariant that broke, and where.
+        invariant: String,
+    },
 }
 
 impl Error {
-    /// True for errors the user fixes by changing the input (CLI exit status 2);
-    /// false for failures inside a valid run (exit status 1).
+    /// Whose fault this is. The `match` is exhaustive on purpose: a new variant must be
+    /// sorted here before the crate compiles.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::InvalidValue { .. }
+            | Error::UnknownName { .. }
+            | Error::Layout { .. }
+            | Error::RotorCount { .. }
+            | Error::StepLongerThanRun { .. }
+            | Error::StepBudget { .. }
+            | Error::SamplePeriod { .. }
+            | Error::Unreadable { .. }
+            | Error::NotUtf8 { .. }
+            | Error::NotForCommand { .. }
+            | Error::EmptyConfig { .. }
+            | Error::Config { .. }
+            | Error::Input { .. } => ErrorKind::BadInput,
+            Error::Io { .. } | Error::Diverged { .. } | Error::Integration { .. } => {
+                ErrorKind::RunFailed
+            }
+            Error::Numerical { .. } | Error::Internal { .. } => ErrorKind::Internal,
+        }
+    }
+
+    /// True for errors the user fixes by changing the input (CLI exit status 2).
     pub fn is_bad_input(&self) -> bool {
-        !matches!(
-            self,
-            Error::Diverged { .. }
-                | Error::Integration { .. }
-                | Error::Io { .. }
-                | Error::Numerical { .. }
-        )
+        self.kind() == ErrorKind::BadInput
+    }
+
+    /// The CLI's exit status: 2 for bad input, 1 otherwise.
+    pub fn exit_code(&self) -> u8 {
+        self.kind().exit_code()
     }
 
     /// Shorthand for [`Error::InvalidValue`].
@@ -114,6 +521,32 @@ impl Error {
             value: value.to_string(),
             rule: rule.into(),
         }
+    }
+
+    /// Shorthand for [`Error::Internal`].
+    pub fn internal(invariant: impl Into<String>) -> Self {
+        Error::Internal {
+            invariant: invariant.into(),
+        }
+    }
+}
+
+/// The line the CLI prints under an [`ErrorKind::Internal`] error.
+pub const BUG_REPORT: &str =
+    "this is a bug in quadspec: please report it with the command line and files that caused it";
+
+/// `4, 6 or 8`.
+fn sizes(list: &[usize]) -> String {
+    match list {
+        [] => String::new(),
+        [one] => one.to_string(),
+        [init @ .., last] => format!(
+            "{} or {last}",
+            init.iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 

@@ -31,9 +31,19 @@
 //!
 //! The cross frame is the plus frame yawed by 45°.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, LayoutFault, Result};
 use crate::params::{Params, ParamsSpec};
 use nalgebra::{SMatrix, SVector};
+
+/// Two rotors closer than this fraction of the frame's reach (its largest arm) are at
+/// one place, and a rotor that close to the centre is at the centre: 0.1 % of a 0.3 m
+/// arm is 0.3 mm, far below any airframe's tolerance, and far above round-off.
+pub const COINCIDENCE: f64 = 1e-3;
+
+/// |cos| or |sin| of a whole number of quarter-turns below this is an exact zero: the
+/// round-off of `cos(π/2)` is 6.1e−17, and no other angle of a regular layout of 4, 6 or
+/// 8 rotors comes within 0.38 of zero.
+pub const QUARTER_TURN_ZERO: f64 = 1e-15;
 
 /// Spin direction of a rotor, seen from above.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,47 +84,44 @@ pub struct Geometry<const R: usize> {
 
 impl<const R: usize> Geometry<R> {
     /// Validates a layout: finite positions, no rotor at the centre, no two rotors at
-    /// the same place (each within 0.1 % of the largest arm). Rank (controllability of
+    /// the same place (each within [`COINCIDENCE`] of the largest arm). Rank (controllability of
     /// all four wrench components) is checked by the mixer.
     pub fn new(name: impl Into<String>, rotors: [Rotor; R]) -> Result<Self> {
         let name = name.into();
-        let bad = |reason: String| Error::Geometry {
+        let bad = |fault: LayoutFault| Error::Layout {
             frame: name.clone(),
-            reason,
+            fault,
         };
         if R == 0 {
-            return Err(bad("a frame needs at least one rotor".into()));
+            return Err(bad(LayoutFault::NoRotors));
         }
         for (i, r) in rotors.iter().enumerate() {
             if !r.x.is_finite() || !r.y.is_finite() {
-                return Err(bad(format!(
-                    "rotor {} position ({}, {}) must be finite",
-                    i + 1,
-                    r.x,
-                    r.y
-                )));
+                return Err(bad(LayoutFault::NonFinitePosition {
+                    rotor: i + 1,
+                    x: r.x,
+                    y: r.y,
+                }));
             }
         }
         let reach = rotors.iter().map(|r| r.x.hypot(r.y)).fold(0.0, f64::max);
-        let tol = 1e-3 * reach;
+        let tol = COINCIDENCE * reach;
         for (i, r) in rotors.iter().enumerate() {
             if r.x.hypot(r.y) <= tol {
-                return Err(bad(format!(
-                    "rotor {} sits at the centre ({}, {}): it gives no roll or pitch moment",
-                    i + 1,
-                    r.x,
-                    r.y
-                )));
+                return Err(bad(LayoutFault::AtCentre {
+                    rotor: i + 1,
+                    x: r.x,
+                    y: r.y,
+                }));
             }
             for (j, o) in rotors.iter().enumerate().skip(i + 1) {
                 if (r.x - o.x).hypot(r.y - o.y) <= tol {
-                    return Err(bad(format!(
-                        "rotors {} and {} coincide at ({}, {})",
-                        i + 1,
-                        j + 1,
-                        r.x,
-                        r.y
-                    )));
+                    return Err(bad(LayoutFault::Coincident {
+                        first: i + 1,
+                        second: j + 1,
+                        x: r.x,
+                        y: r.y,
+                    }));
                 }
             }
         }
@@ -132,7 +139,7 @@ impl<const R: usize> Geometry<R> {
             // Clockwise from above = decreasing angle from +x towards −y.
             let angle = -(k as f64) * step - offset;
             // cos and sin of whole quarter-turns are exact zeros, not round-off.
-            let snap = |v: f64| if v.abs() < 1e-15 { 0.0 } else { v };
+            let snap = |v: f64| if v.abs() < QUARTER_TURN_ZERO { 0.0 } else { v };
             Rotor {
                 x: arm_length * snap(angle.cos()),
                 y: arm_length * snap(angle.sin()),
@@ -242,10 +249,11 @@ impl Frame {
     /// [`Frame::rotor_count`].
     pub fn geometry<const R: usize>(self, arm_length: f64) -> Result<Geometry<R>> {
         if R != self.rotor_count() {
-            return Err(Error::Geometry {
-                frame: self.name().into(),
-                reason: format!("has {} rotors, not {R}", self.rotor_count()),
-            });
+            return Err(Error::internal(format!(
+                "frame `{}` has {} rotors, asked for its geometry with {R}",
+                self.name(),
+                self.rotor_count()
+            )));
         }
         crate::error::ensure_positive("arm_length", arm_length)?;
         Geometry::regular(self.name(), arm_length, self.is_x_form())

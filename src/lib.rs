@@ -7,7 +7,7 @@
 //!
 //! Layers, each importing only those before it:
 //! [`error`] → [`params`] → [`frame`] → [`mixer`] → [`dynamics`] → [`controller`] →
-//! [`integrate`] → [`closed_loop`] → [`scenario`] → [`config`]; the paper's printed
+//! [`integrate`] → [`closed_loop`] → [`run`] → [`scenario`] → [`config`] → [`replay`]; the paper's printed
 //! equations and their checks are in [`misprints`], with the dimension type of
 //! [`units`].
 //!
@@ -36,6 +36,7 @@ pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod replay;
+pub mod run;
 pub mod scenario;
 pub mod units;
 

@@ -1313,33 +1313,12 @@ impl FrameComparison {
             ));
         }
         let (pa, pb) = (plus_spec.params.spec(), cross_spec.params.spec());
-        let lerp = |a: f64, b: f64, t: f64| a + (b - a) * t;
         let mut track: Vec<Complex<f64>> = plus.poles.iter().map(|p| p.value()).collect();
         let mut previous = track.clone();
         for k in 1..=PATH_STEPS {
             let t = k as f64 / PATH_STEPS as f64;
             let mut step = plus_spec.clone();
-            step.params = plus_spec.params.with(|s| {
-                s.mass = lerp(pa.mass, pb.mass, t);
-                s.gravity = lerp(pa.gravity, pb.gravity, t);
-                s.arm_length = lerp(pa.arm_length, pb.arm_length, t);
-                s.kf = lerp(pa.kf, pb.kf, t);
-                s.kh = lerp(pa.kh, pb.kh, t);
-                s.jr = lerp(pa.jr, pb.jr, t);
-                for i in 0..3 {
-                    s.inertia[i] = lerp(pa.inertia[i], pb.inertia[i], t);
-                    s.drag[i] = lerp(pa.drag[i], pb.drag[i], t);
-                }
-                for (g, (ga, gb)) in [
-                    (&mut s.gains.roll, (pa.gains.roll, pb.gains.roll)),
-                    (&mut s.gains.pitch, (pa.gains.pitch, pb.gains.pitch)),
-                    (&mut s.gains.yaw, (pa.gains.yaw, pb.gains.yaw)),
-                ] {
-                    g.kp = lerp(ga.kp, gb.kp, t);
-                    g.ki = lerp(ga.ki, gb.ki, t);
-                    g.kd = lerp(ga.kd, gb.kd, t);
-                }
-            })?;
+            step.params = Params::new(pa.lerp(&pb, t))?;
             // the last step is the cross frame itself (geometry included)
             let now = if k == PATH_STEPS {
                 cross.poles.iter().map(|p| p.value()).collect::<Vec<_>>()

@@ -2,14 +2,14 @@
 //!
 //! Exit status: 0 on success, 2 for bad input (one line on stderr naming the problem),
 //! 1 for a failure inside a valid run (divergence, an output file that cannot be
-//! written).
+//! written), 1 with a second line asking for a bug report for an internal error (the
+//! sorting is [`quadspec::error::Error::kind`]).
 
 use clap::{Args, Parser, Subcommand};
-use quadspec::config::{OptionsPatch, Settings};
-use quadspec::error::{Error, Result};
-use quadspec::params::ParamsPatch;
-use quadspec::params::UpperLimit;
-use quadspec::scenario::simulate_any;
+use quadspec::config::{ControllerPatch, OptionsPatch, Settings};
+use quadspec::error::{BUG_REPORT, Error, ErrorKind, Result};
+use quadspec::params::{ParamsPatch, UpperLimit};
+use quadspec::run::{Run, run_any};
 use std::process::ExitCode;
 
 mod replay_cli;
@@ -25,7 +25,7 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run one scenario and print its summary (spec §6).
+    /// Run one scenario and print its summary (see `quadspec::scenario`).
     Simulate(Box<SimulateArgs>),
     /// Drive the model open-loop (no PID) with rotor speeds, Ω², a body wrench or a
     /// logged CSV, and print the summary with the final state.
@@ -59,10 +59,9 @@ fn params(args: &ParamsArgs) -> Result<()> {
         frame: frame.name().into(),
         params: frame.paper_params().spec(),
     };
-    let body = toml::to_string(&file).map_err(|e| Error::Config {
-        path: "<stdout>".into(),
-        message: e.to_string(),
-    })?;
+    // Plain numbers and tables always serialise.
+    let body = toml::to_string(&file)
+        .map_err(|e| Error::internal(format!("the parameters as TOML: {e}")))?;
     emit(&format!(
         "# quadspec parameters of the {frame} frame (paper Tables 1-3 and stated assumptions), SI units\n{}",
         body.trim_end()
@@ -162,25 +161,13 @@ pub(crate) struct ModelFlags {
     tau_m: Option<f64>,
 }
 
-impl ModelFlags {
-    /// Writes the given flags into a settings patch.
-    pub(crate) fn apply(&self, options: &mut OptionsPatch, params: &mut ParamsPatch) {
-        options.drag = self.drag.clone();
-        options.c9 = self.c9;
-        options.gyroscopic = self.gyroscopic;
-        options.reaction = self.reaction;
-        options.limits = self.limits;
-        options.exact_euler_rates = self.exact_euler_rates;
-        params.jr = self.jr;
-        params.tau_m = self.tau_m;
-        params.thrust_to_weight = self.thrust_to_weight;
-    }
-}
-
+/// The flags every run subcommand shares, turned into [`Settings`] in one place
+/// ([`RunFlags::settings`]).
 #[derive(Debug, Args)]
-struct SimulateArgs {
-    /// TOML file with any of the settings below (flags override it); see the
-    /// `quadspec::config` docs for the keys.
+pub(crate) struct RunFlags {
+    /// TOML file with any of these settings (flags override it); the keys are
+    /// documented in `quadspec::config` (replay's [input] and [initial] in
+    /// `quadspec::replay`).
     #[arg(long, value_name = "PATH")]
     config: Option<String>,
     /// Frame preset: plus, cross, hexa-plus, hexa-x, octa-plus, octa-x [default: plus].
@@ -190,6 +177,90 @@ struct SimulateArgs {
     /// (quaternion, quadratic body drag) [default: paper].
     #[arg(long)]
     model: Option<String>,
+    /// Duration, s [default: 10; for replay of a CSV input, its last row's time].
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
+    duration: Option<f64>,
+    /// Step, s (output interval for dopri5) [default: 0.001].
+    #[arg(long, allow_negative_numbers = true, value_name = "S")]
+    dt: Option<f64>,
+    /// Integrator: euler, semi-implicit, rk4, dopri5 [default: rk4].
+    #[arg(long)]
+    integrator: Option<String>,
+    /// Write the trajectory as CSV to this file (the same columns for both commands).
+    #[arg(long, value_name = "PATH")]
+    csv: Option<String>,
+    /// Print the summary as JSON on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Modelling switches and parameter overrides.
+    #[command(flatten)]
+    switches: ModelFlags,
+}
+
+impl RunFlags {
+    /// The settings these flags give, to be laid over the `--config` file's.
+    pub(crate) fn settings(&self) -> Settings {
+        let ModelFlags {
+            c9,
+            gyroscopic,
+            reaction,
+            limits,
+            exact_euler_rates,
+            drag,
+            thrust_to_weight,
+            jr,
+            tau_m,
+        } = &self.switches;
+        Settings {
+            frame: self.frame.clone(),
+            model: self.model.clone(),
+            duration: self.duration,
+            dt: self.dt,
+            integrator: self.integrator.clone(),
+            options: OptionsPatch {
+                drag: drag.clone(),
+                c9: *c9,
+                gyroscopic: *gyroscopic,
+                reaction: *reaction,
+                limits: *limits,
+                exact_euler_rates: *exact_euler_rates,
+            },
+            params: ParamsPatch {
+                jr: *jr,
+                tau_m: *tau_m,
+                thrust_to_weight: *thrust_to_weight,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+    }
+
+    /// The `--config` file's settings (none without the flag) with `flags` over them.
+    pub(crate) fn layered(&self, flags: &Settings) -> Result<Settings> {
+        let file = match &self.config {
+            Some(path) => Settings::from_file(path)?,
+            None => Settings::default(),
+        };
+        Ok(file.overridden_by(flags))
+    }
+
+    /// Runs `cfg`, writing the CSV to `--csv` when given.
+    pub(crate) fn run<C: Run>(&self, cfg: &C) -> Result<quadspec::run::Summary<C::Setup>> {
+        match &self.csv {
+            Some(path) => {
+                let mut f = std::fs::File::create(path).map_err(|e| Error::Io {
+                    path: path.clone(),
+                    message: e.to_string(),
+                })?;
+                run_any(cfg, Some((&mut f, path)))
+            }
+            None => run_any(cfg, None),
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+struct SimulateArgs {
     /// Scenario: hover, roll45, pitch45, yaw45, diag45, forward, forward-diag [default: hover].
     #[arg(long)]
     scenario: Option<String>,
@@ -208,71 +279,38 @@ struct SimulateArgs {
     /// Speed of the forward scenarios, m/s [default: 5].
     #[arg(long, allow_negative_numbers = true, value_name = "M_S")]
     speed: Option<f64>,
-    /// Duration, s [default: 10].
-    #[arg(long, allow_negative_numbers = true, value_name = "S")]
-    duration: Option<f64>,
-    /// Step, s (output interval for dopri5) [default: 0.001].
-    #[arg(long, allow_negative_numbers = true, value_name = "S")]
-    dt: Option<f64>,
-    /// Integrator: euler, semi-implicit, rk4, dopri5 [default: rk4].
-    #[arg(long)]
-    integrator: Option<String>,
-    /// Write the trajectory as CSV to this file.
-    #[arg(long, value_name = "PATH")]
-    csv: Option<String>,
-    /// Print the summary as JSON on stdout.
-    #[arg(long)]
-    json: bool,
-    /// Modelling switches and parameter overrides shared with the other run commands.
+    /// The flags every run shares.
     #[command(flatten)]
-    switches: ModelFlags,
+    run: RunFlags,
 }
 
 impl SimulateArgs {
     fn settings(&self) -> Settings {
-        let mut s = Settings {
-            frame: self.frame.clone(),
-            model: self.model.clone(),
+        Settings {
             scenario: self.scenario.clone(),
-            duration: self.duration,
-            dt: self.dt,
-            integrator: self.integrator.clone(),
             speed: self.speed,
-            ..Default::default()
-        };
-        self.switches.apply(&mut s.options, &mut s.params);
-        s.controller.derivative = self.derivative.clone();
-        s.controller.filter_n = self.filter_n;
-        s.controller.collective = self.collective.clone();
-        s.controller.timing = self.timing.clone();
-        s
+            controller: ControllerPatch {
+                derivative: self.derivative.clone(),
+                filter_n: self.filter_n,
+                collective: self.collective.clone(),
+                timing: self.timing.clone(),
+            },
+            ..self.run.settings()
+        }
     }
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    let file = match &args.config {
-        Some(path) => Settings::from_file(path)?,
-        None => Settings::default(),
-    };
-    let cfg = file.overridden_by(&args.settings()).resolve()?;
-    let summary = match &args.csv {
-        Some(path) => {
-            let mut f = std::fs::File::create(path).map_err(|e| Error::Io {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            simulate_any(&cfg, Some((&mut f, path)))?
-        }
-        None => simulate_any(&cfg, None)?,
-    };
-    if args.json {
+    let cfg = args.run.layered(&args.settings())?.resolve()?;
+    let summary = args.run.run(&cfg)?;
+    if args.run.json {
         emit(&summary.to_json());
     } else {
         emit(&format!(
             "{} / {} / {}: {} s at dt = {} s ({})\n  max |roll|  {:10.4} deg\n  max |pitch| {:10.4} deg\n  max |yaw|   {:10.4} deg\n  max |Ω_r|   {:10.4} rad/s\n  energy      {:10.4} J\n  mean power  {:10.4} W\n  saturated   {:10.4} (fraction of samples)",
             summary.frame,
             summary.model,
-            summary.options.scenario,
+            summary.setup.options.scenario,
             summary.duration_s,
             summary.dt_s,
             summary.integrator,
@@ -463,7 +501,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            ExitCode::from(if e.is_bad_input() { 2 } else { 1 })
+            if e.kind() == ErrorKind::Internal {
+                eprintln!("{BUG_REPORT}");
+            }
+            ExitCode::from(e.exit_code())
         }
     }
 }

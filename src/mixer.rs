@@ -13,19 +13,22 @@
 //!
 //! # Motor limits
 //! With limits on, each Ω_i² is clipped to [Ω_min², Ω_max²], where Ω_max² comes from the
-//! thrust-to-weight ratio: n K_f Ω_max² = ratio · m g (spec §3). Clipping is never
+//! thrust-to-weight ratio: n K_f Ω_max² = ratio · m g (the assumption of [`crate::params`]). Clipping is never
 //! silent: [`Mix`] carries the requested and the applied command, whether a limit was
 //! active and by how much. With limits off the command is applied as it is, negative
 //! values included: an idealised reversible rotor with Ω_i = sign(w_i) √|w_i|, so that
 //! the wrench of the linear mixer is delivered exactly (this is what "no limits" means
 //! in the audit).
 
-use crate::error::{Error, Result};
+use crate::error::{Error, LayoutFault, Result, WrenchAxis};
 use crate::frame::Geometry;
 use crate::params::{Params, UpperLimit};
 use nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 
-/// Condition number of the row-scaled B above which a frame is rejected.
+/// Condition number of the row-scaled B above which a frame is rejected: a layout this
+/// close to singular needs rotor commands 10⁸ times larger for one wrench axis than for
+/// another, and an exactly singular B comes out of the SVD with a condition number
+/// near 1/ε ≈ 4.5e15, far above it.
 pub const MAX_CONDITION: f64 = 1e8;
 
 /// Motor limits on Ω², rad²/s².
@@ -79,53 +82,30 @@ impl<const R: usize> Mixer<R> {
     pub fn new(geometry: &Geometry<R>, params: &Params) -> Result<Self> {
         let frame = geometry.name().to_string();
         let b = geometry.effectiveness(params.kf, params.kh);
-        let names = [
-            "collective thrust",
-            "roll moment",
-            "pitch moment",
-            "yaw moment",
-        ];
+        let bad = |fault: LayoutFault| Error::Layout {
+            frame: frame.clone(),
+            fault,
+        };
         let mut scale = Matrix4::<f64>::zeros();
-        for k in 0..4 {
-            let n = b.row(k).norm();
-            if !n.is_finite() {
-                return Err(Error::Geometry {
-                    frame,
-                    reason: format!(
-                        "the {} row of the effectiveness matrix is not finite (norm {n}): K_f, K_h or a rotor position is too large",
-                        names[k]
-                    ),
-                });
+        for (k, axis) in WrenchAxis::ALL.into_iter().enumerate() {
+            let norm = b.row(k).norm();
+            if !norm.is_finite() {
+                return Err(bad(LayoutFault::NonFiniteEffectiveness { axis, norm }));
             }
-            if n <= 0.0 {
-                return Err(Error::Geometry {
-                    frame,
-                    reason: format!("no rotor produces a {}: rank below 4", names[k]),
-                });
+            if norm <= 0.0 {
+                return Err(bad(LayoutFault::NoAuthority { axis }));
             }
-            scale[(k, k)] = 1.0 / n;
+            scale[(k, k)] = 1.0 / norm;
         }
         let spins = geometry.spin_signs();
         if spins.iter().all(|&s| s == spins[0]) {
-            let way = if spins[0] < 0.0 {
-                "clockwise"
-            } else {
-                "counter-clockwise"
-            };
-            return Err(Error::Geometry {
-                frame,
-                reason: format!(
-                    "all {R} rotors spin {way}: the yaw moment is tied to the thrust (rank-deficient effectiveness matrix, yaw uncontrollable); make half of them spin the other way"
-                ),
-            });
+            return Err(bad(LayoutFault::OneSpin {
+                rotors: R,
+                clockwise: spins[0] < 0.0,
+            }));
         }
         if R < 4 {
-            return Err(Error::Geometry {
-                frame,
-                reason: format!(
-                    "{R} rotors give rank below 4: thrust, roll, pitch and yaw cannot all be commanded independently"
-                ),
-            });
+            return Err(bad(LayoutFault::TooFewRotors { rotors: R }));
         }
         // Condition number and pseudo-inverse from the SVD of the row-scaled B. (Through
         // the Gram matrix B Bᵀ the condition number is squared, so that round-off alone
@@ -136,17 +116,16 @@ impl<const R: usize> Mixer<R> {
         let (lo, hi) = (svd.singular_values.min(), svd.singular_values.max());
         let condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
         if condition.is_nan() || condition > MAX_CONDITION {
-            return Err(Error::Geometry {
-                frame,
-                reason: format!(
-                    "effectiveness matrix is rank-deficient or badly conditioned (condition number {condition:.3e} > {MAX_CONDITION:e}): thrust, roll, pitch and yaw cannot all be commanded independently"
-                ),
-            });
+            return Err(bad(LayoutFault::RankDeficient {
+                condition,
+                limit: MAX_CONDITION,
+            }));
         }
-        let pinv = svd.pseudo_inverse(0.0).map_err(|e| Error::Geometry {
-            frame: frame.clone(),
-            reason: format!("effectiveness matrix is rank-deficient: {e}"),
-        })?;
+        // With the condition number bounded, the pseudo-inverse exists: its only error
+        // is a negative threshold.
+        let pinv = svd
+            .pseudo_inverse(0.0)
+            .map_err(|e| Error::internal(format!("pseudo-inverse of the mixer: {e}")))?;
         let ms = SMatrix::<f64, R, 4>::from_column_slice(pinv.as_slice());
         // One Newton–Schulz step X ← X (2I − B X) removes the SVD's iteration error
         // (≈ 100 ε): the residual I − B X is then at the round-off of one product.
@@ -162,26 +141,14 @@ impl<const R: usize> Mixer<R> {
         };
         let hover = m * Vector4::new(params.weight(), 0.0, 0.0, 0.0);
         for (i, &w) in hover.iter().enumerate() {
-            let fix = if !w.is_finite() {
-                "the parameters are out of range"
-            } else if w < 0.0 {
-                "it would need negative thrust: the centre of mass must lie inside the rotors"
-            } else if w < limits.w_min {
-                "lower `omega_min`"
-            } else if w > limits.w_max {
-                "raise `thrust_to_weight`"
-            } else {
-                continue;
-            };
-            return Err(Error::Geometry {
-                frame,
-                reason: format!(
-                    "cannot hover inside the motor limits: rotor {} needs Ω² = {w:.6e} outside [{:.6e}, {:.6e}] rad²/s² ({fix})",
-                    i + 1,
-                    limits.w_min,
-                    limits.w_max
-                ),
-            });
+            if !(w.is_finite() && w >= 0.0 && w >= limits.w_min && w <= limits.w_max) {
+                return Err(bad(LayoutFault::CannotHover {
+                    rotor: i + 1,
+                    w,
+                    w_min: limits.w_min,
+                    w_max: limits.w_max,
+                }));
+            }
         }
         Ok(Mixer {
             b,

@@ -1,19 +1,18 @@
 //! Vehicle parameters: the paper's Tables 1–3 in SI units, validated.
 //!
-//! | field | symbol | paper value | source |
-//! |---|---|---|---|
-//! | `mass` | m | 0.841 kg | Table 1 |
-//! | `gravity` | g | 9.81 m/s² | not in the paper (assumed) |
-//! | `arm_length` | L | 0.30 m | Table 1 ("30 Cm") |
-//! | `kf` | K_f | 1.3328e−5 N·s² | Table 1, Eq 16 (F_i = K_f Ω_i²) |
-//! | `kh` | K_h | 1.3858e−6 N·m·s² | Table 1, Eq 17 (M_i = K_h Ω_i²) |
-//! | `jr` | J_r | 0.0045 kg·m² | Table 1, Eq 9 |
-//! | `inertia` | (I_x, I_y, I_z) | plus (0.01105, 0.01111, 0.02179), cross (0.01121, 0.01114, 0.02179) kg·m² | Table 2 |
-//! | `drag` | (K_dx, K_dy, K_dz) | plus (0.1465, 0.1465, 0.4044), cross (0.1040, 0.1040, 0.4044) | Table 1 (printed in kg/m: Eq 36's quadratic law; Eq 42 uses them in a linear law, kg/s) |
-//! | `gains` | K_P, K_I, K_D per axis | roll, pitch (0.2082, 0.01214, 0.7931); yaw (0.0507, 0.00296, 0.1933) | Table 3 |
-//! | `tau_m` | τ_m | 0 s (instantaneous motors, as in the paper) | assumption |
-//! | `omega_min` | Ω_min | 0 rad/s | assumption |
-//! | `thrust_to_weight` | n K_f Ω_max² / (m g) | 2 (`none`: no upper limit) | assumption |
+//! Every parameter is one line of the `params!` table in this file, which states its
+//! TOML key (the field name), unit, paper value, source and validation [`Rule`]; from
+//! that one line come the field of [`ParamsSpec`] and its documentation, the paper's
+//! values [`ParamsSpec::PAPER_PLUS`], the field of the settings patch [`ParamsPatch`]
+//! with its TOML key and its merge, the per-number check of [`Params::new`], the named
+//! numbers of [`ParamsSpec::numbers`] and the interpolation [`ParamsSpec::lerp`]. The
+//! rules that tie several fields together (a finite weight, the inertias' triangle
+//! inequality) follow in [`Params::new`].
+//!
+//! Values not in the paper are named as assumptions: gravity, instantaneous motors
+//! (τ_m = 0), no lower motor limit, and an upper limit at thrust-to-weight 2. The cross
+//! frame differs from the plus frame only in its inertia (Table 2) and horizontal drag
+//! (Table 1): [`ParamsSpec::PAPER_CROSS`].
 //!
 //! [`Params`] can only be built through [`Params::new`], which checks every rule; it
 //! derefs to the plain [`ParamsSpec`] for reading. To change a value, take the spec,
@@ -24,9 +23,217 @@
 //! (the paper's values for the chosen frame); an unknown key is an error.
 
 use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive, num};
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::ops::Deref;
+
+/// Settings layered over each other: `self` (given on top, e.g. the command-line flags)
+/// over `base` (e.g. a file). A value given on top wins; a table merges key by key.
+pub trait Merge {
+    /// `self` over `base`.
+    fn merge(self, base: Self) -> Self;
+}
+
+impl<T> Merge for Option<T> {
+    fn merge(self, base: Self) -> Self {
+        self.or(base)
+    }
+}
+
+/// A settings table: the struct, its TOML keys (the field names; unknown keys are
+/// errors; every key optional) and its [`Merge`], field by field, from one list.
+macro_rules! settings_table {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident {
+            $( $(#[doc = $doc:literal])* pub $field:ident: $ty:ty, )*
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Default, PartialEq, serde::Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        pub struct $name {
+            $( $(#[doc = $doc])* pub $field: $ty, )*
+        }
+
+        impl $crate::params::Merge for $name {
+            fn merge(self, base: Self) -> Self {
+                $name {
+                    $( $field: $crate::params::Merge::merge(self.$field, base.$field), )*
+                }
+            }
+        }
+    };
+}
+pub(crate) use settings_table;
+
+/// The validation rule of a parameter, applied to each of its numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Rule {
+    /// Finite and greater than 0.
+    Positive,
+    /// Finite and not negative.
+    NonNegative,
+    /// Finite and at least [`MIN_SIZE`]: a quantity the model divides by.
+    Sizeable,
+    /// Finite and greater than 1 (a thrust-to-weight ratio that can hover), or `none`.
+    HoverRatio,
+}
+
+impl Rule {
+    /// Checks `value` of the number `name`.
+    pub fn check(self, name: &str, value: f64) -> Result<()> {
+        match self {
+            Rule::Positive => ensure_positive(name, value).map(drop),
+            Rule::NonNegative => ensure_non_negative(name, value).map(drop),
+            Rule::Sizeable => ensure_sizeable(name, value).map(drop),
+            Rule::HoverRatio => {
+                ensure_finite(name, value)?;
+                if value > 1.0 {
+                    Ok(())
+                } else {
+                    Err(Error::invalid(
+                        name,
+                        num(value),
+                        "must be greater than 1 (or `none`), else the vehicle cannot hover",
+                    ))
+                }
+            }
+        }
+    }
+}
+
+/// A parameter's value type: how a settings patch applies to it, how its numbers are
+/// named, and how two values combine number by number.
+pub trait ParamValue: Copy {
+    /// What a settings file or a flag gives for it.
+    type Patch: Copy + Default + PartialEq + fmt::Debug + Merge + DeserializeOwned;
+    /// The value with `patch` applied.
+    fn patched(self, patch: &Self::Patch) -> Self;
+    /// Calls `f` with each number and its name: `key` for a number, `key[i] (label)`
+    /// for an array (`labels` may be empty), `key.field` inside a table.
+    fn numbers(
+        &self,
+        key: &str,
+        labels: &[&str],
+        f: &mut dyn FnMut(&str, f64) -> Result<()>,
+    ) -> Result<()>;
+    /// The value whose numbers are `f(mine, other's)`; a part that is not a number
+    /// (`thrust_to_weight = none`) is kept from `self` unless both are numbers.
+    fn combine(&self, other: &Self, f: &mut dyn FnMut(f64, f64) -> f64) -> Self;
+}
+
+impl ParamValue for f64 {
+    type Patch = Option<f64>;
+    fn patched(self, patch: &Option<f64>) -> f64 {
+        patch.unwrap_or(self)
+    }
+    fn numbers(
+        &self,
+        key: &str,
+        _labels: &[&str],
+        f: &mut dyn FnMut(&str, f64) -> Result<()>,
+    ) -> Result<()> {
+        f(key, *self)
+    }
+    fn combine(&self, other: &f64, f: &mut dyn FnMut(f64, f64) -> f64) -> f64 {
+        f(*self, *other)
+    }
+}
+
+impl<const N: usize> ParamValue for [f64; N]
+where
+    [f64; N]: DeserializeOwned + Default,
+{
+    type Patch = Option<[f64; N]>;
+    fn patched(self, patch: &Option<[f64; N]>) -> [f64; N] {
+        patch.unwrap_or(self)
+    }
+    fn numbers(
+        &self,
+        key: &str,
+        labels: &[&str],
+        f: &mut dyn FnMut(&str, f64) -> Result<()>,
+    ) -> Result<()> {
+        for (i, v) in self.iter().enumerate() {
+            let name = match labels.get(i) {
+                Some(label) => format!("{key}[{i}] ({label})"),
+                None => format!("{key}[{i}]"),
+            };
+            f(&name, *v)?;
+        }
+        Ok(())
+    }
+    fn combine(&self, other: &[f64; N], f: &mut dyn FnMut(f64, f64) -> f64) -> [f64; N] {
+        std::array::from_fn(|i| f(self[i], other[i]))
+    }
+}
+
+impl ParamValue for UpperLimit {
+    type Patch = Option<UpperLimit>;
+    fn patched(self, patch: &Option<UpperLimit>) -> UpperLimit {
+        patch.unwrap_or(self)
+    }
+    fn numbers(
+        &self,
+        key: &str,
+        _labels: &[&str],
+        f: &mut dyn FnMut(&str, f64) -> Result<()>,
+    ) -> Result<()> {
+        match self {
+            UpperLimit::ThrustToWeight(r) => f(key, *r),
+            UpperLimit::None => Ok(()),
+        }
+    }
+    fn combine(&self, other: &UpperLimit, f: &mut dyn FnMut(f64, f64) -> f64) -> UpperLimit {
+        match (self, other) {
+            (UpperLimit::ThrustToWeight(a), UpperLimit::ThrustToWeight(b)) => {
+                UpperLimit::ThrustToWeight(f(*a, *b))
+            }
+            _ => *self,
+        }
+    }
+}
+
+/// [`ParamValue`] for a table of values (the gains): its patch struct (every key
+/// optional, unknown keys rejected), merged and applied key by key.
+macro_rules! table_value {
+    ($t:ident, $patch:ident { $($field:ident: $ft:ty),* $(,)? }) => {
+        #[doc = concat!("Any subset of [`", stringify!($t), "`], as read from TOML.")]
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        pub struct $patch {
+            $( #[doc = concat!("`", stringify!($field), "`, if given.")]
+               pub $field: <$ft as ParamValue>::Patch, )*
+        }
+
+        impl Merge for $patch {
+            fn merge(self, base: Self) -> Self {
+                $patch { $( $field: self.$field.merge(base.$field), )* }
+            }
+        }
+
+        impl ParamValue for $t {
+            type Patch = $patch;
+            fn patched(self, p: &$patch) -> Self {
+                $t { $( $field: self.$field.patched(&p.$field), )* }
+            }
+            fn numbers(
+                &self,
+                key: &str,
+                _labels: &[&str],
+                f: &mut dyn FnMut(&str, f64) -> Result<()>,
+            ) -> Result<()> {
+                $( self.$field.numbers(&format!("{key}.{}", stringify!($field)), &[], f)?; )*
+                Ok(())
+            }
+            fn combine(&self, other: &Self, f: &mut dyn FnMut(f64, f64) -> f64) -> Self {
+                $t { $( $field: self.$field.combine(&other.$field, f), )* }
+            }
+        }
+    };
+}
 
 /// PID gains of one axis (Table 3). The output is a moment in N·m.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -148,53 +355,168 @@ impl<'de> Deserialize<'de> for UpperLimit {
     }
 }
 
-/// The raw parameter values, SI units. Read through [`Params`]; see the module table.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParamsSpec {
-    /// m, kg (Table 1).
-    pub mass: f64,
-    /// g, m/s² (assumed: the paper gives none).
-    pub gravity: f64,
-    /// L, centre to rotor axis, m (Table 1).
-    pub arm_length: f64,
-    /// K_f, N·s² (Table 1, Eq 16).
-    pub kf: f64,
-    /// K_h, N·m·s² (Table 1, Eq 17).
-    pub kh: f64,
-    /// J_r, rotor inertia about its axis, kg·m² (Table 1, Eq 9).
-    pub jr: f64,
-    /// (I_x, I_y, I_z), kg·m² (Table 2).
-    pub inertia: [f64; 3],
-    /// (K_dx, K_dy, K_dz) (Table 1); kg/m in a quadratic law, kg/s in a linear one.
-    pub drag: [f64; 3],
-    /// Motor time constant τ_m, s; 0 = instantaneous (the paper).
-    pub tau_m: f64,
-    /// Lower motor limit Ω_min, rad/s.
-    pub omega_min: f64,
-    /// Upper motor limit as a thrust-to-weight ratio, or none.
-    pub thrust_to_weight: UpperLimit,
-    /// Attitude PID gains (Table 3).
-    pub gains: Gains,
+table_value!(
+    PidGains,
+    PidPatch {
+        kp: f64,
+        ki: f64,
+        kd: f64
+    }
+);
+table_value!(
+    Gains,
+    GainsPatch {
+        roll: PidGains,
+        pitch: PidGains,
+        yaw: PidGains
+    }
+);
+
+/// What the `params!` table says of one parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Field {
+    /// The TOML key (the field name).
+    pub key: &'static str,
+    /// Its unit.
+    pub unit: &'static str,
+    /// Where its paper value comes from (a table or equation of the paper, or an
+    /// assumption).
+    pub source: &'static str,
+    /// The rule each of its numbers obeys.
+    pub rule: Rule,
+}
+
+/// The parameter table: each parameter once, with its doc, type, paper value (plus
+/// frame), unit, source, rule and (for arrays) the labels of its components.
+macro_rules! params {
+    ($(
+        $(#[doc = $doc:literal])*
+        $field:ident: $ty:ty = $paper:expr;
+            unit $unit:literal; source $source:literal; rule $rule:ident
+            $(; labels [$($label:literal),*])?
+    ),* $(,)?) => {
+        /// The raw parameter values, SI units. Read through [`Params`]; each field
+        /// states its unit, paper value, source and rule.
+        #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct ParamsSpec {
+            $(
+                $(#[doc = $doc])*
+                #[doc = ""]
+                #[doc = concat!(
+                    "Unit: ", $unit, ". Paper value: `", stringify!($paper), "` (", $source,
+                    "). Rule: [`Rule::", stringify!($rule), "`]."
+                )]
+                pub $field: $ty,
+            )*
+        }
+
+        /// Any subset of [`ParamsSpec`], as read from TOML; unknown keys are rejected.
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        pub struct ParamsPatch {
+            $(
+                #[doc = concat!("`", stringify!($field), "`, if given.")]
+                pub $field: <$ty as ParamValue>::Patch,
+            )*
+        }
+
+        impl Merge for ParamsPatch {
+            fn merge(self, base: Self) -> Self {
+                ParamsPatch { $( $field: self.$field.merge(base.$field), )* }
+            }
+        }
+
+        impl ParamsPatch {
+            /// The patch applied over `base`, validated.
+            pub fn apply(&self, base: &Params) -> Result<Params> {
+                Params::new(ParamsSpec { $( $field: base.$field.patched(&self.$field), )* })
+            }
+        }
+
+        impl ParamsSpec {
+            /// The paper's plus-frame values (Tables 1–3 plus the documented assumptions).
+            pub const PAPER_PLUS: ParamsSpec = ParamsSpec { $( $field: $paper, )* };
+
+            /// Every parameter, in the order of the fields.
+            pub const FIELDS: &'static [Field] = &[
+                $( Field { key: stringify!($field), unit: $unit, source: $source, rule: Rule::$rule }, )*
+            ];
+
+            /// Checks each number against its parameter's rule, in field order.
+            fn check_numbers(&self) -> Result<()> {
+                $(
+                    self.$field.numbers(
+                        stringify!($field),
+                        &[$($($label),*)?],
+                        &mut |name, v| Rule::$rule.check(name, v),
+                    )?;
+                )*
+                Ok(())
+            }
+
+            /// Calls `f` with every number and its name, in field order
+            /// (`mass`, `inertia[0] (Ix)`, `gains.roll.kp`, ...).
+            pub fn for_each_number(&self, f: &mut dyn FnMut(&str, f64) -> Result<()>) -> Result<()> {
+                $( self.$field.numbers(stringify!($field), &[$($($label),*)?], f)?; )*
+                Ok(())
+            }
+
+            /// The spec whose every number is `f(mine, other's)` (see
+            /// [`ParamValue::combine`]).
+            pub fn combine(&self, other: &ParamsSpec, mut f: impl FnMut(f64, f64) -> f64) -> ParamsSpec {
+                ParamsSpec { $( $field: self.$field.combine(&other.$field, &mut f), )* }
+            }
+        }
+    };
+}
+
+params! {
+    /// m: the vehicle's mass.
+    mass: f64 = 0.841;
+        unit "kg"; source "Table 1"; rule Sizeable,
+    /// g: the acceleration of gravity.
+    gravity: f64 = 9.81;
+        unit "m/s²"; source "assumed: the paper gives none"; rule Positive,
+    /// L: the distance from the centre to a rotor axis (not used by a user-defined
+    /// layout).
+    arm_length: f64 = 0.30;
+        unit "m"; source "Table 1, \"30 Cm\""; rule Sizeable,
+    /// K_f: the thrust factor, F_i = K_f Ω_i².
+    kf: f64 = 1.3328e-5;
+        unit "N·s²"; source "Table 1, Eq 16"; rule Sizeable,
+    /// K_h: the hub-torque factor, M_i = K_h Ω_i².
+    kh: f64 = 1.3858e-6;
+        unit "N·m·s²"; source "Table 1, Eq 17"; rule Sizeable,
+    /// J_r: the rotor inertia about its axis.
+    jr: f64 = 0.0045;
+        unit "kg·m²"; source "Table 1, Eq 9"; rule NonNegative,
+    /// (I_x, I_y, I_z): the principal inertias (plus frame; the cross frame's are
+    /// (0.01121, 0.01114, 0.02179)).
+    inertia: [f64; 3] = [0.01105, 0.01111, 0.02179];
+        unit "kg·m²"; source "Table 2"; rule Sizeable; labels ["Ix", "Iy", "Iz"],
+    /// (K_dx, K_dy, K_dz): the drag coefficients (plus frame; the cross frame's are
+    /// (0.1040, 0.1040, 0.4044)), printed in kg/m for Eq 36's quadratic law; Eq 42 uses
+    /// them in a linear law, in kg/s.
+    drag: [f64; 3] = [0.1465, 0.1465, 0.4044];
+        unit "kg/m (quadratic law) or kg/s (linear law)"; source "Table 1"; rule NonNegative;
+        labels ["Kdx", "Kdy", "Kdz"],
+    /// τ_m: the motor time constant; 0 = instantaneous, as in the paper.
+    tau_m: f64 = 0.0;
+        unit "s"; source "assumption"; rule NonNegative,
+    /// Ω_min: the lower motor limit.
+    omega_min: f64 = 0.0;
+        unit "rad/s"; source "assumption"; rule NonNegative,
+    /// The upper motor limit as the thrust-to-weight ratio n K_f Ω_max² / (m g) at full
+    /// speed on every rotor, or `none`.
+    thrust_to_weight: UpperLimit = UpperLimit::ThrustToWeight(2.0);
+        unit "1"; source "assumption"; rule HoverRatio,
+    /// K_P, K_I, K_D of the roll, pitch and yaw PIDs (identical for both frames).
+    gains: Gains = Gains::PAPER;
+        unit "N·m/rad, N·m/(rad·s), N·m·s/rad"; source "Table 3"; rule NonNegative,
 }
 
 impl ParamsSpec {
-    /// The paper's plus-frame values (Tables 1–3 plus the documented assumptions).
-    pub const PAPER_PLUS: ParamsSpec = ParamsSpec {
-        mass: 0.841,
-        gravity: 9.81,
-        arm_length: 0.30,
-        kf: 1.3328e-5,
-        kh: 1.3858e-6,
-        jr: 0.0045,
-        inertia: [0.01105, 0.01111, 0.02179],
-        drag: [0.1465, 0.1465, 0.4044],
-        tau_m: 0.0,
-        omega_min: 0.0,
-        thrust_to_weight: UpperLimit::ThrustToWeight(2.0),
-        gains: Gains::PAPER,
-    };
-
     /// The paper's cross-frame values: as plus but for inertia (Table 2) and horizontal
     /// drag (Table 1).
     pub const PAPER_CROSS: ParamsSpec = ParamsSpec {
@@ -202,11 +524,29 @@ impl ParamsSpec {
         drag: [0.1040, 0.1040, 0.4044],
         ..ParamsSpec::PAPER_PLUS
     };
+
+    /// Every number with its name, in field order (`mass`, `inertia[0] (Ix)`,
+    /// `gains.roll.kp`, ...; an upper limit of `none` has no number).
+    pub fn numbers(&self) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        // The callback never fails.
+        let _ = self.for_each_number(&mut |name, v| {
+            out.push((name.to_string(), v));
+            Ok(())
+        });
+        out
+    }
+
+    /// The straight line from `self` (t = 0) to `other` (t = 1), number by number:
+    /// a + (b − a) t, exact where a = b.
+    pub fn lerp(&self, other: &ParamsSpec, t: f64) -> ParamsSpec {
+        self.combine(other, |a, b| a + (b - a) * t)
+    }
 }
 
-/// Validated parameters. Every value is finite; gravity is positive; mass, arm length,
-/// K_f, K_h and the inertias are at least [`MIN_SIZE`]; J_r, drag, τ_m and Ω_min are not negative; the inertias
-/// obey the triangle inequality (a physical body); the thrust-to-weight ratio exceeds 1.
+/// Validated parameters. Every number obeys its parameter's [`Rule`] (see
+/// [`ParamsSpec`]); the weight m g is finite; the inertias obey the triangle
+/// inequality (a physical body).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
 pub struct Params(ParamsSpec);
@@ -219,13 +559,10 @@ impl Deref for Params {
 }
 
 impl Params {
-    /// Validates `spec`; the error names the first field that breaks a rule.
+    /// Validates `spec`; the error names the first number that breaks its rule, then
+    /// the first rule across fields that is broken.
     pub fn new(spec: ParamsSpec) -> Result<Params> {
-        ensure_sizeable("mass", spec.mass)?;
-        ensure_positive("gravity", spec.gravity)?;
-        ensure_sizeable("arm_length", spec.arm_length)?;
-        ensure_sizeable("kf", spec.kf)?;
-        ensure_sizeable("kh", spec.kh)?;
+        spec.check_numbers()?;
         let weight = spec.mass * spec.gravity;
         if !weight.is_finite() {
             return Err(Error::invalid(
@@ -237,13 +574,6 @@ impl Params {
                     num(spec.gravity)
                 ),
             ));
-        }
-        ensure_non_negative("jr", spec.jr)?;
-        for (name, v) in ["inertia[0] (Ix)", "inertia[1] (Iy)", "inertia[2] (Iz)"]
-            .iter()
-            .zip(spec.inertia)
-        {
-            ensure_sizeable(name, v)?;
         }
         let [ix, iy, iz] = spec.inertia;
         for (pair, a, b, name, c) in [
@@ -260,33 +590,6 @@ impl Params {
                         a + b
                     ),
                 ));
-            }
-        }
-        for (name, v) in ["drag[0] (Kdx)", "drag[1] (Kdy)", "drag[2] (Kdz)"]
-            .iter()
-            .zip(spec.drag)
-        {
-            ensure_non_negative(name, v)?;
-        }
-        ensure_non_negative("tau_m", spec.tau_m)?;
-        ensure_non_negative("omega_min", spec.omega_min)?;
-        if let UpperLimit::ThrustToWeight(r) = spec.thrust_to_weight {
-            ensure_finite("thrust_to_weight", r)?;
-            if r <= 1.0 {
-                return Err(Error::invalid(
-                    "thrust_to_weight",
-                    num(r),
-                    "must be greater than 1 (or `none`), else the vehicle cannot hover",
-                ));
-            }
-        }
-        for (axis, g) in [
-            ("roll", spec.gains.roll),
-            ("pitch", spec.gains.pitch),
-            ("yaw", spec.gains.yaw),
-        ] {
-            for (k, v) in [("kp", g.kp), ("ki", g.ki), ("kd", g.kd)] {
-                ensure_non_negative(&format!("gains.{axis}.{k}"), v)?;
             }
         }
         Ok(Params(spec))
@@ -354,7 +657,6 @@ fn ensure_sizeable(field: &str, value: f64) -> Result<f64> {
     }
 }
 
-/// One-line rendering of a TOML parse error, with line and column.
 /// One-line rendering of a TOML parse error, with line and column, and the dotted key
 /// (`params.mass`) the error is about when the line shows one.
 pub fn toml_error(origin: &str, text: &str, e: &toml::de::Error) -> Error {
@@ -416,91 +718,6 @@ fn key_at(text: &str, offset: usize) -> Option<String> {
     }
 }
 
-/// Partial gains of one axis, as read from TOML.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PidPatch {
-    pub kp: Option<f64>,
-    pub ki: Option<f64>,
-    pub kd: Option<f64>,
-}
-
-impl PidPatch {
-    fn apply(&self, g: &mut PidGains) {
-        if let Some(v) = self.kp {
-            g.kp = v;
-        }
-        if let Some(v) = self.ki {
-            g.ki = v;
-        }
-        if let Some(v) = self.kd {
-            g.kd = v;
-        }
-    }
-}
-
-/// Partial gains, as read from TOML.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GainsPatch {
-    pub roll: Option<PidPatch>,
-    pub pitch: Option<PidPatch>,
-    pub yaw: Option<PidPatch>,
-}
-
-/// Any subset of [`ParamsSpec`], as read from TOML; unknown keys are rejected.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParamsPatch {
-    pub mass: Option<f64>,
-    pub gravity: Option<f64>,
-    pub arm_length: Option<f64>,
-    pub kf: Option<f64>,
-    pub kh: Option<f64>,
-    pub jr: Option<f64>,
-    pub inertia: Option<[f64; 3]>,
-    pub drag: Option<[f64; 3]>,
-    pub tau_m: Option<f64>,
-    pub omega_min: Option<f64>,
-    pub thrust_to_weight: Option<UpperLimit>,
-    pub gains: Option<GainsPatch>,
-}
-
-impl ParamsPatch {
-    /// The patch applied over `base`, validated.
-    pub fn apply(&self, base: &Params) -> Result<Params> {
-        let mut s = base.spec();
-        macro_rules! set {
-            ($($f:ident),*) => { $( if let Some(v) = self.$f { s.$f = v; } )* };
-        }
-        set!(
-            mass,
-            gravity,
-            arm_length,
-            kf,
-            kh,
-            jr,
-            inertia,
-            drag,
-            tau_m,
-            omega_min,
-            thrust_to_weight
-        );
-        if let Some(g) = self.gains {
-            if let Some(p) = g.roll {
-                p.apply(&mut s.gains.roll);
-            }
-            if let Some(p) = g.pitch {
-                p.apply(&mut s.gains.pitch);
-            }
-            if let Some(p) = g.yaw {
-                p.apply(&mut s.gains.yaw);
-            }
-        }
-        Params::new(s)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -537,5 +754,81 @@ mod tests {
             .with(|s| s.inertia = [0.01, 0.01, 0.03])
             .unwrap_err();
         assert!(e.to_string().contains("triangle"), "{e}");
+    }
+
+    #[test]
+    fn patches_merge_key_by_key_and_apply_over_a_base() {
+        let file: ParamsPatch =
+            toml::from_str("mass = 1.0\n[gains.roll]\nkp = 0.5\nki = 0.1\n").unwrap();
+        let flags: ParamsPatch = toml::from_str("jr = 0.002\n[gains.roll]\nkp = 0.7\n").unwrap();
+        let p = flags.merge(file).apply(&Params::paper_plus()).unwrap();
+        assert_eq!((p.mass, p.jr), (1.0, 0.002));
+        // The table merges key by key: kp from the flags, ki from the file, kd the base's.
+        assert_eq!(p.gains.roll.kp, 0.7);
+        assert_eq!(p.gains.roll.ki, 0.1);
+        assert_eq!(p.gains.roll.kd, Gains::PAPER.roll.kd);
+        assert_eq!(p.gains.pitch, Gains::PAPER.pitch);
+    }
+
+    #[test]
+    fn every_field_is_a_key_of_the_table_and_of_the_patch() {
+        let keys: Vec<&str> = ParamsSpec::FIELDS.iter().map(|f| f.key).collect();
+        // The TOML of the full spec has exactly these top-level keys, in this order.
+        let text = Params::paper_plus().to_toml_string();
+        let value: toml::Table = toml::from_str(&text).unwrap();
+        assert_eq!(value.keys().cloned().collect::<Vec<_>>().len(), keys.len());
+        for k in &keys {
+            assert!(value.contains_key(*k), "{k} missing from {text}");
+            // A patch with only that key parses.
+            let one = format!("{k} = {}", value[*k]);
+            let table = matches!(value[*k], toml::Value::Table(_));
+            if !table {
+                toml::from_str::<ParamsPatch>(&one).unwrap_or_else(|e| panic!("{one}: {e}"));
+            }
+        }
+    }
+
+    #[test]
+    fn numbers_are_named_and_lerp_is_exact_at_the_ends() {
+        let (a, b) = (ParamsSpec::PAPER_PLUS, ParamsSpec::PAPER_CROSS);
+        let names: Vec<String> = a.numbers().into_iter().map(|(n, _)| n).collect();
+        assert_eq!(names[0], "mass");
+        assert!(names.contains(&"inertia[2] (Iz)".to_string()), "{names:?}");
+        assert!(names.contains(&"gains.yaw.kd".to_string()), "{names:?}");
+        // 8 scalars, 2 × 3 array entries, the ratio, 9 gains.
+        assert_eq!(names.len(), 8 + 6 + 1 + 9);
+        assert_eq!(a.lerp(&b, 0.0), a);
+        assert_eq!(a.lerp(&b, 1.0).inertia, b.inertia);
+        let mid = a.lerp(&b, 0.5);
+        assert_eq!(mid.inertia[0], 0.5 * (a.inertia[0] + b.inertia[0]));
+        assert_eq!(mid.mass, a.mass, "equal ends stay exact");
+        // `none` is not a number: it is kept from the start.
+        let none = ParamsSpec {
+            thrust_to_weight: UpperLimit::None,
+            ..a
+        };
+        assert_eq!(none.lerp(&a, 0.5).thrust_to_weight, UpperLimit::None);
+        assert!(!none.numbers().iter().any(|(n, _)| n == "thrust_to_weight"));
+    }
+
+    #[test]
+    fn each_rule_rejects_what_it_names() {
+        assert!(Rule::Positive.check("x", 0.0).is_err());
+        assert!(Rule::Positive.check("x", 1e-300).is_ok());
+        assert!(Rule::NonNegative.check("x", 0.0).is_ok());
+        assert!(Rule::NonNegative.check("x", -1e-300).is_err());
+        assert!(Rule::Sizeable.check("x", MIN_SIZE).is_ok());
+        assert!(Rule::Sizeable.check("x", MIN_SIZE * 0.5).is_err());
+        assert!(Rule::HoverRatio.check("x", 1.0).is_err());
+        assert!(Rule::HoverRatio.check("x", 1.0 + 1e-12).is_ok());
+        for rule in [
+            Rule::Positive,
+            Rule::NonNegative,
+            Rule::Sizeable,
+            Rule::HoverRatio,
+        ] {
+            assert!(rule.check("x", f64::NAN).is_err(), "{rule:?}");
+            assert!(rule.check("x", f64::INFINITY).is_err(), "{rule:?}");
+        }
     }
 }

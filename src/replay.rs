@@ -54,8 +54,8 @@
 //!
 //! Parsing is strict: a missing column, a row with the wrong number of fields, a cell
 //! that is not a finite number, a time that does not increase, an empty file or a file
-//! without data rows is an [`Error::Config`] naming the line and the column (lines and
-//! columns counted from 1; the column is the field number).
+//! without data rows is an [`Error::Input`] naming the line, the column (lines and
+//! columns counted from 1; the column is the field number) and the [`InputFault`].
 //!
 //! # Initial state
 //! Position and velocity in the world frame (default 0), attitude as Z-Y-X Euler angles
@@ -65,9 +65,15 @@
 //! any other finite non-zero quaternion is normalised and the summary says so
 //! (`initial.quaternion_normalised`, `initial.quaternion_input_norm`).
 //!
+//! # The run
+//! A replay runs on the shared engine of [`crate::run`]: the same grid checks, step
+//! loop, envelope check, recorders and summary as `simulate`; its summary is the
+//! closed loop's without the controller's options, with the input and the initial
+//! state ([`ReplaySetup`]).
+//!
 //! # Settings file
-//! `--config file.toml` takes the keys of `simulate` that apply (`frame`, `model`,
-//! `duration`, `dt`, `integrator`, `[options]`, `[params]`; see [`crate::config`]) and:
+//! `--config file.toml` takes the keys of [`crate::config`] that apply to every run
+//! (`frame`, `model`, `duration`, `dt`, `integrator`, `[options]`, `[params]`) and:
 //!
 //! ```toml
 //! [input]
@@ -89,24 +95,34 @@
 //! attitude flag the file's attitude.
 
 use crate::closed_loop::Outputs;
-use crate::config::{OptionsPatch, Settings};
+use crate::config::{Command, Settings, read_text};
+pub use crate::config::{InitialPatch, InputPatch};
 use crate::dynamics::{ModelOptions, Plant, State, quaternion_from_euler};
-use crate::error::{Error, Result};
+use crate::error::{Error, FileKind, InputFault, Result};
 use crate::frame::Frame;
 use crate::integrate::{Integrator, System};
 use crate::mixer::{Mix, Mixer, signed_sqrt};
-use crate::params::{Params, ParamsPatch};
-use crate::scenario::{CsvWriter, FinalState, Instrumented, Observer, SimConfig, run_loop};
+use crate::params::Params;
+use crate::run::{self, FinalState, Grid, Instrumented, ModelSummary, Observer, Run, Setup};
 use nalgebra::{SVector, Vector3, Vector4};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde::ser::SerializeMap;
 use std::io::Write;
 
 /// Largest deviation of a given quaternion's norm from 1 that is taken as round-off
 /// (a quaternion printed with seven significant digits is unit to about 10⁻⁷).
 pub const QUATERNION_TOLERANCE: f64 = 1e-6;
 
-/// Row times within this many seconds (times 1 + |t|) of a step boundary count as on it.
+/// Row times within this many seconds (times 1 + |t|) of a step boundary count as on it:
+/// a time written with nine decimals, or summed from steps of dt, lands within round-off
+/// (about 1e−15 (1 + |t|)) of the boundary it means, far inside this; no step is this
+/// short.
 pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The zero-order hold takes its limit from the left for a derivative evaluated within
+/// this fraction of a step of the step's end (RK4's and dopri5's last stages sit exactly
+/// at the end; the others at most 8/9 of the way, far from it).
+pub const STEP_END_FRACTION: f64 = 1e-6;
 
 /// What the input values are.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -242,10 +258,12 @@ impl InputTable {
     }
 }
 
-fn csv_error(path: &str, line: usize, column: usize, message: impl std::fmt::Display) -> Error {
-    Error::Config {
+fn input_error(path: &str, line: usize, column: usize, fault: InputFault) -> Error {
+    Error::Input {
         path: path.into(),
-        message: format!("line {line}, column {column}: {message}"),
+        line,
+        column,
+        fault,
     }
 }
 
@@ -255,14 +273,13 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let wanted = kind.columns(rotors);
     if text.trim().is_empty() {
-        return Err(csv_error(
+        return Err(input_error(
             path,
             1,
             1,
-            format!(
-                "the file is empty: expected a header line naming `t_s` and {}",
-                wanted.join(", ")
-            ),
+            InputFault::Empty {
+                expected: wanted.join(", "),
+            },
         ));
     }
     let lines: Vec<&str> = text
@@ -273,14 +290,16 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
     let n = header.len();
     for (i, name) in header.iter().enumerate() {
         if name.is_empty() {
-            return Err(csv_error(path, 1, i + 1, "empty column name"));
+            return Err(input_error(path, 1, i + 1, InputFault::EmptyColumnName));
         }
         if header[..i].contains(name) {
-            return Err(csv_error(
+            return Err(input_error(
                 path,
                 1,
                 i + 1,
-                format!("column `{name}` appears twice"),
+                InputFault::DuplicateColumn {
+                    name: name.to_string(),
+                },
             ));
         }
     }
@@ -289,21 +308,27 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
         .iter()
         .find_map(|t| header.iter().position(|h| h == t))
         .ok_or_else(|| {
-            csv_error(
+            input_error(
                 path,
                 1,
                 n + 1,
-                format!("missing time column `t_s` (the header has: {listing})"),
+                InputFault::MissingTime {
+                    header: listing.clone(),
+                },
             )
         })?;
     let mut cols = Vec::with_capacity(wanted.len());
     for w in &wanted {
         let c = header.iter().position(|h| h == w).ok_or_else(|| {
-            csv_error(
+            input_error(
                 path,
                 1,
                 n + 1,
-                format!("missing column `{w}` for input kind {kind} (the header has: {listing})"),
+                InputFault::MissingColumn {
+                    name: w.clone(),
+                    kind: kind.name(),
+                    header: listing.clone(),
+                },
             )
         })?;
         cols.push(c);
@@ -317,33 +342,42 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
     for (idx, raw) in lines.iter().enumerate().take(last_data + 1).skip(1) {
         let line = idx + 1;
         if raw.trim().is_empty() {
-            return Err(csv_error(path, line, 1, "empty line among the data rows"));
+            return Err(input_error(path, line, 1, InputFault::EmptyLine));
         }
         let fields: Vec<&str> = raw.split(',').map(str::trim).collect();
         if fields.len() != n {
-            return Err(csv_error(
+            return Err(input_error(
                 path,
                 line,
                 fields.len().min(n) + 1,
-                format!("{} fields, the header has {n}", fields.len()),
+                InputFault::FieldCount {
+                    found: fields.len(),
+                    expected: n,
+                },
             ));
         }
         let cell = |c: usize| -> Result<f64> {
             let s = fields[c];
             let v: f64 = s.parse().map_err(|_| {
-                csv_error(
+                input_error(
                     path,
                     line,
                     c + 1,
-                    format!("`{}`: `{s}` is not a number", header[c]),
+                    InputFault::NotANumber {
+                        column: header[c].to_string(),
+                        text: s.to_string(),
+                    },
                 )
             })?;
             if !v.is_finite() {
-                return Err(csv_error(
+                return Err(input_error(
                     path,
                     line,
                     c + 1,
-                    format!("`{}`: `{s}` is not a finite number", header[c]),
+                    InputFault::NotFinite {
+                        column: header[c].to_string(),
+                        text: s.to_string(),
+                    },
                 ));
             }
             Ok(v)
@@ -351,25 +385,26 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
         let t = cell(time_col)?;
         match times.last() {
             None if t > TIME_TOLERANCE => {
-                return Err(csv_error(
+                return Err(input_error(
                     path,
                     line,
                     time_col + 1,
-                    format!(
-                        "`{}`: the first row is at {t} s; it must be at or before 0 s so that the input is defined from the start (shift the times)",
-                        header[time_col]
-                    ),
+                    InputFault::LateStart {
+                        column: header[time_col].to_string(),
+                        time: t,
+                    },
                 ));
             }
             Some(&prev) if t <= prev => {
-                return Err(csv_error(
+                return Err(input_error(
                     path,
                     line,
                     time_col + 1,
-                    format!(
-                        "`{}`: time {t} s is not after the previous row's {prev} s (times must increase strictly)",
-                        header[time_col]
-                    ),
+                    InputFault::NotIncreasing {
+                        column: header[time_col].to_string(),
+                        time: t,
+                        previous: prev,
+                    },
                 ));
             }
             _ => {}
@@ -380,7 +415,7 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
         }
     }
     if times.is_empty() {
-        return Err(csv_error(path, 2, 1, "no data rows after the header"));
+        return Err(input_error(path, 2, 1, InputFault::NoRows));
     }
     let mut columns = vec![header[time_col].to_string()];
     columns.extend(wanted);
@@ -395,18 +430,7 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
 
 /// Reads and parses an input CSV file.
 pub fn read_csv(path: &str, kind: InputKind, rotors: usize) -> Result<InputTable> {
-    let bytes = std::fs::read(path).map_err(|e| Error::Config {
-        path: path.into(),
-        message: e.to_string(),
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| Error::Config {
-        path: path.into(),
-        message: format!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ),
-    })?;
-    parse_csv(&text, path, kind, rotors)
+    parse_csv(&read_text(path, FileKind::Input)?, path, kind, rotors)
 }
 
 /// Where the input values come from.
@@ -490,29 +514,26 @@ impl ReplayConfig {
     /// The paper's parameters and the model's defaults for `frame`, `input`, at rest in
     /// the hover trim, 10 s at 1 ms with RK4.
     pub fn new(frame: Frame, model: crate::dynamics::Model, input: Input) -> Self {
-        let base = SimConfig::new(frame, model, crate::scenario::ScenarioKind::Hover);
         ReplayConfig {
             frame,
-            params: base.params,
-            model: base.model,
-            duration: base.duration,
-            dt: base.dt,
-            integrator: base.integrator,
+            params: frame.paper_params(),
+            model: ModelOptions::defaults(model),
+            duration: run::DEFAULT_DURATION,
+            dt: run::DEFAULT_DT,
+            integrator: run::DEFAULT_INTEGRATOR,
             input,
             initial: Initial::default(),
         }
     }
 
+    /// The run's grid, checked ([`Grid::new`]).
+    pub fn grid(&self) -> Result<Grid> {
+        Grid::new(self.duration, self.dt)
+    }
+
     /// The number of steps; checks dt, the duration and the step budget.
     pub fn steps(&self) -> Result<u64> {
-        let mut sim = SimConfig::new(
-            self.frame,
-            self.model.model,
-            crate::scenario::ScenarioKind::Hover,
-        );
-        sim.duration = self.duration;
-        sim.dt = self.dt;
-        Ok(sim.steps()?.0)
+        Ok(self.grid()?.steps())
     }
 }
 
@@ -667,7 +688,7 @@ impl<const R: usize> Replay<R> {
     /// zero-order hold takes its limit from the left).
     fn at_step_end(&self, t: f64) -> bool {
         let (t0, t1) = self.step;
-        self.input.hold == Hold::Zoh && t >= t1 - 1e-6 * (t1 - t0)
+        self.input.hold == Hold::Zoh && t >= t1 - STEP_END_FRACTION * (t1 - t0)
     }
 
     /// The signals at (t, x), with the input's value at t (right-continuous).
@@ -823,29 +844,6 @@ pub struct InputSummary {
     pub last_time_s: Option<f64>,
 }
 
-/// The modelling options of a replay, by name.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ReplayOptions {
-    /// Drag law.
-    pub drag: String,
-    /// Eq 9 yaw term.
-    pub c9: bool,
-    /// Gyroscopic term.
-    pub gyroscopic: bool,
-    /// Rotor reaction torque.
-    pub reaction: bool,
-    /// Motor limits.
-    pub limits: bool,
-    /// Paper model: η̇ = T ω.
-    pub exact_euler_rates: bool,
-    /// Thrust-to-weight ratio of the upper limit, or "none".
-    pub thrust_to_weight: String,
-    /// Motor time constant, s.
-    pub tau_m: f64,
-    /// Rotor inertia, kg·m².
-    pub jr: f64,
-}
-
 /// The initial state of a replay, with how its attitude was taken.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct InitialSummary {
@@ -857,50 +855,30 @@ pub struct InitialSummary {
     pub attitude: AttitudeReport,
 }
 
-/// The summary of a replay; the field names are the JSON keys.
+/// What a replay reports of its own: its input, its modelling options (those of a
+/// closed-loop run without the controller's) and its initial state.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ReplaySummary {
-    /// Frame name.
-    pub frame: String,
-    /// Model name.
-    pub model: String,
+pub struct ReplaySetup {
     /// The input.
     pub input: InputSummary,
     /// Every modelling option by name.
-    pub options: ReplayOptions,
+    pub options: ModelSummary,
     /// The initial state.
     pub initial: InitialSummary,
-    /// Duration, s.
-    pub duration_s: f64,
-    /// Step, s.
-    pub dt_s: f64,
-    /// Integrator name.
-    pub integrator: String,
-    /// The final state.
-    #[serde(rename = "final")]
-    pub final_state: FinalState,
-    /// max |φ|, degrees.
-    pub max_abs_roll_deg: f64,
-    /// max |θ|, degrees.
-    pub max_abs_pitch_deg: f64,
-    /// max |ψ|, degrees.
-    pub max_abs_yaw_deg: f64,
-    /// max |Ω_r|, rad/s.
-    pub max_abs_omega_r: f64,
-    /// E at the end, J.
-    pub energy_j: f64,
-    /// E / duration, W.
-    pub mean_power_w: f64,
-    /// Fraction of samples with a motor limit active.
-    pub saturated_fraction: f64,
 }
 
-impl ReplaySummary {
-    /// As pretty JSON.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).unwrap_or_default()
+impl Setup for ReplaySetup {
+    const FINAL_KEY: &'static str = "final";
+    fn entries<M: SerializeMap>(&self, map: &mut M) -> std::result::Result<(), M::Error> {
+        map.serialize_entry("input", &self.input)?;
+        map.serialize_entry("options", &self.options)?;
+        map.serialize_entry("initial", &self.initial)
     }
 }
+
+/// The summary of a replay: the run's [`crate::run::Summary`] with a [`ReplaySetup`];
+/// the field names are the JSON keys (the final state under `final`).
+pub type ReplaySummary = run::Summary<ReplaySetup>;
 
 fn input_summary(input: &Input) -> InputSummary {
     let (source, values, columns, rows, first, last) = match &input.source {
@@ -933,164 +911,59 @@ fn input_summary(input: &Input) -> InputSummary {
     }
 }
 
-/// Runs `cfg` with `R` rotors, passing every sample to `observer`.
+impl Run for ReplayConfig {
+    type Setup = ReplaySetup;
+
+    fn rotor_count(&self) -> usize {
+        self.frame.rotor_count()
+    }
+
+    fn run<const R: usize>(&self, observer: &mut impl Observer<R>) -> Result<ReplaySummary> {
+        let grid = self.grid()?;
+        let (mut sys, x0, report) = build::<R>(self)?;
+        let mut initial = None;
+        let start = |sys: &mut Replay<R>, i: u64, t: f64, x: &mut State<R>| {
+            if i == 0 {
+                // With instantaneous motors the rotors follow the input from t = 0.
+                sys.project(t, x);
+                initial = Some(FinalState::new(x, &sys.plant.euler(x)));
+            }
+        };
+        let end = run::execute(&mut sys, x0, &grid, self.integrator, start, observer)?;
+        let setup = ReplaySetup {
+            input: input_summary(&self.input),
+            options: ModelSummary::new(&self.model, &self.params),
+            initial: InitialSummary {
+                state: initial.unwrap_or_else(|| FinalState::new(&x0, &x0.euler)),
+                attitude: report,
+            },
+        };
+        Ok(run::Summary::new(
+            self.frame.name(),
+            self.model.model.name(),
+            setup,
+            &grid,
+            self.integrator,
+            &end,
+        ))
+    }
+}
+
+/// Runs `cfg` with `R` rotors (its preset's count), passing every sample to `observer`.
 pub fn replay<const R: usize>(
     cfg: &ReplayConfig,
     observer: &mut impl Observer<R>,
 ) -> Result<ReplaySummary> {
-    let n = cfg.steps()?;
-    let (mut sys, x0, report) = build::<R>(cfg)?;
-    let mut initial = None;
-    let start = |sys: &mut Replay<R>, i: u64, t: f64, x: &mut State<R>| {
-        if i == 0 {
-            // With instantaneous motors the rotors follow the input from t = 0.
-            sys.project(t, x);
-            initial = Some(FinalState::new(x, &sys.plant.euler(x)));
-        }
-    };
-    let end = run_loop(
-        &mut sys,
-        x0,
-        n,
-        cfg.dt,
-        cfg.duration,
-        cfg.integrator,
-        start,
-        observer,
-    )?;
-    let (x, out, maxima) = (end.state, end.outputs, end.maxima);
-    let deg = maxima.euler.map(f64::to_degrees);
-    let p = &cfg.params;
-    let m = &cfg.model;
-    Ok(ReplaySummary {
-        frame: cfg.frame.name().into(),
-        model: m.model.name().into(),
-        input: input_summary(&cfg.input),
-        options: ReplayOptions {
-            drag: m.drag.name().into(),
-            c9: m.c9,
-            gyroscopic: m.gyroscopic,
-            reaction: m.reaction,
-            limits: m.limits,
-            exact_euler_rates: m.exact_euler_rates,
-            thrust_to_weight: p.thrust_to_weight.to_string(),
-            tau_m: p.tau_m,
-            jr: p.jr,
-        },
-        initial: InitialSummary {
-            state: initial.unwrap_or_else(|| FinalState::new(&x0, &x0.euler)),
-            attitude: report,
-        },
-        duration_s: cfg.duration,
-        dt_s: cfg.dt,
-        integrator: cfg.integrator.name().into(),
-        final_state: FinalState::new(&x, &out.euler),
-        max_abs_roll_deg: deg.x,
-        max_abs_pitch_deg: deg.y,
-        max_abs_yaw_deg: deg.z,
-        max_abs_omega_r: maxima.omega_r,
-        energy_j: x.energy,
-        mean_power_w: x.energy / cfg.duration,
-        saturated_fraction: maxima.saturated_fraction(),
-    })
+    cfg.run::<R>(observer)
 }
 
-/// Runs `cfg` for any preset, writing the CSV trajectory (the columns of `simulate`)
-/// to `csv` when given.
+/// Runs `cfg` at its preset's rotor count, writing the CSV trajectory (the columns of
+/// `simulate`) to `csv` when given (on a second thread: [`crate::run::run_any`]).
 pub fn replay_any(
     cfg: &ReplayConfig,
-    csv: Option<(&mut dyn Write, &str)>,
+    csv: Option<(&mut (dyn Write + Send), &str)>,
 ) -> Result<ReplaySummary> {
-    fn go<const R: usize>(
-        cfg: &ReplayConfig,
-        csv: Option<(&mut dyn Write, &str)>,
-    ) -> Result<ReplaySummary> {
-        match csv {
-            None => replay::<R>(cfg, &mut ()),
-            Some((w, path)) => {
-                let mut writer = CsvWriter::new(std::io::BufWriter::new(w), path);
-                let result = replay::<R>(cfg, &mut writer);
-                // The rows written so far stay valid CSV, also when the run failed.
-                let flushed = writer.finish();
-                let summary = result?;
-                flushed?;
-                Ok(summary)
-            }
-        }
-    }
-    match cfg.frame.rotor_count() {
-        4 => go::<4>(cfg, csv),
-        6 => go::<6>(cfg, csv),
-        8 => go::<8>(cfg, csv),
-        n => Err(Error::Geometry {
-            frame: cfg.frame.name().into(),
-            reason: format!("{n} rotors are not supported by the simulator"),
-        }),
-    }
-}
-
-/// The `[input]` table of a settings file (each key optional).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InputPatch {
-    /// `rotor-speeds`, `omega-squared` or `wrench`.
-    pub kind: Option<String>,
-    /// Constant values.
-    pub values: Option<Vec<f64>>,
-    /// A CSV time series.
-    pub file: Option<String>,
-    /// `zoh` or `linear`.
-    pub hold: Option<String>,
-}
-
-/// The `[initial]` table of a settings file (each key optional).
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InitialPatch {
-    /// x, y, z, m.
-    pub position: Option<Vec<f64>>,
-    /// vx, vy, vz, m/s.
-    pub velocity: Option<Vec<f64>>,
-    /// roll, pitch, yaw, degrees.
-    pub euler_deg: Option<Vec<f64>>,
-    /// w, x, y, z.
-    pub quaternion: Option<Vec<f64>>,
-    /// p, q, r, rad/s.
-    pub body_rates: Option<Vec<f64>>,
-    /// rad/s, one per rotor.
-    pub rotor_speeds: Option<Vec<f64>>,
-}
-
-/// Every replay setting, each optional: what a file or the flags say.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ReplaySettings {
-    /// Frame name.
-    pub frame: Option<String>,
-    /// Model name.
-    pub model: Option<String>,
-    /// Duration, s (default: the last row of a file, else 10 s).
-    pub duration: Option<f64>,
-    /// Step, s.
-    pub dt: Option<f64>,
-    /// Integrator name.
-    pub integrator: Option<String>,
-    /// Modelling switches.
-    #[serde(default)]
-    pub options: OptionsPatch,
-    /// Parameters over the frame's paper values.
-    #[serde(default)]
-    pub params: ParamsPatch,
-    /// The input.
-    #[serde(default)]
-    pub input: InputPatch,
-    /// The initial state.
-    #[serde(default)]
-    pub initial: InitialPatch,
-}
-
-fn pick<T: Clone>(over: &Option<T>, base: &Option<T>) -> Option<T> {
-    over.clone().or_else(|| base.clone())
+    run::run_any(cfg, csv)
 }
 
 fn fixed<const N: usize>(field: &str, v: &[f64], what: &str) -> Result<nalgebra::SVector<f64, N>> {
@@ -1104,157 +977,86 @@ fn fixed<const N: usize>(field: &str, v: &[f64], what: &str) -> Result<nalgebra:
     Ok(nalgebra::SVector::<f64, N>::from_fn(|i, _| v[i]))
 }
 
-impl ReplaySettings {
-    /// Parses a TOML document; `origin` names it in errors.
-    pub fn from_toml_str(text: &str, origin: &str) -> Result<ReplaySettings> {
-        crate::config::parse_toml(text, origin)
+impl ReplayConfig {
+    /// The replay `settings` describe (frame plus, paper model by default); reads the
+    /// input file if one is named. The settings of a closed-loop run only (scenario,
+    /// speed, controller, a user-defined layout) are errors here.
+    pub fn from_settings(settings: &Settings) -> Result<ReplayConfig> {
+        settings.reject_keys_of_other_commands(Command::Replay)?;
+        resolve(settings)
     }
+}
 
-    /// Reads and parses a file (must be UTF-8 TOML).
-    pub fn from_file(path: &str) -> Result<ReplaySettings> {
-        crate::config::read_toml(path)
-    }
-
-    /// The settings `simulate` shares.
-    fn base(&self) -> Settings {
-        Settings {
-            frame: self.frame.clone(),
-            model: self.model.clone(),
-            duration: self.duration,
-            dt: self.dt,
-            integrator: self.integrator.clone(),
-            options: self.options.clone(),
-            params: self.params,
-            ..Default::default()
+/// The replay of `settings` (see [`ReplayConfig::from_settings`]).
+fn resolve(settings: &Settings) -> Result<ReplayConfig> {
+    let this = settings;
+    let common = this.common()?;
+    let i = &this.input;
+    let kind: InputKind = i.kind.as_deref().unwrap_or("rotor-speeds").parse()?;
+    let hold: Hold = i.hold.as_deref().unwrap_or("zoh").parse()?;
+    let rotors = common.frame.rotor_count();
+    let source = match (&i.values, &i.file) {
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                "input",
+                "values and file",
+                "give either constant values or a file, not both",
+            ));
         }
-    }
-
-    /// `self` with every setting of `over` that is given taking precedence; an input
-    /// source in `over` (values or file) replaces this one's, and so does an attitude.
-    pub fn overridden_by(&self, over: &ReplaySettings) -> ReplaySettings {
-        let base = self.base().overridden_by(&over.base());
-        let (oi, bi) = (&over.input, &self.input);
-        let source_over = oi.values.is_some() || oi.file.is_some();
-        let input = InputPatch {
-            kind: pick(&oi.kind, &bi.kind),
-            values: if source_over {
-                oi.values.clone()
-            } else {
-                bi.values.clone()
-            },
-            file: if source_over {
-                oi.file.clone()
-            } else {
-                bi.file.clone()
-            },
-            hold: pick(&oi.hold, &bi.hold),
-        };
-        let (o, b) = (&over.initial, &self.initial);
-        let attitude_over = o.euler_deg.is_some() || o.quaternion.is_some();
-        let initial = InitialPatch {
-            position: pick(&o.position, &b.position),
-            velocity: pick(&o.velocity, &b.velocity),
-            euler_deg: if attitude_over {
-                o.euler_deg.clone()
-            } else {
-                b.euler_deg.clone()
-            },
-            quaternion: if attitude_over {
-                o.quaternion.clone()
-            } else {
-                b.quaternion.clone()
-            },
-            body_rates: pick(&o.body_rates, &b.body_rates),
-            rotor_speeds: pick(&o.rotor_speeds, &b.rotor_speeds),
-        };
-        ReplaySettings {
-            frame: base.frame,
-            model: base.model,
-            duration: base.duration,
-            dt: base.dt,
-            integrator: base.integrator,
-            options: base.options,
-            params: base.params,
-            input,
-            initial,
+        (None, None) => {
+            return Err(Error::invalid(
+                "input",
+                "none",
+                "give one of --rotor-speeds, --omega-squared, --wrench or --input <file.csv> (or [input] values/file in the config)",
+            ));
         }
-    }
-
-    /// The run these settings describe (frame plus, paper model by default); reads the
-    /// input file if one is named.
-    pub fn resolve(&self) -> Result<ReplayConfig> {
-        let mut base = self.base();
-        // The duration is checked below, once a file may have supplied it.
-        base.duration = None;
-        base.dt = None;
-        let sim = base.resolve()?;
-        let i = &self.input;
-        let kind: InputKind = i.kind.as_deref().unwrap_or("rotor-speeds").parse()?;
-        let hold: Hold = i.hold.as_deref().unwrap_or("zoh").parse()?;
-        let rotors = sim.frame.rotor_count();
-        let source = match (&i.values, &i.file) {
-            (Some(_), Some(_)) => {
-                return Err(Error::invalid(
-                    "input",
-                    "values and file",
-                    "give either constant values or a file, not both",
-                ));
-            }
-            (None, None) => {
-                return Err(Error::invalid(
-                    "input",
-                    "none",
-                    "give one of --rotor-speeds, --omega-squared, --wrench or --input <file.csv> (or [input] values/file in the config)",
-                ));
-            }
-            (Some(v), None) => Source::Constant(v.clone()),
-            (None, Some(path)) => Source::Table(read_csv(path, kind, rotors)?),
-        };
-        let duration = match (self.duration, &source) {
-            (Some(d), _) => d,
-            (None, Source::Table(t)) => t.times.last().copied().unwrap_or(0.0),
-            (None, Source::Constant(_)) => sim.duration,
-        };
-        let n = &self.initial;
-        let attitude = match (&n.euler_deg, &n.quaternion) {
-            (Some(_), Some(_)) => {
-                return Err(Error::invalid(
-                    "attitude",
-                    "euler_deg and quaternion",
-                    "give either Euler angles or a quaternion, not both",
-                ));
-            }
-            (Some(e), None) => {
-                Attitude::EulerDeg(fixed::<3>("euler-deg", e, "roll,pitch,yaw in degrees")?)
-            }
-            (None, Some(q)) => Attitude::Quaternion(fixed::<4>("quaternion", q, "w,x,y,z")?),
-            (None, None) => Attitude::EulerDeg(Vector3::zeros()),
-        };
-        let v3 = |field: &str, v: &Option<Vec<f64>>, what: &str| -> Result<Vector3<f64>> {
-            match v {
-                Some(v) => fixed::<3>(field, v, what),
-                None => Ok(Vector3::zeros()),
-            }
-        };
-        let cfg = ReplayConfig {
-            frame: sim.frame,
-            params: sim.params,
-            model: sim.model,
-            duration,
-            dt: self.dt.unwrap_or(sim.dt),
-            integrator: sim.integrator,
-            input: Input { kind, source, hold },
-            initial: Initial {
-                position: v3("position", &n.position, "x,y,z in m")?,
-                velocity: v3("velocity", &n.velocity, "vx,vy,vz in m/s")?,
-                attitude,
-                body_rates: v3("body-rates", &n.body_rates, "p,q,r in rad/s")?,
-                rotor_speeds: n.rotor_speeds.clone(),
-            },
-        };
-        cfg.steps()?;
-        Ok(cfg)
-    }
+        (Some(v), None) => Source::Constant(v.clone()),
+        (None, Some(path)) => Source::Table(read_csv(path, kind, rotors)?),
+    };
+    let duration = match (this.duration, &source) {
+        (Some(d), _) => d,
+        (None, Source::Table(t)) => t.times.last().copied().unwrap_or(0.0),
+        (None, Source::Constant(_)) => run::DEFAULT_DURATION,
+    };
+    let n = &this.initial;
+    let attitude = match (&n.euler_deg, &n.quaternion) {
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                "attitude",
+                "euler_deg and quaternion",
+                "give either Euler angles or a quaternion, not both",
+            ));
+        }
+        (Some(e), None) => {
+            Attitude::EulerDeg(fixed::<3>("euler-deg", e, "roll,pitch,yaw in degrees")?)
+        }
+        (None, Some(q)) => Attitude::Quaternion(fixed::<4>("quaternion", q, "w,x,y,z")?),
+        (None, None) => Attitude::EulerDeg(Vector3::zeros()),
+    };
+    let v3 = |field: &str, v: &Option<Vec<f64>>, what: &str| -> Result<Vector3<f64>> {
+        match v {
+            Some(v) => fixed::<3>(field, v, what),
+            None => Ok(Vector3::zeros()),
+        }
+    };
+    let cfg = ReplayConfig {
+        frame: common.frame,
+        params: common.params,
+        model: common.model,
+        duration,
+        dt: this.dt.unwrap_or(run::DEFAULT_DT),
+        integrator: common.integrator,
+        input: Input { kind, source, hold },
+        initial: Initial {
+            position: v3("position", &n.position, "x,y,z in m")?,
+            velocity: v3("velocity", &n.velocity, "vx,vy,vz in m/s")?,
+            attitude,
+            body_rates: v3("body-rates", &n.body_rates, "p,q,r in rad/s")?,
+            rotor_speeds: n.rotor_speeds.clone(),
+        },
+    };
+    cfg.grid()?;
+    Ok(cfg)
 }
 
 #[cfg(test)]

@@ -1,10 +1,11 @@
 //! `quadspec replay`: the flags of the open-loop run (see `quadspec::replay`) and its
 //! report.
 
-use crate::ModelFlags;
+use crate::RunFlags;
 use clap::Args;
-use quadspec::error::{Error, Result};
-use quadspec::replay::{ReplaySettings, replay_any};
+use quadspec::config::{InitialPatch, InputPatch, Settings};
+use quadspec::error::Result;
+use quadspec::replay::ReplayConfig;
 use std::io::Write;
 
 /// A comma-separated list of numbers.
@@ -29,16 +30,6 @@ fn parse_list(s: &str) -> std::result::Result<List, String> {
 #[command(group = clap::ArgGroup::new("source").args(["rotor_speeds", "omega_squared", "wrench", "input"]))]
 #[command(group = clap::ArgGroup::new("attitude").args(["euler_deg", "quaternion"]))]
 pub struct ReplayArgs {
-    /// TOML file with any of the settings below (flags override it); see the
-    /// `quadspec::replay` docs for the keys ([input], [initial]).
-    #[arg(long, value_name = "PATH")]
-    config: Option<String>,
-    /// Frame preset: plus, cross, hexa-plus, hexa-x, octa-plus, octa-x [default: plus].
-    #[arg(long)]
-    frame: Option<String>,
-    /// Dynamics model: paper or reference [default: paper].
-    #[arg(long)]
-    model: Option<String>,
     /// Constant rotor-speed commands, rad/s, one per rotor (into the motor model).
     #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "A,B,C,D")]
     rotor_speeds: Option<List>,
@@ -76,38 +67,20 @@ pub struct ReplayArgs {
     /// Initial rotor speeds, rad/s (states only when --tau-m > 0) [default: hover trim].
     #[arg(long, value_parser = parse_list, allow_hyphen_values = true, value_name = "A,B,C,D")]
     initial_rotor_speeds: Option<List>,
-    /// Duration, s [default: the last CSV row, else 10].
-    #[arg(long, allow_negative_numbers = true, value_name = "S")]
-    duration: Option<f64>,
-    /// Step, s (output interval for dopri5) [default: 0.001].
-    #[arg(long, allow_negative_numbers = true, value_name = "S")]
-    dt: Option<f64>,
-    /// Integrator: euler, semi-implicit, rk4, dopri5 [default: rk4].
-    #[arg(long)]
-    integrator: Option<String>,
-    /// Write the trajectory as CSV (the columns of `simulate`) to this file.
-    #[arg(long, value_name = "PATH")]
-    csv: Option<String>,
-    /// Print the summary as JSON on stdout.
-    #[arg(long)]
-    json: bool,
-    /// Modelling switches and parameter overrides shared with the other run commands.
+    /// The flags every run shares.
     #[command(flatten)]
-    switches: ModelFlags,
+    run: RunFlags,
 }
 
 impl ReplayArgs {
-    fn settings(&self) -> ReplaySettings {
+    fn settings(&self) -> Settings {
         let list = |l: &Option<List>| l.as_ref().map(|l| l.0.clone());
-        let mut s = ReplaySettings {
-            frame: self.frame.clone(),
-            model: self.model.clone(),
-            duration: self.duration,
-            dt: self.dt,
-            integrator: self.integrator.clone(),
-            ..Default::default()
+        let mut input = InputPatch {
+            file: self.input.clone(),
+            kind: self.input_kind.clone(),
+            hold: self.hold.clone(),
+            values: None,
         };
-        self.switches.apply(&mut s.options, &mut s.params);
         let constant = [
             ("rotor-speeds", &self.rotor_speeds),
             ("omega-squared", &self.omega_squared),
@@ -115,48 +88,33 @@ impl ReplayArgs {
         ];
         for (kind, values) in constant {
             if let Some(v) = values {
-                s.input.kind = Some(kind.into());
-                s.input.values = Some(v.0.clone());
+                input.kind = Some(kind.into());
+                input.values = Some(v.0.clone());
             }
         }
-        if self.input.is_some() {
-            s.input.file = self.input.clone();
+        Settings {
+            input,
+            initial: InitialPatch {
+                position: list(&self.position),
+                velocity: list(&self.velocity),
+                euler_deg: list(&self.euler_deg),
+                quaternion: list(&self.quaternion),
+                body_rates: list(&self.body_rates),
+                rotor_speeds: list(&self.initial_rotor_speeds),
+            },
+            ..self.run.settings()
         }
-        if self.input_kind.is_some() {
-            s.input.kind = self.input_kind.clone();
-        }
-        s.input.hold = self.hold.clone();
-        s.initial.position = list(&self.position);
-        s.initial.velocity = list(&self.velocity);
-        s.initial.euler_deg = list(&self.euler_deg);
-        s.initial.quaternion = list(&self.quaternion);
-        s.initial.body_rates = list(&self.body_rates);
-        s.initial.rotor_speeds = list(&self.initial_rotor_speeds);
-        s
     }
 }
 
 pub fn replay(args: &ReplayArgs) -> Result<()> {
-    let file = match &args.config {
-        Some(path) => ReplaySettings::from_file(path)?,
-        None => ReplaySettings::default(),
-    };
-    let cfg = file.overridden_by(&args.settings()).resolve()?;
-    let summary = match &args.csv {
-        Some(path) => {
-            let mut f = std::fs::File::create(path).map_err(|e| Error::Io {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
-            replay_any(&cfg, Some((&mut f, path)))?
-        }
-        None => replay_any(&cfg, None)?,
-    };
-    let a = &summary.initial.attitude;
+    let cfg = ReplayConfig::from_settings(&args.run.layered(&args.settings())?)?;
+    let summary = args.run.run(&cfg)?;
+    let a = &summary.setup.initial.attitude;
     if let (true, Some(n)) = (a.quaternion_normalised, a.quaternion_input_norm) {
         eprintln!("note: the initial quaternion had norm {n}; it was normalised");
     }
-    let text = if args.json {
+    let text = if args.run.json {
         summary.to_json()
     } else {
         let f = &summary.final_state;
@@ -171,9 +129,9 @@ pub fn replay(args: &ReplayArgs) -> Result<()> {
                 "{} / {} / replay of {} ({}, {}): {} s at dt = {} s ({})",
                 summary.frame,
                 summary.model,
-                summary.input.kind,
-                summary.input.source,
-                summary.input.hold,
+                summary.setup.input.kind,
+                summary.setup.input.source,
+                summary.setup.input.hold,
                 summary.duration_s,
                 summary.dt_s,
                 summary.integrator

@@ -1,7 +1,8 @@
-//! Open-loop inputs and replay (issue 8): hover at rest, the analytic yaw acceleration,
+//! Open-loop inputs and replay: hover at rest, the analytic yaw acceleration,
 //! a closed-loop run reproduced from its own CSV, and strict CSV errors from the binary.
 
 use nalgebra::Vector3;
+use quadspec::config::Settings;
 use quadspec::controller::Timing;
 use quadspec::dynamics::{Model, State};
 use quadspec::frame::Frame;
@@ -279,9 +280,9 @@ fn a_file_source_sets_the_default_duration() {
     let csv = "t_s,omega_1_rad_s,omega_2_rad_s,omega_3_rad_s,omega_4_rad_s\n0,393,393,393,393\n0.05,394,394,394,394\n";
     let path = tmp("duration.csv");
     std::fs::write(&path, csv).unwrap();
-    let mut s = replay::ReplaySettings::default();
+    let mut s = Settings::default();
     s.input.file = Some(path.display().to_string());
-    let cfg = s.resolve().unwrap();
+    let cfg = ReplayConfig::from_settings(&s).unwrap();
     assert_eq!(cfg.duration, 0.05);
     let mut count = Count(0);
     replay::replay::<4>(&cfg, &mut count).unwrap();
@@ -522,8 +523,8 @@ fn a_settings_file_sets_input_and_initial_state_and_flags_override_it() {
          [initial]\nposition = [0, 0, 10]\neuler_deg = [0, 0, 30]\nrotor_speeds = [390, 390, 390, 390]\n",
     )
     .unwrap();
-    let file = replay::ReplaySettings::from_file(path.to_str().unwrap()).unwrap();
-    let cfg = file.resolve().unwrap();
+    let file = Settings::from_file(path.to_str().unwrap()).unwrap();
+    let cfg = ReplayConfig::from_settings(&file).unwrap();
     assert_eq!(cfg.frame, Frame::Cross);
     assert_eq!(cfg.params.tau_m, 0.02);
     assert_eq!(cfg.input.kind, InputKind::OmegaSquared);
@@ -531,7 +532,7 @@ fn a_settings_file_sets_input_and_initial_state_and_flags_override_it() {
     let (_, x0, _) = build::<4>(&cfg).unwrap();
     assert!((x0.euler.z - 30f64.to_radians()).abs() < 1e-15);
     assert_eq!(x0.rotor_speeds.as_slice(), &[390.0; 4]);
-    let flags = replay::ReplaySettings {
+    let flags = Settings {
         input: replay::InputPatch {
             kind: Some("wrench".into()),
             values: Some(vec![8.0, 0.0, 0.0, 0.0]),
@@ -543,7 +544,7 @@ fn a_settings_file_sets_input_and_initial_state_and_flags_override_it() {
         },
         ..Default::default()
     };
-    let cfg = file.overridden_by(&flags).resolve().unwrap();
+    let cfg = ReplayConfig::from_settings(&file.overridden_by(&flags)).unwrap();
     assert_eq!(cfg.input.kind, InputKind::Wrench);
     assert_eq!(cfg.input.source, Source::Constant(vec![8.0, 0.0, 0.0, 0.0]));
     assert!(matches!(
