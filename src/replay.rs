@@ -961,7 +961,7 @@ pub fn replay<const R: usize>(
 /// `simulate`) to `csv` when given (on a second thread: [`crate::run::run_any`]).
 pub fn replay_any(
     cfg: &ReplayConfig,
-    csv: Option<(&mut (dyn Write + Send), &str)>,
+    csv: Option<(&mut dyn Write, &str)>,
 ) -> Result<ReplaySummary> {
     run::run_any(cfg, csv)
 }

@@ -493,9 +493,6 @@ pub fn simulate<const R: usize>(
 
 /// Runs `cfg` at its rotor count, writing the CSV trajectory to `csv` when given (on a
 /// second thread: [`crate::run::run_any`]).
-pub fn simulate_any(
-    cfg: &SimConfig,
-    csv: Option<(&mut (dyn Write + Send), &str)>,
-) -> Result<Summary> {
+pub fn simulate_any(cfg: &SimConfig, csv: Option<(&mut dyn Write, &str)>) -> Result<Summary> {
     run::run_any(cfg, csv)
 }

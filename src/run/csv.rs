@@ -7,28 +7,31 @@
 //! [`CsvWriter`] formats on the caller's thread. [`record`], used by
 //! [`super::run_any`], moves the formatting to a second thread: the step loop copies
 //! each sample's numbers into a block of [`BLOCK_ROWS`] rows and hands full blocks over
-//! a bounded channel ([`BLOCKS_IN_FLIGHT`] blocks) to the writer thread, which formats
-//! and writes them in order. When the channel is full (the writer is behind), the step
-//! thread formats that block itself and passes the text on instead of waiting, so that
-//! the two cores share the formatting. Both threads format with the same function
-//! ([`format_rows`]), so the bytes do not depend on who formatted a row. A write error
-//! stops the run at the next block with that error; the rows before a run error
-//! (divergence) are all written, each whole.
+//! a bounded channel to the formatting thread, which sends them back as text; the step
+//! thread writes the text in file order (block by block, so the writer need not be
+//! `Send`). When [`BLOCKS_IN_FLIGHT`] blocks are out (the formatting thread is behind),
+//! the step thread formats the next block itself instead of waiting, so that the two
+//! cores share the formatting; a small reorder queue keeps the blocks in order. Both
+//! threads format with the same function ([`format_rows`]), so the bytes do not depend
+//! on who formatted a row. A write error stops the run with that error; after any other
+//! run error (a divergence) the rows before it are all written, each whole.
 
 use super::Observer;
 use crate::closed_loop::Outputs;
 use crate::dynamics::State;
 use crate::error::{Error, Result};
+use std::collections::VecDeque;
 use std::io::Write;
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, TrySendError, sync_channel};
 
-/// Rows per block handed to the writer thread: 256 rows of 4 rotors are 58 kB of
+/// Rows per block handed to the formatting thread: 256 rows of 4 rotors are 58 kB of
 /// numbers, which stays in a core's L2 cache, and the channel is used about 40 times
 /// in a 10 s run at 1 ms.
 pub const BLOCK_ROWS: usize = 256;
 
-/// Blocks the channel to the writer thread holds before the step thread formats a
-/// block itself: enough to absorb a hiccup of either thread, bounded memory.
+/// Most blocks out at the formatting thread; with this many out, the step thread formats
+/// the next block itself. Four absorb a hiccup of either thread and bound the memory
+/// (about 0.4 MB of numbers and text).
 pub const BLOCKS_IN_FLIGHT: usize = 4;
 
 /// The numbers of one row for `rotors` rotors (the `limit_active` flag counted as one).
@@ -138,183 +141,199 @@ impl<const R: usize, W: Write> Observer<R> for CsvWriter<W> {
     }
 }
 
-/// What travels to the writer thread, in order.
-enum Block {
-    /// Whole rows of numbers, to format.
-    Numbers(Vec<f64>),
-    /// Text formatted already (the header, or rows the step thread formatted).
-    Text(Vec<u8>),
-}
-
-/// The writer thread's account of its work: its first write error, if any.
-struct WriterEnd {
-    error: Option<Error>,
-}
-
-/// The writer thread: formats and writes blocks in arrival order, hands each emptied
-/// block back, stops at the first write error.
-fn writer(
-    out: &mut (dyn Write + Send),
-    path: &str,
-    width: usize,
-    blocks: Receiver<Block>,
-    spent: SyncSender<Block>,
-) -> WriterEnd {
-    let mut text = Vec::with_capacity(BLOCK_ROWS * width * 24);
-    for block in blocks {
-        let result = match &block {
-            Block::Numbers(values) => {
-                text.clear();
-                format_rows(values, width, &mut text);
-                out.write_all(&text)
-            }
-            Block::Text(t) => out.write_all(t),
-        };
-        if let Err(e) = result {
-            return WriterEnd {
-                error: Some(io_error(path, &e)),
-            };
-        }
-        // The step thread may have finished already: then the block is dropped.
-        let _ = spent.try_send(block);
-    }
-    WriterEnd {
-        error: out.flush().err().map(|e| io_error(path, &e)),
-    }
-}
-
-/// The step thread's end of the CSV: an [`Observer`] that fills blocks and hands them
-/// to the writer thread (see the module docs).
-pub struct CsvRows<const R: usize> {
-    blocks: SyncSender<Block>,
-    spent: Receiver<Block>,
+/// A block of whole rows: its place in the file, its numbers and (once formatted) its
+/// text; both buffers travel back to be reused.
+struct Block {
+    seq: u64,
     numbers: Vec<f64>,
     text: Vec<u8>,
+}
+
+/// The formatting thread: formats each block it receives and sends it back, in order.
+fn formatter(width: usize, work: Receiver<Block>, done: SyncSender<Block>) {
+    for mut block in work {
+        block.text.clear();
+        format_rows(&block.numbers, width, &mut block.text);
+        if done.send(block).is_err() {
+            return;
+        }
+    }
+}
+
+/// The step thread's end of the CSV: an [`Observer`] that fills blocks of rows, hands
+/// them to the formatting thread (or formats one itself when [`BLOCKS_IN_FLIGHT`] are
+/// out), and writes the formatted blocks to the output in file order.
+pub struct CsvRows<'w, const R: usize> {
+    out: &'w mut dyn Write,
+    path: &'w str,
+    work: SyncSender<Block>,
+    done: Receiver<Block>,
+    /// The block being filled.
+    block: Block,
+    /// Emptied blocks, to reuse.
+    spare: Vec<Block>,
+    /// Blocks this thread formatted, waiting for their turn (in file order).
+    ready: VecDeque<Block>,
+    /// Blocks at the formatting thread.
+    out_there: usize,
+    next_seq: u64,
+    next_write: u64,
     header_done: bool,
-    /// True once the writer thread has stopped (a write error).
-    stopped: bool,
 }
 
-impl<const R: usize> CsvRows<R> {
-    fn fresh_numbers(&mut self) -> Vec<f64> {
+impl<const R: usize> CsvRows<'_, R> {
+    fn fresh(&mut self) -> Block {
+        let mut b = self.spare.pop().unwrap_or_else(|| Block {
+            seq: 0,
+            numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
+            text: Vec::new(),
+        });
+        b.numbers.clear();
+        b.seq = self.next_seq;
+        self.next_seq += 1;
+        b
+    }
+
+    fn write(&mut self, block: Block) -> Result<()> {
+        self.next_write += 1;
+        let result = self
+            .out
+            .write_all(&block.text)
+            .map_err(|e| io_error(self.path, &e));
+        self.spare.push(block);
+        result
+    }
+
+    /// Writes every formatted block whose turn it is; with `wait`, until all are
+    /// written.
+    fn pump(&mut self, wait: bool) -> Result<()> {
         loop {
-            match self.spent.try_recv() {
-                Ok(Block::Numbers(mut v)) => {
-                    v.clear();
-                    return v;
-                }
-                Ok(Block::Text(t)) => {
-                    if self.text.capacity() < t.capacity() {
-                        self.text = t;
-                    }
-                }
-                Err(TryRecvError::Empty | TryRecvError::Disconnected) => {
-                    return Vec::with_capacity(BLOCK_ROWS * row_width(R));
-                }
+            if self.ready.front().is_some_and(|b| b.seq == self.next_write) {
+                let block = self.ready.pop_front().unwrap_or_else(|| unreachable!());
+                self.write(block)?;
+                continue;
             }
+            if self.out_there == 0 {
+                return Ok(());
+            }
+            let block = if wait {
+                self.done.recv().map_err(|_| stopped())?
+            } else {
+                match self.done.try_recv() {
+                    Ok(b) => b,
+                    Err(TryRecvError::Empty) => return Ok(()),
+                    Err(TryRecvError::Disconnected) => return Err(stopped()),
+                }
+            };
+            self.out_there -= 1;
+            if block.seq != self.next_write {
+                return Err(Error::internal(format!(
+                    "CSV block {} came back when block {} was due",
+                    block.seq, self.next_write
+                )));
+            }
+            self.write(block)?;
         }
     }
 
-    /// Hands the current block on: to the writer thread, or, when its channel is full,
-    /// formatted here first. Err when the writer thread has stopped.
-    fn hand_on(&mut self) -> std::result::Result<(), ()> {
-        let block = std::mem::take(&mut self.numbers);
-        match self.blocks.try_send(Block::Numbers(block)) {
-            Ok(()) => {
-                self.numbers = self.fresh_numbers();
-                Ok(())
+    /// Hands the full block on: to the formatting thread, or formatted here when
+    /// [`BLOCKS_IN_FLIGHT`] are out already; then writes what is due.
+    fn hand_on(&mut self) -> Result<()> {
+        let next = self.fresh();
+        let mut block = std::mem::replace(&mut self.block, next);
+        if self.out_there < BLOCKS_IN_FLIGHT {
+            match self.work.try_send(block) {
+                Ok(()) => self.out_there += 1,
+                Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {
+                    return Err(stopped());
+                }
             }
-            Err(TrySendError::Full(Block::Numbers(mut values))) => {
-                let mut text = std::mem::take(&mut self.text);
-                text.clear();
-                format_rows(&values, row_width(R), &mut text);
-                values.clear();
-                self.numbers = values;
-                self.blocks.send(Block::Text(text)).map_err(drop)?;
-                self.text = Vec::with_capacity(BLOCK_ROWS * row_width(R) * 24);
-                Ok(())
-            }
-            Err(TrySendError::Full(Block::Text(_)) | TrySendError::Disconnected(_)) => Err(()),
+        } else {
+            block.text.clear();
+            format_rows(&block.numbers, row_width(R), &mut block.text);
+            self.ready.push_back(block);
         }
+        self.pump(false)
     }
 
-    /// Sends the rows of the last, partial block.
-    fn finish(&mut self) {
-        if !self.stopped && !self.numbers.is_empty() && self.hand_on().is_err() {
-            self.stopped = true;
+    /// Writes the last, partial block and everything still out, then flushes.
+    fn finish(&mut self) -> Result<()> {
+        if !self.block.numbers.is_empty() {
+            self.hand_on()?;
         }
+        self.pump(true)?;
+        self.out.flush().map_err(|e| io_error(self.path, &e))
     }
 }
 
-impl<const R: usize> Observer<R> for CsvRows<R> {
+fn stopped() -> Error {
+    Error::internal("the CSV formatting thread stopped")
+}
+
+impl<const R: usize> Observer<R> for CsvRows<'_, R> {
     fn observe(&mut self, t: f64, x: &State<R>, out: &Outputs<R>) -> Result<()> {
-        let stopped = || Error::internal("the CSV writer thread stopped without an error");
-        if self.stopped {
-            return Err(stopped());
-        }
         if !self.header_done {
+            self.header_done = true;
             let mut h = header(R).into_bytes();
             h.push(b'\n');
-            self.header_done = true;
-            if self.blocks.send(Block::Text(h)).is_err() {
-                self.stopped = true;
-                return Err(stopped());
-            }
+            self.out
+                .write_all(&h)
+                .map_err(|e| io_error(self.path, &e))?;
         }
-        push_row(&mut self.numbers, t, x, out);
-        if self.numbers.len() >= BLOCK_ROWS * row_width(R) && self.hand_on().is_err() {
-            self.stopped = true;
-            return Err(stopped());
+        push_row(&mut self.block.numbers, t, x, out);
+        if self.block.numbers.len() >= BLOCK_ROWS * row_width(R) {
+            self.hand_on()?;
         }
         Ok(())
     }
 }
 
-/// Runs `body` with a [`CsvRows`] observer whose rows a second thread formats and
-/// writes to `out` (`path` names it in errors), and returns `body`'s result. Errors:
-/// a write error that stopped the run comes first; then the run's own error (the rows
-/// before it are written); then an error flushing the output.
+/// Runs `body` with a [`CsvRows`] observer whose rows a second thread formats, written
+/// to `out` (`path` names it in errors) in order, and returns `body`'s result. The run's
+/// own error comes first (a write error stops the run: it is one), then an error
+/// writing the rest or flushing; after a run error the rows before it are written.
 pub fn record<const R: usize, T>(
-    out: &mut (dyn Write + Send),
+    out: &mut dyn Write,
     path: &str,
-    body: impl FnOnce(&mut CsvRows<R>) -> Result<T>,
+    body: impl FnOnce(&mut CsvRows<'_, R>) -> Result<T>,
 ) -> Result<T> {
-    let (block_tx, block_rx) = sync_channel(BLOCKS_IN_FLIGHT);
-    let (spent_tx, spent_rx) = sync_channel(BLOCKS_IN_FLIGHT + 2);
+    let (work_tx, work_rx) = sync_channel(BLOCKS_IN_FLIGHT);
+    let (done_tx, done_rx) = sync_channel(BLOCKS_IN_FLIGHT);
     std::thread::scope(|scope| {
-        let handle = std::thread::Builder::new()
+        std::thread::Builder::new()
             .name("quadspec-csv".into())
-            .spawn_scoped(scope, move || {
-                writer(out, path, row_width(R), block_rx, spent_tx)
-            })
+            .spawn_scoped(scope, move || formatter(row_width(R), work_rx, done_tx))
             .map_err(|e| Error::Io {
                 path: path.to_string(),
-                message: format!("cannot start the CSV writer thread: {e}"),
+                message: format!("cannot start the CSV formatting thread: {e}"),
             })?;
         let mut rows = CsvRows::<R> {
-            blocks: block_tx,
-            spent: spent_rx,
-            numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
-            text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 24),
+            out,
+            path,
+            work: work_tx,
+            done: done_rx,
+            block: Block {
+                seq: 0,
+                numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
+                text: Vec::new(),
+            },
+            spare: Vec::new(),
+            ready: VecDeque::new(),
+            out_there: 0,
+            next_seq: 1,
+            next_write: 0,
             header_done: false,
-            stopped: false,
         };
         let result = body(&mut rows);
-        rows.finish();
-        let stopped = rows.stopped;
-        // Closing the channel ends the writer's loop.
+        let finished = match &result {
+            // A write error stopped the run: the output is broken, write no more.
+            Err(Error::Io { path: p, .. }) if p == path => Ok(()),
+            _ => rows.finish(),
+        };
+        // Dropping `rows` closes the work channel: the formatting thread ends, and the
+        // scope joins it.
         drop(rows);
-        let end = handle
-            .join()
-            .map_err(|_| Error::internal("the CSV writer thread panicked"))?;
-        match (end.error, result) {
-            (Some(e), _) if stopped => Err(e),
-            (None, _) if stopped => Err(Error::internal(
-                "the CSV writer thread stopped without an error",
-            )),
-            (_, Err(e)) => Err(e),
-            (Some(e), Ok(_)) => Err(e),
-            (None, Ok(v)) => Ok(v),
-        }
+        let value = result?;
+        finished.map(|()| value)
     })
 }

@@ -399,11 +399,11 @@ pub trait Run {
 /// the name errors give it) when given, on a second thread ([`csv::record`]).
 pub fn run_any<C: Run + ?Sized>(
     cfg: &C,
-    csv: Option<(&mut (dyn Write + Send), &str)>,
+    csv: Option<(&mut dyn Write, &str)>,
 ) -> Result<Summary<C::Setup>> {
     struct Go<'a, 'w, 'p, C: ?Sized> {
         cfg: &'a C,
-        csv: Option<(&'w mut (dyn Write + Send), &'p str)>,
+        csv: Option<(&'w mut dyn Write, &'p str)>,
     }
     impl<C: Run + ?Sized> PerRotorCount for Go<'_, '_, '_, C> {
         type Output = Summary<C::Setup>;
