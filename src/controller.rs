@@ -1,4 +1,4 @@
-//! The attitude controller (spec §5): one PID per axis, the collective, and how the
+//! The attitude controller: one PID per axis, the collective, and how the
 //! controller is timed.
 //!
 //! Per axis k ∈ {roll, pitch, yaw}, with angle error e_k = reference_k − angle_k (rad)
@@ -23,10 +23,14 @@ use nalgebra::Vector3;
 use std::fmt;
 use std::str::FromStr;
 
-/// Tilt compensation of the altitude hold stops growing beyond this cos φ cos θ.
+/// Tilt compensation of the altitude hold stops growing beyond this cos φ cos θ: at
+/// 60° of tilt the collective is doubled, the most a thrust-to-weight ratio of 2 can
+/// give; beyond it, dividing by cos φ cos θ → 0 would ask for unbounded thrust.
 pub const MIN_TILT_COS: f64 = 0.5;
 
-/// Derivative filter coefficient of Simulink's PID block, 1/s.
+/// Derivative filter coefficient of Simulink's PID block (its default N), 1/s: the
+/// filter's time constant 1/N = 10 ms is ten steps of 1 ms and well below the attitude
+/// loop's response time.
 pub const DEFAULT_FILTER_N: f64 = 100.0;
 
 /// Where the derivative term acts.

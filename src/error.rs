@@ -535,6 +535,17 @@ impl Error {
 pub const BUG_REPORT: &str =
     "this is a bug in quadspec: please report it with the command line and files that caused it";
 
+impl Error {
+    /// What the CLI prints on stderr for this error: `error: <message>`, and for an
+    /// internal error a second line asking for a report ([`BUG_REPORT`]).
+    pub fn report(&self) -> String {
+        match self.kind() {
+            ErrorKind::BadInput | ErrorKind::RunFailed => format!("error: {self}"),
+            ErrorKind::Internal => format!("error: {self}\n{BUG_REPORT}"),
+        }
+    }
+}
+
 /// `4, 6 or 8`.
 fn sizes(list: &[usize]) -> String {
     match list {
@@ -633,3 +644,212 @@ macro_rules! name_enum {
     };
 }
 pub(crate) use name_enum;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One value of every variant, each with the kind it must have. The `match` in
+    /// [`Error::kind`] is exhaustive, so a new variant is sorted there before it
+    /// compiles; this table pins the sorting of the existing ones.
+    fn every_variant() -> Vec<(Error, ErrorKind)> {
+        let s = String::new;
+        vec![
+            (
+                Error::invalid("dt", 0, "must be greater than 0"),
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::UnknownName {
+                    kind: "frame",
+                    value: s(),
+                    expected: s(),
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::Layout {
+                    frame: s(),
+                    fault: LayoutFault::NoRotors,
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::RotorCount {
+                    count: 3,
+                    supported: &[4, 6, 8],
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::StepLongerThanRun {
+                    dt: 2.0,
+                    duration: 1.0,
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::StepBudget {
+                    duration: 1e6,
+                    dt: 1e-3,
+                    steps: 1e9,
+                    budget: 20_000_000,
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::SamplePeriod {
+                    rate_hz: 333.0,
+                    dt: 1e-3,
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::Unreadable {
+                    kind: FileKind::Config,
+                    path: s(),
+                    message: s(),
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::NotUtf8 {
+                    kind: FileKind::Input,
+                    path: s(),
+                    byte: 0xe9,
+                    line: 1,
+                    column: 1,
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::NotForCommand {
+                    key: "input",
+                    command: "simulate",
+                },
+                ErrorKind::BadInput,
+            ),
+            (Error::EmptyConfig { path: s() }, ErrorKind::BadInput),
+            (
+                Error::Config {
+                    path: s(),
+                    message: s(),
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::Input {
+                    path: s(),
+                    line: 1,
+                    column: 1,
+                    fault: InputFault::NoRows,
+                },
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::Io {
+                    path: s(),
+                    message: s(),
+                },
+                ErrorKind::RunFailed,
+            ),
+            (
+                Error::Diverged {
+                    time: 1.0,
+                    component: s(),
+                    value: f64::NAN,
+                },
+                ErrorKind::RunFailed,
+            ),
+            (
+                Error::Integration {
+                    integrator: "dopri5",
+                    time: 0.0,
+                    reason: s(),
+                },
+                ErrorKind::RunFailed,
+            ),
+            (
+                Error::Numerical {
+                    routine: "svd",
+                    reason: s(),
+                },
+                ErrorKind::Internal,
+            ),
+            (Error::internal("x"), ErrorKind::Internal),
+        ]
+    }
+
+    #[test]
+    fn every_variant_has_its_kind_and_exit_code() {
+        for (e, kind) in every_variant() {
+            assert_eq!(e.kind(), kind, "{e:?}");
+            assert_eq!(e.is_bad_input(), kind == ErrorKind::BadInput, "{e:?}");
+            let code = e.exit_code();
+            assert_eq!(
+                code,
+                if kind == ErrorKind::BadInput { 2 } else { 1 },
+                "{e:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn only_an_internal_error_asks_for_a_report() {
+        for (e, kind) in every_variant() {
+            let report = e.report();
+            assert!(report.starts_with("error: "), "{report}");
+            let lines: Vec<&str> = report.lines().collect();
+            match kind {
+                ErrorKind::Internal => assert_eq!(lines, [&format!("error: {e}"), BUG_REPORT]),
+                ErrorKind::BadInput | ErrorKind::RunFailed => assert_eq!(lines.len(), 1),
+            }
+        }
+    }
+
+    #[test]
+    fn layout_and_input_faults_read_as_before() {
+        let hover = Error::Layout {
+            frame: "plus".into(),
+            fault: LayoutFault::CannotHover {
+                rotor: 1,
+                w: 1.547533e5,
+                w_min: 1e6,
+                w_max: 3.095067e5,
+            },
+        };
+        assert_eq!(
+            hover.to_string(),
+            "frame `plus`: cannot hover inside the motor limits: rotor 1 needs Ω² = 1.547533e5 outside [1.000000e6, 3.095067e5] rad²/s² (lower `omega_min`)"
+        );
+        let spin = LayoutFault::OneSpin {
+            rotors: 6,
+            clockwise: false,
+        };
+        assert!(
+            spin.to_string()
+                .starts_with("all 6 rotors spin counter-clockwise")
+        );
+        let cell = Error::Input {
+            path: "log.csv".into(),
+            line: 3,
+            column: 4,
+            fault: InputFault::NotANumber {
+                column: "omega_3_rad_s".into(),
+                text: "x".into(),
+            },
+        };
+        assert_eq!(
+            cell.to_string(),
+            "input `log.csv`: line 3, column 4: `omega_3_rad_s`: `x` is not a number"
+        );
+        let sizes = Error::RotorCount {
+            count: 5,
+            supported: &[4, 6, 8],
+        };
+        assert!(
+            sizes.to_string().contains("needs 4, 6 or 8 [[rotors]]"),
+            "{sizes}"
+        );
+    }
+}

@@ -14,7 +14,12 @@
 //!   extrapolation and error control in the max norm
 //!   |e_i| / (atol + rtol max(|x_i|, |x⁺_i|)) ≤ 1; used for reference solutions. One
 //!   call of [`Stepper::step`] advances over the full interval h with as many adaptive
-//!   sub-steps as the tolerance needs.
+//!   sub-steps as the tolerance needs. Its step-size control is the standard one of
+//!   Hairer, Nørsett & Wanner, *Solving Ordinary Differential Equations I* (2nd ed.,
+//!   §II.4, "Automatic Step Size Control"): h_new = h · min(facmax, max(facmin,
+//!   fac · err^(−1/5))) with the constants [`SAFETY`], [`MAX_SHRINK`] and
+//!   [`MAX_GROWTH`], no growth right after a rejected step, and the guards
+//!   [`MIN_STEP_FRACTION`] and [`MAX_SUBSTEPS`].
 
 use crate::dynamics::State;
 use crate::error::{Error, Result};
@@ -87,12 +92,19 @@ pub struct Tolerances {
     pub rtol: f64,
 }
 
+/// The adaptive method's default absolute and relative tolerance: its runs serve as
+/// reference solutions for the fixed-step methods' convergence tests, so its error
+/// must sit well below theirs at the steps tested, while a tolerance near round-off
+/// (1e−16 relative) would only multiply the sub-steps (the step scales as tol^(1/5):
+/// 1e−9 costs a tenth of the sub-steps of 1e−14).
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+
 impl Default for Tolerances {
-    /// atol = rtol = 1e−9.
+    /// atol = rtol = [`DEFAULT_TOLERANCE`].
     fn default() -> Self {
         Tolerances {
-            atol: 1e-9,
-            rtol: 1e-9,
+            atol: DEFAULT_TOLERANCE,
+            rtol: DEFAULT_TOLERANCE,
         }
     }
 }
@@ -153,6 +165,45 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// The safety factor `fac` of the step-size controller (Hairer, Nørsett & Wanner I,
+/// §II.4): the next step is aimed at 0.9 of the one the error estimate allows, so that
+/// it is accepted with high probability. The book's choice (it lists 0.8, 0.9,
+/// 0.25^(1/5) and 0.38^(1/5)); Hairer's `DOPRI5` code uses 0.9.
+pub const SAFETY: f64 = 0.9;
+
+/// The smallest factor `facmin` by which one step may shrink the next: a step is cut at
+/// most to a fifth, so that one bad error estimate cannot collapse the step size
+/// (0.2 is `DOPRI5`'s `fac1`).
+pub const MAX_SHRINK: f64 = 0.2;
+
+/// The largest factor `facmax` by which one step may grow the next, also used when the
+/// error estimate is exactly zero: the upper end of the range 1.5–5 the book gives,
+/// which lets the step recover quickly after a transient without trusting one small
+/// estimate too far.
+pub const MAX_GROWTH: f64 = 5.0;
+
+/// The exponent of the error in the step-size update, −1/(q + 1) with q = 4, the order
+/// of the embedded (error-estimating) solution.
+pub const ERROR_EXPONENT: f64 = -0.2;
+
+/// The first sub-step, when none is proposed, is this fraction of the interval: one
+/// output interval is already a small step (dt), and a guess that is too large costs
+/// one or two rejections of [`MAX_SHRINK`] each (a simpler start than the book's
+/// estimate of the derivatives' size, which would cost two derivative evaluations).
+pub const FIRST_STEP_FRACTION: f64 = 0.1;
+
+/// A rejected step proposal below this fraction of the interval stops the integration
+/// with [`Error::Integration`]: the error estimate does not shrink with h (a
+/// discontinuity or a stiff system), and 10¹² more sub-steps per interval would be a
+/// hang rather than an answer. (A step that falls below the spacing of floats at t is
+/// caught before, as one that does not advance the time.)
+pub const MIN_STEP_FRACTION: f64 = 1e-12;
+
+/// Most sub-steps in one interval before the integration stops with
+/// [`Error::Integration`]: a guard against a loop that makes no progress (10⁷ sub-steps
+/// of a 1 ms interval are 10⁻¹⁰ s each, far below any dynamics of these models).
+pub const MAX_SUBSTEPS: u64 = 10_000_000;
+
 /// Counters of the adaptive method.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Dopri5Stats {
@@ -178,19 +229,19 @@ pub fn dopri5<S: System>(
     if span == 0.0 {
         return Ok((*x0, h0.unwrap_or(0.0)));
     }
-    let min_step = span.abs() * 1e-12;
-    let mut h = h0.unwrap_or(span / 10.0).min(span);
+    let min_step = span.abs() * MIN_STEP_FRACTION;
+    let mut h = h0.unwrap_or(span * FIRST_STEP_FRACTION).min(span);
     let mut t = t0;
     let mut x = *x0;
     let mut k1 = sys.derivative(t, &x);
     let mut guard = 0u64;
     while t < t1 {
         guard += 1;
-        if guard > 10_000_000 {
+        if guard > MAX_SUBSTEPS {
             return Err(Error::Integration {
                 integrator: "dopri5",
                 time: t,
-                reason: "more than 10^7 sub-steps in one interval".into(),
+                reason: format!("more than {MAX_SUBSTEPS} sub-steps in one interval"),
             });
         }
         let last = t + h >= t1;
@@ -251,9 +302,9 @@ pub fn dopri5<S: System>(
             });
         }
         let factor = if en == 0.0 {
-            5.0
+            MAX_GROWTH
         } else {
-            (0.9 * en.powf(-0.2)).clamp(0.2, 5.0)
+            (SAFETY * en.powf(ERROR_EXPONENT)).clamp(MAX_SHRINK, MAX_GROWTH)
         };
         if en <= 1.0 {
             t = if last { t1 } else { t + hh };

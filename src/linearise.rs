@@ -835,6 +835,31 @@ impl<const R: usize> LinearModel<R> {
     }
 }
 
+/// The straight-flight trim's Newton iteration stops when ‖v̇‖ is below this fraction
+/// of g: about 500 ε, the round-off of the acceleration's evaluation (a sum of terms of
+/// size g), so that the iteration runs until only round-off is left.
+pub const TRIM_NEWTON_TOLERANCE: f64 = 1e-13;
+
+/// Most Newton steps of the straight-flight trim: from the fixed-point guess Newton
+/// converges quadratically in a handful of steps where a trim exists; 50 bounds the
+/// work where none does (it then stalls at a finite residual, reported as an error).
+pub const TRIM_NEWTON_STEPS: usize = 50;
+
+/// A straight-flight trim is accepted when ‖v̇‖ is below this fraction of g: four
+/// orders above [`TRIM_NEWTON_TOLERANCE`] (a converged trim), and far below the
+/// residual at which Newton stalls where no trim exists (1e−6 m/s² and more).
+pub const TRIM_ACCEPT_TOLERANCE: f64 = 1e-9;
+
+/// The central-difference step in φ and θ of the trim's Jacobian, rad: the difference's
+/// truncation error (relative h² ≈ 1e−14) is at round-off and its round-off error
+/// (ε/h ≈ 2e−9 relative) is ample for a Newton Jacobian, which needs a few digits only
+/// (an inexact Jacobian slows Newton, it does not move the root it finds).
+pub const TRIM_FD_ANGLE: f64 = 1e-7;
+
+/// The central-difference step in u1 of the trim's Jacobian, as a fraction of the
+/// weight (truncation 1e−12, round-off 2e−10 relative; see [`TRIM_FD_ANGLE`]).
+pub const TRIM_FD_THRUST: f64 = 1e-6;
+
 /// Newton on (φ, θ, u1) for v̇ = 0 of the production plant at velocity
 /// V (cos χ, sin χ, 0) and ψ = χ. Returns (η, v, u1, iterations).
 fn forward_trim<const R: usize>(
@@ -864,11 +889,15 @@ fn forward_trim<const R: usize>(
     let g = plant.params().gravity;
     let mut iterations = 0;
     let mut r = accel(&z);
-    while r.norm() > 1e-13 * g && iterations < 50 {
+    while r.norm() > TRIM_NEWTON_TOLERANCE * g && iterations < TRIM_NEWTON_STEPS {
         iterations += 1;
         let mut jac = Matrix3::zeros();
         for k in 0..3 {
-            let h = if k == 2 { 1e-6 * weight } else { 1e-7 };
+            let h = if k == 2 {
+                TRIM_FD_THRUST * weight
+            } else {
+                TRIM_FD_ANGLE
+            };
             let mut zp = z;
             let mut zm = z;
             zp[k] += h;
@@ -880,7 +909,7 @@ fn forward_trim<const R: usize>(
         r = accel(&z);
     }
     let residual = r.norm();
-    if !residual.is_finite() || residual > 1e-9 * g || z.z <= 0.0 {
+    if !residual.is_finite() || residual > TRIM_ACCEPT_TOLERANCE * g || z.z <= 0.0 {
         return Err(Error::invalid(
             "trim speed",
             speed,
@@ -1040,6 +1069,12 @@ pub fn observability(a: &DMatrix<f64>, c: &DMatrix<f64>) -> Result<RankReport> {
     controllability(&a.transpose(), &c.transpose())
 }
 
+/// Halvings of the bracket in [`cubic_roots`]: a bracket of width 2 (1 + max |coef|)
+/// shrinks to adjacent floats in at most about 64 + log2 of its width halvings (52
+/// mantissa bits plus the exponent range it crosses); 200 covers any finite
+/// coefficients, and bisection cannot diverge.
+pub const CUBIC_BISECTIONS: usize = 200;
+
 /// The roots of s³ + a s² + b s + c by bisection for a real root (Cauchy's bound
 /// brackets it), polished by Newton, and the quadratic left after deflation: an
 /// algorithm independent of the eigen-solver.
@@ -1047,7 +1082,7 @@ pub fn cubic_roots(a: f64, b: f64, c: f64) -> [Complex<f64>; 3] {
     let f = |s: f64| ((s + a) * s + b) * s + c;
     let bound = 1.0 + a.abs().max(b.abs()).max(c.abs());
     let (mut lo, mut hi) = (-bound, bound);
-    for _ in 0..200 {
+    for _ in 0..CUBIC_BISECTIONS {
         let mid = 0.5 * (lo + hi);
         if (f(mid) < 0.0) == (f(lo) < 0.0) {
             lo = mid;
@@ -1055,8 +1090,8 @@ pub fn cubic_roots(a: f64, b: f64, c: f64) -> [Complex<f64>; 3] {
             hi = mid;
         }
     }
-    // 200 halvings of [−bound, bound] end on adjacent floats: r is the real root to
-    // round-off (a Newton polish after it changed nothing, so there is none).
+    // CUBIC_BISECTIONS halvings of [−bound, bound] end on adjacent floats: r is the real
+    // root to round-off (a Newton polish after it changed nothing, so there is none).
     let r = 0.5 * (lo + hi);
     // s³ + a s² + b s + c = (s − r)(s² + p s + q)
     let p = a + r;
@@ -1174,8 +1209,12 @@ impl PoleTable {
         if let Some(m) = self.attitude_mismatch {
             let _ = writeln!(
                 s,
-                "attitude poles vs roots of I s³ + Kd s² + Kp s + Ki: max relative distance {} 1e-9",
-                if m <= 1e-9 { "≤" } else { ">" }
+                "attitude poles vs roots of I s³ + Kd s² + Kp s + Ki: max relative distance {} {ATTITUDE_POLE_TOLERANCE:e}",
+                if m <= ATTITUDE_POLE_TOLERANCE {
+                    "≤"
+                } else {
+                    ">"
+                }
             );
         }
         for (name, r) in [
@@ -1247,6 +1286,19 @@ pub fn omega_r_sensitivity(frame: Frame) -> Result<[f64; 3]> {
     let lin = linearise(&spec)?;
     Ok([lin.d[(0, 1)], lin.d[(0, 2)], lin.d[(0, 3)]])
 }
+
+/// The pole tracking along the plus-to-cross path succeeded when every tracked pole ends
+/// within this distance (1/s) of a cross pole: the round-off of the poles is far inside
+/// it, a mode mistracked onto a neighbour far outside (the plus frame's drag poles at
+/// −0.174 lie 2e−3 1/s from the attitude poles at −0.176).
+pub const PATH_END_TOLERANCE: f64 = 1e-9;
+
+/// The attitude poles of the closed loop agree with the roots of the axis's
+/// characteristic cubic I s³ + K_d s² + K_p s + K_i, solved independently, when their
+/// relative distance is below this: both are computed to round-off, far inside it,
+/// while a gain or an inertia wrong in its fourth digit moves a root by about 1e−4
+/// relative, far outside.
+pub const ATTITUDE_POLE_TOLERANCE: f64 = 1e-9;
 
 /// Steps of the parameter path from the plus to the cross frame in [`compare_frames`].
 pub const PATH_STEPS: usize = 200;
@@ -1380,8 +1432,12 @@ impl FrameComparison {
         }
         let _ = writeln!(
             s,
-            "pairs by tracking along the parameter path ({PATH_STEPS} steps): end error {} 1e-9 1/s",
-            if self.path_error <= 1e-9 { "≤" } else { ">" }
+            "pairs by tracking along the parameter path ({PATH_STEPS} steps): end error {} {PATH_END_TOLERANCE:e} 1/s",
+            if self.path_error <= PATH_END_TOLERANCE {
+                "≤"
+            } else {
+                ">"
+            }
         );
         s
     }

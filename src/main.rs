@@ -7,7 +7,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use quadspec::config::{ControllerPatch, OptionsPatch, Settings};
-use quadspec::error::{BUG_REPORT, Error, ErrorKind, Result};
+use quadspec::error::{Error, Result};
 use quadspec::params::{ParamsPatch, UpperLimit};
 use quadspec::run::{Run, run_any};
 use std::process::ExitCode;
@@ -500,10 +500,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
-            if e.kind() == ErrorKind::Internal {
-                eprintln!("{BUG_REPORT}");
-            }
+            eprintln!("{}", e.report());
             ExitCode::from(e.exit_code())
         }
     }

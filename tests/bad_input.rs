@@ -448,3 +448,9 @@ fn bad_switch_flag() {
 fn unknown_flag() {
     insta::assert_snapshot!(flags("unknown_flag", &["--mass", "1.0"]), @"error: unexpected argument '--mass' found");
 }
+
+/// A replay setting given to simulate.
+#[test]
+fn replay_key_in_a_simulate_config() {
+    insta::assert_snapshot!(file("replay_key_in_a_simulate_config", b"[initial]\nposition = [0, 0, 10]\n", &[]), @"error: `initial` does not apply to `simulate`");
+}

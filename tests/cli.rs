@@ -172,3 +172,84 @@ fn params_prints_a_config_that_loads_back() {
     assert_eq!(v["frame"], "cross");
     assert_eq!(v["options"]["jr"], 0.00125);
 }
+
+/// The sorted keys of a JSON object.
+fn keys(v: &serde_json::Value) -> Vec<String> {
+    let mut k: Vec<String> = v.as_object().expect("object").keys().cloned().collect();
+    k.sort_unstable();
+    k
+}
+
+#[test]
+fn simulate_and_replay_share_the_grid_checks_and_the_summary() {
+    // The same grid errors, word for word, from the one engine.
+    for grid in [
+        ["--dt", "2", "--duration", "1"],
+        ["--dt", "0", "--duration", "1"],
+        ["--dt", "0.001", "--duration", "1e6"],
+    ] {
+        let sim = quadspec(&[&["simulate"][..], &grid[..]].concat());
+        let rep = quadspec(
+            &[
+                &["replay", "--rotor-speeds", "393,393,393,393"][..],
+                &grid[..],
+            ]
+            .concat(),
+        );
+        assert_eq!(sim.status.code(), Some(2), "{grid:?}");
+        assert_eq!(rep.status.code(), Some(2), "{grid:?}");
+        assert_eq!(sim.stderr, rep.stderr, "{grid:?}");
+    }
+    // One summary type: the replay's is the closed loop's with its input and initial
+    // state instead of the controller's options (and its final state under `final`).
+    let sim = quadspec(&["simulate", "--duration", "0.01", "--json"]);
+    let rep = quadspec(&[
+        "replay",
+        "--rotor-speeds",
+        "393,393,393,393",
+        "--duration",
+        "0.01",
+        "--json",
+    ]);
+    let sim: serde_json::Value = serde_json::from_slice(&sim.stdout).expect("JSON");
+    let rep: serde_json::Value = serde_json::from_slice(&rep.stdout).expect("JSON");
+    let mut want = keys(&sim);
+    want.retain(|k| k != "final_state");
+    want.extend(["final", "input", "initial"].map(String::from));
+    want.sort_unstable();
+    assert_eq!(keys(&rep), want);
+    let mut options = keys(&sim["options"]);
+    let controller = [
+        "derivative",
+        "filter_n",
+        "collective",
+        "timing",
+        "scenario",
+        "speed",
+    ];
+    options.retain(|k| !controller.contains(&k.as_str()));
+    assert_eq!(keys(&rep["options"]), options);
+    assert_eq!(keys(&rep["final"]), keys(&sim["final_state"]));
+}
+
+#[test]
+fn a_setting_of_the_other_command_is_an_error() {
+    let file = tmp("replay-only.toml");
+    std::fs::write(&file, "[input]\nvalues = [393, 393, 393, 393]\n").expect("write");
+    assert_bad_input(
+        &["simulate", "--config", file.to_str().expect("path")],
+        "`input` does not apply to `simulate`",
+    );
+    let file = tmp("simulate-only.toml");
+    std::fs::write(&file, "scenario = \"roll45\"\n").expect("write");
+    assert_bad_input(
+        &[
+            "replay",
+            "--rotor-speeds",
+            "393,393,393,393",
+            "--config",
+            file.to_str().expect("path"),
+        ],
+        "`scenario` does not apply to `replay`",
+    );
+}

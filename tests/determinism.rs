@@ -143,3 +143,57 @@ fn the_library_gives_bit_identical_summaries() {
     };
     assert_eq!(bits(&a), bits(&b));
 }
+
+/// The samples of a 2 s roll step (2001 samples), the input of the CSV tests.
+fn samples() -> Vec<quadspec::run::Sample<4>> {
+    let cfg = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
+    let mut cfg = cfg;
+    cfg.duration = 2.0;
+    let mut traj = quadspec::run::Trajectory::<4>::every(1);
+    quadspec::scenario::simulate::<4>(&cfg, &mut traj).expect("run");
+    traj.samples
+}
+
+/// The CSV of `rows` samples written on the caller's thread.
+fn inline_csv(samples: &[quadspec::run::Sample<4>], rows: usize) -> Vec<u8> {
+    use quadspec::run::Observer;
+    let mut out = Vec::new();
+    let mut w = quadspec::scenario::CsvWriter::new(&mut out, "inline");
+    for s in samples.iter().cycle().take(rows) {
+        w.observe(s.t, &s.state, &s.outputs).expect("write");
+    }
+    w.finish().expect("flush");
+    out
+}
+
+#[test]
+fn the_csv_thread_writes_the_same_bytes_in_order_whoever_formats() {
+    use quadspec::run::Observer;
+    use quadspec::run::csv::{BLOCK_ROWS, record_with};
+    let samples = samples();
+    // 40 full blocks and a partial one: the formatting thread is far behind a body
+    // that only copies numbers, so with few blocks in flight the step thread formats
+    // some itself and the reorder queue must put them in their place.
+    let rows = 40 * BLOCK_ROWS + 17;
+    let want = inline_csv(&samples, rows);
+    let blocks = rows.div_ceil(BLOCK_ROWS);
+    for in_flight in [0, 1, 2, 4, 64] {
+        let mut out = Vec::new();
+        let here = record_with::<4, _>(&mut out, "thread", in_flight, |csv| {
+            for s in samples.iter().cycle().take(rows) {
+                csv.observe(s.t, &s.state, &s.outputs)?;
+            }
+            Ok(csv.formatted_here())
+        })
+        .expect("record");
+        assert!(out == want, "in flight {in_flight}: the bytes differ");
+        match in_flight {
+            // Every block formatted on the step thread (the partial one at the end is
+            // counted after the body returned).
+            0 => assert_eq!(here, blocks - 1),
+            // More room than blocks: the step thread never formats.
+            64 => assert_eq!(here, 0),
+            _ => assert!(here < blocks),
+        }
+    }
+}

@@ -166,3 +166,122 @@ fn the_envelope_bounds_are_exact() {
         );
     }
 }
+
+/// A writer that accepts `room` bytes, then fails (a full disk), and may fail its
+/// flush.
+struct Failing {
+    written: Vec<u8>,
+    room: usize,
+    flush_fails: bool,
+}
+
+impl std::io::Write for Failing {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.written.len() + buf.len() > self.room {
+            return Err(std::io::Error::other("disk full"));
+        }
+        self.written.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        if self.flush_fails {
+            Err(std::io::Error::other("flush failed"))
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// The samples of a 1 s hover.
+fn hover_samples() -> Vec<quadspec::run::Sample<4>> {
+    use quadspec::dynamics::Model;
+    use quadspec::frame::Frame;
+    use quadspec::scenario::{ScenarioKind, SimConfig};
+    let mut cfg = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Hover);
+    cfg.duration = 1.0;
+    let mut traj = quadspec::run::Trajectory::<4>::every(1);
+    quadspec::scenario::simulate::<4>(&cfg, &mut traj).expect("run");
+    traj.samples
+}
+
+#[test]
+fn a_csv_write_error_stops_the_run_with_that_error() {
+    use quadspec::run::Observer;
+    use quadspec::run::csv::record;
+    let samples = hover_samples();
+    let mut out = Failing {
+        written: Vec::new(),
+        room: 100_000,
+        flush_fails: false,
+    };
+    let mut seen = 0;
+    let result = record::<4, _>(&mut out, "full.csv", |csv| {
+        for s in samples.iter().cycle().take(100_000) {
+            csv.observe(s.t, &s.state, &s.outputs)?;
+            seen += 1;
+        }
+        Ok(())
+    });
+    match result {
+        Err(Error::Io { path, message }) => {
+            assert_eq!(path, "full.csv");
+            assert!(message.contains("disk full"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // The run stopped within a few blocks of the failure, not at its end.
+    assert!(
+        seen < 10_000,
+        "{seen} samples taken after the output failed"
+    );
+    // What was written is whole rows (blocks are written whole or not at all).
+    let text = String::from_utf8(out.written).expect("UTF-8");
+    assert!(text.is_empty() || text.ends_with('\n'));
+}
+
+#[test]
+fn after_a_run_error_the_csv_holds_every_row_before_it_and_the_run_error_wins() {
+    use quadspec::run::Observer;
+    use quadspec::run::csv::{BLOCK_ROWS, record};
+    let samples = hover_samples();
+    let rows = 3 * BLOCK_ROWS + 5;
+    let diverged = || Error::Diverged {
+        time: 1.0,
+        component: "body_rates.p".into(),
+        value: 1e4,
+    };
+    for flush_fails in [false, true] {
+        let mut out = Failing {
+            written: Vec::new(),
+            room: usize::MAX,
+            flush_fails,
+        };
+        let result: quadspec::Result<()> = record::<4, _>(&mut out, "run.csv", |csv| {
+            for s in samples.iter().take(rows) {
+                csv.observe(s.t, &s.state, &s.outputs)?;
+            }
+            Err(diverged())
+        });
+        // The run's own error comes first, also when the flush then fails.
+        assert_eq!(result, Err(diverged()), "flush fails: {flush_fails}");
+        let text = String::from_utf8(out.written).expect("UTF-8");
+        let (n, _) = check_csv(&text);
+        assert_eq!(n, rows, "every row before the error, each whole");
+    }
+    // Without a run error, a failing flush is the error.
+    let mut out = Failing {
+        written: Vec::new(),
+        room: usize::MAX,
+        flush_fails: true,
+    };
+    let result = record::<4, _>(&mut out, "run.csv", |csv| {
+        for s in samples.iter().take(10) {
+            csv.observe(s.t, &s.state, &s.outputs)?;
+        }
+        Ok(())
+    });
+    assert!(
+        matches!(&result, Err(Error::Io { message, .. }) if message.contains("flush failed")),
+        "{result:?}"
+    );
+}

@@ -1,4 +1,4 @@
-//! The model tests issue 2 asks for: hover is an equilibrium, the documented signs of
+//! The model's basic laws: hover is an equilibrium, the documented signs of
 //! roll, pitch and yaw, and RK4 against a closed-form solution.
 
 use nalgebra::Vector3;

@@ -414,6 +414,8 @@ fn bad_csv_names_line_and_column_and_exits_2() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
         assert!(err.contains(want), "{name}: {err}");
+        // The file is an input, not a config.
+        assert!(err.starts_with("error: input `"), "{name}: {err}");
         assert_eq!(err.lines().count(), 1, "{name}: one line: {err}");
     }
 }

@@ -174,8 +174,11 @@ pub struct CsvRows<'w, const R: usize> {
     spare: Vec<Block>,
     /// Blocks this thread formatted, waiting for their turn (in file order).
     ready: VecDeque<Block>,
-    /// Blocks at the formatting thread.
+    /// Blocks at the formatting thread, and the most there may be.
     out_there: usize,
+    in_flight: usize,
+    /// Blocks this thread formatted itself.
+    formatted_here: usize,
     next_seq: u64,
     next_write: u64,
     header_done: bool,
@@ -241,7 +244,7 @@ impl<const R: usize> CsvRows<'_, R> {
     fn hand_on(&mut self) -> Result<()> {
         let next = self.fresh();
         let mut block = std::mem::replace(&mut self.block, next);
-        if self.out_there < BLOCKS_IN_FLIGHT {
+        if self.out_there < self.in_flight {
             match self.work.try_send(block) {
                 Ok(()) => self.out_there += 1,
                 Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {
@@ -252,8 +255,14 @@ impl<const R: usize> CsvRows<'_, R> {
             block.text.clear();
             format_rows(&block.numbers, row_width(R), &mut block.text);
             self.ready.push_back(block);
+            self.formatted_here += 1;
         }
         self.pump(false)
+    }
+
+    /// The number of blocks the step thread formatted itself so far.
+    pub fn formatted_here(&self) -> usize {
+        self.formatted_here
     }
 
     /// Writes the last, partial block and everything still out, then flushes.
@@ -297,8 +306,19 @@ pub fn record<const R: usize, T>(
     path: &str,
     body: impl FnOnce(&mut CsvRows<'_, R>) -> Result<T>,
 ) -> Result<T> {
-    let (work_tx, work_rx) = sync_channel(BLOCKS_IN_FLIGHT);
-    let (done_tx, done_rx) = sync_channel(BLOCKS_IN_FLIGHT);
+    record_with(out, path, BLOCKS_IN_FLIGHT, body)
+}
+
+/// [`record`] with at most `in_flight` blocks out at the formatting thread (0: the step
+/// thread formats every block; the bytes are the same for any value).
+pub fn record_with<const R: usize, T>(
+    out: &mut dyn Write,
+    path: &str,
+    in_flight: usize,
+    body: impl FnOnce(&mut CsvRows<'_, R>) -> Result<T>,
+) -> Result<T> {
+    let (work_tx, work_rx) = sync_channel(in_flight.max(1));
+    let (done_tx, done_rx) = sync_channel(in_flight.max(1));
     std::thread::scope(|scope| {
         std::thread::Builder::new()
             .name("quadspec-csv".into())
@@ -320,6 +340,8 @@ pub fn record<const R: usize, T>(
             spare: Vec::new(),
             ready: VecDeque::new(),
             out_there: 0,
+            in_flight,
+            formatted_here: 0,
             next_seq: 1,
             next_write: 0,
             header_done: false,

@@ -416,3 +416,60 @@ pub fn run_any<C: Run + ?Sized>(
     }
     for_rotor_count(cfg.rotor_count(), Go { cfg, csv })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Returns the `R` it is called with.
+    struct Which;
+    impl PerRotorCount for Which {
+        type Output = usize;
+        fn call<const R: usize>(self) -> Result<usize> {
+            Ok(R)
+        }
+    }
+
+    #[test]
+    fn the_dispatch_calls_the_count_it_is_given() {
+        for n in ROTOR_COUNTS {
+            assert_eq!(for_rotor_count(n, Which), Ok(n));
+        }
+        for n in [0, 3, 5, 12] {
+            assert_eq!(
+                for_rotor_count(n, Which),
+                Err(Error::RotorCount {
+                    count: n,
+                    supported: &ROTOR_COUNTS
+                })
+            );
+        }
+    }
+
+    #[test]
+    fn the_grid_ends_exactly_at_the_duration() {
+        let g = Grid::new(1.0, 0.3).unwrap();
+        assert_eq!(g.steps(), 4);
+        assert_eq!(g.time(3), 0.8999999999999999);
+        assert_eq!(g.time(4), 1.0);
+        // 10 / 0.001 carries round-off: still 10 000 steps, not 10 001.
+        assert_eq!(Grid::new(10.0, 0.001).unwrap().steps(), 10_000);
+        assert_eq!(Grid::new(0.001, 0.001).unwrap().steps(), 1);
+        assert!(matches!(
+            Grid::new(1.0, 2.0),
+            Err(Error::StepLongerThanRun { .. })
+        ));
+        assert!(matches!(
+            Grid::new(1e6, 1e-3),
+            Err(Error::StepBudget {
+                budget: MAX_STEPS,
+                ..
+            })
+        ));
+        let g = Grid::new(1.0, 1e-3).unwrap();
+        assert_eq!(g.stride(250.0), Ok(4));
+        assert_eq!(g.stride(1000.0), Ok(1));
+        assert!(matches!(g.stride(333.0), Err(Error::SamplePeriod { .. })));
+        assert!(matches!(g.stride(2000.0), Err(Error::SamplePeriod { .. })));
+    }
+}

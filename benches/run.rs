@@ -1,0 +1,198 @@
+//! Criterion benches of whole runs on the run engine: a 10 s scenario at dt = 1 ms
+//! (10 000 RK4 steps, 10 001 samples) without and with its CSV trajectory.
+//!
+//! Ids: `run_10s/<model>/plus/<csv>` with `<csv>` one of
+//! - `none`: no CSV (`simulate_any(cfg, None)`);
+//! - `thread`: the CSV to a sink through the run engine, its formatting on a second
+//!   thread (`simulate_any(cfg, Some((sink, _)))`, what `--csv` does);
+//! - `inline`: the CSV to a sink formatted on the step thread ([`CsvWriter`] as the
+//!   observer), for what the second thread buys;
+//!
+//! and `csv_rows_10s/<model>/plus`, the formatting of the 10 001 rows alone.
+//!
+//! The configurations are those of `benches/step.rs`: the `roll45` scenario (a 45° roll
+//! step, so the mixer clips) on the paper model with the continuous controller, and on
+//! the reference model with the PID sampled every step. Every bench checks its result.
+//! After the runs the bench prints, for each model, the ratio of the medians of
+//! `thread` (and `inline`) to `none` from this criterion run (the goal: `thread` at
+//! most 1.2× `none`).
+//!
+//! `cargo bench --bench run` runs them; `cargo bench --bench run -- --test` runs each
+//! once.
+
+use criterion::{Criterion, Throughput};
+use quadspec::controller::Timing;
+use quadspec::dynamics::Model;
+use quadspec::frame::Frame;
+use quadspec::run::csv::{format_rows, push_row, row_width};
+use quadspec::scenario::{self, CsvWriter, ScenarioKind, SimConfig, Trajectory};
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::SystemTime;
+
+const DT: f64 = 1e-3;
+
+/// The bench configuration of `model` on the plus frame.
+fn config(model: Model) -> SimConfig {
+    let mut cfg = SimConfig::new(Frame::Plus, model, ScenarioKind::Roll45);
+    if model == Model::Reference {
+        cfg.controller.timing = Timing::Sampled { rate_hz: 1.0 / DT };
+    }
+    cfg
+}
+
+/// The roll step is followed and the run is finite.
+fn check(s: &scenario::Summary) {
+    assert!(
+        s.max_abs_roll_deg > 30.0 && s.max_abs_roll_deg < 90.0,
+        "roll {}",
+        s.max_abs_roll_deg
+    );
+    assert!(s.energy_j.is_finite() && s.energy_j > 0.0);
+}
+
+/// A sink that counts the bytes and lines it is given (so the bench checks the CSV
+/// was written whole without keeping it).
+#[derive(Default)]
+struct Counting {
+    bytes: usize,
+    lines: usize,
+}
+
+impl std::io::Write for Counting {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.bytes += buf.len();
+        self.lines += buf.iter().filter(|&&b| b == b'\n').count();
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+fn runs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("run_10s");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(10_000));
+    for model in Model::ALL {
+        let cfg = config(model);
+        let id = |csv: &str| format!("{}/plus/{csv}", model.name());
+        check(&scenario::simulate_any(&cfg, None).expect("run"));
+        let mut counted = Counting::default();
+        check(&scenario::simulate_any(&cfg, Some((&mut counted, "sink"))).expect("run"));
+        assert_eq!(counted.lines, 10_002, "header + 10 001 rows");
+        let mut inline = Counting::default();
+        {
+            let mut w = CsvWriter::new(&mut inline, "sink");
+            check(&scenario::simulate::<4>(&cfg, &mut w).expect("run"));
+        }
+        assert_eq!(inline.bytes, counted.bytes, "the same CSV either way");
+
+        g.bench_function(id("none"), |b| {
+            b.iter(|| scenario::simulate_any(black_box(&cfg), None))
+        });
+        g.bench_function(id("thread"), |b| {
+            b.iter(|| {
+                let mut sink = std::io::sink();
+                scenario::simulate_any(black_box(&cfg), Some((&mut sink, "sink")))
+            })
+        });
+        g.bench_function(id("inline"), |b| {
+            b.iter(|| {
+                let mut w = CsvWriter::new(std::io::sink(), "sink");
+                scenario::simulate::<4>(black_box(&cfg), &mut w)
+            })
+        });
+    }
+    g.finish();
+
+    // The formatting alone: the 10 001 rows of a recorded run.
+    let mut g = c.benchmark_group("csv_rows_10s");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(10_001));
+    for model in Model::ALL {
+        let cfg = config(model);
+        let mut traj = Trajectory::<4>::every(1);
+        scenario::simulate::<4>(&cfg, &mut traj).expect("run");
+        let mut numbers = Vec::new();
+        for s in &traj.samples {
+            push_row(&mut numbers, s.t, &s.state, &s.outputs);
+        }
+        let mut text = Vec::with_capacity(4 << 20);
+        g.bench_function(format!("{}/plus", model.name()), |b| {
+            b.iter(|| {
+                text.clear();
+                format_rows(black_box(&numbers), row_width(4), &mut text);
+                assert!(text.len() > 10_001 * 100);
+            })
+        });
+    }
+    g.finish();
+}
+
+/// Where criterion writes its results (as criterion finds it).
+fn criterion_home() -> Option<PathBuf> {
+    if let Some(home) = std::env::var_os("CRITERION_HOME") {
+        return Some(PathBuf::from(home));
+    }
+    if let Some(target) = std::env::var_os("CARGO_TARGET_DIR") {
+        return Some(PathBuf::from(target).join("criterion"));
+    }
+    // target/release/deps/run-<hash>
+    let exe = std::env::current_exe().ok()?;
+    Some(exe.parent()?.parent()?.parent()?.join("criterion"))
+}
+
+/// The median of `group/id` measured by this process (written after `start`), ns.
+fn median(group: &str, id: &str, start: SystemTime) -> Option<f64> {
+    let path = criterion_home()?
+        .join(group)
+        .join(id.replace('/', "_"))
+        .join("new")
+        .join("estimates.json");
+    if std::fs::metadata(&path).ok()?.modified().ok()? < start {
+        return None;
+    }
+    let text = std::fs::read_to_string(path).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v["median"]["point_estimate"].as_f64()
+}
+
+/// Prints the ratios of the medians measured by this process.
+fn ratios(start: SystemTime) {
+    for model in Model::ALL {
+        let id = |csv: &str| format!("{}/plus/{csv}", model.name());
+        let (Some(none), Some(thread), Some(inline)) = (
+            median("run_10s", &id("none"), start),
+            median("run_10s", &id("thread"), start),
+            median("run_10s", &id("inline"), start),
+        ) else {
+            continue;
+        };
+        let rows = median("csv_rows_10s", &format!("{}/plus", model.name()), start);
+        println!(
+            "run_10s/{}/plus: none {:.3} ms, thread {:.3} ms ({:.3}× none: goal ≤ 1.2×, {}), inline {:.3} ms ({:.3}× none){}",
+            model.name(),
+            none / 1e6,
+            thread / 1e6,
+            thread / none,
+            if thread / none <= 1.2 {
+                "met"
+            } else {
+                "not met"
+            },
+            inline / 1e6,
+            inline / none,
+            rows.map(|r| format!("; formatting alone {:.3} ms", r / 1e6))
+                .unwrap_or_default()
+        );
+    }
+}
+
+fn main() {
+    let start = SystemTime::now();
+    let mut c = Criterion::default().configure_from_args();
+    runs(&mut c);
+    c.final_summary();
+    ratios(start);
+}
