@@ -144,7 +144,7 @@ impl ParamValue for f64 {
 
 impl<const N: usize> ParamValue for [f64; N]
 where
-    [f64; N]: DeserializeOwned + Default,
+    [f64; N]: DeserializeOwned,
 {
     type Patch = Option<[f64; N]>;
     fn patched(self, patch: &Option<[f64; N]>) -> [f64; N] {
