@@ -286,53 +286,7 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
         .split('\n')
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .collect();
-    let header: Vec<&str> = lines[0].split(',').map(str::trim).collect();
-    let n = header.len();
-    for (i, name) in header.iter().enumerate() {
-        if name.is_empty() {
-            return Err(input_error(path, 1, i + 1, InputFault::EmptyColumnName));
-        }
-        if header[..i].contains(name) {
-            return Err(input_error(
-                path,
-                1,
-                i + 1,
-                InputFault::DuplicateColumn {
-                    name: name.to_string(),
-                },
-            ));
-        }
-    }
-    let listing = header.join(", ");
-    let time_col = TIME_COLUMNS
-        .iter()
-        .find_map(|t| header.iter().position(|h| h == t))
-        .ok_or_else(|| {
-            input_error(
-                path,
-                1,
-                n + 1,
-                InputFault::MissingTime {
-                    header: listing.clone(),
-                },
-            )
-        })?;
-    let mut cols = Vec::with_capacity(wanted.len());
-    for w in &wanted {
-        let c = header.iter().position(|h| h == w).ok_or_else(|| {
-            input_error(
-                path,
-                1,
-                n + 1,
-                InputFault::MissingColumn {
-                    name: w.clone(),
-                    kind: kind.name(),
-                    header: listing.clone(),
-                },
-            )
-        })?;
-        cols.push(c);
-    }
+    let header = Header::parse(lines[0], path, kind, &wanted)?;
     let last_data = lines
         .iter()
         .rposition(|l| !l.trim().is_empty())
@@ -340,7 +294,95 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
     let mut times = Vec::new();
     let mut values = Vec::new();
     for (idx, raw) in lines.iter().enumerate().take(last_data + 1).skip(1) {
-        let line = idx + 1;
+        let (t, row) = header.row(raw, idx + 1, times.last().copied())?;
+        times.push(t);
+        values.extend(row);
+    }
+    if times.is_empty() {
+        return Err(input_error(path, 2, 1, InputFault::NoRows));
+    }
+    let mut columns = vec![header.names[header.time].to_string()];
+    columns.extend(wanted);
+    Ok(InputTable {
+        path: path.into(),
+        columns,
+        times,
+        values,
+        width: kind.width(rotors),
+    })
+}
+
+/// An input CSV's header: its column names, and where the time and the values are.
+struct Header<'a> {
+    path: &'a str,
+    names: Vec<&'a str>,
+    time: usize,
+    values: Vec<usize>,
+}
+
+impl<'a> Header<'a> {
+    /// Checks the header line (names present and distinct, the time column and every
+    /// column of `wanted` there) and finds the columns.
+    fn parse(line: &'a str, path: &'a str, kind: InputKind, wanted: &[String]) -> Result<Self> {
+        let names: Vec<&str> = line.split(',').map(str::trim).collect();
+        let n = names.len();
+        for (i, name) in names.iter().enumerate() {
+            if name.is_empty() {
+                return Err(input_error(path, 1, i + 1, InputFault::EmptyColumnName));
+            }
+            if names[..i].contains(name) {
+                return Err(input_error(
+                    path,
+                    1,
+                    i + 1,
+                    InputFault::DuplicateColumn {
+                        name: name.to_string(),
+                    },
+                ));
+            }
+        }
+        let listing = names.join(", ");
+        let time = TIME_COLUMNS
+            .iter()
+            .find_map(|t| names.iter().position(|h| h == t))
+            .ok_or_else(|| {
+                input_error(
+                    path,
+                    1,
+                    n + 1,
+                    InputFault::MissingTime {
+                        header: listing.clone(),
+                    },
+                )
+            })?;
+        let values = wanted
+            .iter()
+            .map(|w| {
+                names.iter().position(|h| h == w).ok_or_else(|| {
+                    input_error(
+                        path,
+                        1,
+                        n + 1,
+                        InputFault::MissingColumn {
+                            name: w.clone(),
+                            kind: kind.name(),
+                            header: listing.clone(),
+                        },
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok(Header {
+            path,
+            names,
+            time,
+            values,
+        })
+    }
+
+    /// The time and the values of data line `line` (`raw`), after a row at `previous`.
+    fn row(&self, raw: &str, line: usize, previous: Option<f64>) -> Result<(f64, Vec<f64>)> {
+        let (path, n) = (self.path, self.names.len());
         if raw.trim().is_empty() {
             return Err(input_error(path, line, 1, InputFault::EmptyLine));
         }
@@ -357,75 +399,46 @@ pub fn parse_csv(text: &str, path: &str, kind: InputKind, rotors: usize) -> Resu
             ));
         }
         let cell = |c: usize| -> Result<f64> {
-            let s = fields[c];
-            let v: f64 = s.parse().map_err(|_| {
-                input_error(
-                    path,
-                    line,
-                    c + 1,
-                    InputFault::NotANumber {
-                        column: header[c].to_string(),
-                        text: s.to_string(),
-                    },
-                )
-            })?;
-            if !v.is_finite() {
-                return Err(input_error(
-                    path,
-                    line,
-                    c + 1,
-                    InputFault::NotFinite {
-                        column: header[c].to_string(),
-                        text: s.to_string(),
-                    },
-                ));
+            // `parsed`: a number, but not a finite one.
+            let fault = |parsed: bool| {
+                let (column, text) = (self.names[c].to_string(), fields[c].to_string());
+                let fault = if parsed {
+                    InputFault::NotFinite { column, text }
+                } else {
+                    InputFault::NotANumber { column, text }
+                };
+                input_error(path, line, c + 1, fault)
+            };
+            match fields[c].parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_) => Err(fault(true)),
+                Err(_) => Err(fault(false)),
             }
-            Ok(v)
         };
-        let t = cell(time_col)?;
-        match times.last() {
-            None if t > TIME_TOLERANCE => {
-                return Err(input_error(
-                    path,
-                    line,
-                    time_col + 1,
-                    InputFault::LateStart {
-                        column: header[time_col].to_string(),
-                        time: t,
-                    },
-                ));
-            }
-            Some(&prev) if t <= prev => {
-                return Err(input_error(
-                    path,
-                    line,
-                    time_col + 1,
-                    InputFault::NotIncreasing {
-                        column: header[time_col].to_string(),
-                        time: t,
-                        previous: prev,
-                    },
-                ));
-            }
-            _ => {}
+        let t = cell(self.time)?;
+        let column = || self.names[self.time].to_string();
+        let fault = match previous {
+            None if t > TIME_TOLERANCE => Some(InputFault::LateStart {
+                column: column(),
+                time: t,
+            }),
+            Some(prev) if t <= prev => Some(InputFault::NotIncreasing {
+                column: column(),
+                time: t,
+                previous: prev,
+            }),
+            _ => None,
+        };
+        if let Some(fault) = fault {
+            return Err(input_error(path, line, self.time + 1, fault));
         }
-        times.push(t);
-        for &c in &cols {
-            values.push(cell(c)?);
-        }
+        let values = self
+            .values
+            .iter()
+            .map(|&c| cell(c))
+            .collect::<Result<Vec<_>>>()?;
+        Ok((t, values))
     }
-    if times.is_empty() {
-        return Err(input_error(path, 2, 1, InputFault::NoRows));
-    }
-    let mut columns = vec![header[time_col].to_string()];
-    columns.extend(wanted);
-    Ok(InputTable {
-        path: path.into(),
-        columns,
-        times,
-        values,
-        width: kind.width(rotors),
-    })
 }
 
 /// Reads and parses an input CSV file.
