@@ -8,6 +8,7 @@ use quadspec::dynamics::{DragLaw, Model, ModelOptions, Plant, State};
 use quadspec::frame::Frame;
 use quadspec::integrate::{Integrator, Stepper, System};
 use quadspec::mixer::Mixer;
+use quadspec::run::{PerRotorCount, for_rotor_count};
 use quadspec::scenario::{ScenarioKind, SimConfig, build};
 
 /// The largest |component| of a derivative, leaving out the energy (the power is not
@@ -22,21 +23,24 @@ fn max_rate<const R: usize>(d: &State<R>) -> f64 {
     m
 }
 
-fn hover_residual<const R: usize>(frame: Frame, model: Model) -> f64 {
-    let cfg = SimConfig::new(frame, model, ScenarioKind::Hover);
-    let (sys, x0) = build::<R>(&cfg).expect("hover builds");
-    max_rate(&sys.derivative(0.0, &x0))
+/// The largest rate of the hover trim's derivative, at the frame's rotor count.
+struct HoverResidual(Frame, Model);
+
+impl PerRotorCount for HoverResidual {
+    type Output = f64;
+    fn call<const R: usize>(self) -> quadspec::Result<f64> {
+        let cfg = SimConfig::new(self.0, self.1, ScenarioKind::Hover);
+        let (sys, x0) = build::<R>(&cfg)?;
+        Ok(max_rate(&sys.derivative(0.0, &x0)))
+    }
 }
 
 #[test]
 fn hover_trim_is_an_equilibrium_in_every_frame_and_model() {
     for frame in Frame::ALL {
         for model in Model::ALL {
-            let r = match frame.rotor_count() {
-                4 => hover_residual::<4>(frame, model),
-                6 => hover_residual::<6>(frame, model),
-                _ => hover_residual::<8>(frame, model),
-            };
+            let r = for_rotor_count(frame.rotor_count(), HoverResidual(frame, model))
+                .expect("hover builds");
             // Round-off: Σ K_f (√w)² − m g is a few ulps of g ≈ 10 m/s².
             assert!(r < 1e-12, "{frame} {model}: |ẋ| = {r:e}");
         }
