@@ -31,7 +31,7 @@ pub const BLOCK_ROWS: usize = 256;
 
 /// Most blocks out at the formatting thread; with this many out, the step thread formats
 /// the next block itself. Four absorb a hiccup of either thread and bound the memory
-/// (about 0.4 MB of numbers and text).
+/// (about 0.8 MB of numbers and text for 4 rotors).
 pub const BLOCKS_IN_FLIGHT: usize = 4;
 
 /// The numbers of one row for `rotors` rotors (the `limit_active` flag counted as one).
