@@ -6,12 +6,14 @@
 //!
 //! [`CsvWriter`] formats on the caller's thread. [`record`], used by
 //! [`super::run_any`], moves the formatting to a second thread: the step loop copies
-//! each sample's numbers into a block of [`BLOCK_ROWS`] rows and hands full blocks over
-//! a bounded channel to the formatting thread, which sends them back as text; the step
-//! thread writes the text in file order (block by block, so the writer need not be
-//! `Send`). When [`BLOCKS_IN_FLIGHT`] blocks are out (the formatting thread is behind),
-//! the step thread formats the next block itself instead of waiting, so that the two
-//! cores share the formatting; a small reorder queue keeps the blocks in order. Both
+//! each sample's numbers into a block of [`BLOCK_ROWS`] rows and puts full blocks on a
+//! shelf that the formatting thread takes them from, oldest first, and puts them back
+//! formatted; the step thread writes the text in file order (block by block, so the
+//! writer need not be `Send`). When more than [`BLOCKS_IN_FLIGHT`] blocks wait (the
+//! formatting thread is behind, or not running because the cores are busy), the step
+//! thread takes the oldest one and formats it itself instead of waiting, and at the end
+//! it formats whatever is still waiting: the two threads share the formatting, and the
+//! step thread never waits for more than the one block the other is formatting. Both
 //! threads format with the same function ([`format_rows`]), so the bytes do not depend
 //! on who formatted a row. A write error stops the run with that error; after any other
 //! run error (a divergence) the rows before it are all written, each whole.
@@ -22,15 +24,15 @@ use crate::dynamics::State;
 use crate::error::{Error, Result};
 use std::collections::VecDeque;
 use std::io::Write;
-use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, TrySendError, sync_channel};
+use std::sync::{Condvar, Mutex, MutexGuard, PoisonError};
 
 /// Rows per block handed to the formatting thread: 256 rows of 4 rotors are 58 kB of
 /// numbers, which stays in a core's L2 cache, and the channel is used about 40 times
 /// in a 10 s run at 1 ms.
 pub const BLOCK_ROWS: usize = 256;
 
-/// Most blocks out at the formatting thread; with this many out, the step thread formats
-/// the next block itself. Four absorb a hiccup of either thread and bound the memory
+/// Most full blocks left waiting for the formatting thread; with more, the step thread
+/// formats the oldest itself. Four absorb a hiccup of either thread and bound the memory
 /// (about 0.8 MB of numbers and text for 4 rotors).
 pub const BLOCKS_IN_FLIGHT: usize = 4;
 
@@ -142,40 +144,105 @@ impl<const R: usize, W: Write> Observer<R> for CsvWriter<W> {
 }
 
 /// A block of whole rows: its place in the file, its numbers and (once formatted) its
-/// text; both buffers travel back to be reused.
+/// text; both buffers are reused.
 struct Block {
     seq: u64,
     numbers: Vec<f64>,
     text: Vec<u8>,
 }
 
-/// The formatting thread: formats each block it receives and sends it back, in order.
-fn formatter(width: usize, work: Receiver<Block>, done: SyncSender<Block>) {
-    for mut block in work {
-        block.text.clear();
-        format_rows(&block.numbers, width, &mut block.text);
-        if done.send(block).is_err() {
-            return;
-        }
+impl Block {
+    fn format(&mut self, width: usize) {
+        self.text.clear();
+        format_rows(&self.numbers, width, &mut self.text);
     }
 }
 
-/// The step thread's end of the CSV: an [`Observer`] that fills blocks of rows, hands
-/// them to the formatting thread (or formats one itself when [`BLOCKS_IN_FLIGHT`] are
-/// out), and writes the formatted blocks to the output in file order.
+/// The blocks between the two threads.
+#[derive(Default)]
+struct Shelf {
+    /// Full blocks not yet taken, in file order.
+    waiting: VecDeque<Block>,
+    /// Blocks the formatting thread has formatted.
+    formatted: Vec<Block>,
+    /// True while the formatting thread holds a block.
+    busy: bool,
+    /// Set by the step thread: no more blocks will come.
+    closed: bool,
+    /// Set when the formatting thread has ended (also by a panic).
+    gone: bool,
+}
+
+/// The shelf and its two signals: work for the formatting thread, a formatted block
+/// for the step thread.
+#[derive(Default)]
+struct Queue {
+    shelf: Mutex<Shelf>,
+    work: Condvar,
+    formatted: Condvar,
+}
+
+impl Queue {
+    fn lock(&self) -> MutexGuard<'_, Shelf> {
+        // The lock is held for a few moves only, none of which can panic.
+        self.shelf.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+}
+
+/// Marks the formatting thread gone when it ends, normally or not.
+struct Gone<'a>(&'a Queue);
+
+impl Drop for Gone<'_> {
+    fn drop(&mut self) {
+        self.0.lock().gone = true;
+        self.0.formatted.notify_all();
+    }
+}
+
+/// The formatting thread: takes the oldest waiting block, formats it, puts it back.
+fn formatter(queue: &Queue, width: usize) {
+    let _gone = Gone(queue);
+    loop {
+        let mut block = {
+            let mut shelf = queue.lock();
+            loop {
+                if let Some(b) = shelf.waiting.pop_front() {
+                    shelf.busy = true;
+                    break b;
+                }
+                if shelf.closed {
+                    return;
+                }
+                shelf = queue
+                    .work
+                    .wait(shelf)
+                    .unwrap_or_else(PoisonError::into_inner);
+            }
+        };
+        block.format(width);
+        let mut shelf = queue.lock();
+        shelf.formatted.push(block);
+        shelf.busy = false;
+        drop(shelf);
+        queue.formatted.notify_one();
+    }
+}
+
+/// The step thread's end of the CSV: an [`Observer`] that fills blocks of rows, puts
+/// them on the shelf for the formatting thread (taking the oldest one back to format
+/// itself when more than `in_flight` wait), and writes the formatted blocks to the
+/// output in file order.
 pub struct CsvRows<'w, const R: usize> {
     out: &'w mut dyn Write,
     path: &'w str,
-    work: SyncSender<Block>,
-    done: Receiver<Block>,
+    queue: &'w Queue,
     /// The block being filled.
     block: Block,
     /// Emptied blocks, to reuse.
     spare: Vec<Block>,
-    /// Blocks this thread formatted, waiting for their turn (in file order).
-    ready: VecDeque<Block>,
-    /// Blocks at the formatting thread, and the most there may be.
-    out_there: usize,
+    /// Formatted blocks waiting for their turn to be written.
+    ready: Vec<Block>,
+    /// The most blocks left waiting for the formatting thread.
     in_flight: usize,
     /// Blocks this thread formatted itself.
     formatted_here: usize,
@@ -189,7 +256,7 @@ impl<const R: usize> CsvRows<'_, R> {
         let mut b = self.spare.pop().unwrap_or_else(|| Block {
             seq: 0,
             numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
-            text: Vec::new(),
+            text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 20),
         });
         b.numbers.clear();
         b.seq = self.next_seq;
@@ -197,67 +264,43 @@ impl<const R: usize> CsvRows<'_, R> {
         b
     }
 
-    fn write(&mut self, block: Block) -> Result<()> {
-        self.next_write += 1;
-        let result = self
-            .out
-            .write_all(&block.text)
-            .map_err(|e| io_error(self.path, &e));
-        self.spare.push(block);
-        result
-    }
-
-    /// Writes every formatted block whose turn it is; with `wait`, until all are
-    /// written.
-    fn pump(&mut self, wait: bool) -> Result<()> {
-        loop {
-            if self.ready.front().is_some_and(|b| b.seq == self.next_write) {
-                let block = self.ready.pop_front().unwrap_or_else(|| unreachable!());
-                self.write(block)?;
-                continue;
-            }
-            if self.out_there == 0 {
-                return Ok(());
-            }
-            let block = if wait {
-                self.done.recv().map_err(|_| stopped())?
-            } else {
-                match self.done.try_recv() {
-                    Ok(b) => b,
-                    Err(TryRecvError::Empty) => return Ok(()),
-                    Err(TryRecvError::Disconnected) => return Err(stopped()),
-                }
-            };
-            self.out_there -= 1;
-            if block.seq != self.next_write {
-                return Err(Error::internal(format!(
-                    "CSV block {} came back when block {} was due",
-                    block.seq, self.next_write
-                )));
-            }
-            self.write(block)?;
+    /// Writes the ready blocks whose turn it is.
+    fn write_due(&mut self) -> Result<()> {
+        while let Some(i) = self.ready.iter().position(|b| b.seq == self.next_write) {
+            let block = self.ready.swap_remove(i);
+            self.next_write += 1;
+            let result = self
+                .out
+                .write_all(&block.text)
+                .map_err(|e| io_error(self.path, &e));
+            self.spare.push(block);
+            result?;
         }
+        Ok(())
     }
 
-    /// Hands the full block on: to the formatting thread, or formatted here when
-    /// [`BLOCKS_IN_FLIGHT`] are out already; then writes what is due.
+    /// Puts the full block on the shelf, takes the oldest waiting one back to format
+    /// here when more than `in_flight` wait, and writes what is due.
     fn hand_on(&mut self) -> Result<()> {
         let next = self.fresh();
-        let mut block = std::mem::replace(&mut self.block, next);
-        if self.out_there < self.in_flight {
-            match self.work.try_send(block) {
-                Ok(()) => self.out_there += 1,
-                Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {
-                    return Err(stopped());
-                }
+        let block = std::mem::replace(&mut self.block, next);
+        let taken = {
+            let mut shelf = self.queue.lock();
+            shelf.waiting.push_back(block);
+            self.ready.append(&mut shelf.formatted);
+            if shelf.waiting.len() > self.in_flight {
+                shelf.waiting.pop_front()
+            } else {
+                None
             }
-        } else {
-            block.text.clear();
-            format_rows(&block.numbers, row_width(R), &mut block.text);
-            self.ready.push_back(block);
+        };
+        self.queue.work.notify_one();
+        if let Some(mut b) = taken {
+            b.format(row_width(R));
             self.formatted_here += 1;
+            self.ready.push(b);
         }
-        self.pump(false)
+        self.write_due()
     }
 
     /// The number of blocks the step thread formatted itself so far.
@@ -265,18 +308,57 @@ impl<const R: usize> CsvRows<'_, R> {
         self.formatted_here
     }
 
-    /// Writes the last, partial block and everything still out, then flushes.
+    /// Writes the last, partial block and every block still out (formatting here those
+    /// the formatting thread has not taken), then flushes.
     fn finish(&mut self) -> Result<()> {
         if !self.block.numbers.is_empty() {
-            self.hand_on()?;
+            let next = self.fresh();
+            let last = std::mem::replace(&mut self.block, next);
+            self.queue.lock().waiting.push_back(last);
         }
-        self.pump(true)?;
+        loop {
+            let taken = {
+                let mut shelf = self.queue.lock();
+                loop {
+                    self.ready.append(&mut shelf.formatted);
+                    if let Some(b) = shelf.waiting.pop_front() {
+                        break Some(b);
+                    }
+                    if !shelf.busy {
+                        break None;
+                    }
+                    if shelf.gone {
+                        return Err(Error::internal(
+                            "the CSV formatting thread ended holding a block",
+                        ));
+                    }
+                    shelf = self
+                        .queue
+                        .formatted
+                        .wait(shelf)
+                        .unwrap_or_else(PoisonError::into_inner);
+                }
+            };
+            match taken {
+                Some(mut b) => {
+                    b.format(row_width(R));
+                    self.formatted_here += 1;
+                    self.ready.push(b);
+                }
+                None => break,
+            }
+            self.write_due()?;
+        }
+        self.write_due()?;
+        if self.next_write != self.next_seq - 1 {
+            return Err(Error::internal(format!(
+                "CSV blocks lost: {} of {} written",
+                self.next_write,
+                self.next_seq - 1
+            )));
+        }
         self.out.flush().map_err(|e| io_error(self.path, &e))
     }
-}
-
-fn stopped() -> Error {
-    Error::internal("the CSV formatting thread stopped")
 }
 
 impl<const R: usize> Observer<R> for CsvRows<'_, R> {
@@ -309,37 +391,43 @@ pub fn record<const R: usize, T>(
     record_with(out, path, BLOCKS_IN_FLIGHT, body)
 }
 
-/// [`record`] with at most `in_flight` blocks out at the formatting thread (0: the step
-/// thread formats every block; the bytes are the same for any value).
+/// [`record`] with at most `in_flight` blocks left waiting for the formatting thread
+/// (0: the step thread formats every block; the bytes are the same for any value).
 pub fn record_with<const R: usize, T>(
     out: &mut dyn Write,
     path: &str,
     in_flight: usize,
     body: impl FnOnce(&mut CsvRows<'_, R>) -> Result<T>,
 ) -> Result<T> {
-    let (work_tx, work_rx) = sync_channel(in_flight.max(1));
-    let (done_tx, done_rx) = sync_channel(in_flight.max(1));
+    let queue = Queue::default();
     std::thread::scope(|scope| {
         std::thread::Builder::new()
             .name("quadspec-csv".into())
-            .spawn_scoped(scope, move || formatter(row_width(R), work_rx, done_tx))
+            .spawn_scoped(scope, || formatter(&queue, row_width(R)))
             .map_err(|e| Error::Io {
                 path: path.to_string(),
                 message: format!("cannot start the CSV formatting thread: {e}"),
             })?;
+        // Ends the formatting thread when this scope ends, however it ends.
+        struct Close<'a>(&'a Queue);
+        impl Drop for Close<'_> {
+            fn drop(&mut self) {
+                self.0.lock().closed = true;
+                self.0.work.notify_all();
+            }
+        }
+        let _close = Close(&queue);
         let mut rows = CsvRows::<R> {
             out,
             path,
-            work: work_tx,
-            done: done_rx,
+            queue: &queue,
             block: Block {
                 seq: 0,
                 numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
-                text: Vec::new(),
+                text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 20),
             },
             spare: Vec::new(),
-            ready: VecDeque::new(),
-            out_there: 0,
+            ready: Vec::new(),
             in_flight,
             formatted_here: 0,
             next_seq: 1,
@@ -352,9 +440,6 @@ pub fn record_with<const R: usize, T>(
             Err(Error::Io { path: p, .. }) if p == path => Ok(()),
             _ => rows.finish(),
         };
-        // Dropping `rows` closes the work channel: the formatting thread ends, and the
-        // scope joins it.
-        drop(rows);
         let value = result?;
         finished.map(|()| value)
     })
