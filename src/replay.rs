@@ -103,7 +103,7 @@ use crate::frame::Frame;
 use crate::integrate::{Integrator, System};
 use crate::mixer::{Mix, Mixer, signed_sqrt};
 use crate::params::Params;
-use crate::run::{self, FinalState, Grid, Instrumented, ModelSummary, Observer, Run, Setup};
+use crate::run::{self, FinalState, Grid, Instrumented, ModelSummary, Observer, Run, RunKind};
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::Serialize;
 use serde::ser::SerializeMap;
@@ -880,7 +880,7 @@ pub struct ReplaySetup {
     pub initial: InitialSummary,
 }
 
-impl Setup for ReplaySetup {
+impl RunKind for ReplaySetup {
     const FINAL_KEY: &'static str = "final";
     fn entries<M: SerializeMap>(&self, map: &mut M) -> std::result::Result<(), M::Error> {
         map.serialize_entry("input", &self.input)?;

@@ -39,7 +39,7 @@ use crate::frame::{Frame, Geometry, Rotor};
 use crate::integrate::{Integrator, System};
 use crate::mixer::Mixer;
 use crate::params::Params;
-use crate::run::{self, Grid, ModelSummary, PerRotorCount, Run, Setup};
+use crate::run::{self, Grid, ModelSummary, PerRotorCount, Run, RunKind};
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::Serialize;
 use serde::ser::SerializeMap;
@@ -433,7 +433,7 @@ pub struct ClosedLoopSetup {
     pub options: OptionsSummary,
 }
 
-impl Setup for ClosedLoopSetup {
+impl RunKind for ClosedLoopSetup {
     const FINAL_KEY: &'static str = "final_state";
     fn entries<M: SerializeMap>(&self, map: &mut M) -> std::result::Result<(), M::Error> {
         map.serialize_entry("options", &self.options)

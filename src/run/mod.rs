@@ -38,7 +38,7 @@
 pub mod csv;
 mod summary;
 
-pub use summary::{FinalState, ModelSummary, Setup, Summary};
+pub use summary::{FinalState, ModelSummary, RunKind, Summary};
 
 use crate::closed_loop::Outputs;
 use crate::dynamics::State;
@@ -387,7 +387,7 @@ pub fn for_rotor_count<F: PerRotorCount>(count: usize, f: F) -> Result<F::Output
 /// ([`crate::replay::ReplayConfig`]).
 pub trait Run {
     /// The part of the summary that is this kind of run's own.
-    type Setup: Setup;
+    type Setup: RunKind;
     /// The number of rotors of the vehicle flown.
     fn rotor_count(&self) -> usize;
     /// Runs with `R` rotors (`R` = [`Run::rotor_count`]), passing every sample to

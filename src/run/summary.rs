@@ -91,8 +91,8 @@ impl ModelSummary {
 
 /// The part of a [`Summary`] that is one kind of run's own, and where the JSON object
 /// puts it: its entries come after `frame` and `model`, and the final state is under
-/// [`Setup::FINAL_KEY`].
-pub trait Setup {
+/// [`RunKind::FINAL_KEY`].
+pub trait RunKind {
     /// The JSON key of the final state.
     const FINAL_KEY: &'static str;
     /// Writes this part's entries into the summary's JSON object.
@@ -165,14 +165,14 @@ impl<K> Summary<K> {
     }
 }
 
-impl<K: Setup> Summary<K> {
+impl<K: RunKind> Summary<K> {
     /// As pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
 }
 
-impl<K: Setup> Serialize for Summary<K> {
+impl<K: RunKind> Serialize for Summary<K> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(None)?;
         m.serialize_entry("frame", &self.frame)?;
