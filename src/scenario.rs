@@ -57,10 +57,11 @@ pub const LAYOUT_SIZES: [usize; 3] = run::ROTOR_COUNTS;
 /// Default forward speed of the forward scenarios, m/s (not in the paper).
 pub const DEFAULT_SPEED: f64 = 5.0;
 
-/// Most fixed-point iterations of [`level_flight_trim`]. The map contracts by about
-/// the drag's change with tilt over the weight (K_d V² / (m g) ≈ 0.4 at 5 m/s on the
-/// plus frame's quadratic drag), so it meets [`TRIM_STEP_TOLERANCE`] in a few dozen
-/// iterations where a trim exists; 200 bounds the work where none does.
+/// Most fixed-point iterations of [`level_flight_trim`]. The paper model's world drag
+/// does not depend on the attitude, so the map is exact after one iteration (two to see
+/// it converged); the reference model's body drag depends on it weakly, and the
+/// iteration meets [`TRIM_STEP_TOLERANCE`] in three at 5 and 15 m/s (measured, and
+/// held by a test). 200 only bounds the work where the map does not converge.
 pub const TRIM_ITERATIONS: usize = 200;
 
 /// [`level_flight_trim`] stops when the thrust vector changes by less than this
@@ -495,4 +496,38 @@ pub fn simulate<const R: usize>(
 /// second thread: [`crate::run::run_any`]).
 pub fn simulate_any(cfg: &SimConfig, csv: Option<(&mut dyn Write, &str)>) -> Result<Summary> {
     run::run_any(cfg, csv)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_level_flight_trim_converges_well_inside_its_cap() {
+        for frame in Frame::QUADS {
+            for model in Model::ALL {
+                for speed in [DEFAULT_SPEED, 15.0] {
+                    let cfg = SimConfig::new(frame, model, ScenarioKind::Forward);
+                    let geometry = cfg.geometry::<4>().unwrap();
+                    let mixer = Mixer::new(&geometry, &cfg.params).unwrap();
+                    let plant = Plant::new(cfg.params, &geometry, cfg.model);
+                    let trim = level_flight_trim(&plant, &mixer, Vector3::x() * speed).unwrap();
+                    // The documented rate (2 for the paper model, 3 for the reference
+                    // model), with one iteration of slack.
+                    let most = if model == Model::Paper { 3 } else { 4 };
+                    assert!(
+                        trim.iterations <= most,
+                        "{frame} {model} {speed} m/s: {} iterations",
+                        trim.iterations
+                    );
+                    // Converged to round-off of the weight (about 8 N): measured ≤ 2e-15 N.
+                    assert!(
+                        trim.residual <= 1e-12 * cfg.params.weight(),
+                        "{}",
+                        trim.residual
+                    );
+                }
+            }
+        }
+    }
 }
