@@ -70,8 +70,8 @@ pub const TRIM_ITERATIONS: usize = 200;
 pub const TRIM_STEP_TOLERANCE: f64 = 1e-14;
 
 /// A level-flight trim is accepted when its force residual ‖T + F_d − m g e_z‖ is
-/// below this fraction of the weight: eight orders above the converged round-off, and
-/// an unconverged iteration (no trim at this speed) stays far above it.
+/// below this fraction of the weight: nine orders above the converged round-off (about
+/// 2e−15 N), and an unconverged iteration (no trim at this speed) stays far above it.
 pub const TRIM_RESIDUAL_TOLERANCE: f64 = 1e-6;
 
 /// The named scenarios.
