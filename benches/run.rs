@@ -8,6 +8,9 @@
 //! - `inline`: the CSV to a sink formatted on the step thread ([`CsvWriter`] as the
 //!   observer), for what the second thread buys;
 //!
+//! `run_10s_ratio/<model>/plus/thread_over_none`, the two runs alternated (`thread`,
+//! `none`, `thread`, ...) so that both see the same load on a shared machine, whose
+//! reported "time" is the ratio of their totals in milliseconds (1 ms = a ratio of 1);
 //! and `csv_rows_10s/<model>/plus`, the formatting of the 10 001 rows alone.
 //!
 //! The configurations are those of `benches/step.rs`: the `roll45` scenario (a 45° roll
@@ -106,6 +109,35 @@ fn runs(c: &mut Criterion) {
     }
     g.finish();
 
+    // The paired ratio: each sample alternates the two runs, so a change of the load
+    // during the measurement reaches both.
+    let mut g = c.benchmark_group("run_10s_ratio");
+    g.sample_size(20);
+    for model in Model::ALL {
+        let cfg = config(model);
+        g.bench_function(format!("{}/plus/thread_over_none", model.name()), |b| {
+            b.iter_custom(|iters| {
+                let (mut thread, mut none) = (0.0, 0.0);
+                for _ in 0..iters {
+                    let start = std::time::Instant::now();
+                    let mut sink = std::io::sink();
+                    black_box(scenario::simulate_any(
+                        black_box(&cfg),
+                        Some((&mut sink, "sink")),
+                    ))
+                    .expect("run");
+                    thread += start.elapsed().as_secs_f64();
+                    let start = std::time::Instant::now();
+                    black_box(scenario::simulate_any(black_box(&cfg), None)).expect("run");
+                    none += start.elapsed().as_secs_f64();
+                }
+                // The ratio, as milliseconds per iteration.
+                std::time::Duration::from_secs_f64(thread / none * 1e-3 * iters as f64)
+            })
+        });
+    }
+    g.finish();
+
     // The formatting alone: the 10 001 rows of a recorded run.
     let mut g = c.benchmark_group("csv_rows_10s");
     g.sample_size(20);
@@ -161,31 +193,34 @@ fn median(group: &str, id: &str, start: SystemTime) -> Option<f64> {
 /// Prints the ratios of the medians measured by this process.
 fn ratios(start: SystemTime) {
     for model in Model::ALL {
-        let id = |csv: &str| format!("{}/plus/{csv}", model.name());
-        let (Some(none), Some(thread), Some(inline)) = (
+        let name = model.name();
+        let id = |csv: &str| format!("{name}/plus/{csv}");
+        let verdict = |r: f64| if r <= 1.2 { "met" } else { "not met" };
+        if let (Some(none), Some(thread), Some(inline)) = (
             median("run_10s", &id("none"), start),
             median("run_10s", &id("thread"), start),
             median("run_10s", &id("inline"), start),
-        ) else {
-            continue;
-        };
-        let rows = median("csv_rows_10s", &format!("{}/plus", model.name()), start);
-        println!(
-            "run_10s/{}/plus: none {:.3} ms, thread {:.3} ms ({:.3}× none: goal ≤ 1.2×, {}), inline {:.3} ms ({:.3}× none){}",
-            model.name(),
-            none / 1e6,
-            thread / 1e6,
-            thread / none,
-            if thread / none <= 1.2 {
-                "met"
-            } else {
-                "not met"
-            },
-            inline / 1e6,
-            inline / none,
-            rows.map(|r| format!("; formatting alone {:.3} ms", r / 1e6))
-                .unwrap_or_default()
-        );
+        ) {
+            println!(
+                "run_10s/{name}/plus: none {:.3} ms, thread {:.3} ms ({:.3}× none: goal ≤ 1.2×, {}), inline {:.3} ms ({:.3}× none)",
+                none / 1e6,
+                thread / 1e6,
+                thread / none,
+                verdict(thread / none),
+                inline / 1e6,
+                inline / none,
+            );
+        }
+        if let Some(p) = median("run_10s_ratio", &id("thread_over_none"), start) {
+            let r = p / 1e6;
+            println!(
+                "run_10s_ratio/{name}/plus: thread / none alternated {r:.3} (goal ≤ 1.2, {})",
+                verdict(r)
+            );
+        }
+        if let Some(r) = median("csv_rows_10s", &format!("{name}/plus"), start) {
+            println!("csv_rows_10s/{name}/plus: {:.3} ms", r / 1e6);
+        }
     }
 }
 
