@@ -13,7 +13,12 @@ use std::sync::OnceLock;
 
 fn full() -> &'static AuditReport {
     static REPORT: OnceLock<AuditReport> = OnceLock::new();
-    REPORT.get_or_init(|| run_audit(&AuditConfig::paper(), &|_, _| {}).expect("full audit runs"))
+    REPORT.get_or_init(|| {
+        // The summary is the nominal verdicts: the Monte Carlo study is not in it.
+        let mut cfg = AuditConfig::paper();
+        cfg.mc.draws = 0;
+        run_audit(&cfg, &|_, _| {}).expect("full audit runs")
+    })
 }
 
 #[test]

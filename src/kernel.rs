@@ -1,5 +1,5 @@
 //! The step kernel: a fast single-vehicle RK4 step and a batched, SIMD, multi-core
-//! step for quadrotors (issue 6).
+//! step for quadrotors.
 //!
 //! The readable model ([`crate::dynamics`], [`crate::controller`], [`crate::mixer`],
 //! [`crate::closed_loop`]) is the one the specification is tested on; this module is a

@@ -14,7 +14,10 @@ fn files(dir: &Path, out: &mut Vec<PathBuf>) {
         let p = e.path();
         if p.is_dir() {
             files(&p, out);
-        } else if p.extension().is_some_and(|x| x == "rs" || x == "md" || x == "toml" || x == "py" || x == "pyi") {
+        } else if p
+            .extension()
+            .is_some_and(|x| x == "rs" || x == "md" || x == "toml" || x == "py" || x == "pyi")
+        {
             out.push(p);
         }
     }
@@ -38,14 +41,25 @@ fn no_reference_to_documents_outside_the_repository() {
     }
     let mut bad = Vec::new();
     for f in &all {
-        let Ok(text) = std::fs::read_to_string(f) else { continue };
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
         for (n, line) in text.lines().enumerate() {
             if FORBIDDEN.iter().any(|p| line.contains(p)) || issue_reference(line) {
-                bad.push(format!("{}:{}: {}", f.strip_prefix(root).unwrap_or(f).display(), n + 1, line.trim()));
+                bad.push(format!(
+                    "{}:{}: {}",
+                    f.strip_prefix(root).unwrap_or(f).display(),
+                    n + 1,
+                    line.trim()
+                ));
             }
         }
     }
-    assert!(bad.is_empty(), "references outside the repository:\n{}", bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "references outside the repository:\n{}",
+        bad.join("\n")
+    );
 }
 
 #[test]
@@ -53,5 +67,9 @@ fn the_check_finds_what_it_looks_for() {
     assert!(issue_reference("see issue 4 for the details"));
     assert!(issue_reference("(Issue #12)"));
     assert!(!issue_reference("the issue is the drag"));
-    assert!(FORBIDDEN.iter().any(|p| "the rotor table of spec §2".contains(p)));
+    assert!(
+        FORBIDDEN
+            .iter()
+            .any(|p| "the rotor table of spec §2".contains(p))
+    );
 }

@@ -695,10 +695,14 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
         .collect();
     let mut blocks = vec![
         para(format!(
-            "Every claim decided again on {} paired draws of the paper's parameters per configuration (seed {}; configurations: {}; the as-printed equations are left out: they do not fly). The plus and cross frames of a draw share every parameter except the frame's own Table 1/2 entries. Holds: the fraction of draws in which the claim holds, with its 95 % Wilson interval; most influential: the two drawn parameters with the largest Spearman rank correlation with the claim's deciding number; its 5 %, 50 % and 95 % quantiles.",
+            "Every claim decided again on {} paired draws of the paper's parameters per configuration (seed {}; configurations: {}; the as-printed equations are left out: they do not fly). The plus and cross frames of a draw share every parameter except the frame's own Table 1/2 entries. Holds: the fraction of draws in which the claim holds, with its {} % Wilson interval; most influential: the two drawn parameters with the largest Spearman rank correlation with the claim's deciding number; its {} %, {} % and {} % quantiles.",
             u.draws,
             u.seed,
-            u.configurations.join(", ")
+            u.configurations.join(", "),
+            u.confidence_pct,
+            u.quantile_pcts[0],
+            u.quantile_pcts[1],
+            u.quantile_pcts[2]
         )),
         table(
             Some("uncertainty-table"),

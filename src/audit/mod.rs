@@ -61,10 +61,7 @@ pub use document::{README_END, README_START, summary_markdown};
 pub use report::AuditReport;
 
 pub(crate) fn internal(what: impl Into<String>) -> Error {
-    Error::Numerical {
-        routine: "audit",
-        reason: what.into(),
-    }
+    Error::internal(format!("audit: {}", what.into()))
 }
 
 /// How much to run: scenario length and step, and the sweep grids.
@@ -89,7 +86,7 @@ pub struct AuditConfig {
 }
 
 /// Draws per configuration of the Monte Carlo study in the full audit.
-pub const DEFAULT_DRAWS: usize = 10_000;
+pub const DEFAULT_DRAWS: usize = 256;
 
 /// Draws per configuration in the quick audit.
 pub const QUICK_DRAWS: usize = 32;

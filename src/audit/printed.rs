@@ -28,7 +28,7 @@ use crate::frame::Frame;
 use crate::integrate::System;
 use crate::mixer::{Mix, signed_sqrt};
 use crate::params::Params;
-use crate::scenario::Instrumented;
+use crate::run::Instrumented;
 
 /// Eq 10's residual speed coefficients (rotor 1..4).
 const RESIDUAL: [f64; 4] = [-1.0, 1.0, -1.0, 1.0];
@@ -52,9 +52,10 @@ pub fn printed_mixer(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
             [first, EQ23_PRINTED[1], EQ23_PRINTED[2], EQ23_PRINTED[4]]
         }
         other => {
-            return Err(crate::error::Error::Geometry {
-                frame: other.name().into(),
-                reason: "the paper prints mixers for the plus and cross frames only".into(),
+            return Err(crate::error::Error::UnknownName {
+                kind: "frame with a printed mixer",
+                value: other.name().into(),
+                expected: "plus, cross".into(),
             });
         }
     };
@@ -103,9 +104,10 @@ pub fn printed_wrench(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
                 kh, -kh, kh, -kh,
             ))
         }
-        other => Err(crate::error::Error::Geometry {
-            frame: other.name().into(),
-            reason: "the paper prints wrench rows for the plus and cross frames only".into(),
+        other => Err(crate::error::Error::UnknownName {
+            kind: "frame with printed wrench rows",
+            value: other.name().into(),
+            expected: "plus, cross".into(),
         }),
     }
 }

@@ -17,7 +17,8 @@ use crate::frame::Frame;
 use crate::response::{
     StepMetrics, StepTracker, commanded_angle, cross_axis_angle, relative_rotation,
 };
-use crate::scenario::{Observer, ScenarioKind, build, run_loop, simulate};
+use crate::run::{Observer, execute};
+use crate::scenario::{ScenarioKind, build, simulate};
 use nalgebra::{Vector3, Vector4};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -295,12 +296,10 @@ fn run_one(
     let mut probe = Probe::new(initial, setpoint, stepped, omega_r_trim, stride, keep_trace);
     let result = if setup.printed {
         let mut printed = PrintedLoop::new(req.frame, &sys)?;
-        run_loop(
+        execute(
             &mut printed,
             x0,
-            n,
-            sim.dt,
-            sim.duration,
+            &sim.grid()?,
             sim.integrator,
             |_, _, _, _| {},
             &mut probe,

@@ -468,7 +468,13 @@ pub fn influential(columns: &[String], draws: &[Vec<f64>], values: &[f64]) -> Ve
     out
 }
 
-/// The 5 %, 50 % and 95 % quantiles of the finite values (NaN when there are none).
+/// The probabilities of the quantiles reported for a deciding number.
+pub const QUANTILES: [f64; 3] = [0.05, 0.5, 0.95];
+
+/// The confidence of the reported intervals (the Wilson interval of [`crate::stats::Z_95`]).
+pub const CONFIDENCE: f64 = 0.95;
+
+/// The [`QUANTILES`] of the finite values (NaN when there are none).
 pub fn quantiles(values: &[f64]) -> [f64; 3] {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
     if v.is_empty() {
@@ -476,7 +482,7 @@ pub fn quantiles(values: &[f64]) -> [f64; 3] {
     }
     v.sort_by(f64::total_cmp);
     let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
-    [q(0.05), q(0.5), q(0.95)]
+    QUANTILES.map(q)
 }
 
 #[cfg(test)]
@@ -576,6 +582,10 @@ pub struct UncertaintyReport {
     pub draws: usize,
     /// The seed.
     pub seed: u64,
+    /// The confidence of the intervals, % ([`CONFIDENCE`]).
+    pub confidence_pct: f64,
+    /// The probabilities of the reported quantiles, % ([`QUANTILES`]).
+    pub quantile_pcts: [f64; 3],
     /// The distributions.
     pub distributions: Uncertainty,
     /// The drawn values' names.
@@ -680,6 +690,8 @@ pub fn run(
     Ok(UncertaintyReport {
         draws: mc.draws,
         seed: mc.seed,
+        confidence_pct: 100.0 * CONFIDENCE,
+        quantile_pcts: QUANTILES.map(|q| 100.0 * q),
         distributions: mc.uncertainty.clone(),
         columns: cols,
         configurations: CONFIGURATIONS.iter().map(|n| n.name()).collect(),
