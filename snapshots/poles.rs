@@ -103,20 +103,23 @@ fn cli_linearise_prints_the_table_and_rejects_bad_input() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The README's hover pole table (between its marker comments) is the one the
+/// The hover pole table of docs/model.md (between its marker comments) is the one the
 /// linearisation produces now.
 #[test]
-fn readme_pole_table_matches_the_linearisation() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
-        .expect("README.md readable");
+fn docs_pole_table_matches_the_linearisation() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/model.md"))
+        .expect("docs/model.md readable");
     let (start, end) = ("<!-- hover-poles:start -->", "<!-- hover-poles:end -->");
-    let a = readme.find(start).expect("README has the start marker") + start.len();
-    let b = readme.find(end).expect("README has the end marker");
+    let a = readme
+        .find(start)
+        .expect("docs/model.md has the start marker")
+        + start.len();
+    let b = readme.find(end).expect("docs/model.md has the end marker");
     let fresh = quadspec::linearise::compare_frames(quadspec::dynamics::Model::Paper, true)
         .expect("linearises")
         .render_markdown();
     assert!(
         readme[a..b].trim() == fresh.trim(),
-        "README's hover pole table differs; replace the block between the markers with:\n{fresh}"
+        "docs/model.md's hover pole table differs; replace the block between the markers with:\n{fresh}"
     );
 }
