@@ -346,6 +346,25 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
             summary.mean_power_w,
             summary.saturated_fraction
         ));
+        if let Some(r) = &summary.setup.step_response {
+            let rise = r
+                .metrics
+                .rise_time_s
+                .map_or("never".to_string(), |s| format!("{s:10.4} s"));
+            emit(&format!(
+                "  step {:.4} deg about its axis: rise (10 % to 90 %) {rise}, overshoot {:.4} %, settling (±2 %) {:.4} s{}, final error {:.4} %, max cross-axis angle {:.4} deg",
+                r.step_deg,
+                r.metrics.overshoot_pct,
+                r.metrics.settling_time_s,
+                if r.metrics.settled {
+                    ""
+                } else {
+                    " (not settled)"
+                },
+                r.metrics.final_error_pct,
+                r.max_cross_axis_deg
+            ));
+        }
     }
     Ok(())
 }

@@ -232,6 +232,117 @@ impl StepTracker {
     }
 }
 
+/// One run's attitude step, folded sample by sample from the Euler angles: the
+/// step-response metrics of the commanded axis ([`StepTracker`]) and the largest and
+/// last cross-axis angle. A run with no step (initial attitude = set-point) tracks only
+/// the cross-axis angle, which is then the whole attitude error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AttitudeStep {
+    initial: Vector4<f64>,
+    setpoint: Vector4<f64>,
+    axis: Vector3<f64>,
+    step: f64,
+    tracker: StepTracker,
+    max_cross: f64,
+    last_cross: f64,
+}
+
+/// What [`AttitudeStep::response`] reports: the fields `simulate --json` prints under
+/// `step_response`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepResponse {
+    /// The commanded rotation, degrees.
+    pub step_deg: f64,
+    /// The metrics of the commanded axis.
+    #[serde(flatten)]
+    pub metrics: StepMetrics,
+    /// The largest cross-axis angle, degrees.
+    pub max_cross_axis_deg: f64,
+}
+
+impl AttitudeStep {
+    /// A step from the attitude `initial` to `setpoint` (Euler angles φ, θ, ψ, rad).
+    pub fn new(initial: &Vector3<f64>, setpoint: &Vector3<f64>) -> Self {
+        let initial = crate::dynamics::quaternion_from_euler(initial);
+        let setpoint = crate::dynamics::quaternion_from_euler(setpoint);
+        let (step, axis) = relative_rotation(&initial, &setpoint);
+        AttitudeStep {
+            initial,
+            setpoint,
+            axis: if step > 0.0 { axis } else { Vector3::zeros() },
+            step,
+            tracker: StepTracker::new(),
+            max_cross: 0.0,
+            last_cross: 0.0,
+        }
+    }
+
+    /// No step: the attitude `setpoint` (Euler angles, rad) is held from the start; the
+    /// cross-axis angle is then the whole attitude error.
+    pub fn held(setpoint: &Vector3<f64>) -> Self {
+        let setpoint = crate::dynamics::quaternion_from_euler(setpoint);
+        AttitudeStep {
+            initial: setpoint,
+            setpoint,
+            axis: Vector3::zeros(),
+            step: 0.0,
+            tracker: StepTracker::new(),
+            max_cross: 0.0,
+            last_cross: 0.0,
+        }
+    }
+
+    /// The commanded rotation, rad (0 for a held attitude).
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// Adds the sample at time `t` with Euler angles `euler` (rad); returns the
+    /// commanded-axis angle (0 without a step) and the cross-axis angle, rad.
+    pub fn push(&mut self, t: f64, euler: &Vector3<f64>) -> (f64, f64) {
+        let q = crate::dynamics::quaternion_from_euler(euler);
+        let cross = cross_axis_angle(&self.setpoint, &q, &self.axis);
+        let along = if self.step > 0.0 {
+            let a = commanded_angle(&self.initial, &q, &self.axis);
+            self.tracker.push(t, a / self.step);
+            a
+        } else {
+            0.0
+        };
+        self.max_cross = self.max_cross.max(cross);
+        self.last_cross = cross;
+        (along, cross)
+    }
+
+    /// The largest cross-axis angle so far, rad.
+    pub fn max_cross_axis(&self) -> f64 {
+        self.max_cross
+    }
+
+    /// The cross-axis angle of the last sample, rad.
+    pub fn last_cross_axis(&self) -> f64 {
+        self.last_cross
+    }
+
+    /// The step-response metrics (`None` without a step or before the first sample).
+    pub fn metrics(&self) -> Option<StepMetrics> {
+        if self.step > 0.0 {
+            self.tracker.metrics()
+        } else {
+            None
+        }
+    }
+
+    /// The report of a step (`None` without one or before the first sample).
+    pub fn response(&self) -> Option<StepResponse> {
+        Some(StepResponse {
+            step_deg: self.step.to_degrees(),
+            metrics: self.metrics()?,
+            max_cross_axis_deg: self.max_cross.to_degrees(),
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -31,7 +31,7 @@
 //! state at the end, the mean power E / t, the fraction of samples at which a motor
 //! limit was active, and every option by name.
 
-use crate::closed_loop::ClosedLoop;
+use crate::closed_loop::{ClosedLoop, Outputs};
 use crate::controller::{Collective, CollectiveTrim, Controller, ControllerOptions, Timing};
 use crate::dynamics::{Model, ModelOptions, Plant, State};
 use crate::error::{Error, Result, ensure_non_negative};
@@ -39,6 +39,7 @@ use crate::frame::{Frame, Geometry, Rotor};
 use crate::integrate::{Integrator, System};
 use crate::mixer::Mixer;
 use crate::params::Params;
+use crate::response::{AttitudeStep, StepResponse};
 use crate::run::{self, Grid, ModelSummary, PerRotorCount, Run, RunKind};
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::Serialize;
@@ -427,17 +428,46 @@ impl OptionsSummary {
     }
 }
 
-/// What a closed-loop run reports of its own: its options.
+/// What a closed-loop run reports of its own: its options, and for an attitude step
+/// its step response.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClosedLoopSetup {
     /// Every option by name.
     pub options: OptionsSummary,
+    /// The step response of the commanded axis (roll45, pitch45, yaw45, diag45; `None`
+    /// for the other scenarios and for a run that ended early).
+    pub step_response: Option<StepResponse>,
 }
 
 impl RunKind for ClosedLoopSetup {
     const FINAL_KEY: &'static str = "final_state";
     fn entries<M: SerializeMap>(&self, map: &mut M) -> std::result::Result<(), M::Error> {
-        map.serialize_entry("options", &self.options)
+        map.serialize_entry("options", &self.options)?;
+        map.serialize_entry("step_response", &self.step_response)
+    }
+}
+
+/// The attitude step of scenario `kind` flown by `sys` from `x0`: from the initial
+/// attitude to the set-point for the step scenarios, the set-point held for the others.
+pub fn attitude_step<const R: usize>(
+    sys: &ClosedLoop<R>,
+    x0: &State<R>,
+    kind: ScenarioKind,
+) -> AttitudeStep {
+    if kind.step_setpoint().norm() > 0.0 {
+        AttitudeStep::new(&sys.plant().euler(x0), &sys.setpoint())
+    } else {
+        AttitudeStep::held(&sys.setpoint())
+    }
+}
+
+/// Feeds every sample's Euler angles to an [`AttitudeStep`].
+struct StepProbe<'a>(&'a mut AttitudeStep);
+
+impl<const R: usize> Observer<R> for StepProbe<'_> {
+    fn observe(&mut self, t: f64, _x: &State<R>, out: &Outputs<R>) -> Result<()> {
+        self.0.push(t, &out.euler);
+        Ok(())
     }
 }
 
@@ -470,12 +500,21 @@ impl Run for SimConfig {
                 sys.project(t, x);
             }
         };
-        let end = run::execute(&mut sys, x0, &grid, self.integrator, sample, observer)?;
+        let mut attitude = attitude_step(&sys, &x0, self.scenario);
+        let end = run::execute(
+            &mut sys,
+            x0,
+            &grid,
+            self.integrator,
+            sample,
+            &mut (StepProbe(&mut attitude), observer),
+        )?;
         Ok(run::Summary::new(
             self.frame_name(),
             self.model.model.name(),
             ClosedLoopSetup {
                 options: OptionsSummary::new(self),
+                step_response: attitude.response(),
             },
             &grid,
             self.integrator,

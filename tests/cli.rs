@@ -58,12 +58,32 @@ fn simulate_json_has_the_documented_fields() {
         "energy_j",
         "mean_power_w",
         "saturated_fraction",
+        "step_response",
     ];
     want.sort_unstable();
     assert_eq!(keys, want);
     assert_eq!(v["frame"], "plus");
     assert_eq!(v["options"]["derivative"], "error");
     assert!(v["max_abs_roll_deg"].as_f64().expect("number") > 10.0);
+    let mut step: Vec<&str> = v["step_response"]
+        .as_object()
+        .expect("a step scenario has a step response")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    step.sort_unstable();
+    assert_eq!(
+        step,
+        [
+            "final_error_pct",
+            "max_cross_axis_deg",
+            "overshoot_pct",
+            "rise_time_s",
+            "settled",
+            "settling_time_s",
+            "step_deg"
+        ]
+    );
 }
 
 #[test]
@@ -201,7 +221,8 @@ fn simulate_and_replay_share_the_grid_checks_and_the_summary() {
         assert_eq!(sim.stderr, rep.stderr, "{grid:?}");
     }
     // One summary type: the replay's is the closed loop's with its input and initial
-    // state instead of the controller's options (and its final state under `final`).
+    // state instead of the controller's options and the step response of a scenario
+    // (and its final state under `final`).
     let sim = quadspec(&["simulate", "--duration", "0.01", "--json"]);
     let rep = quadspec(&[
         "replay",
@@ -214,7 +235,7 @@ fn simulate_and_replay_share_the_grid_checks_and_the_summary() {
     let sim: serde_json::Value = serde_json::from_slice(&sim.stdout).expect("JSON");
     let rep: serde_json::Value = serde_json::from_slice(&rep.stdout).expect("JSON");
     let mut want = keys(&sim);
-    want.retain(|k| k != "final_state");
+    want.retain(|k| k != "final_state" && k != "step_response");
     want.extend(["final", "input", "initial"].map(String::from));
     want.sort_unstable();
     assert_eq!(keys(&rep), want);

@@ -164,3 +164,37 @@ fn rk4_matches_vertical_motion_with_linear_drag_to_dt4() {
     let ratio = run(0.1) / run(0.05);
     assert!((12.0..20.0).contains(&ratio), "error ratio {ratio}");
 }
+
+/// The summary's step response of a roll step from level is that of the roll angle
+/// (for a roll step the commanded-axis angle is φ while θ and ψ stay 0), folded from
+/// the recorded trajectory by the metrics' own tracker; a held attitude has none.
+#[test]
+fn the_summary_step_response_is_the_roll_angle_of_a_roll_step() {
+    use quadspec::response::StepTracker;
+    use quadspec::run::Trajectory;
+    // The default 10 s: the paper model's roll rises through 90 % after about 6 s.
+    let cfg = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
+    let mut traj = Trajectory::<4>::every(1);
+    let summary = quadspec::scenario::simulate::<4>(&cfg, &mut traj).expect("runs");
+    let step = 45f64.to_radians();
+    let mut tracker = StepTracker::new();
+    for s in &traj.samples {
+        tracker.push(s.t, s.outputs.euler.x / step);
+    }
+    let want = tracker.metrics().expect("samples");
+    let got = summary.setup.step_response.expect("a step scenario");
+    // The commanded-axis angle and φ agree to round-off while θ and ψ are ~1e-6 rad:
+    // the metrics agree to that order.
+    assert!((got.step_deg - 45.0).abs() < 1e-9);
+    assert!((got.metrics.overshoot_pct - want.overshoot_pct).abs() < 1e-6);
+    assert!((got.metrics.final_error_pct - want.final_error_pct).abs() < 1e-6);
+    let (a, b) = (
+        got.metrics.rise_time_s.expect("rises"),
+        want.rise_time_s.expect("rises"),
+    );
+    assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+    assert!((got.metrics.settling_time_s - want.settling_time_s).abs() < 1e-6);
+    let hover = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Hover);
+    let held = quadspec::scenario::simulate::<4>(&hover, &mut ()).expect("runs");
+    assert!(held.setup.step_response.is_none());
+}

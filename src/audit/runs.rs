@@ -11,15 +11,12 @@
 //! [`TRACE_POINTS`] after that.
 
 use crate::closed_loop::Outputs;
-use crate::dynamics::{State, quaternion_from_euler};
+use crate::dynamics::State;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
-use crate::response::{
-    StepMetrics, StepTracker, commanded_angle, cross_axis_angle, relative_rotation,
-};
+use crate::response::{AttitudeStep, StepMetrics};
 use crate::run::{Observer, execute};
-use crate::scenario::{ScenarioKind, build, simulate};
-use nalgebra::{Vector3, Vector4};
+use crate::scenario::{ScenarioKind, attitude_step, build, simulate};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -166,13 +163,7 @@ impl RunMetrics {
 
 /// Folds a run's samples into [`RunMetrics`].
 struct Probe {
-    initial: Vector4<f64>,
-    setpoint: Vector4<f64>,
-    axis: Vector3<f64>,
-    step: f64,
-    tracker: StepTracker,
-    max_cross: f64,
-    last_cross: f64,
+    attitude: AttitudeStep,
     max_euler: [f64; 3],
     energy: f64,
     max_yaw_moment: f64,
@@ -190,27 +181,9 @@ struct Probe {
 }
 
 impl Probe {
-    fn new(
-        initial: Vector4<f64>,
-        setpoint: Vector4<f64>,
-        stepped: bool,
-        omega_r_trim: f64,
-        stride: usize,
-        keep_trace: bool,
-    ) -> Self {
-        let (step, axis) = if stepped {
-            relative_rotation(&initial, &setpoint)
-        } else {
-            (0.0, Vector3::zeros())
-        };
+    fn new(attitude: AttitudeStep, omega_r_trim: f64, stride: usize, keep_trace: bool) -> Self {
         Probe {
-            initial,
-            setpoint,
-            axis: if step > 0.0 { axis } else { Vector3::zeros() },
-            step,
-            tracker: StepTracker::new(),
-            max_cross: 0.0,
-            last_cross: 0.0,
+            attitude,
             max_euler: [0.0; 3],
             energy: 0.0,
             max_yaw_moment: 0.0,
@@ -232,17 +205,8 @@ impl Probe {
 impl Observer<4> for Probe {
     fn observe(&mut self, t: f64, x: &State<4>, out: &Outputs<4>) -> Result<()> {
         self.energy = x.energy;
-        let q = quaternion_from_euler(&out.euler);
-        let cross = cross_axis_angle(&self.setpoint, &q, &self.axis).to_degrees();
-        let along = if self.step > 0.0 {
-            let a = commanded_angle(&self.initial, &q, &self.axis);
-            self.tracker.push(t, a / self.step);
-            a.to_degrees()
-        } else {
-            0.0
-        };
-        self.max_cross = self.max_cross.max(cross);
-        self.last_cross = cross;
+        let (along, cross) = self.attitude.push(t, &out.euler);
+        let (along, cross) = (along.to_degrees(), cross.to_degrees());
         for k in 0..3 {
             self.max_euler[k] = self.max_euler[k].max(out.euler[k].abs().to_degrees());
         }
@@ -286,14 +250,12 @@ fn run_one(
     let sim = setup.sim_config(req.frame, req.scenario, req.counterfactual, vehicle, cfg)?;
     let (n, _) = sim.steps()?;
     let (sys, x0) = build::<4>(&sim)?;
-    let initial = quaternion_from_euler(&sys.plant().euler(&x0));
-    let setpoint = quaternion_from_euler(&sys.setpoint());
-    let stepped = req.scenario.step_setpoint().norm() > 0.0;
     let stride = (n as usize / TRACE_POINTS).max(1);
     // The trim's rotor speeds are those of x0, before the controller's first sample
     // (which already carries the set-point step) sets them.
     let omega_r_trim = sys.plant().omega_r(&x0.rotor_speeds);
-    let mut probe = Probe::new(initial, setpoint, stepped, omega_r_trim, stride, keep_trace);
+    let attitude = attitude_step(&sys, &x0, req.scenario);
+    let mut probe = Probe::new(attitude, omega_r_trim, stride, keep_trace);
     let result = if setup.printed {
         let mut printed = PrintedLoop::new(req.frame, &sys)?;
         execute(
@@ -329,15 +291,15 @@ fn run_one(
         frame: req.frame,
         scenario: req.scenario,
         counterfactual: req.counterfactual,
-        step_deg: probe.step.to_degrees(),
-        response: if stepped && diverged.is_none() {
-            probe.tracker.metrics()
+        step_deg: probe.attitude.step().to_degrees(),
+        response: if diverged.is_none() {
+            probe.attitude.metrics()
         } else {
             None
         },
         diverged,
-        max_cross_axis_deg: probe.max_cross,
-        final_cross_axis_deg: probe.last_cross,
+        max_cross_axis_deg: probe.attitude.max_cross_axis().to_degrees(),
+        final_cross_axis_deg: probe.attitude.last_cross_axis().to_degrees(),
         max_abs_yaw_deg: probe.max_euler[2],
         max_abs_euler_deg: probe.max_euler,
         max_abs_yaw_moment_nm: probe.max_yaw_moment,
