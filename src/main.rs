@@ -121,7 +121,7 @@ fn audit(args: &AuditArgs) -> Result<()> {
             let prev = last.fetch_max(done, std::sync::atomic::Ordering::Relaxed);
             if done > prev {
                 let mut err = std::io::stderr().lock();
-                let _ = write!(err, "\raudit: {done}/{total} simulations");
+                let _ = write!(err, "\raudit: {done}/{total} simulations     ");
                 let _ = err.flush();
             }
         }
@@ -130,8 +130,9 @@ fn audit(args: &AuditArgs) -> Result<()> {
     eprintln!();
     let written = write_outputs(&report, std::path::Path::new(&args.out))?;
     eprintln!(
-        "audit: {} simulations in {:.1} s; wrote {} files under {}/ (open index.html; audit.md, audit.json, figures/)",
+        "audit: {} simulations and {} of the Monte Carlo study in {:.1} s; wrote {} files under {}/ (open index.html; audit.md, audit.json, figures/)",
         report.runs,
+        report.uncertainty.as_ref().map_or(0, |u| u.runs),
         start.elapsed().as_secs_f64(),
         written.len(),
         args.out

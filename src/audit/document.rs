@@ -877,8 +877,7 @@ fn class_tone(c: crate::misprints::Class) -> Tone {
 
 fn misprints(r: &AuditReport) -> Block {
     let mut blocks = vec![para(format!(
-        "{} entries: {}. A misprint is an equation wrong under every convention the paper could have meant (the convention search below decides the convention-dependent ones); an extraction artefact is a shape that a lost symbol or row break of the text explains; a parameter-plausibility finding is about a value, not an equation; ambiguous notation admits a consistent reading; a consistent entry is a control check. Merged entries keep their old ids as aliases.",
-        r.misprint_classes.total,
+        "{}. A misprint is an equation wrong under every convention the paper could have meant (the convention search above decides the convention-dependent ones); an extraction artefact is a shape that a lost symbol or row break of the text explains; a parameter-plausibility finding is about a value, not an equation; ambiguous notation admits a consistent reading; a consistent entry is a control check. Merged entries keep their old ids as aliases.",
         r.misprint_classes.line()
     ))];
     for m in &r.misprints {
