@@ -445,50 +445,116 @@ pub fn run_audit(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<AuditReport> {
     cfg.validate()?;
-    let claims = registry();
     let needs = needs();
     let named: Vec<(NamedConfig, Setup)> =
         NamedConfig::ALL.iter().map(|n| (*n, n.setup())).collect();
     let factorial = Setup::factorial(&NamedConfig::PaperFaithful.setup());
     let sweep_specs = cfg.sweeps();
-
-    let mut plan = RunPlan::default();
-    for (_, s) in &named {
-        plan.add(s, &needs, true);
-        for c in Choice::ALL.iter().filter(|c| c.applies(s)) {
-            plan.add(&c.toggled(s), &needs, false);
-        }
-    }
-    for s in &factorial {
-        plan.add(s, &needs, false);
-    }
-    for spec in &sweep_specs {
-        for s in spec.setups() {
-            plan.add(&s, &needs, false);
-        }
-    }
-    let store = plan.run(cfg, progress)?;
+    let store = plan(&named, &factorial, &sweep_specs, &needs).run(cfg, progress)?;
     let facts = Facts::new(cfg.speed, cfg.duration)?;
+    let named_outcomes = named_outcomes(&store, &named, &facts)?;
+    let (rows, factorial_outcomes) = factorial_rows(&store, &factorial, &needs, &facts)?;
+    let claims = claim_reports(&named_outcomes, &rows, &factorial_outcomes);
+    let (reproduction, reproduction_scores) = reproduction(&named_outcomes)?;
+    let evidence = misprints::evidence(&PaperInputs::paper()?)?;
+    let uncertainty = if cfg.mc.draws > 0 {
+        Some(uncertainty::run(cfg, &cfg.mc, &needs, progress)?)
+    } else {
+        None
+    };
+    let mut report = AuditReport {
+        config: cfg.clone(),
+        thresholds: Thresholds::new(),
+        verdict_counts: verdict_counts(&named_outcomes),
+        configurations: configuration_reports(&named),
+        claims,
+        step_metrics: step_metrics(&store, &named)?,
+        reproduction,
+        reproduction_scores,
+        factorial: rows,
+        sweeps: sweep_reports(&store, &sweep_specs, &facts)?,
+        facts,
+        hover_power: hover::hover_power()?,
+        misprints: evidence.misprints,
+        misprint_classes: evidence.classes,
+        conventions: evidence.conventions,
+        hover_power_evidence: evidence.hover_power,
+        drag_coefficients: evidence.drag,
+        inertia_invariance: evidence.inertia,
+        figure_references: evidence.figures,
+        axis_names: evidence.axis_names,
+        residual_speed_wording: evidence.residual_speed_wording,
+        units: unit_reports(),
+        linearisation: linearisation::linearisation_section()?,
+        as_printed: as_printed_report(&store, &needs)?,
+        uncertainty,
+        runs: store.len(),
+        figures: Vec::new(),
+    };
+    report.figures = figures::figures(&store, &report)?;
+    Ok(report)
+}
 
-    // The named configurations and their one-at-a-time flips.
-    let mut named_outcomes = Vec::new();
-    for (n, s) in &named {
-        let base = evaluate(&store, s, &facts)?;
+/// Every run the audit needs: each named configuration (with its traces) and its
+/// one-at-a-time toggles, the factorial and the sweeps.
+fn plan(
+    named: &[(NamedConfig, Setup)],
+    factorial: &[Setup],
+    sweep_specs: &[SweepSpec],
+    needs: &[RunRequest],
+) -> RunPlan {
+    let mut plan = RunPlan::default();
+    for (_, s) in named {
+        plan.add(s, needs, true);
+        for c in Choice::ALL.iter().filter(|c| c.applies(s)) {
+            plan.add(&c.toggled(s), needs, false);
+        }
+    }
+    for s in factorial {
+        plan.add(s, needs, false);
+    }
+    for spec in sweep_specs {
+        for s in spec.setups() {
+            plan.add(&s, needs, false);
+        }
+    }
+    plan
+}
+
+/// The claims' outcomes under each named configuration and under each of its
+/// one-at-a-time toggles.
+fn named_outcomes(
+    store: &RunStore,
+    named: &[(NamedConfig, Setup)],
+    facts: &Facts,
+) -> Result<NamedOutcomes> {
+    let mut out = Vec::new();
+    for (n, s) in named {
+        let base = evaluate(store, s, facts)?;
         let mut toggled = Vec::new();
         for c in Choice::ALL.into_iter().filter(|c| c.applies(s)) {
             let t = c.toggled(s);
-            toggled.push((c, c.value(&t), evaluate(&store, &t, &facts)?));
+            toggled.push((c, c.value(&t), evaluate(store, &t, facts)?));
         }
-        named_outcomes.push((*n, base, toggled));
+        out.push((*n, base, toggled));
     }
+    Ok(out)
+}
 
-    // The factorial.
+/// The factorial's rows (choices, admissibility, verdicts) and its outcomes.
+fn factorial_rows(
+    store: &RunStore,
+    factorial: &[Setup],
+    needs: &[RunRequest],
+    facts: &Facts,
+) -> Result<(Vec<FactorialRow>, Vec<Vec<Outcome>>)> {
+    let claims = registry();
     let bound = thresholds::ADMISSIBLE_THRUST_TO_WEIGHT.sqrt() * facts.omega_h;
     let mut rows = Vec::new();
-    let mut factorial_outcomes = Vec::new();
+    let mut outcomes_all = Vec::new();
     for (k, s) in factorial.iter().enumerate() {
-        let outcomes = evaluate(&store, s, &facts)?;
-        let reasons = inadmissible(&store, s, &needs, bound)?;
+        let outcomes = evaluate(store, s, facts)?;
+        let reasons = inadmissible(store, s, needs, bound)?;
         rows.push(FactorialRow {
             index: k + 1,
             choices: Choice::FACTORIAL
@@ -506,12 +572,20 @@ pub fn run_audit(
                 .map(|(c, o)| (c.id(), o.verdict))
                 .collect(),
         });
-        factorial_outcomes.push(outcomes);
+        outcomes_all.push(outcomes);
     }
+    Ok((rows, outcomes_all))
+}
 
-    // The claims.
-    let mut claim_reports = Vec::new();
-    for (i, claim) in claims.iter().enumerate() {
+/// Each claim's report: its words, its verdict per named configuration with the
+/// toggles that flip it, and its factorial summary.
+fn claim_reports(
+    named_outcomes: &NamedOutcomes,
+    rows: &[FactorialRow],
+    factorial_outcomes: &[Vec<Outcome>],
+) -> Vec<ClaimReport> {
+    let mut out = Vec::new();
+    for (i, claim) in registry().iter().enumerate() {
         let verdicts = named_outcomes
             .iter()
             .map(|(n, base, toggled)| {
@@ -533,7 +607,7 @@ pub fn run_audit(
                 }
             })
             .collect();
-        claim_reports.push(ClaimReport {
+        out.push(ClaimReport {
             id: claim.id(),
             title: claim.title(),
             quote: claim.quotes()[0],
@@ -541,13 +615,16 @@ pub fn run_audit(
             reading: claim.reading(),
             test: claim.test(),
             verdicts,
-            factorial: factorial_summary(*claim, i, &rows, &factorial_outcomes),
+            factorial: factorial_summary(*claim, i, rows, factorial_outcomes),
         });
     }
+    out
+}
 
-    // Step metrics of the named configurations.
-    let mut step_metrics = Vec::new();
-    for (n, s) in &named {
+/// The step-response metrics of the named configurations' attitude steps.
+fn step_metrics(store: &RunStore, named: &[(NamedConfig, Setup)]) -> Result<Vec<StepMetricsRow>> {
+    let mut out = Vec::new();
+    for (n, s) in named {
         let runs = store.of(s);
         for scenario in [
             ScenarioKind::Roll45,
@@ -556,20 +633,25 @@ pub fn run_audit(
             ScenarioKind::Diag45,
         ] {
             for frame in Frame::QUADS {
-                step_metrics.push(StepMetricsRow::of(n.name(), runs.plain(frame, scenario)?));
+                out.push(StepMetricsRow::of(n.name(), runs.plain(frame, scenario)?));
             }
         }
     }
+    Ok(out)
+}
 
-    // The paper's descriptions of its results.
-    let (reproduction, reproduction_scores) = reproduction(&named_outcomes)?;
-
-    // Sweeps.
-    let mut sweeps = Vec::new();
-    for spec in &sweep_specs {
+/// The sweeps: the verdicts and deciding numbers at every swept value.
+fn sweep_reports(
+    store: &RunStore,
+    sweep_specs: &[SweepSpec],
+    facts: &Facts,
+) -> Result<Vec<sweeps::SweepReport>> {
+    let claims = registry();
+    let mut out = Vec::new();
+    for spec in sweep_specs {
         let mut points = Vec::new();
         for (value, s) in spec.values.iter().zip(spec.setups()) {
-            let outcomes = evaluate(&store, &s, &facts)?;
+            let outcomes = evaluate(store, &s, facts)?;
             let verdicts = claims
                 .iter()
                 .zip(&outcomes)
@@ -577,79 +659,47 @@ pub fn run_audit(
                 .collect();
             points.push(sweeps::point(*value, &store.of(&s), verdicts)?);
         }
-        sweeps.push(sweeps::report(spec, points));
+        out.push(sweeps::report(spec, points));
     }
+    Ok(out)
+}
 
-    let verdict_counts = named_outcomes
+/// How many claims hold, hold in part and do not, per named configuration.
+fn verdict_counts(named_outcomes: &NamedOutcomes) -> Vec<VerdictCount> {
+    named_outcomes
         .iter()
-        .map(|(n, base, _)| VerdictCount {
-            configuration: n.name(),
-            claims: base.len(),
-            holds: base.iter().filter(|o| o.verdict == Verdict::Holds).count(),
-            holds_in_part: base
-                .iter()
-                .filter(|o| o.verdict == Verdict::HoldsInPart)
-                .count(),
-            does_not_hold: base
-                .iter()
-                .filter(|o| o.verdict == Verdict::DoesNotHold)
-                .count(),
+        .map(|(n, base, _)| {
+            let count = |v: Verdict| base.iter().filter(|o| o.verdict == v).count();
+            VerdictCount {
+                configuration: n.name(),
+                claims: base.len(),
+                holds: count(Verdict::Holds),
+                holds_in_part: count(Verdict::HoldsInPart),
+                does_not_hold: count(Verdict::DoesNotHold),
+            }
         })
-        .collect();
-    let evidence = misprints::evidence(&PaperInputs::paper()?)?;
-    let uncertainty = if cfg.mc.draws > 0 {
-        Some(uncertainty::run(cfg, &cfg.mc, &needs, progress)?)
-    } else {
-        None
-    };
-    let as_printed = as_printed_report(&store, &needs)?;
-    let mut report = AuditReport {
-        config: cfg.clone(),
-        thresholds: Thresholds::new(),
-        verdict_counts,
-        configurations: named
-            .iter()
-            .map(|(n, s)| ConfigurationReport {
-                name: n.name(),
-                description: n.description(),
-                setup: *s,
-                choices: n
-                    .evidence()
-                    .iter()
-                    .map(|(c, why)| ChoiceReport {
-                        choice: *c,
-                        value: c.value(s),
-                        evidence: why.clone(),
-                    })
-                    .collect(),
-            })
-            .collect(),
-        claims: claim_reports,
-        step_metrics,
-        reproduction,
-        reproduction_scores,
-        factorial: rows,
-        sweeps,
-        facts,
-        hover_power: hover::hover_power()?,
-        misprints: evidence.misprints,
-        misprint_classes: evidence.classes,
-        conventions: evidence.conventions,
-        hover_power_evidence: evidence.hover_power,
-        drag_coefficients: evidence.drag,
-        inertia_invariance: evidence.inertia,
-        figure_references: evidence.figures,
-        axis_names: evidence.axis_names,
-        residual_speed_wording: evidence.residual_speed_wording,
-        units: unit_reports(),
-        linearisation: linearisation::linearisation_section()?,
-        as_printed,
-        uncertainty,
-        runs: store.len(),
-        figures: Vec::new(),
-    };
-    report.figures = figures::figures(&store, &report)?;
-    Ok(report)
+        .collect()
+}
+
+/// The named configurations with every choice's value and evidence.
+fn configuration_reports(named: &[(NamedConfig, Setup)]) -> Vec<ConfigurationReport> {
+    named
+        .iter()
+        .map(|(n, s)| ConfigurationReport {
+            name: n.name(),
+            description: n.description(),
+            setup: *s,
+            choices: n
+                .evidence()
+                .iter()
+                .map(|(c, why)| ChoiceReport {
+                    choice: *c,
+                    value: c.value(s),
+                    evidence: why.clone(),
+                })
+                .collect(),
+        })
+        .collect()
 }
 
 /// The printed equations at hover and in the as-printed runs.
