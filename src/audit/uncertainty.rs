@@ -16,7 +16,7 @@
 //! | g, τ_m, the motor limits | fixed | assumptions of the configuration, not measurements |
 //!
 //! A TOML `[uncertainty]` table overrides any of them with the keys of `[params]`:
-//! `mass = { relative = 0.05 }`, `jr = { range = [1e-5, 1e-3] }`, `kd = "fixed"`.
+//! `mass = { relative = 0.05 }`, `jr = { range = [1e-5, 1e-3] }`, `drag = "fixed"`.
 //!
 //! # Paired draws
 //! Draw k fixes one value of every shared parameter (m, L, K_f, K_h, J_r) for both
