@@ -216,6 +216,13 @@ pub fn quotes() -> Vec<Quote> {
     out
 }
 
+/// The Monte Carlo study alone, as [`run_audit`] runs it (for benches, and for callers
+/// who want the draws without the rest of the audit).
+pub fn monte_carlo(cfg: &AuditConfig) -> Result<uncertainty::UncertaintyReport> {
+    cfg.validate()?;
+    uncertainty::run(cfg, &cfg.mc, &needs(), &|_, _| {})
+}
+
 /// The runs every setup needs: the union of the claims' needs, in a fixed order.
 fn needs() -> Vec<RunRequest> {
     let mut out: Vec<RunRequest> = Vec::new();
