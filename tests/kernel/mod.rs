@@ -1,9 +1,11 @@
-//! The step kernel (issue 6) against the readable model: speed never changes the
-//! physics. Over random configurations (every model option, motor lag, controller
-//! mode and timing) and random states, the kernel's single-vehicle path and its batch
-//! follow the readable ClosedLoop + Stepper(RK4) trajectory to round-off; the batch is
-//! bit-identical to the single-vehicle path; and the polynomial functions agree with
-//! libm to a few ulp.
+//! The step kernel against the readable model: speed never changes the physics. Over
+//! random configurations (every model option, motor lag, controller mode and timing)
+//! and random states, the kernel's single-vehicle path and its batch follow the
+//! readable ClosedLoop + Stepper(RK4) trajectory to round-off; every build (x86-64
+//! baseline, AVX2, AVX-512: lane widths 4 and 8) and the single-vehicle path are
+//! bit-identical; the polynomial functions agree with libm to a few ulp. The fleet
+//! (`fleet.rs`) follows `scenario::simulate` run by run; the plain C++ baseline
+//! (`baseline.rs`, with `--features cpp-baseline`) follows the kernel.
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -12,7 +14,11 @@ use quadspec::controller::{Collective, DerivativeMode, Timing};
 use quadspec::dynamics::{DragLaw, Model, State, quaternion_from_euler};
 use quadspec::frame::Frame;
 use quadspec::integrate::{Integrator, Stepper};
-use quadspec::kernel::{self, Batch, FastQuad, LANES};
+#[cfg(feature = "cpp-baseline")]
+mod baseline;
+mod fleet;
+
+use quadspec::kernel::{self, Batch, FastQuad, Simd};
 use quadspec::scenario::{self, ScenarioKind, SimConfig};
 
 /// Steps compared per case (0.1 s at 1 ms: long enough for the controller, the mixer
@@ -139,10 +145,15 @@ proptest! {
     fn fast_path_follows_the_readable_model((cfg, pert) in case()) {
         let (sys, x0) = setup(&cfg, &pert);
         let fast = FastQuad::new(&sys);
+        // The baseline build of the single-vehicle path, which must give the same bits.
+        let base = fast.clone().with_simd(Simd::Baseline);
         let mut q = fast.load(&x0);
         fast.sample(&mut q);
+        let mut b = q;
         for (i, want) in readable(sys, x0).iter().enumerate() {
             fast.step_and_sample(&mut q, DT);
+            base.step_and_sample(&mut b, DT);
+            prop_assert_eq!(q, b, "step {}: the builds differ", i);
             let (err, at) = worst(want, &fast.store(&q), hover_w(&cfg));
             prop_assert!(err <= TOL, "step {i}: {at} differs by {err:e} (relative)");
         }
@@ -153,8 +164,8 @@ proptest! {
         (cfg, pert) in case(),
         spread in prop::array::uniform3(-1.0f64..1.0),
     ) {
-        // LANES + 1 vehicles: one full block and one padded block.
-        let n = LANES + 1;
+        // MAX_LANES + 1 vehicles: full blocks and one padded block on every build.
+        let n = kernel::MAX_LANES + 1;
         let mut runs = Vec::new();
         let mut states = Vec::new();
         let (sys, _) = setup(&cfg, &pert);
@@ -170,8 +181,15 @@ proptest! {
         for x in &states {
             runs.push(readable(sys.clone(), *x));
         }
-        let mut batch = Batch::new(fast.clone(), &states);
-        batch.sample();
+        // Every build this CPU runs (on CI at least the baseline and AVX2).
+        let mut batches: Vec<Batch> = Simd::ALL
+            .iter()
+            .filter(|s| s.available())
+            .map(|&s| Batch::with_simd(fast.clone(), &states, s))
+            .collect();
+        for b in batches.iter_mut() {
+            b.sample();
+        }
         let mut singles: Vec<_> = states.iter().map(|x| fast.load(x)).collect();
         for q in singles.iter_mut() {
             fast.sample(q);
@@ -179,16 +197,22 @@ proptest! {
         // `runs` is vehicle-major, the batch steps time-major.
         #[allow(clippy::needless_range_loop)]
         for i in 0..STEPS {
-            batch.step(DT);
+            for b in batches.iter_mut() {
+                b.step(DT);
+            }
             for (v, q) in singles.iter_mut().enumerate() {
                 fast.step_and_sample(q, DT);
-                prop_assert_eq!(batch.quad(v), Some(*q), "vehicle {} step {}: batch ≠ fast path", v, i);
+                for b in &batches {
+                    prop_assert_eq!(b.quad(v), Some(*q), "vehicle {} step {}: {:?} batch ≠ fast path", v, i, b.simd());
+                }
                 let (err, at) = worst(&runs[v][i], &fast.store(q), hover_w(&cfg));
                 prop_assert!(err <= TOL, "vehicle {v} step {i}: {at} differs by {err:e}");
             }
         }
-        prop_assert_eq!(batch.len(), n);
-        prop_assert!(batch.quad(n).is_none());
+        for b in &batches {
+            prop_assert_eq!(b.len(), n);
+            prop_assert!(b.quad(n).is_none());
+        }
     }
 
     #[test]
