@@ -546,19 +546,25 @@ impl Job<'_> {
         first: usize,
     ) {
         let n = T::N;
+        // One sample buffer for all blocks, built only for observers that want samples.
+        let mut sample = O::SAMPLES.then(|| BlockSample::new(first, n));
         for (b, (x, mask)) in quads.iter_mut().zip(alive.iter_mut()).enumerate() {
             if *mask == 0 {
                 continue;
             }
             let lo = b * n;
             let hi = (lo + n).min(failure.len());
+            if let Some(s) = sample.as_mut() {
+                s.first = first + lo;
+                s.lanes = hi - lo;
+            }
             self.block::<T, S, O>(
                 x,
                 &coefs[b],
                 mask,
                 &mut failure[lo..hi],
                 &mut observers[lo..hi],
-                first + lo,
+                &mut sample,
             );
         }
     }
@@ -573,7 +579,7 @@ impl Job<'_> {
         alive: &mut u32,
         failure: &mut [Option<Error>],
         observers: &mut [O],
-        first: usize,
+        block: &mut Option<BlockSample>,
     ) {
         let k = self.kernel;
         if self.start {
@@ -587,7 +593,7 @@ impl Job<'_> {
             } else {
                 k.signals::<T, S>(c, x, euler, false)
             };
-            *alive = self.observe(x, &sig, *alive, 0.0, failure, observers, first);
+            *alive = self.observe(block, x, &sig, *alive, 0.0, failure, observers);
         }
         for i in self.from..self.to {
             if *alive == 0 {
@@ -618,7 +624,7 @@ impl Job<'_> {
                 sig = Some(k.signals::<T, S>(c, x, euler, true));
             }
             if let Some(sig) = sig {
-                *alive = self.observe(x, &sig, *alive, t1, failure, observers, first);
+                *alive = self.observe(block, x, &sig, *alive, t1, failure, observers);
             }
         }
     }
@@ -629,19 +635,19 @@ impl Job<'_> {
     #[inline(always)]
     fn observe<T: Lane, O: LaneObserver>(
         &self,
+        block: &mut Option<BlockSample>,
         x: &Quad<T>,
         sig: &Signals<T>,
         alive: u32,
         t: f64,
         failure: &mut [Option<Error>],
         observers: &mut [O],
-        first: usize,
     ) -> u32 {
-        if !O::SAMPLES {
+        let Some(block) = block else {
             return alive;
-        }
-        let block = BlockSample::new::<T>(t, first, failure.len(), alive, x, sig);
-        alive & !O::observe_block(observers, &block, failure)
+        };
+        block.fill(t, alive, x, sig);
+        alive & !O::observe_block(observers, block, failure)
     }
 }
 
@@ -732,47 +738,64 @@ pub struct BlockSample {
 }
 
 impl BlockSample {
-    #[inline(always)]
-    fn new<T: Lane>(
-        t: f64,
-        first: usize,
-        lanes: usize,
-        reported: u32,
-        x: &Quad<T>,
-        sig: &Signals<T>,
-    ) -> BlockSample {
-        fn rows<T: Lane, const K: usize>(a: &[T; K]) -> [Row; K] {
-            a.map(row)
-        }
-        fn row<T: Lane>(v: T) -> Row {
-            let mut r = [0.0; MAX_LANES];
-            v.write(&mut r);
-            r
-        }
+    /// An empty sample of the block whose lane 0 is fleet lane `first`, with `lanes`
+    /// lanes (filled by [`BlockSample::fill`] at each instant).
+    fn new(first: usize, lanes: usize) -> BlockSample {
         BlockSample {
-            t,
+            t: 0.0,
             first,
             lanes,
-            reported,
-            position: rows(&x.position),
-            velocity: rows(&x.velocity),
-            quaternion: rows(&x.quaternion),
-            body_rates: rows(&x.body_rates),
-            rotor_speeds: rows(&x.rotor_speeds),
-            energy: row(x.energy),
-            speeds: rows(&sig.rotors.speeds),
-            integral: rows(&x.integral),
-            filter: rows(&x.filter),
-            state_euler: rows(&x.euler),
-            euler: rows(&sig.euler),
-            command: rows(&sig.command),
-            requested: rows(&sig.mix.requested),
-            applied: rows(&sig.mix.applied),
-            wrench: rows(&sig.rotors.f),
-            omega_r: row(sig.rotors.omega_r),
-            power: row(sig.rotors.power),
-            clipped: row(sig.clipped),
+            reported: 0,
+            position: [[0.0; MAX_LANES]; 3],
+            velocity: [[0.0; MAX_LANES]; 3],
+            quaternion: [[0.0; MAX_LANES]; 4],
+            body_rates: [[0.0; MAX_LANES]; 3],
+            rotor_speeds: [[0.0; MAX_LANES]; 4],
+            energy: [0.0; MAX_LANES],
+            speeds: [[0.0; MAX_LANES]; 4],
+            integral: [[0.0; MAX_LANES]; 3],
+            filter: [[0.0; MAX_LANES]; 3],
+            state_euler: [[0.0; MAX_LANES]; 3],
+            euler: [[0.0; MAX_LANES]; 3],
+            command: [[0.0; MAX_LANES]; 4],
+            requested: [[0.0; MAX_LANES]; 4],
+            applied: [[0.0; MAX_LANES]; 4],
+            wrench: [[0.0; MAX_LANES]; 4],
+            omega_r: [0.0; MAX_LANES],
+            power: [0.0; MAX_LANES],
+            clipped: [0.0; MAX_LANES],
         }
+    }
+
+    /// The sample of state `x` with signals `sig` at time `t`, lanes `reported`.
+    #[inline(always)]
+    fn fill<T: Lane>(&mut self, t: f64, reported: u32, x: &Quad<T>, sig: &Signals<T>) {
+        #[inline(always)]
+        fn put<T: Lane, const K: usize>(rows: &mut [Row; K], a: &[T; K]) {
+            for k in 0..K {
+                a[k].write(&mut rows[k]);
+            }
+        }
+        self.t = t;
+        self.reported = reported;
+        put(&mut self.position, &x.position);
+        put(&mut self.velocity, &x.velocity);
+        put(&mut self.quaternion, &x.quaternion);
+        put(&mut self.body_rates, &x.body_rates);
+        put(&mut self.rotor_speeds, &x.rotor_speeds);
+        x.energy.write(&mut self.energy);
+        put(&mut self.speeds, &sig.rotors.speeds);
+        put(&mut self.integral, &x.integral);
+        put(&mut self.filter, &x.filter);
+        put(&mut self.state_euler, &x.euler);
+        put(&mut self.euler, &sig.euler);
+        put(&mut self.command, &sig.command);
+        put(&mut self.requested, &sig.mix.requested);
+        put(&mut self.applied, &sig.mix.applied);
+        put(&mut self.wrench, &sig.rotors.f);
+        sig.rotors.omega_r.write(&mut self.omega_r);
+        sig.rotors.power.write(&mut self.power);
+        sig.clipped.write(&mut self.clipped);
     }
 
     /// Time, s.
@@ -846,8 +869,9 @@ pub struct LaneSample<'a> {
 }
 
 impl LaneSample<'_> {
+    #[inline(always)]
     fn col<const K: usize>(&self, rows: &[Row; K]) -> [f64; K] {
-        rows.map(|r| r[self.l])
+        std::array::from_fn(|k| rows[k][self.l])
     }
 
     /// Time, s.

@@ -95,7 +95,7 @@ use model::{Coef, Kernel, Shape, with_shape};
 
 use crate::closed_loop::ClosedLoop;
 use crate::dynamics::State;
-use rayon::prelude::*;
+use std::sync::{Mutex, PoisonError};
 
 /// The widest block of any build (the AVX-512 pack).
 pub const MAX_LANES: usize = 8;
@@ -512,10 +512,17 @@ impl Packs {
             if chunks <= 1 || quads.len() < 2 {
                 T::apply::<S>(k, c, quads, h, op);
             } else {
+                // Chunk i always goes to worker thread i (`broadcast`), so that a core
+                // finds its vehicles in its own cache at the next step.
                 let size = quads.len().div_ceil(chunks);
-                quads
-                    .par_chunks_mut(size)
-                    .for_each(|b| T::apply::<S>(k, c, b, h, op));
+                let parts: Vec<Mutex<&mut [Quad<T>]>> =
+                    quads.chunks_mut(size).map(Mutex::new).collect();
+                rayon::broadcast(|ctx| {
+                    if let Some(part) = parts.get(ctx.index()) {
+                        let mut b = part.lock().unwrap_or_else(PoisonError::into_inner);
+                        T::apply::<S>(k, c, &mut b, h, op);
+                    }
+                });
             }
         }
         with_shape!(

@@ -524,25 +524,28 @@ impl<T: Lane> Quad<T> {
     }
 }
 
-/// The body→world rotation R(q) by rows (for a unit q).
+/// The body→world rotation R(q) by rows (for a unit q), from 2q (one product less per
+/// entry).
 #[inline(always)]
 fn rotation<T: Lane>(q: &[T; 4]) -> [[T; 3]; 3] {
     let [qw, qx, qy, qz] = *q;
+    let (x2, y2, z2) = (qx * 2.0, qy * 2.0, qz * 2.0);
+    let one = T::splat(1.0);
     [
         [
-            -((qy * qy + qz * qz) * 2.0) + 1.0,
-            (qx * qy - qw * qz) * 2.0,
-            (qx * qz + qw * qy) * 2.0,
+            one - qy.mul_add(y2, qz * z2),
+            qx.mul_add(y2, -(qw * z2)),
+            qx.mul_add(z2, qw * y2),
         ],
         [
-            (qx * qy + qw * qz) * 2.0,
-            -((qx * qx + qz * qz) * 2.0) + 1.0,
-            (qy * qz - qw * qx) * 2.0,
+            qx.mul_add(y2, qw * z2),
+            one - qx.mul_add(x2, qz * z2),
+            qy.mul_add(z2, -(qw * x2)),
         ],
         [
-            (qx * qz - qw * qy) * 2.0,
-            (qy * qz + qw * qx) * 2.0,
-            -((qx * qx + qy * qy) * 2.0) + 1.0,
+            qx.mul_add(z2, -(qw * y2)),
+            qy.mul_add(z2, qw * x2),
+            one - qx.mul_add(x2, qy * y2),
         ],
     ]
 }
@@ -917,16 +920,18 @@ impl Kernel {
         h: f64,
         known: Option<&Rotors<T>>,
     ) {
+        // The weighted sum x + h/6 k1 + h/3 k2 + h/3 k3 + h/6 k4 is accumulated as the
+        // stages come, in the readable model's order (the same roundings), so that only
+        // one stage's derivative is live at a time (fewer values than registers).
         let f = self.on_error();
-        let k1 = self.derivative::<T, S>(c, x, known);
-        let k2 = self.derivative::<T, S>(c, &x.axpy::<S>(h / 2.0, &k1, f), known);
-        let k3 = self.derivative::<T, S>(c, &x.axpy::<S>(h / 2.0, &k2, f), known);
-        let k4 = self.derivative::<T, S>(c, &x.axpy::<S>(h, &k3, f), known);
-        let mut n = x
-            .axpy::<S>(h / 6.0, &k1, f)
-            .axpy::<S>(h / 3.0, &k2, f)
-            .axpy::<S>(h / 3.0, &k3, f)
-            .axpy::<S>(h / 6.0, &k4, f);
+        let k = self.derivative::<T, S>(c, x, known);
+        let mut n = x.axpy::<S>(h / 6.0, &k, f);
+        let k = self.derivative::<T, S>(c, &x.axpy::<S>(h / 2.0, &k, f), known);
+        n = n.axpy::<S>(h / 3.0, &k, f);
+        let k = self.derivative::<T, S>(c, &x.axpy::<S>(h / 2.0, &k, f), known);
+        n = n.axpy::<S>(h / 3.0, &k, f);
+        let k = self.derivative::<T, S>(c, &x.axpy::<S>(h, &k, f), known);
+        n = n.axpy::<S>(h / 6.0, &k, f);
         self.sync_attitude::<T, S>(&mut n);
         *x = n;
     }
