@@ -22,7 +22,9 @@ use quadspec::dynamics::{Model, State};
 use quadspec::frame::Frame;
 use quadspec::integrate::{Integrator, Stepper, System};
 use quadspec::kernel::{Batch, FastQuad, Fleet, Simd, Span};
-use quadspec::scenario::{self, CsvWriter, Maxima, Observer, ScenarioKind, SimConfig};
+use quadspec::run::csv::CsvWriter;
+use quadspec::run::{Maxima, Observer, Trajectory};
+use quadspec::scenario::{self, ScenarioKind, SimConfig};
 use std::hint::black_box;
 
 const DT: f64 = 1e-3;
@@ -181,7 +183,7 @@ fn scenario_10s(c: &mut Criterion) {
     g.throughput(Throughput::Elements(10_001));
     for (id, frame, model) in cases() {
         let cfg = config(frame, model);
-        let mut traj = scenario::Trajectory::<4>::every(1);
+        let mut traj = Trajectory::<4>::every(1);
         scenario::simulate::<4>(&cfg, &mut traj).expect("run");
         assert_eq!(traj.samples.len(), 10_001);
         let mut buf: Vec<u8> = Vec::with_capacity(4 << 20);

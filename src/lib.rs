@@ -7,7 +7,7 @@
 //!
 //! Layers, each importing only those before it:
 //! [`error`] → [`params`] → [`frame`] → [`mixer`] → [`dynamics`] → [`controller`] →
-//! [`integrate`] → [`closed_loop`] → [`scenario`] → [`config`]; the paper's printed
+//! [`integrate`] → [`closed_loop`] → [`run`] → [`scenario`] → [`config`] → [`replay`]; the paper's printed
 //! equations and their checks are in [`misprints`], with the dimension type of
 //! [`units`].
 //!
@@ -22,6 +22,7 @@ pub mod closed_form;
 pub mod closed_loop;
 pub mod config;
 pub mod controller;
+pub mod conventions;
 pub mod document;
 pub mod dynamics;
 pub mod eigen;
@@ -36,7 +37,10 @@ pub mod paper;
 pub mod params;
 pub mod plot;
 pub mod replay;
+pub mod response;
+pub mod run;
 pub mod scenario;
+pub mod stats;
 pub mod units;
 
 pub use error::{Error, Result};

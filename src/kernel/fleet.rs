@@ -6,7 +6,7 @@
 //! Per lane and per sample (t = 0 and after every step) a [`LaneObserver`] sees the
 //! signals of [`crate::closed_loop::Outputs`] without allocation ([`LaneSample`]);
 //! a block-level observer sees the block's lanes as arrays ([`BlockSample`]). A lane
-//! whose state breaks [`crate::scenario::check_state`] after a step is stopped with
+//! whose state breaks [`crate::run::check_state`] after a step is stopped with
 //! that error (the same time, component and value the readable run reports), its
 //! later samples are not reported, and the other lanes go on. A lane's numbers never
 //! depend on the other lanes, the block width ([`Simd`]) or the thread count.
@@ -19,26 +19,26 @@ use crate::dynamics::State;
 use crate::error::Error;
 use crate::integrate::Integrator;
 use crate::mixer::Mix;
-use crate::scenario::{MAX_BODY_RATE, MAX_INTEGRAL, Maxima, Observer, SimConfig, check_state};
+use crate::run::{Grid, MAX_BODY_RATE, MAX_INTEGRAL, Maxima, Observer, check_state};
+use crate::scenario::SimConfig;
 use nalgebra::{SVector, Vector3, Vector4};
 use rayon::prelude::*;
 
-/// The time grid of a run, as [`crate::scenario::simulate`] steps it: `steps` steps of
-/// `dt`, the last one ending exactly at `duration`, and a sampled controller sampled
-/// every `stride` steps (from t = 0).
+/// The time grid of a run, as [`crate::scenario::simulate`] steps it (its
+/// [`Grid`]), and a sampled controller's stride: sampled every `stride` steps (from
+/// t = 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Span {
-    dt: f64,
-    duration: f64,
-    steps: u64,
+    grid: Grid,
     stride: Option<u64>,
 }
 
 impl Span {
-    /// The grid of `cfg` (checked by [`SimConfig::steps`]); the kernel integrates with
-    /// RK4 only, so another integrator is refused.
+    /// The grid of `cfg` (checked by [`SimConfig::grid`] and [`SimConfig::stride`]); the
+    /// kernel integrates with RK4 only, so another integrator is refused.
     pub fn of(cfg: &SimConfig) -> crate::Result<Span> {
-        let (steps, stride) = cfg.steps()?;
+        let grid = cfg.grid()?;
+        let stride = cfg.stride(&grid)?;
         if cfg.integrator != Integrator::Rk4 {
             return Err(Error::invalid(
                 "integrator",
@@ -46,27 +46,22 @@ impl Span {
                 "the kernel's fleet integrates with rk4 only (use scenario::simulate for dopri5)",
             ));
         }
-        Ok(Span {
-            dt: cfg.dt,
-            duration: cfg.duration,
-            steps,
-            stride,
-        })
+        Ok(Span { grid, stride })
     }
 
     /// The step, s.
     pub fn dt(&self) -> f64 {
-        self.dt
+        self.grid.dt()
     }
 
     /// The duration, s.
     pub fn duration(&self) -> f64 {
-        self.duration
+        self.grid.duration()
     }
 
     /// The number of steps.
     pub fn steps(&self) -> u64 {
-        self.steps
+        self.grid.steps()
     }
 
     /// Steps per controller sample (a sampled controller), or `None`.
@@ -74,15 +69,9 @@ impl Span {
         self.stride
     }
 
-    /// The time after `i` steps, as the run loop computes it.
+    /// The time after `i` steps, as the run loop computes it ([`Grid::time`]).
     fn time(&self, i: u64) -> f64 {
-        if i == 0 {
-            0.0
-        } else if i == self.steps {
-            self.duration
-        } else {
-            i as f64 * self.dt
-        }
+        if i == 0 { 0.0 } else { self.grid.time(i) }
     }
 
     /// True when the controller samples after step `i` (counted from 1).
@@ -198,7 +187,7 @@ impl Fleet {
                 });
             }
             let loop_period = sys.sample_period();
-            let span_period = span.stride.map(|k| k as f64 * span.dt);
+            let span_period = span.stride.map(|k| k as f64 * span.dt());
             let agree = match (loop_period, span_period) {
                 (None, None) => true,
                 (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a,
@@ -357,7 +346,7 @@ impl Fleet {
     /// when the run was already over (nothing done).
     pub fn step<O: LaneObserver>(&mut self, observers: &mut [O]) -> Result<bool, FleetError> {
         self.start(observers)?;
-        if self.done >= self.span.steps {
+        if self.done >= self.span.steps() {
             return Ok(false);
         }
         self.advance(observers, false, self.done, self.done + 1);
@@ -368,7 +357,7 @@ impl Fleet {
     /// cache for all its steps).
     pub fn run<O: LaneObserver>(&mut self, observers: &mut [O]) -> Result<(), FleetError> {
         self.start(observers)?;
-        self.advance(observers, false, self.done, self.span.steps);
+        self.advance(observers, false, self.done, self.span.steps());
         Ok(())
     }
 
@@ -376,7 +365,7 @@ impl Fleet {
     /// rayon pool; the results are identical.
     pub fn run_par<O: LaneObserver>(&mut self, observers: &mut [O]) -> Result<(), FleetError> {
         self.start(observers)?;
-        self.advance_par(observers, self.done, self.span.steps);
+        self.advance_par(observers, self.done, self.span.steps());
         Ok(())
     }
 

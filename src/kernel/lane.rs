@@ -360,7 +360,9 @@ impl Lane for V {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub(crate) use x86::{Y, Z};
+pub(crate) use x86::Y;
+#[cfg(quadspec_avx512)]
+pub(crate) use x86::Z;
 
 /// The packs of the x86-64 SIMD builds: four `f64` in one AVX2 register (`Y`) and eight
 /// in one AVX-512 register (`Z`), each operation one intrinsic (so that the compiler
@@ -565,155 +567,167 @@ mod x86 {
         }
     }
 
-    /// Eight lanes in one AVX-512 register.
-    #[derive(Clone, Copy)]
-    #[repr(transparent)]
-    pub(crate) struct Z(pub(crate) __m512d);
+    #[cfg(quadspec_avx512)]
+    pub(crate) use z::Z;
 
-    impl Z {
-        #[inline(always)]
-        fn to_array(self) -> [f64; 8] {
-            // SAFETY: `__m512d` and `[f64; 8]` are 64 bytes, every bit pattern valid.
-            unsafe { std::mem::transmute::<__m512d, [f64; 8]>(self.0) }
-        }
-        #[inline(always)]
-        fn from_array(a: [f64; 8]) -> Z {
-            // SAFETY: as in `to_array`.
-            Z(unsafe { std::mem::transmute::<[f64; 8], __m512d>(a) })
-        }
-        /// The sign bit of every lane.
-        #[inline(always)]
-        fn sign() -> __m512i {
-            simd!(_mm512_set1_epi64(i64::MIN))
-        }
-    }
+    /// The AVX-512 pack. Its intrinsics are stable from Rust 1.89: `build.rs` sets
+    /// `quadspec_avx512` on x86-64 with such a compiler, and older compilers build
+    /// the kernel without it (blocks of 4 at most).
+    #[cfg(quadspec_avx512)]
+    #[allow(clippy::incompatible_msrv)]
+    mod z {
+        use super::*;
 
-    impl std::fmt::Debug for Z {
-        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-            self.to_array().fmt(f)
-        }
-    }
+        /// Eight lanes in one AVX-512 register.
+        #[derive(Clone, Copy)]
+        #[repr(transparent)]
+        pub(crate) struct Z(pub(crate) __m512d);
 
-    impl PartialEq for Z {
-        fn eq(&self, o: &Z) -> bool {
-            self.to_array() == o.to_array()
+        impl Z {
+            #[inline(always)]
+            fn to_array(self) -> [f64; 8] {
+                // SAFETY: `__m512d` and `[f64; 8]` are 64 bytes, every bit pattern valid.
+                unsafe { std::mem::transmute::<__m512d, [f64; 8]>(self.0) }
+            }
+            #[inline(always)]
+            fn from_array(a: [f64; 8]) -> Z {
+                // SAFETY: as in `to_array`.
+                Z(unsafe { std::mem::transmute::<[f64; 8], __m512d>(a) })
+            }
+            /// The sign bit of every lane.
+            #[inline(always)]
+            fn sign() -> __m512i {
+                simd!(_mm512_set1_epi64(i64::MIN))
+            }
         }
-    }
 
-    binops!(
-        Z,
-        _mm512_set1_pd,
-        (Add, add, _mm512_add_pd),
-        (Sub, sub, _mm512_sub_pd),
-        (Mul, mul, _mm512_mul_pd),
-        (Div, div, _mm512_div_pd)
-    );
+        impl std::fmt::Debug for Z {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                self.to_array().fmt(f)
+            }
+        }
 
-    impl Neg for Z {
-        type Output = Z;
-        #[inline(always)]
-        fn neg(self) -> Z {
-            // −x flips the sign bit (as f64's negation, also for 0 and NaN).
-            simd!(Z(_mm512_castsi512_pd(_mm512_xor_si512(
-                _mm512_castpd_si512(self.0),
-                Z::sign()
-            ))))
+        impl PartialEq for Z {
+            fn eq(&self, o: &Z) -> bool {
+                self.to_array() == o.to_array()
+            }
         }
-    }
 
-    impl Lane for Z {
-        const N: usize = 8;
-        #[inline(always)]
-        fn splat(v: f64) -> Self {
-            simd!(Z(_mm512_set1_pd(v)))
+        binops!(
+            Z,
+            _mm512_set1_pd,
+            (Add, add, _mm512_add_pd),
+            (Sub, sub, _mm512_sub_pd),
+            (Mul, mul, _mm512_mul_pd),
+            (Div, div, _mm512_div_pd)
+        );
+
+        impl Neg for Z {
+            type Output = Z;
+            #[inline(always)]
+            fn neg(self) -> Z {
+                // −x flips the sign bit (as f64's negation, also for 0 and NaN).
+                simd!(Z(_mm512_castsi512_pd(_mm512_xor_si512(
+                    _mm512_castpd_si512(self.0),
+                    Z::sign()
+                ))))
+            }
         }
-        #[inline(always)]
-        fn from_lanes(v: &[f64]) -> Self {
-            Z::from_array(std::array::from_fn(|i| v[i]))
-        }
-        #[inline(always)]
-        fn lane(self, i: usize) -> f64 {
-            self.to_array()[i]
-        }
-        #[inline(always)]
-        fn write(self, out: &mut [f64]) {
-            out[..8].copy_from_slice(&self.to_array());
-        }
-        #[inline(always)]
-        fn mask(self) -> u32 {
-            u32::from(simd!(_mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(
-                self.0,
-                _mm512_setzero_pd()
-            )))
-        }
-        #[inline(always)]
-        fn mul_add(self, a: Self, b: Self) -> Self {
-            simd!(Z(_mm512_fmadd_pd(self.0, a.0, b.0)))
-        }
-        #[inline(always)]
-        fn mul_add_f(self, a: f64, b: Self) -> Self {
-            simd!(Z(_mm512_fmadd_pd(self.0, _mm512_set1_pd(a), b.0)))
-        }
-        #[inline(always)]
-        fn sqrt(self) -> Self {
-            simd!(Z(_mm512_sqrt_pd(self.0)))
-        }
-        #[inline(always)]
-        fn abs(self) -> Self {
-            simd!(Z(_mm512_abs_pd(self.0)))
-        }
-        #[inline(always)]
-        fn max(self, o: Self) -> Self {
-            // As `Y::max`.
-            simd!(Z(_mm512_max_pd(self.0, o.0)))
-        }
-        #[inline(always)]
-        fn min(self, o: Self) -> Self {
-            simd!(Z(_mm512_min_pd(self.0, o.0)))
-        }
-        #[inline(always)]
-        fn copysign(self, sign: Self) -> Self {
-            // Bitwise select (imm 0xD8: c ? b : a) with c the sign bit: the magnitude
-            // of `self`, the sign of `sign`.
-            simd!(Z(_mm512_castsi512_pd(_mm512_ternarylogic_epi64::<0xD8>(
-                _mm512_castpd_si512(self.0),
-                _mm512_castpd_si512(sign.0),
-                Z::sign()
-            ))))
-        }
-        #[inline(always)]
-        fn if_gt(a: Self, b: Self, x: Self, y: Self) -> Self {
-            simd!(Z(_mm512_mask_blend_pd(
-                _mm512_cmp_pd_mask::<_CMP_GT_OQ>(a.0, b.0),
-                y.0,
-                x.0
-            )))
-        }
-        #[inline(always)]
-        fn if_eq(a: Self, b: Self, x: Self, y: Self) -> Self {
-            simd!(Z(_mm512_mask_blend_pd(
-                _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a.0, b.0),
-                y.0,
-                x.0
-            )))
-        }
-        #[inline(always)]
-        fn all_below(self, limit: f64) -> bool {
-            simd!(
-                _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(self.0), _mm512_set1_pd(limit))
-                    == 0xFF
-            )
-        }
-        #[inline(always)]
-        fn all_in(self, lo: f64, hi: f64) -> bool {
-            simd!(
-                (_mm512_cmp_pd_mask::<_CMP_GE_OQ>(self.0, _mm512_set1_pd(lo))
-                    & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, _mm512_set1_pd(hi)))
-                    == 0xFF
-            )
-        }
-        fn each(self, f: fn(f64) -> f64) -> Self {
-            Z::from_array(self.to_array().map(f))
+
+        impl Lane for Z {
+            const N: usize = 8;
+            #[inline(always)]
+            fn splat(v: f64) -> Self {
+                simd!(Z(_mm512_set1_pd(v)))
+            }
+            #[inline(always)]
+            fn from_lanes(v: &[f64]) -> Self {
+                Z::from_array(std::array::from_fn(|i| v[i]))
+            }
+            #[inline(always)]
+            fn lane(self, i: usize) -> f64 {
+                self.to_array()[i]
+            }
+            #[inline(always)]
+            fn write(self, out: &mut [f64]) {
+                out[..8].copy_from_slice(&self.to_array());
+            }
+            #[inline(always)]
+            fn mask(self) -> u32 {
+                u32::from(simd!(_mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(
+                    self.0,
+                    _mm512_setzero_pd()
+                )))
+            }
+            #[inline(always)]
+            fn mul_add(self, a: Self, b: Self) -> Self {
+                simd!(Z(_mm512_fmadd_pd(self.0, a.0, b.0)))
+            }
+            #[inline(always)]
+            fn mul_add_f(self, a: f64, b: Self) -> Self {
+                simd!(Z(_mm512_fmadd_pd(self.0, _mm512_set1_pd(a), b.0)))
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                simd!(Z(_mm512_sqrt_pd(self.0)))
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                simd!(Z(_mm512_abs_pd(self.0)))
+            }
+            #[inline(always)]
+            fn max(self, o: Self) -> Self {
+                // As `Y::max`.
+                simd!(Z(_mm512_max_pd(self.0, o.0)))
+            }
+            #[inline(always)]
+            fn min(self, o: Self) -> Self {
+                simd!(Z(_mm512_min_pd(self.0, o.0)))
+            }
+            #[inline(always)]
+            fn copysign(self, sign: Self) -> Self {
+                // Bitwise select (imm 0xD8: c ? b : a) with c the sign bit: the magnitude
+                // of `self`, the sign of `sign`.
+                simd!(Z(_mm512_castsi512_pd(_mm512_ternarylogic_epi64::<0xD8>(
+                    _mm512_castpd_si512(self.0),
+                    _mm512_castpd_si512(sign.0),
+                    Z::sign()
+                ))))
+            }
+            #[inline(always)]
+            fn if_gt(a: Self, b: Self, x: Self, y: Self) -> Self {
+                simd!(Z(_mm512_mask_blend_pd(
+                    _mm512_cmp_pd_mask::<_CMP_GT_OQ>(a.0, b.0),
+                    y.0,
+                    x.0
+                )))
+            }
+            #[inline(always)]
+            fn if_eq(a: Self, b: Self, x: Self, y: Self) -> Self {
+                simd!(Z(_mm512_mask_blend_pd(
+                    _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(a.0, b.0),
+                    y.0,
+                    x.0
+                )))
+            }
+            #[inline(always)]
+            fn all_below(self, limit: f64) -> bool {
+                simd!(
+                    _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(self.0), _mm512_set1_pd(limit))
+                        == 0xFF
+                )
+            }
+            #[inline(always)]
+            fn all_in(self, lo: f64, hi: f64) -> bool {
+                simd!(
+                    (_mm512_cmp_pd_mask::<_CMP_GE_OQ>(self.0, _mm512_set1_pd(lo))
+                        & _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, _mm512_set1_pd(hi)))
+                        == 0xFF
+                )
+            }
+            fn each(self, f: fn(f64) -> f64) -> Self {
+                Z::from_array(self.to_array().map(f))
+            }
         }
     }
 }

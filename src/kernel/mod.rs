@@ -19,7 +19,7 @@
 //! \qquad \dot r = R v_B,$$
 //!
 //! the same physics as the readable model's world-frame m v̇ = −m g e_z + R (u1 e_z +
-//! F_B(Rᵀ v)) (v = R v_B, and Ṙ = R [ω]×). The drag, its √ and the division by m
+//! F_B(Rᵀ v)) (v = R v_B, and Ṙ = R \[ω\]×). The drag, its √ and the division by m
 //! then act on the state directly, not behind Rᵀ v and R F: each RK4 stage's
 //! dependency chain is about 30 cycles shorter. RK4 applied to the two coordinates
 //! gives results that differ by its truncation error (O(h⁵) a step), not round-off:
@@ -74,7 +74,7 @@
 //! vehicle: a flight controller sampled at the step rate. [`Fleet`] runs exactly the
 //! loop of [`crate::scenario::simulate`] (sample stride, the last step ending at the
 //! duration, the projection after each sample, the divergence check of
-//! [`crate::scenario::check_state`]).
+//! [`crate::run::check_state`]).
 
 pub(crate) mod fleet;
 mod lane;
@@ -90,7 +90,9 @@ pub use lane::{Lane, SIN_COS_LIMIT, V, asin, atan2, sin_cos};
 pub use model::{Quad, Shared, SharedOption};
 
 #[cfg(target_arch = "x86_64")]
-use lane::{Y, Z};
+use lane::Y;
+#[cfg(quadspec_avx512)]
+use lane::Z;
 use model::{Coef, Kernel, Shape, with_shape};
 
 use crate::closed_loop::ClosedLoop;
@@ -135,11 +137,12 @@ impl Simd {
                 std::arch::is_x86_feature_detected!("avx2")
                     && std::arch::is_x86_feature_detected!("fma")
             }
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(quadspec_avx512)]
             Simd::Avx512 => {
                 Simd::Avx2.available() && std::arch::is_x86_feature_detected!("avx512f")
             }
-            #[cfg(not(target_arch = "x86_64"))]
+            // A build this compiler or target does not have.
+            #[allow(unreachable_patterns)]
             _ => false,
         }
     }
@@ -296,7 +299,7 @@ macro_rules! build {
 build!(V, apply_sse, fleet_sse,);
 #[cfg(target_arch = "x86_64")]
 build!(Y, apply_avx2, fleet_avx2, "avx2,fma");
-#[cfg(target_arch = "x86_64")]
+#[cfg(quadspec_avx512)]
 build!(Z, apply_avx512, fleet_avx512, "avx512f,avx2,fma");
 
 /// `$body` with `$q` and `$c` the blocks and numbers of `$packs`, whatever their build.
@@ -312,7 +315,7 @@ macro_rules! each_build {
                 quads: $q,
                 coefs: $c,
             } => $body,
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(quadspec_avx512)]
             Packs::Avx512 {
                 quads: $q,
                 coefs: $c,
@@ -435,7 +438,7 @@ pub(crate) enum Packs {
         coefs: Vec<Coef<Y>>,
     },
     /// Blocks of 8 on AVX-512 ([`Simd::Avx512`]).
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(quadspec_avx512)]
     Avx512 {
         /// The blocks.
         quads: Vec<Quad<Z>>,
@@ -462,7 +465,7 @@ impl Packs {
             (quads, coefs)
         }
         match simd.clamped() {
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(quadspec_avx512)]
             Simd::Avx512 => {
                 let (quads, coefs) = build::<Z>(lanes, coefs);
                 Packs::Avx512 { quads, coefs }
@@ -485,7 +488,7 @@ impl Packs {
             Packs::Sse { .. } => Simd::Baseline,
             #[cfg(target_arch = "x86_64")]
             Packs::Avx2 { .. } => Simd::Avx2,
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(quadspec_avx512)]
             Packs::Avx512 { .. } => Simd::Avx512,
         }
     }

@@ -37,7 +37,8 @@ use quadspec::kernel::{
     BlockSample, Fleet, FleetError, LaneObserver, LaneSample, Readable, SharedOption, Simd, Span,
 };
 use quadspec::params::ParamsSpec;
-use quadspec::scenario::{self, Maxima, Sample, ScenarioKind, SimConfig, Trajectory};
+use quadspec::run::{self, Maxima, Sample, Trajectory};
+use quadspec::scenario::{self, ScenarioKind, SimConfig};
 
 /// The change of the initial body rates of the readable sensitivity run, rad/s.
 const EPS: f64 = 1e-12;
@@ -106,7 +107,7 @@ fn distance(cfg: &SimConfig, a: &Sample<4>, b: &Sample<4>) -> (f64, &'static str
     let mut worst = (0.0, "");
     let mut put = |name: &'static str, x: f64, y: f64, scale: f64| {
         let d = (x - y).abs() / x.abs().max(scale);
-        if !(d <= worst.0) {
+        if d.is_nan() || d > worst.0 {
             worst = (d, name);
         }
     };
@@ -182,7 +183,7 @@ fn shadow(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
         };
         x = stepper.step(&sys, t, &x, next - t).expect("rk4");
         t = next;
-        if let Err(e) = scenario::check_state(t, &x) {
+        if let Err(e) = run::check_state(t, &x) {
             return (out, Some(e));
         }
         sample(&mut sys, i + 1, t, &mut x);
@@ -256,7 +257,7 @@ fn check_lane(cfg: &SimConfig, got: &[Sample<4>], failure: Option<&Error>) -> Re
         }
         let (d, at) = distance(cfg, a, b);
         let allowed = super::TOL + ENVELOPE * envelope;
-        if !(d <= allowed) {
+        if d.is_nan() || d > allowed {
             return Err(format!(
                 "{}: t = {}: {at} differs by {d:e} (allowed {allowed:e})",
                 describe(),
@@ -418,7 +419,7 @@ fn divergence_is_flagged_at_the_readable_step_and_the_others_go_on() {
         }
         // The diverged lanes' samples stop; the states are those after the bad step.
         let bad = fleet.state(0).expect("lane 0");
-        assert!(scenario::check_state(0.0, &bad).is_err());
+        assert!(run::check_state(0.0, &bad).is_err());
     }
 }
 
@@ -519,7 +520,7 @@ fn runs_that_cannot_share_a_fleet_are_refused_or_grouped() {
     let groups = Fleet::group(&runs, span).expect("groups");
     let members: Vec<Vec<usize>> = groups.iter().map(|g| g.runs.clone()).collect();
     assert_eq!(members, [vec![0, 2], vec![1]]);
-    assert_eq!(groups[1].fleet.shared().c9, true);
+    assert!(groups[1].fleet.shared().c9);
     assert_eq!(Fleet::new(&[], span), Err(FleetError::Empty));
 
     // A sampled loop in a continuous span, and the other way round.
