@@ -5,7 +5,7 @@
 //! The readable model ([`crate::dynamics`], [`crate::controller`], [`crate::mixer`],
 //! [`crate::closed_loop`]) is the one the specification is tested on; this module is a
 //! second implementation of the same equations, written for speed, and tested against
-//! it (`tests/kernel.rs`: the same trajectories to round-off over random states and
+//! it (`tests/kernel/`: the same trajectories to round-off over random states and
 //! options, and the fleet equal to [`crate::scenario::simulate`] run by run on every
 //! variant the audit flies). It covers every option of the readable model for four
 //! rotors: both models, every drag law, the c9, gyroscopic and reaction switches,
@@ -23,7 +23,7 @@
 //! then act on the state directly, not behind Rᵀ v and R F: each RK4 stage's
 //! dependency chain is about 30 cycles shorter. RK4 applied to the two coordinates
 //! gives results that differ by its truncation error (O(h⁵) a step), not round-off:
-//! `tests/kernel.rs` derives and checks that bound. [`FastQuad::load`] and
+//! `tests/kernel/mod.rs` derives and checks that bound. [`FastQuad::load`] and
 //! [`FastQuad::store`] convert (v_B = Rᵀ v).
 //!
 //! # What makes it fast
