@@ -107,7 +107,7 @@ fn readable_step_loop_does_not_allocate() {
                 for _ in 0..200 {
                     x = stepper.step(&sys, t, &x, 1e-3).expect("step");
                     t += 1e-3;
-                    scenario::check_state(t, &x).expect("finite");
+                    quadspec::run::check_state(t, &x).expect("finite");
                     if sampled {
                         sys.sample(&mut x);
                     }
