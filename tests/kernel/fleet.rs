@@ -28,6 +28,9 @@
 
 use nalgebra::Vector3;
 use quadspec::Error;
+use quadspec::audit::AuditConfig;
+use quadspec::audit::runs::Counterfactual;
+use quadspec::audit::setup::{NamedConfig, Setup, Vehicle};
 use quadspec::closed_loop::ClosedLoop;
 use quadspec::controller::{DerivativeMode, Timing};
 use quadspec::dynamics::{Model, State};
@@ -314,6 +317,55 @@ fn fleet_follows_simulate_on_every_audit_variant() {
     assert_eq!(lanes, 128 * 14);
     // Only the violently unstable variants (motor lag with J_r = 4.5e-3) lose their
     // trajectory to round-off before the end.
+    assert!(
+        whole >= lanes * 9 / 10,
+        "{whole} of {lanes} compared to the end"
+    );
+}
+
+/// The runs exactly as the audit builds them ([`Setup::sim_config`]): the 2⁶ setups of
+/// the factorial around each named configuration the closed loop flies (the
+/// as-printed one flies the paper's printed equations, not a [`ClosedLoop`]), both
+/// frames, every scenario, the paper's vehicle, and the two counterfactuals on each
+/// base setup; the audit's step and speed, over the first 0.5 s.
+fn audit_runs() -> Vec<SimConfig> {
+    let mut audit = AuditConfig::paper();
+    audit.duration = 0.5;
+    let vehicle = Vehicle::paper();
+    let mut v = Vec::new();
+    for named in NamedConfig::ALL {
+        let base = named.setup();
+        if base.printed {
+            continue;
+        }
+        let mut jobs: Vec<(Setup, Counterfactual)> = Setup::factorial(&base)
+            .into_iter()
+            .map(|s| (s, Counterfactual::None))
+            .collect();
+        jobs.push((base, Counterfactual::NoRotorInertia));
+        jobs.push((base, Counterfactual::EqualDrag));
+        for (setup, cf) in jobs {
+            for frame in Frame::QUADS {
+                for scenario in ScenarioKind::ALL {
+                    let c = setup
+                        .sim_config(frame, scenario, cf, &vehicle, &audit)
+                        .expect("the audit's run builds");
+                    v.push(c);
+                }
+            }
+        }
+    }
+    v
+}
+
+/// The fleet equals `simulate` on the runs as the audit itself builds them.
+#[test]
+fn fleet_follows_simulate_on_the_audits_own_runs() {
+    let cfgs = audit_runs();
+    let (lanes, whole) = check_all(&cfgs);
+    assert_eq!(lanes, 2 * (64 + 2) * 2 * 7);
+    // As on the variants above, only runs that round-off already throws off their
+    // trajectory (see the module docs) stop before the end.
     assert!(
         whole >= lanes * 9 / 10,
         "{whole} of {lanes} compared to the end"
