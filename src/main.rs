@@ -80,7 +80,7 @@ struct AuditArgs {
     /// verdicts are then those of the short runs, not the paper's.
     #[arg(long)]
     quick: bool,
-    /// Monte Carlo draws per configuration (0 leaves the study out) [default: 256,
+    /// Monte Carlo draws per configuration (0 leaves the study out) [default: 1000,
     /// 32 with --quick].
     #[arg(long, value_name = "N")]
     draws: Option<usize>,
@@ -92,6 +92,11 @@ struct AuditArgs {
     /// (keys as in `[params]`; docs/audit.md).
     #[arg(long, value_name = "FILE")]
     config: Option<String>,
+    /// How the runs are flown: `kernel` (the step kernel's fleets, the default) or
+    /// `readable` (the readable model, one run at a time: the reference, slower); the
+    /// numbers agree to round-off.
+    #[arg(long, value_name = "ENGINE")]
+    engine: Option<String>,
 }
 
 fn audit(args: &AuditArgs) -> Result<()> {
@@ -107,6 +112,9 @@ fn audit(args: &AuditArgs) -> Result<()> {
     }
     if let Some(seed) = args.seed {
         cfg.mc.seed = seed;
+    }
+    if let Some(engine) = &args.engine {
+        cfg.engine = engine.parse()?;
     }
     if let Some(path) = &args.config {
         let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;

@@ -312,3 +312,89 @@ fn cli_audit_quick_writes_the_report_and_fails_with_exit_1_on_an_unwritable_fold
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every leaf of two audit.json trees: numbers within `tol` relative (to the larger
+/// magnitude, at least 1), other leaves equal; the keys in `skip` are not compared.
+fn differences(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    path: &str,
+    tol: f64,
+    skip: &[&str],
+    out: &mut Vec<String>,
+) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            for (k, v) in x {
+                if skip.contains(&k.as_str()) {
+                    continue;
+                }
+                match y.get(k) {
+                    Some(w) => differences(v, w, &format!("{path}.{k}"), tol, skip, out),
+                    None => out.push(format!("{path}.{k} missing")),
+                }
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (v, w)) in x.iter().zip(y).enumerate() {
+                differences(v, w, &format!("{path}[{i}]"), tol, skip, out);
+            }
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
+            if !((x - y).abs() <= tol * x.abs().max(y.abs()).max(1.0)) {
+                out.push(format!("{path}: {x} vs {y}"));
+            }
+        }
+        _ if a == b => {}
+        _ => out.push(format!("{path}: {a} vs {b}")),
+    }
+}
+
+/// The audit flown on the step kernel's fleets equals the audit flown on the readable
+/// model, run by run: every verdict, every factorial row and every number of the
+/// nominal audit to 1e-6 (the kernel follows the readable model to round-off per step;
+/// 1000 steps of a stable closed loop keep that far below 1e-6; the mechanism sentences
+/// print round-off-sized numbers such as 6.83e-14° and are left out). The Monte Carlo
+/// study is compared by its fractions: a draw whose closed loop is unstable (a rotor
+/// inertia of 1e-2 kg·m² with the derivative kick) amplifies round-off until the two
+/// engines' runs part, so a fraction may differ by a draw or two.
+#[test]
+fn the_kernel_engine_equals_the_readable_engine() {
+    use quadspec::audit::Engine;
+    let mut cfg = AuditConfig::quick();
+    cfg.engine = Engine::Readable;
+    let readable = run_audit(&cfg, &|_, _| {}).expect("readable audit runs");
+    assert_eq!(quick().config.engine, Engine::Kernel);
+    let a: serde_json::Value =
+        serde_json::from_str(&render_json(&readable).expect("json")).expect("valid");
+    let b = json();
+    let mut out = Vec::new();
+    differences(
+        &a,
+        b,
+        "",
+        1e-6,
+        &["mechanism", "engine", "uncertainty"],
+        &mut out,
+    );
+    assert!(out.is_empty(), "the engines differ:\n{}", out.join("\n"));
+    let (ua, ub) = (&a["uncertainty"]["claims"], &b["uncertainty"]["claims"]);
+    let n = ua.as_array().map_or(0, Vec::len);
+    assert!(n > 0 && ub.as_array().map(Vec::len) == Some(n));
+    for i in 0..n {
+        for key in ["holds", "at_least_in_part"] {
+            let k = |u: &serde_json::Value| u[i]["convergence"][2][key]["k"].as_u64();
+            let (ka, kb) = (k(ua).expect("a count"), k(ub).expect("a count"));
+            assert!(
+                ka.abs_diff(kb) <= 2,
+                "{} {key}: {ka} vs {kb}",
+                ua[i]["claim"]
+            );
+        }
+    }
+}

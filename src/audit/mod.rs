@@ -49,9 +49,10 @@ use crate::scenario::{DEFAULT_SPEED, ScenarioKind, SimConfig};
 use crate::units;
 use serde::Serialize;
 
-use claims::{Claim, Outcome, Unit, Verdict, registry};
+use claims::{Claim, Number, Outcome, Unit, Verdict, registry};
 use facts::Facts;
 use report::*;
+pub use runs::Engine;
 use runs::{RunPlan, RunRequest, RunStore};
 use setup::{Choice, NamedConfig, Setup, propeller_jr};
 use sweeps::{SweepSpec, Swept};
@@ -83,10 +84,12 @@ pub struct AuditConfig {
     pub tau_sweep: Vec<f64>,
     /// The Monte Carlo study over the parameters (no study with 0 draws).
     pub mc: uncertainty::McConfig,
+    /// How the runs are flown (the results agree to round-off; the kernel is faster).
+    pub engine: Engine,
 }
 
 /// Draws per configuration of the Monte Carlo study in the full audit.
-pub const DEFAULT_DRAWS: usize = 256;
+pub const DEFAULT_DRAWS: usize = 1000;
 
 /// Draws per configuration in the quick audit.
 pub const QUICK_DRAWS: usize = 32;
@@ -138,6 +141,7 @@ impl AuditConfig {
                 seed: uncertainty::DEFAULT_SEED,
                 uncertainty: uncertainty::Uncertainty::paper(),
             },
+            engine: Engine::Kernel,
         }
     }
 
@@ -157,6 +161,7 @@ impl AuditConfig {
                 draws: QUICK_DRAWS,
                 ..full.mc
             },
+            engine: full.engine,
         }
     }
 
@@ -757,27 +762,29 @@ fn factorial_summary(
             .filter(|&&k| outcomes[k][i].verdict == v)
             .count()
     };
-    let mut headline: Option<Headline> = None;
-    for &k in &admissible {
-        if let Some(n) = outcomes[k][i].number(claim.headline()) {
-            match &mut headline {
-                None => {
-                    headline = Some(Headline {
-                        number: n.clone(),
-                        combination: k + 1,
-                        min: n.value,
-                    })
-                }
-                Some(h) => {
-                    h.min = h.min.min(n.value);
-                    if n.value > h.number.value {
-                        h.number = n.clone();
-                        h.combination = k + 1;
-                    }
-                }
-            }
-        }
-    }
+    // The largest value over the admissible combinations; among values tied with it
+    // (within TIE_RELATIVE of the values' spread or size) the first combination.
+    let values: Vec<(usize, &Number)> = admissible
+        .iter()
+        .filter_map(|&k| outcomes[k][i].number(claim.headline()).map(|n| (k, n)))
+        .collect();
+    let max = values
+        .iter()
+        .map(|(_, n)| n.value)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let min = values
+        .iter()
+        .map(|(_, n)| n.value)
+        .fold(f64::INFINITY, f64::min);
+    let tie = thresholds::TIE_RELATIVE * (max - min).max(max.abs());
+    let headline = values
+        .iter()
+        .find(|(_, n)| n.value >= max - tie)
+        .map(|(k, n)| Headline {
+            number: (*n).clone(),
+            combination: k + 1,
+            min,
+        });
     FactorialSummary {
         combinations: rows.len(),
         admissible: admissible.len(),

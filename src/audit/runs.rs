@@ -14,9 +14,10 @@ use crate::closed_loop::Outputs;
 use crate::dynamics::State;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
+use crate::kernel::{Fleet, Readable};
 use crate::response::{AttitudeStep, StepMetrics};
 use crate::run::{Observer, execute};
-use crate::scenario::{ScenarioKind, attitude_step, build, simulate};
+use crate::scenario::{ScenarioKind, SimConfig, attitude_step, build, simulate};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -239,14 +240,40 @@ impl Observer<4> for Probe {
     }
 }
 
-/// Runs `req` under `setup` and measures it; a divergence is a result, not an error.
-fn run_one(
+/// How the audit flies its runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Engine {
+    /// Every run on the readable model, one [`crate::scenario::simulate`] per run.
+    Readable,
+    /// The runs of the corrected models as lanes of the step kernel's fleets
+    /// ([`crate::kernel::Fleet`], tested equal to the readable model); the as-printed
+    /// equations, which the kernel does not implement, on the readable run loop.
+    Kernel,
+}
+
+impl Engine {
+    /// Both engines.
+    pub const ALL: [Engine; 2] = [Engine::Kernel, Engine::Readable];
+
+    /// The name (`--engine`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Kernel => "kernel",
+            Engine::Readable => "readable",
+        }
+    }
+}
+
+crate::error::name_enum!(Engine, "audit engine");
+
+/// A run ready to fly: its configuration and the probe that will measure it.
+fn prepare(
     setup: &Setup,
     vehicle: &Vehicle,
     req: &RunRequest,
     keep_trace: bool,
     cfg: &AuditConfig,
-) -> Result<RunMetrics> {
+) -> Result<(SimConfig, Probe)> {
     let sim = setup.sim_config(req.frame, req.scenario, req.counterfactual, vehicle, cfg)?;
     let (n, _) = sim.steps()?;
     let (sys, x0) = build::<4>(&sim)?;
@@ -255,8 +282,21 @@ fn run_one(
     // (which already carries the set-point step) sets them.
     let omega_r_trim = sys.plant().omega_r(&x0.rotor_speeds);
     let attitude = attitude_step(&sys, &x0, req.scenario);
-    let mut probe = Probe::new(attitude, omega_r_trim, stride, keep_trace);
+    Ok((sim, Probe::new(attitude, omega_r_trim, stride, keep_trace)))
+}
+
+/// Runs `req` under `setup` on the readable model (the as-printed equations on their
+/// own loop) and measures it; a divergence is a result, not an error.
+fn run_one(
+    setup: &Setup,
+    vehicle: &Vehicle,
+    req: &RunRequest,
+    keep_trace: bool,
+    cfg: &AuditConfig,
+) -> Result<RunMetrics> {
+    let (sim, mut probe) = prepare(setup, vehicle, req, keep_trace, cfg)?;
     let result = if setup.printed {
+        let (sys, x0) = build::<4>(&sim)?;
         let mut printed = PrintedLoop::new(req.frame, &sys)?;
         execute(
             &mut printed,
@@ -270,6 +310,72 @@ fn run_one(
     } else {
         simulate::<4>(&sim, &mut probe).map(|_| ())
     };
+    finish(req, probe, result)
+}
+
+/// Fleets of at least this many lanes are flown on all threads; smaller ones on one
+/// thread each, side by side.
+const PARALLEL_LANES: usize = 256;
+
+/// Flies `jobs` as lanes of the kernel's fleets (one fleet per set of shared options)
+/// and measures each; `tick(n)` after every fleet of n runs. Results in job order.
+fn run_fleets(
+    jobs: &[(Setup, Vehicle, RunRequest, bool)],
+    cfg: &AuditConfig,
+    tick: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<RunMetrics>> {
+    let prepared = jobs
+        .par_iter()
+        .map(|(setup, vehicle, req, trace)| prepare(setup, vehicle, req, *trace, cfg))
+        .collect::<Result<Vec<_>>>()?;
+    let (sims, probes): (Vec<SimConfig>, Vec<Probe>) = prepared.into_iter().unzip();
+    let groups = Fleet::from_configs(&sims)
+        .map_err(|e| super::internal(format!("the audit's runs as fleets: {e}")))?;
+    let mut probes: Vec<Option<Probe>> = probes.into_iter().map(Some).collect();
+    let mut tasks = Vec::with_capacity(groups.len());
+    for g in groups {
+        let observers = g
+            .runs
+            .iter()
+            .map(|&i| probes[i].take().map(Readable))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| super::internal("a run in two fleets"))?;
+        tasks.push((g, observers));
+    }
+    let flown = tasks
+        .into_par_iter()
+        .map(|(mut g, mut observers)| {
+            let r = if g.fleet.len() >= PARALLEL_LANES {
+                g.fleet.run_par(&mut observers)
+            } else {
+                g.fleet.run(&mut observers)
+            };
+            r.map_err(|e| super::internal(format!("a fleet of the audit: {e}")))?;
+            let metrics = observers
+                .into_iter()
+                .enumerate()
+                .map(|(lane, Readable(probe))| {
+                    let result = g.fleet.failure(lane).map_or(Ok(()), |e| Err(e.clone()));
+                    finish(&jobs[g.runs[lane]].2, probe, result)
+                })
+                .collect::<Result<Vec<_>>>()?;
+            tick(g.runs.len());
+            Ok((g.runs, metrics))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let mut out: Vec<Option<RunMetrics>> = (0..jobs.len()).map(|_| None).collect();
+    for (runs, metrics) in flown {
+        for (i, m) in runs.into_iter().zip(metrics) {
+            out[i] = Some(m);
+        }
+    }
+    out.into_iter()
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(|| super::internal("a run in no fleet"))
+}
+
+/// The metrics of a run that ended with `result` (a divergence is a result).
+fn finish(req: &RunRequest, probe: Probe, result: Result<()>) -> Result<RunMetrics> {
     let (diverged, energy) = match result {
         Ok(()) => (None, probe.energy),
         Err(Error::Diverged {
@@ -372,8 +478,8 @@ impl RunPlan {
         self.jobs.is_empty()
     }
 
-    /// Runs everything on the rayon pool (results in plan order, so they do not depend
-    /// on the thread count); `progress(done, total)` after each run.
+    /// Runs everything on the rayon pool with `cfg.engine` (results in plan order, so
+    /// they do not depend on the thread count); `progress(done, total)` as runs end.
     pub fn run(
         self,
         cfg: &AuditConfig,
@@ -381,18 +487,36 @@ impl RunPlan {
     ) -> Result<RunStore> {
         let total = self.jobs.len();
         let done = AtomicUsize::new(0);
-        let metrics: Vec<Result<RunMetrics>> = self
-            .jobs
+        let tick = |n: usize| progress(done.fetch_add(n, Ordering::Relaxed) + n, total);
+        let batched = |(setup, ..): &(Setup, Vehicle, RunRequest, bool)| {
+            cfg.engine == Engine::Kernel && !setup.printed
+        };
+        let (fleet_idx, single_idx): (Vec<usize>, Vec<usize>) =
+            (0..total).partition(|&i| batched(&self.jobs[i]));
+        let fleet_jobs: Vec<_> = fleet_idx.iter().map(|&i| self.jobs[i]).collect();
+        let flown = run_fleets(&fleet_jobs, cfg, &tick)?;
+        let single = single_idx
             .par_iter()
-            .map(|(setup, vehicle, req, trace)| {
+            .map(|&i| {
+                let (setup, vehicle, req, trace) = &self.jobs[i];
                 let r = run_one(setup, vehicle, req, *trace, cfg);
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                tick(1);
                 r
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
+        let mut metrics: Vec<Option<RunMetrics>> = (0..total).map(|_| None).collect();
+        for (i, m) in fleet_idx.into_iter().zip(flown) {
+            metrics[i] = Some(m);
+        }
+        for (i, m) in single_idx.into_iter().zip(single) {
+            metrics[i] = Some(m);
+        }
         Ok(RunStore {
             index: self.index,
-            metrics: metrics.into_iter().collect::<Result<_>>()?,
+            metrics: metrics
+                .into_iter()
+                .collect::<Option<Vec<_>>>()
+                .ok_or_else(|| super::internal("a planned run was not flown"))?,
         })
     }
 }

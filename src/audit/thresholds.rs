@@ -59,3 +59,11 @@ pub const PAPER_STEP_DEG: f64 = 45.0;
 
 /// The visible angle on the paper's attitude plots, degrees (0.45°).
 pub const VISIBLE_ANGLE_DEG: f64 = VISIBLE_FRACTION * PAPER_STEP_DEG;
+
+/// Two numbers of the factorial are tied when they differ by at most this fraction of
+/// the spread of the values over the combinations (or of their size): runs whose
+/// switches do not change the physics (a term multiplied by zero) agree to round-off,
+/// and so do the kernel and the readable model after 10 000 RK4 steps (about 1e-13 of
+/// the spread); the headline then names the first of the tied combinations, whichever
+/// engine flew them.
+pub const TIE_RELATIVE: f64 = 1e-9;
