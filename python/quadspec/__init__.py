@@ -202,19 +202,23 @@ class Linearisation:
 
     def to_control(self) -> Any:
         """The model as a ``control.StateSpace`` (needs python-control: ``pip install
-        control``), with the state, input and output names."""
+        control``), with the state, input and output names; python-control reserves
+        ``.`` for subsystems, so ``euler.roll`` is named ``euler_roll`` there."""
         try:
             import control
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_control() needs python-control: pip install control") from e
+        def names(xs: Tuple[str, ...]) -> list:
+            return [x.replace(".", "_") for x in xs]
+
         return control.ss(
             self.A,
             self.B,
             self.C,
             self.D,
-            states=list(self.states),
-            inputs=list(self.inputs),
-            outputs=list(self.outputs),
+            states=names(self.states),
+            inputs=names(self.inputs),
+            outputs=names(self.outputs),
         )
 
 

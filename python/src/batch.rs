@@ -117,7 +117,13 @@ pub struct Batch {
 
 /// Steps `rows` (whole rows of [`WIDTH`]) `k` times by `dt` from step `first`; the
 /// first vehicle to leave the envelope stops it with [`Error::Diverged`] naming it.
-fn step_rows(kernel: &FastQuad, rows: &mut [f64], dt: f64, first: u64, k: u64) -> quadspec::Result<()> {
+fn step_rows(
+    kernel: &FastQuad,
+    rows: &mut [f64],
+    dt: f64,
+    first: u64,
+    k: u64,
+) -> quadspec::Result<()> {
     rows.par_chunks_mut(WIDTH * ROWS_PER_TASK)
         .enumerate()
         .try_for_each(|(task, chunk)| {
@@ -133,10 +139,7 @@ fn step_rows(kernel: &FastQuad, rows: &mut [f64], dt: f64, first: u64, k: u64) -
                             value,
                         } => Error::Diverged {
                             time,
-                            component: format!(
-                                "vehicle {}: {component}",
-                                task * ROWS_PER_TASK + j
-                            ),
+                            component: format!("vehicle {}: {component}", task * ROWS_PER_TASK + j),
                             value,
                         },
                         other => other,

@@ -43,9 +43,7 @@ pub(crate) fn py_err(py: Python<'_>, e: Error) -> PyErr {
     } = &e
     {
         let made = (|| -> PyResult<PyErr> {
-            let exc = py
-                .get_type::<DivergenceError>()
-                .call1((e.to_string(),))?;
+            let exc = py.get_type::<DivergenceError>().call1((e.to_string(),))?;
             exc.setattr("time", *time)?;
             exc.setattr("component", component.as_str())?;
             exc.setattr("value", *value)?;

@@ -272,7 +272,9 @@ def test_to_control_has_the_same_poles():
     lin = quadspec.linearise("plus", closed_loop=True)
     sys = lin.to_control()
     assert isinstance(sys, control.StateSpace)
-    assert list(sys.state_labels) == list(lin.states)
+    assert list(sys.state_labels) == [s.replace(".", "_") for s in lin.states]
+    assert list(sys.input_labels) == [s.replace(".", "_") for s in lin.inputs]
+    np.testing.assert_array_equal(sys.A, lin.A)
     got = np.asarray(sys.poles())
     scale = np.max(np.abs(lin.poles))
     for p in lin.poles:
