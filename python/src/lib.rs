@@ -3,9 +3,10 @@
 //! Every function takes the command line's options as keywords (hyphens as
 //! underscores), turns them into the library's [`Settings`] exactly as the `quadspec`
 //! binary turns its flags into them, and resolves them with the library's own
-//! validation; `params=` and `initial=` come in as the `[params]` and `[initial]`
-//! tables of a settings file (TOML text written by the pure-Python package from a
-//! dict), laid under the keywords as a `--config` file is laid under the flags.
+//! validation; `params=` and `initial=` come in as one JSON object from the
+//! pure-Python package, written here as the `[params]` and `[initial]` tables of a
+//! settings file and read by the library's reader, laid under the keywords as a
+//! `--config` file is laid under the flags.
 //!
 //! Results cross as the library's own JSON (the summary, the linearisation, the
 //! audit: the same text the CLI prints) and as numpy arrays of the trajectory (the
@@ -25,7 +26,7 @@ use quadspec::run::{self, Observer, PerRotorCount, Run, csv};
 mod batch;
 
 pyo3::create_exception!(
-    _quadspec,
+    quadspec,
     DivergenceError,
     PyRuntimeError,
     "A run left the envelope or stopped being finite: `.time` (s), `.component` (the state component) and `.value`."

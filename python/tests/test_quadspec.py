@@ -375,3 +375,40 @@ def test_the_roll45_example_runs(tmp_path):
     )
     assert done.returncode == 0, done.stderr
     assert out.stat().st_size > 0
+
+
+# --- the GIL ----------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "run",
+    [
+        lambda: quadspec.Batch(4096, timing="1000").step(200),
+        lambda: quadspec.simulate(duration=60.0, dt=0.0005),
+    ],
+    ids=["Batch.step", "simulate"],
+)
+def test_long_runs_release_the_gil(run):
+    import threading
+    import time
+
+    done = threading.Event()
+    span = {}
+
+    def work():
+        start = time.perf_counter()
+        run()
+        span["run"] = time.perf_counter() - start
+        done.set()
+
+    worker = threading.Thread(target=work)
+    ticks = []
+    worker.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+    worker.join()
+    gaps = np.diff(ticks)
+    # Holding the GIL, the run would stop this loop for its whole length; released,
+    # the loop only waits for the interpreter's switch interval (5 ms) and the OS.
+    assert span["run"] > 0.05
+    assert gaps.max() < 0.5 * span["run"], (gaps.max(), span["run"])
