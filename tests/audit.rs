@@ -346,7 +346,8 @@ fn differences(
                 x.as_f64().unwrap_or(f64::NAN),
                 y.as_f64().unwrap_or(f64::NAN),
             );
-            if !((x - y).abs() <= tol * x.abs().max(y.abs()).max(1.0)) {
+            let d = (x - y).abs();
+            if d.is_nan() || d > tol * x.abs().max(y.abs()).max(1.0) {
                 out.push(format!("{path}: {x} vs {y}"));
             }
         }
