@@ -244,8 +244,7 @@ proptest! {
         }
         if let Ok(s) = simulate_any(&cfg, None) {
             let json = s.to_json();
-            // serde_json writes a non-finite f64 as null.
-            prop_assert!(!json.contains("null"), "non-finite number in the summary: {json}");
+            prop_assert!(stray_null(&json).is_none(), "non-finite number in the summary: {json}");
             all_finite("summary", [s.energy_j, s.mean_power_w, s.max_abs_roll_deg, s.max_abs_omega_r, s.saturated_fraction].iter()).map_err(TestCaseError::fail)?;
         }
     }
@@ -260,7 +259,8 @@ proptest! {
         cfg.dt = 0.01;
         cfg.speed = speed;
         if let Ok(s) = simulate_any(&cfg, None) {
-            prop_assert!(!s.to_json().contains("null"));
+            let json = s.to_json();
+            prop_assert!(stray_null(&json).is_none(), "non-finite number in the summary: {json}");
         }
     }
 
@@ -368,4 +368,45 @@ fn the_finiteness_checks_reject_a_silent_nan() {
     x.body_rates.y = f64::NAN;
     assert!(state_finite("x", &x).is_err());
     assert!(all_finite("v", [1.0, f64::INFINITY].iter()).is_err());
+}
+
+/// The summary's keys whose value is null by design: the step response of a run
+/// without an attitude step, and the rise time of a response that never rises.
+const NULL_BY_DESIGN: [&str; 2] = ["step_response", "rise_time_s"];
+
+/// The path of a null in a summary's JSON outside [`NULL_BY_DESIGN`] (serde_json
+/// writes a non-finite f64 as null), or of the text if it is not JSON.
+fn stray_null(json: &str) -> Option<String> {
+    fn walk(v: &serde_json::Value, path: &str) -> Option<String> {
+        use serde_json::Value;
+        match v {
+            Value::Null => Some(path.to_string()),
+            Value::Object(m) => m
+                .iter()
+                .filter(|(k, v)| !(v.is_null() && NULL_BY_DESIGN.contains(&k.as_str())))
+                .find_map(|(k, v)| walk(v, &format!("{path}.{k}"))),
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| walk(v, &format!("{path}[{i}]"))),
+            _ => None,
+        }
+    }
+    match serde_json::from_str::<serde_json::Value>(json) {
+        Ok(v) => walk(&v, ""),
+        Err(e) => Some(format!("not JSON: {e}")),
+    }
+}
+
+#[test]
+fn a_stray_null_is_found_and_a_designed_one_is_not() {
+    assert_eq!(stray_null(r#"{"a": 1, "step_response": null}"#), None);
+    assert_eq!(
+        stray_null(r#"{"step_response": {"rise_time_s": null, "overshoot_pct": null}}"#),
+        Some(".step_response.overshoot_pct".into())
+    );
+    assert_eq!(
+        stray_null(r#"{"energy_j": null}"#),
+        Some(".energy_j".into())
+    );
 }
