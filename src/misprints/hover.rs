@@ -163,9 +163,9 @@ pub fn hover_power_evidence(inputs: &PaperInputs) -> HoverPowerEvidence {
         LikelyError::Undecided => "neither K_h nor K_f stands out".to_string(),
     };
     let plausible = if fm_best >= FIGURE_OF_MERIT_RANGE[0] {
-        "180 W is plausible as shaft power"
+        format!("{PAPER_HOVER_POWER_W} W is plausible as shaft power")
     } else {
-        "180 W is not plausible as shaft power either"
+        format!("{PAPER_HOVER_POWER_W} W is not plausible as shaft power either")
     };
     let summary = format!(
         "C_T = {ct:.3} is {} ({:.2}–{:.2}) and C_P = {cp:.3} is {:.1} times the typical top ({:.3}) at D = {d:.3} m, and K_h/K_f = {ratio:.4} m would need D = {:.2}–{:.2} m (the frame allows {:.3} m): {verdict}. {plausible}: its figure of merit is {:.3} at D = {d:.3} m and at most {fm_best:.3} at any diameter where Table 1's K_f has a typical C_T (typical {:.2}–{:.2}); a typical propeller would hover on {:.0}–{:.0} W.",

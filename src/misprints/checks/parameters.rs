@@ -31,7 +31,7 @@ pub(super) fn hover_power_gap(ctx: &Context) -> Finding {
             h.summary
         ),
         format!(
-            "Table 1 and the 180 W disagree by {:.0} %: a value is wrong (the propeller coefficients single out {}), and 180 W is {}plausible as shaft power (best figure of merit {:.2})",
+            "Table 1 and the {PAPER_HOVER_POWER_W} W disagree by {:.0} %: a value is wrong (the propeller coefficients single out {}), and {PAPER_HOVER_POWER_W} W is {}plausible as shaft power (best figure of merit {:.2})",
             100.0 * gap / PAPER_HOVER_POWER_W,
             h.likely_error.name(),
             if h.paper_power_plausible { "" } else { "not " },
@@ -108,7 +108,7 @@ pub(super) fn figure_of_merit(ctx: &Context) -> Finding {
         fm,
         misprint_if(!(FIGURE_OF_MERIT_RANGE[0]..=FIGURE_OF_MERIT_RANGE[1]).contains(&fm)),
         format!(
-            "Momentum theory gives an ideal hover power of {:.1} W for {:.3} m propellers at ρ = {AIR_DENSITY} kg/m³, so K_h implies a figure of merit {fm:.3} against P_h = {:.1} W; the paper's 180 W would have {:.3}, and at most {:.3} with any diameter for which Table 1's K_f has a typical C_T (D ≥ {:.3} m). A typical figure of merit would need {:.0}–{:.0} W.",
+            "Momentum theory gives an ideal hover power of {:.1} W for {:.3} m propellers at ρ = {AIR_DENSITY} kg/m³, so K_h implies a figure of merit {fm:.3} against P_h = {:.1} W; the paper's {PAPER_HOVER_POWER_W} W would have {:.3}, and at most {:.3} with any diameter for which Table 1's K_f has a typical C_T (D ≥ {:.3} m). A typical figure of merit would need {:.0}–{:.0} W.",
             h.ideal_power_w,
             h.diameter_m,
             h.power_table_w,
