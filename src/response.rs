@@ -84,11 +84,49 @@ pub fn relative_rotation(from: &Vector4<f64>, to: &Vector4<f64>) -> (f64, Vector
 /// With `axis` = 0 it is the whole error angle (for a set-point that is held, not
 /// stepped to).
 pub fn cross_axis_angle(setpoint: &Vector4<f64>, q: &Vector4<f64>, axis: &Vector3<f64>) -> f64 {
-    let e = quat_mul(&quat_conj(setpoint), q);
-    let v = Vector3::new(e[1], e[2], e[3]);
-    let along = v.dot(axis);
-    let perp = (v - axis * along).norm();
-    2.0 * perp.atan2((e[0] * e[0] + along * along).sqrt())
+    CrossAxis::of(setpoint, q, axis).angle()
+}
+
+/// The cross-axis angle as the two arguments of its arctangent, 2 atan2(`perp`,
+/// `base`): `perp` = ‖**v** − (**v**·**a**)**a**‖ and `base` = √(w² + (**v**·**a**)²)
+/// of the error e = (w, **v**), both ≥ 0. The angle grows with `perp` / `base`, so two
+/// samples are ordered by cross-multiplying, without the arctangent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossAxis {
+    perp: f64,
+    base: f64,
+}
+
+impl CrossAxis {
+    /// The zero angle.
+    pub const ZERO: CrossAxis = CrossAxis {
+        perp: 0.0,
+        base: 1.0,
+    };
+
+    /// The parts for the attitude `q` against `setpoint` about `axis`
+    /// ([`cross_axis_angle`]).
+    pub fn of(setpoint: &Vector4<f64>, q: &Vector4<f64>, axis: &Vector3<f64>) -> CrossAxis {
+        let e = quat_mul(&quat_conj(setpoint), q);
+        let v = Vector3::new(e[1], e[2], e[3]);
+        let along = v.dot(axis);
+        CrossAxis {
+            perp: (v - axis * along).norm(),
+            base: (e[0] * e[0] + along * along).sqrt(),
+        }
+    }
+
+    /// The angle, rad, in [0, π].
+    pub fn angle(&self) -> f64 {
+        2.0 * self.perp.atan2(self.base)
+    }
+
+    /// True when this angle is larger than `other`'s: perp · base′ > perp′ · base
+    /// (both parts are ≥ 0; false when either holds a NaN, as `f64::max` keeps the
+    /// number it has).
+    pub fn exceeds(&self, other: &CrossAxis) -> bool {
+        self.perp * other.base > other.perp * self.base
+    }
 }
 
 /// The twist of `initial⁻¹ ⊗ q` about the unit vector `axis`, rad, in (−π, π]: how far
@@ -99,16 +137,17 @@ pub fn commanded_angle(initial: &Vector4<f64>, q: &Vector4<f64>, axis: &Vector3<
     wrap_pi(2.0 * along.atan2(d[0]))
 }
 
-/// `x` wrapped to (−π, π].
+/// `x` wrapped to (−π, π], for |x| ≤ 2π (twice an arctangent): one turn added or taken
+/// away, which is exact, as `x % 2π` would be, without the cost of the remainder.
 fn wrap_pi(x: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
-    let mut y = x % two_pi;
-    if y > std::f64::consts::PI {
-        y -= two_pi;
-    } else if y <= -std::f64::consts::PI {
-        y += two_pi;
+    if x > std::f64::consts::PI {
+        x - two_pi
+    } else if x <= -std::f64::consts::PI {
+        x + two_pi
+    } else {
+        x
     }
-    y
 }
 
 /// The step-response metrics of one run's commanded axis.
@@ -243,8 +282,10 @@ pub struct AttitudeStep {
     axis: Vector3<f64>,
     step: f64,
     tracker: StepTracker,
-    max_cross: f64,
-    last_cross: f64,
+    /// The [`CrossAxis`] parts of the largest cross-axis angle so far.
+    max_cross: CrossAxis,
+    last_cross: CrossAxis,
+    last_along: f64,
 }
 
 /// What [`AttitudeStep::response`] reports: the fields `simulate --json` prints under
@@ -272,8 +313,9 @@ impl AttitudeStep {
             axis: if step > 0.0 { axis } else { Vector3::zeros() },
             step,
             tracker: StepTracker::new(),
-            max_cross: 0.0,
-            last_cross: 0.0,
+            max_cross: CrossAxis::ZERO,
+            last_cross: CrossAxis::ZERO,
+            last_along: 0.0,
         }
     }
 
@@ -287,8 +329,9 @@ impl AttitudeStep {
             axis: Vector3::zeros(),
             step: 0.0,
             tracker: StepTracker::new(),
-            max_cross: 0.0,
-            last_cross: 0.0,
+            max_cross: CrossAxis::ZERO,
+            last_cross: CrossAxis::ZERO,
+            last_along: 0.0,
         }
     }
 
@@ -297,31 +340,38 @@ impl AttitudeStep {
         self.step
     }
 
-    /// Adds the sample at time `t` with Euler angles `euler` (rad); returns the
-    /// commanded-axis angle (0 without a step) and the cross-axis angle, rad.
-    pub fn push(&mut self, t: f64, euler: &Vector3<f64>) -> (f64, f64) {
-        let q = crate::dynamics::quaternion_from_euler(euler);
-        let cross = cross_axis_angle(&self.setpoint, &q, &self.axis);
-        let along = if self.step > 0.0 {
-            let a = commanded_angle(&self.initial, &q, &self.axis);
-            self.tracker.push(t, a / self.step);
-            a
-        } else {
-            0.0
-        };
-        self.max_cross = self.max_cross.max(cross);
+    /// Adds the sample at time `t` with the attitude quaternion `q` (w, x, y, z; unit,
+    /// either sign): the state's own quaternion, so that no sample pays for a
+    /// conversion from Euler angles. The cross-axis angle's arctangent is taken only
+    /// when it is asked for ([`AttitudeStep::last`], [`AttitudeStep::max_cross_axis`]):
+    /// the largest is found by comparing the parts (the angle grows with their ratio).
+    pub fn push(&mut self, t: f64, q: &Vector4<f64>) {
+        let cross = CrossAxis::of(&self.setpoint, q, &self.axis);
+        if cross.exceeds(&self.max_cross) {
+            self.max_cross = cross;
+        }
         self.last_cross = cross;
-        (along, cross)
+        if self.step > 0.0 {
+            let a = commanded_angle(&self.initial, q, &self.axis);
+            self.tracker.push(t, a / self.step);
+            self.last_along = a;
+        }
+    }
+
+    /// The last sample's commanded-axis angle (0 without a step) and cross-axis angle,
+    /// rad.
+    pub fn last(&self) -> (f64, f64) {
+        (self.last_along, self.last_cross.angle())
     }
 
     /// The largest cross-axis angle so far, rad.
     pub fn max_cross_axis(&self) -> f64 {
-        self.max_cross
+        self.max_cross.angle()
     }
 
     /// The cross-axis angle of the last sample, rad.
     pub fn last_cross_axis(&self) -> f64 {
-        self.last_cross
+        self.last_cross.angle()
     }
 
     /// The step-response metrics (`None` without a step or before the first sample).
@@ -338,7 +388,7 @@ impl AttitudeStep {
         Some(StepResponse {
             step_deg: self.step.to_degrees(),
             metrics: self.metrics()?,
-            max_cross_axis_deg: self.max_cross.to_degrees(),
+            max_cross_axis_deg: self.max_cross.angle().to_degrees(),
         })
     }
 }

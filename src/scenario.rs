@@ -461,12 +461,12 @@ pub fn attitude_step<const R: usize>(
     }
 }
 
-/// Feeds every sample's Euler angles to an [`AttitudeStep`].
+/// Feeds every sample's attitude quaternion to an [`AttitudeStep`].
 struct StepProbe<'a>(&'a mut AttitudeStep);
 
 impl<const R: usize> Observer<R> for StepProbe<'_> {
-    fn observe(&mut self, t: f64, _x: &State<R>, out: &Outputs<R>) -> Result<()> {
-        self.0.push(t, &out.euler);
+    fn observe(&mut self, t: f64, x: &State<R>, _out: &Outputs<R>) -> Result<()> {
+        self.0.push(t, &x.quaternion);
         Ok(())
     }
 }

@@ -14,10 +14,11 @@ use crate::closed_loop::Outputs;
 use crate::dynamics::State;
 use crate::error::{Error, Result};
 use crate::frame::Frame;
-use crate::kernel::{Fleet, Readable};
+use crate::kernel::{Fleet, LaneObserver, LaneSample};
 use crate::response::{AttitudeStep, StepMetrics};
 use crate::run::{Observer, execute};
 use crate::scenario::{ScenarioKind, SimConfig, attitude_step, build, simulate};
+use nalgebra::Vector4;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::HashMap;
@@ -203,39 +204,93 @@ impl Probe {
     }
 }
 
-impl Observer<4> for Probe {
-    fn observe(&mut self, t: f64, x: &State<4>, out: &Outputs<4>) -> Result<()> {
-        self.energy = x.energy;
-        let (along, cross) = self.attitude.push(t, &out.euler);
-        let (along, cross) = (along.to_degrees(), cross.to_degrees());
+/// One sample as the [`Probe`] reads it: the same numbers from the readable model's
+/// state and [`Outputs`] and from a lane of the kernel's fleet, so that both engines
+/// fold a run alike.
+struct Sample {
+    t: f64,
+    quaternion: Vector4<f64>,
+    euler: [f64; 3],
+    yaw_moment: f64,
+    omega_r: f64,
+    speeds: [f64; 4],
+    reversed: bool,
+    saturated: bool,
+    energy: f64,
+    power: f64,
+}
+
+impl Probe {
+    fn fold(&mut self, s: &Sample) {
+        let t = s.t;
+        self.energy = s.energy;
+        self.attitude.push(t, &s.quaternion);
         for k in 0..3 {
-            self.max_euler[k] = self.max_euler[k].max(out.euler[k].abs().to_degrees());
+            self.max_euler[k] = self.max_euler[k].max(s.euler[k].abs().to_degrees());
         }
-        self.max_yaw_moment = self.max_yaw_moment.max(out.wrench[3].abs());
-        self.max_omega_r = self.max_omega_r.max(out.omega_r.abs());
+        self.max_yaw_moment = self.max_yaw_moment.max(s.yaw_moment.abs());
+        self.max_omega_r = self.max_omega_r.max(s.omega_r.abs());
         self.max_omega_r_change = self
             .max_omega_r_change
-            .max((out.omega_r - self.omega_r_trim).abs());
-        self.max_speed = self.max_speed.max(out.speeds.amax());
-        self.reversed |= out.mix.applied.iter().any(|&w| w < 0.0);
+            .max((s.omega_r - self.omega_r_trim).abs());
+        self.max_speed = s.speeds.iter().fold(self.max_speed, |m, w| m.max(w.abs()));
+        self.reversed |= s.reversed;
         if let Some((t0, saturated)) = self.last
             && saturated
         {
             self.saturated_time += t - t0;
         }
-        self.last = Some((t, out.mix.saturated));
+        self.last = Some((t, s.saturated));
         let in_transient = t <= TRANSIENT_S;
         if self.keep_trace && (in_transient || self.seen % self.stride == 0) {
+            let (along, cross) = self.attitude.last();
             let tr = &mut self.trace;
             tr.t.push(t);
-            tr.euler_deg.push(out.euler.map(f64::to_degrees).into());
-            tr.commanded_deg.push(along);
-            tr.cross_axis_deg.push(cross);
-            tr.omega_r.push(out.omega_r);
-            tr.power.push(out.power);
-            tr.rotor_speeds.push(out.speeds.into());
+            tr.euler_deg.push(s.euler.map(f64::to_degrees));
+            tr.commanded_deg.push(along.to_degrees());
+            tr.cross_axis_deg.push(cross.to_degrees());
+            tr.omega_r.push(s.omega_r);
+            tr.power.push(s.power);
+            tr.rotor_speeds.push(s.speeds);
         }
         self.seen += 1;
+    }
+}
+
+/// The readable engine's samples.
+impl Observer<4> for Probe {
+    fn observe(&mut self, t: f64, x: &State<4>, out: &Outputs<4>) -> Result<()> {
+        self.fold(&Sample {
+            t,
+            quaternion: x.quaternion,
+            euler: out.euler.into(),
+            yaw_moment: out.wrench[3],
+            omega_r: out.omega_r,
+            speeds: out.speeds.into(),
+            reversed: out.mix.applied.iter().any(|&w| w < 0.0),
+            saturated: out.mix.saturated,
+            energy: x.energy,
+            power: out.power,
+        });
+        Ok(())
+    }
+}
+
+/// The kernel's samples, read from the lane without building the readable state.
+impl LaneObserver for Probe {
+    fn observe(&mut self, s: &LaneSample<'_>) -> Result<()> {
+        self.fold(&Sample {
+            t: s.t(),
+            quaternion: s.quaternion().into(),
+            euler: s.euler(),
+            yaw_moment: s.wrench()[3],
+            omega_r: s.omega_r(),
+            speeds: s.speeds(),
+            reversed: s.applied().iter().any(|&w| w < 0.0),
+            saturated: s.saturated(),
+            energy: s.energy(),
+            power: s.power(),
+        });
         Ok(())
     }
 }
@@ -337,7 +392,7 @@ fn run_fleets(
         let observers = g
             .runs
             .iter()
-            .map(|&i| probes[i].take().map(Readable))
+            .map(|&i| probes[i].take())
             .collect::<Option<Vec<_>>>()
             .ok_or_else(|| super::internal("a run in two fleets"))?;
         tasks.push((g, observers));
@@ -354,7 +409,7 @@ fn run_fleets(
             let metrics = observers
                 .into_iter()
                 .enumerate()
-                .map(|(lane, Readable(probe))| {
+                .map(|(lane, probe)| {
                     let result = g.fleet.failure(lane).map_or(Ok(()), |e| Err(e.clone()));
                     finish(&jobs[g.runs[lane]].2, probe, result)
                 })

@@ -914,6 +914,17 @@ impl LaneSample<'_> {
         self.col(&self.block.wrench)
     }
 
+    /// The attitude quaternion (w, x, y, z) of the state, unit.
+    pub fn quaternion(&self) -> [f64; 4] {
+        self.col(&self.block.quaternion)
+    }
+
+    /// The squared rotor speeds the mixer applied, rad²/s² ([`Mix::applied`]; < 0 for a
+    /// rotor asked to spin backwards).
+    pub fn applied(&self) -> [f64; 4] {
+        self.col(&self.block.applied)
+    }
+
     /// True when a motor limit was active (a rotor clipped).
     pub fn saturated(&self) -> bool {
         self.block.clipped[self.l] > 0.0
