@@ -394,7 +394,7 @@ impl Fleet {
                 coefs,
                 &mut self.alive,
                 &mut self.failure,
-                observers,
+                &mut Lanes(observers),
                 0,
             )
         });
@@ -420,7 +420,9 @@ impl Fleet {
                 observers,
                 threads,
             )
-            .for_each(|(first, ((((q, c), a), f), o))| job.dispatch(q, c, a, f, o, first))
+            .for_each(|(first, ((((q, c), a), f), o))| {
+                job.dispatch(q, c, a, f, &mut Lanes(o), first)
+            })
         });
         self.finish(to);
     }
@@ -509,34 +511,34 @@ pub(crate) struct Job<'a> {
 
 impl Job<'_> {
     /// The job on `quads`, compiled per shape and for the build of `T`.
-    fn dispatch<T: Build, O: LaneObserver>(
+    fn dispatch<T: Build>(
         &self,
         quads: &mut [Quad<T>],
         coefs: &[Coef<T>],
         alive: &mut [u32],
         failure: &mut [Option<Error>],
-        observers: &mut [O],
+        observers: &mut dyn Observe,
         first: usize,
     ) {
         with_shape!(&self.kernel.shared, S, {
-            T::fleet::<S, O>(self, quads, coefs, alive, failure, observers, first)
+            T::fleet::<S>(self, quads, coefs, alive, failure, observers, first)
         })
     }
 
     /// The job on `quads` (lanes `first..` of the fleet), block by block.
     #[inline(always)]
-    pub(crate) fn blocks<T: Lane, S: Shape, O: LaneObserver>(
+    pub(crate) fn blocks<T: Lane, S: Shape>(
         &self,
         quads: &mut [Quad<T>],
         coefs: &[Coef<T>],
         alive: &mut [u32],
         failure: &mut [Option<Error>],
-        observers: &mut [O],
+        observers: &mut dyn Observe,
         first: usize,
     ) {
         let n = T::N;
         // One sample buffer for all blocks, built only for observers that want samples.
-        let mut sample = O::SAMPLES.then(|| BlockSample::new(first, n));
+        let mut sample = observers.samples().then(|| BlockSample::new(first, n));
         for (b, (x, mask)) in quads.iter_mut().zip(alive.iter_mut()).enumerate() {
             if *mask == 0 {
                 continue;
@@ -547,12 +549,12 @@ impl Job<'_> {
                 s.first = first + lo;
                 s.lanes = hi - lo;
             }
-            self.block::<T, S, O>(
+            self.block::<T, S>(
                 x,
                 &coefs[b],
                 mask,
                 &mut failure[lo..hi],
-                &mut observers[lo..hi],
+                (observers, lo),
                 &mut sample,
             );
         }
@@ -561,13 +563,13 @@ impl Job<'_> {
     /// The job on one block; `alive`: its running lanes.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn block<T: Lane, S: Shape, O: LaneObserver>(
+    fn block<T: Lane, S: Shape>(
         &self,
         x: &mut Quad<T>,
         c: &Coef<T>,
         alive: &mut u32,
         failure: &mut [Option<Error>],
-        observers: &mut [O],
+        (observers, lo): (&mut dyn Observe, usize),
         block: &mut Option<BlockSample>,
     ) {
         let k = self.kernel;
@@ -582,7 +584,7 @@ impl Job<'_> {
             } else {
                 k.signals::<T, S>(c, x, euler, false)
             };
-            *alive = self.observe(block, x, &sig, *alive, 0.0, failure, observers);
+            *alive = self.observe(block, x, &sig, *alive, 0.0, failure, (observers, lo));
         }
         for i in self.from..self.to {
             if *alive == 0 {
@@ -613,7 +615,7 @@ impl Job<'_> {
                 sig = Some(k.signals::<T, S>(c, x, euler, true));
             }
             if let Some(sig) = sig {
-                *alive = self.observe(block, x, &sig, *alive, t1, failure, observers);
+                *alive = self.observe(block, x, &sig, *alive, t1, failure, (observers, lo));
             }
         }
     }
@@ -622,7 +624,7 @@ impl Job<'_> {
     /// still running.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn observe<T: Lane, O: LaneObserver>(
+    fn observe<T: Lane>(
         &self,
         block: &mut Option<BlockSample>,
         x: &Quad<T>,
@@ -630,13 +632,13 @@ impl Job<'_> {
         alive: u32,
         t: f64,
         failure: &mut [Option<Error>],
-        observers: &mut [O],
+        (observers, lo): (&mut dyn Observe, usize),
     ) -> u32 {
         let Some(block) = block else {
             return alive;
         };
         block.fill(t, alive, x, sig);
-        alive & !O::observe_block(observers, block, failure)
+        alive & !observers.block(lo, block, failure)
     }
 }
 
@@ -692,6 +694,30 @@ fn stop<T: Lane>(
         }
     }
     still
+}
+
+/// The observers of a run of lanes, behind one virtual call per block and step: the
+/// step loop is then compiled once per shape and build, not once more for every
+/// observer type (a call per block of 4 or 8 lanes and step costs nothing measurable
+/// beside the step).
+pub(crate) trait Observe {
+    /// False when the observers need no samples (the fleet then builds none).
+    fn samples(&self) -> bool;
+    /// The lanes from `lo` (of this run) observe `block`; the bits of the failed lanes.
+    fn block(&mut self, lo: usize, block: &BlockSample, failure: &mut [Option<Error>]) -> u32;
+}
+
+/// The observers of a run of lanes, one per lane.
+struct Lanes<'a, O>(&'a mut [O]);
+
+impl<O: LaneObserver> Observe for Lanes<'_, O> {
+    fn samples(&self) -> bool {
+        O::SAMPLES
+    }
+    fn block(&mut self, lo: usize, block: &BlockSample, failure: &mut [Option<Error>]) -> u32 {
+        let hi = (lo + failure.len()).min(self.0.len());
+        O::observe_block(&mut self.0[lo..hi], block, failure)
+    }
 }
 
 /// Lane arrays of one block.

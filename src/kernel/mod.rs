@@ -230,13 +230,13 @@ pub(crate) trait Build: Lane + Send + Sync + std::fmt::Debug + PartialEq {
     fn apply<S: Shape>(k: &Kernel, c: &Coef<Self>, b: &mut [Quad<Self>], h: f64, op: Op);
     /// A fleet job on blocks (see `fleet::Job`).
     #[allow(clippy::too_many_arguments)]
-    fn fleet<S: Shape, O: LaneObserver>(
+    fn fleet<S: Shape>(
         job: &fleet::Job<'_>,
         quads: &mut [Quad<Self>],
         coefs: &[Coef<Self>],
         alive: &mut [u32],
         failure: &mut [Option<crate::Error>],
-        observers: &mut [O],
+        observers: &mut dyn fleet::Observe,
         first: usize,
     );
 }
@@ -255,16 +255,16 @@ macro_rules! build {
 
         $(#[target_feature(enable = $features)])?
         #[inline(never)]
-        fn $fleet<S: Shape, O: LaneObserver>(
+        fn $fleet<S: Shape>(
             job: &fleet::Job<'_>,
             quads: &mut [Quad<$t>],
             coefs: &[Coef<$t>],
             alive: &mut [u32],
             failure: &mut [Option<crate::Error>],
-            observers: &mut [O],
+            observers: &mut dyn fleet::Observe,
             first: usize,
         ) {
-            job.blocks::<$t, S, O>(quads, coefs, alive, failure, observers, first);
+            job.blocks::<$t, S>(quads, coefs, alive, failure, observers, first);
         }
 
         impl Build for $t {
@@ -278,19 +278,19 @@ macro_rules! build {
                 }
             }
             #[inline(always)]
-            fn fleet<S: Shape, O: LaneObserver>(
+            fn fleet<S: Shape>(
                 job: &fleet::Job<'_>,
                 quads: &mut [Quad<$t>],
                 coefs: &[Coef<$t>],
                 alive: &mut [u32],
                 failure: &mut [Option<crate::Error>],
-                observers: &mut [O],
+                observers: &mut dyn fleet::Observe,
                 first: usize,
             ) {
                 // SAFETY: as in `apply`.
                 #[allow(unused_unsafe)]
                 unsafe {
-                    $fleet::<S, O>(job, quads, coefs, alive, failure, observers, first)
+                    $fleet::<S>(job, quads, coefs, alive, failure, observers, first)
                 }
             }
         }
