@@ -88,7 +88,10 @@ pub struct AuditConfig {
     pub engine: Engine,
 }
 
-/// Draws per configuration of the Monte Carlo study in the full audit.
+/// Draws per configuration of the Monte Carlo study in the full audit: 1000 keep the
+/// whole audit within about 40 s on two cores, with a 95 % Wilson interval at most
+/// ±3.1 percentage points wide; 10 000 (`--draws 10000`) take about ten times as long
+/// (docs/audit.md, "What the study costs").
 pub const DEFAULT_DRAWS: usize = 1000;
 
 /// Draws per configuration in the quick audit.
