@@ -271,9 +271,9 @@ impl StepTracker {
     }
 }
 
-/// One run's attitude step, folded sample by sample from the Euler angles: the
-/// step-response metrics of the commanded axis ([`StepTracker`]) and the largest and
-/// last cross-axis angle. A run with no step (initial attitude = set-point) tracks only
+/// One run's attitude step, folded sample by sample from the state's attitude
+/// quaternion: the step-response metrics of the commanded axis ([`StepTracker`]) and
+/// the largest and last cross-axis angle. A run with no step (initial attitude = set-point) tracks only
 /// the cross-axis angle, which is then the whole attitude error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttitudeStep {
@@ -342,7 +342,10 @@ impl AttitudeStep {
 
     /// Adds the sample at time `t` with the attitude quaternion `q` (w, x, y, z; unit,
     /// either sign): the state's own quaternion, so that no sample pays for a
-    /// conversion from Euler angles. The cross-axis angle's arctangent is taken only
+    /// conversion from Euler angles. It must be the attitude of the sample: the models
+    /// keep it so after every step
+    /// ([`crate::dynamics::Plant::sync_attitude`]), and
+    /// [`crate::scenario::build`]'s initial state holds it too. The cross-axis angle's arctangent is taken only
     /// when it is asked for ([`AttitudeStep::last`], [`AttitudeStep::max_cross_axis`]):
     /// the largest is found by comparing the parts (the angle grows with their ratio).
     pub fn push(&mut self, t: f64, q: &Vector4<f64>) {

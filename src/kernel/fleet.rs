@@ -715,7 +715,10 @@ impl<O: LaneObserver> Observe for Lanes<'_, O> {
         O::SAMPLES
     }
     fn block(&mut self, lo: usize, block: &BlockSample, failure: &mut [Option<Error>]) -> u32 {
-        let hi = (lo + failure.len()).min(self.0.len());
+        // One observer per lane (`Fleet::check_observers`), so `failure`'s lanes are
+        // those of `self.0[lo..]`.
+        let hi = lo + failure.len();
+        debug_assert!(hi <= self.0.len(), "an observer per lane");
         O::observe_block(&mut self.0[lo..hi], block, failure)
     }
 }
