@@ -536,6 +536,74 @@ mod tests {
         );
     }
 
+    /// Swing–twist: for e = swing(β about y) ⊗ twist(α about x) the cross-axis angle
+    /// about x is β whatever the twist α (the twist enters the arctangent's base as
+    /// (v·a)², alongside w²).
+    #[test]
+    fn the_cross_axis_angle_is_the_swing_whatever_the_twist() {
+        let about = |axis: Vector3<f64>, angle: f64| {
+            let (s, c) = (angle / 2.0).sin_cos();
+            Vector4::new(c, axis.x * s, axis.y * s, axis.z * s)
+        };
+        let identity = Vector4::new(1.0, 0.0, 0.0, 0.0);
+        for (alpha, beta) in [(0.5, 0.2), (1.2, 0.05), (-0.9, 0.7)] {
+            let e = quat_mul(&about(Vector3::y(), beta), &about(Vector3::x(), alpha));
+            assert_abs_diff_eq!(
+                cross_axis_angle(&identity, &e, &Vector3::x()),
+                beta,
+                epsilon = 1e-14
+            );
+        }
+    }
+
+    /// The step keeps the largest and the last cross-axis angle and the last
+    /// commanded-axis angle of the samples it was given.
+    #[test]
+    fn an_attitude_step_keeps_the_largest_and_the_last_sample() {
+        let mut s = AttitudeStep::new(&Vector3::zeros(), &Vector3::new(0.4, 0.0, 0.0));
+        assert_abs_diff_eq!(s.step(), 0.4, epsilon = 1e-15);
+        // Rolled by r, pitched by p on top: commanded angle r, cross-axis angle p
+        // (about the set-point's axes: the pitch is measured after the roll error).
+        let sample = |r: f64, p: f64| {
+            quat_mul(
+                &quaternion_from_euler(&Vector3::new(r, 0.0, 0.0)),
+                &quaternion_from_euler(&Vector3::new(0.0, p, 0.0)),
+            )
+        };
+        for (k, (r, p)) in [(0.0, 0.0), (0.2, 0.03), (0.38, 0.07), (0.41, 0.01)]
+            .into_iter()
+            .enumerate()
+        {
+            s.push(k as f64 * 0.01, &sample(r, p));
+        }
+        assert_abs_diff_eq!(s.max_cross_axis(), 0.07, epsilon = 1e-13);
+        assert_abs_diff_eq!(s.last_cross_axis(), 0.01, epsilon = 1e-13);
+        let (along, cross) = s.last();
+        assert_abs_diff_eq!(along, 0.41, epsilon = 1e-13);
+        assert_abs_diff_eq!(cross, 0.01, epsilon = 1e-13);
+        // The largest is kept when a smaller one comes after it.
+        assert!(CrossAxis::of(&s.setpoint, &sample(0.4, 0.07), &s.axis).exceeds(&CrossAxis::ZERO));
+        assert!(!CrossAxis::ZERO.exceeds(&CrossAxis::ZERO));
+    }
+
+    /// One turn added or taken away, to land in (−π, π].
+    #[test]
+    fn wrap_pi_lands_in_the_half_open_turn() {
+        use std::f64::consts::PI;
+        let cases = [
+            (0.3, 0.3),
+            (-0.3, -0.3),
+            (PI, PI),
+            (-PI, PI),
+            (1.5 * PI, -0.5 * PI),
+            (-1.5 * PI, 0.5 * PI),
+            (2.0 * PI, 0.0),
+        ];
+        for (x, want) in cases {
+            assert_abs_diff_eq!(wrap_pi(x), want, epsilon = 1e-15);
+        }
+    }
+
     #[test]
     fn relative_rotation_and_commanded_angle_agree_on_a_step() {
         let q0 = Vector4::new(1.0, 0.0, 0.0, 0.0);
