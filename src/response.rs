@@ -345,9 +345,10 @@ impl AttitudeStep {
     /// conversion from Euler angles. It must be the attitude of the sample: the models
     /// keep it so after every step
     /// ([`crate::dynamics::Plant::sync_attitude`]), and
-    /// [`crate::scenario::build`]'s initial state holds it too. The cross-axis angle's arctangent is taken only
-    /// when it is asked for ([`AttitudeStep::last`], [`AttitudeStep::max_cross_axis`]):
-    /// the largest is found by comparing the parts (the angle grows with their ratio).
+    /// [`crate::scenario::build`]'s initial state holds it too. The cross-axis angle's
+    /// arctangent is taken only when it is asked for ([`AttitudeStep::last`],
+    /// [`AttitudeStep::max_cross_axis`]): the largest is found by comparing the parts
+    /// (the angle grows with their ratio).
     pub fn push(&mut self, t: f64, q: &Vector4<f64>) {
         let cross = CrossAxis::of(&self.setpoint, q, &self.axis);
         if cross.exceeds(&self.max_cross) {
@@ -625,5 +626,9 @@ mod tests {
         );
         assert_abs_diff_eq!(cross_axis_angle(&qd, &half, &axis), 0.0, epsilon = 1e-14);
         assert_eq!(relative_rotation(&q0, &q0), (0.0, Vector3::x()));
+        // −q is the same rotation as q: the same angle, in [0, π], and axis.
+        let (back, back_axis) = relative_rotation(&q0, &-qd);
+        assert_abs_diff_eq!(back, angle, epsilon = 1e-15);
+        assert_abs_diff_eq!(back_axis, axis, epsilon = 1e-15);
     }
 }
