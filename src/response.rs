@@ -587,6 +587,28 @@ mod tests {
         assert!(!CrossAxis::ZERO.exceeds(&CrossAxis::ZERO));
     }
 
+    /// `exceeds` orders two cross-axis angles as the angles themselves, large ones
+    /// (whose parts are far from (0, 1)) included.
+    #[test]
+    fn exceeds_orders_as_the_angles_do() {
+        let identity = Vector4::new(1.0, 0.0, 0.0, 0.0);
+        let pitched = |p: f64| {
+            let parts = CrossAxis::of(
+                &identity,
+                &quaternion_from_euler(&Vector3::new(0.0, p, 0.0)),
+                &Vector3::x(),
+            );
+            assert_abs_diff_eq!(parts.angle(), p, epsilon = 1e-14);
+            parts
+        };
+        let angles = [0.0, 0.1, 0.5, 1.0, 1.5];
+        for &a in &angles {
+            for &b in &angles {
+                assert_eq!(pitched(a).exceeds(&pitched(b)), a > b, "{a} against {b}");
+            }
+        }
+    }
+
     /// One turn added or taken away, to land in (−π, π].
     #[test]
     fn wrap_pi_lands_in_the_half_open_turn() {
