@@ -273,8 +273,8 @@ impl StepTracker {
 
 /// One run's attitude step, folded sample by sample from the state's attitude
 /// quaternion: the step-response metrics of the commanded axis ([`StepTracker`]) and
-/// the largest and last cross-axis angle. A run with no step (initial attitude = set-point) tracks only
-/// the cross-axis angle, which is then the whole attitude error.
+/// the largest and last cross-axis angle. A run with no step (initial attitude =
+/// set-point) tracks only the cross-axis angle, which is then the whole attitude error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttitudeStep {
     initial: Vector4<f64>,
@@ -322,17 +322,8 @@ impl AttitudeStep {
     /// No step: the attitude `setpoint` (Euler angles, rad) is held from the start; the
     /// cross-axis angle is then the whole attitude error.
     pub fn held(setpoint: &Vector3<f64>) -> Self {
-        let setpoint = crate::dynamics::quaternion_from_euler(setpoint);
-        AttitudeStep {
-            initial: setpoint,
-            setpoint,
-            axis: Vector3::zeros(),
-            step: 0.0,
-            tracker: StepTracker::new(),
-            max_cross: CrossAxis::ZERO,
-            last_cross: CrossAxis::ZERO,
-            last_along: 0.0,
-        }
+        // A step from the set-point to itself: no angle, so no axis.
+        AttitudeStep::new(setpoint, setpoint)
     }
 
     /// The commanded rotation, rad (0 for a held attitude).
@@ -343,8 +334,7 @@ impl AttitudeStep {
     /// Adds the sample at time `t` with the attitude quaternion `q` (w, x, y, z; unit,
     /// either sign): the state's own quaternion, so that no sample pays for a
     /// conversion from Euler angles. It must be the attitude of the sample: the models
-    /// keep it so after every step
-    /// ([`crate::dynamics::Plant::sync_attitude`]), and
+    /// keep it so after every step ([`crate::dynamics::Plant::sync_attitude`]), and
     /// [`crate::scenario::build`]'s initial state holds it too. The cross-axis angle's
     /// arctangent is taken only when it is asked for ([`AttitudeStep::last`],
     /// [`AttitudeStep::max_cross_axis`]): the largest is found by comparing the parts
