@@ -7,6 +7,9 @@
 //!   thread (`simulate_any(cfg, Some((sink, _)))`, what `--csv` does);
 //! - `inline`: the CSV to a sink formatted on the step thread ([`CsvWriter`] as the
 //!   observer), for what the second thread buys;
+//! - `kernel_none` and `kernel_thread`: `none` and `thread` on the step kernel
+//!   (`kernel::simulate_any(cfg, Engine::Kernel, _)`, what `quadspec simulate` runs by
+//!   default); the others are on the readable model;
 //!
 //! `run_10s_ratio/<model>/plus/thread_over_none`, the two runs alternated (`thread`,
 //! `none`, `thread`, ...) so that both see the same load on a shared machine, whose
@@ -27,6 +30,8 @@ use criterion::{Criterion, Throughput};
 use quadspec::controller::Timing;
 use quadspec::dynamics::Model;
 use quadspec::frame::Frame;
+use quadspec::kernel;
+use quadspec::run::Engine;
 use quadspec::run::csv::{format_rows, push_row, row_width};
 use quadspec::scenario::{self, CsvWriter, ScenarioKind, SimConfig, Trajectory};
 use std::hint::black_box;
@@ -104,6 +109,18 @@ fn runs(c: &mut Criterion) {
             b.iter(|| {
                 let mut w = CsvWriter::new(std::io::sink(), "sink");
                 scenario::simulate::<4>(black_box(&cfg), &mut w)
+            })
+        });
+        let fast = kernel::simulate_any(&cfg, Engine::Kernel, None).expect("run");
+        assert_eq!(fast.engine, Engine::Kernel);
+        check(&fast);
+        g.bench_function(id("kernel_none"), |b| {
+            b.iter(|| kernel::simulate_any(black_box(&cfg), Engine::Kernel, None))
+        });
+        g.bench_function(id("kernel_thread"), |b| {
+            b.iter(|| {
+                let mut sink = std::io::sink();
+                kernel::simulate_any(black_box(&cfg), Engine::Kernel, Some((&mut sink, "sink")))
             })
         });
     }
@@ -209,6 +226,20 @@ fn ratios(start: SystemTime) {
                 verdict(thread / none),
                 inline / 1e6,
                 inline / none,
+            );
+        }
+        if let (Some(none), Some(k_none), Some(k_thread)) = (
+            median("run_10s", &id("none"), start),
+            median("run_10s", &id("kernel_none"), start),
+            median("run_10s", &id("kernel_thread"), start),
+        ) {
+            println!(
+                "run_10s/{name}/plus on the kernel: none {:.3} ms ({:.2}× faster than the readable none), thread {:.3} ms ({:.3}× kernel none: goal ≤ 1.2×, {})",
+                k_none / 1e6,
+                none / k_none,
+                k_thread / 1e6,
+                k_thread / k_none,
+                verdict(k_thread / k_none),
             );
         }
         if let Some(p) = median("run_10s_ratio", &id("thread_over_none"), start) {

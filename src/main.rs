@@ -277,17 +277,25 @@ impl RunFlags {
         Ok(file.overridden_by(flags))
     }
 
-    /// Runs `cfg`, writing the CSV to `--csv` when given.
+    /// Runs `cfg` on the readable run engine, writing the CSV to `--csv` when given.
     pub(crate) fn run<C: Run>(&self, cfg: &C) -> Result<quadspec::run::Summary<C::Setup>> {
+        self.with_csv(|csv| run_any(cfg, csv))
+    }
+
+    /// `body` given the `--csv` file (created) and its name, or `None` without the flag.
+    pub(crate) fn with_csv<T>(
+        &self,
+        body: impl FnOnce(Option<(&mut dyn std::io::Write, &str)>) -> Result<T>,
+    ) -> Result<T> {
         match &self.csv {
             Some(path) => {
                 let mut f = std::fs::File::create(path).map_err(|e| Error::Io {
                     path: path.clone(),
                     message: e.to_string(),
                 })?;
-                run_any(cfg, Some((&mut f, path)))
+                body(Some((&mut f, path)))
             }
-            None => run_any(cfg, None),
+            None => body(None),
         }
     }
 }
@@ -312,6 +320,12 @@ struct SimulateArgs {
     /// Speed of the forward scenarios, m/s [default: 5].
     #[arg(long, allow_negative_numbers = true, value_name = "M_S")]
     speed: Option<f64>,
+    /// How the run is flown: `kernel` (the step kernel, where it flies the run: four
+    /// rotors and rk4; the readable model otherwise) or `readable` (the reference
+    /// model); the numbers agree to round-off, the summary names the engine
+    /// [default: kernel].
+    #[arg(long, value_name = "ENGINE")]
+    engine: Option<String>,
     /// The flags every run shares.
     #[command(flatten)]
     run: RunFlags,
@@ -335,18 +349,25 @@ impl SimulateArgs {
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
     let cfg = args.run.layered(&args.settings())?.resolve()?;
-    let summary = args.run.run(&cfg)?;
+    let engine = match &args.engine {
+        Some(e) => e.parse()?,
+        None => quadspec::run::Engine::Kernel,
+    };
+    let summary = args
+        .run
+        .with_csv(|csv| quadspec::kernel::simulate_any(&cfg, engine, csv))?;
     if args.run.json {
         emit(&summary.to_json());
     } else {
         emit(&format!(
-            "{} / {} / {}: {} s at dt = {} s ({})\n  max |roll|  {:10.4} deg\n  max |pitch| {:10.4} deg\n  max |yaw|   {:10.4} deg\n  max |Ω_r|   {:10.4} rad/s\n  energy      {:10.4} J\n  mean power  {:10.4} W\n  saturated   {:10.4} (fraction of samples)",
+            "{} / {} / {}: {} s at dt = {} s ({}, {} engine)\n  max |roll|  {:10.4} deg\n  max |pitch| {:10.4} deg\n  max |yaw|   {:10.4} deg\n  max |Ω_r|   {:10.4} rad/s\n  energy      {:10.4} J\n  mean power  {:10.4} W\n  saturated   {:10.4} (fraction of samples)",
             summary.frame,
             summary.model,
             summary.setup.options.scenario,
             summary.duration_s,
             summary.dt_s,
             summary.integrator,
+            summary.engine,
             summary.max_abs_roll_deg,
             summary.max_abs_pitch_deg,
             summary.max_abs_yaw_deg,

@@ -957,6 +957,7 @@ impl Run for ReplayConfig {
             setup,
             &grid,
             self.integrator,
+            run::Engine::Readable,
             &end,
         ))
     }

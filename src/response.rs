@@ -322,8 +322,20 @@ impl AttitudeStep {
     /// No step: the attitude `setpoint` (Euler angles, rad) is held from the start; the
     /// cross-axis angle is then the whole attitude error.
     pub fn held(setpoint: &Vector3<f64>) -> Self {
-        // A step from the set-point to itself: no angle, so no axis.
-        AttitudeStep::new(setpoint, setpoint)
+        // Not `new(setpoint, setpoint)`: q⁻¹ ⊗ q of a tilted q carries round-off in its
+        // vector part (about 1e-20), which would make a step of that angle about an
+        // axis of noise, and the step's metrics of noise.
+        let setpoint = crate::dynamics::quaternion_from_euler(setpoint);
+        AttitudeStep {
+            initial: setpoint,
+            setpoint,
+            axis: Vector3::zeros(),
+            step: 0.0,
+            tracker: StepTracker::new(),
+            max_cross: CrossAxis::ZERO,
+            last_cross: CrossAxis::ZERO,
+            last_along: 0.0,
+        }
     }
 
     /// The commanded rotation, rad (0 for a held attitude).

@@ -40,7 +40,7 @@ use crate::integrate::{Integrator, System};
 use crate::mixer::Mixer;
 use crate::params::Params;
 use crate::response::{AttitudeStep, StepResponse};
-use crate::run::{self, Grid, ModelSummary, PerRotorCount, Run, RunKind};
+use crate::run::{self, Engine, Grid, ModelSummary, PerRotorCount, Run, RunKind};
 use nalgebra::{SVector, Vector3, Vector4};
 use serde::Serialize;
 use serde::ser::SerializeMap;
@@ -509,17 +509,32 @@ impl Run for SimConfig {
             sample,
             &mut (StepProbe(&mut attitude), observer),
         )?;
-        Ok(run::Summary::new(
+        Ok(self.summary(&grid, &attitude, Engine::Readable, &end))
+    }
+}
+
+impl SimConfig {
+    /// The summary of a run of this configuration that `engine` flew on `grid` and that
+    /// ended in `end`, `attitude` having seen every sample.
+    pub fn summary<const R: usize>(
+        &self,
+        grid: &Grid,
+        attitude: &AttitudeStep,
+        engine: Engine,
+        end: &run::RunEnd<R>,
+    ) -> Summary {
+        run::Summary::new(
             self.frame_name(),
             self.model.model.name(),
             ClosedLoopSetup {
                 options: OptionsSummary::new(self),
                 step_response: attitude.response(),
             },
-            &grid,
+            grid,
             self.integrator,
-            &end,
-        ))
+            engine,
+            end,
+        )
     }
 }
 

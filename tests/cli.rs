@@ -50,6 +50,7 @@ fn simulate_json_has_the_documented_fields() {
         "duration_s",
         "dt_s",
         "integrator",
+        "engine",
         "final_state",
         "max_abs_roll_deg",
         "max_abs_pitch_deg",
@@ -63,6 +64,8 @@ fn simulate_json_has_the_documented_fields() {
     want.sort_unstable();
     assert_eq!(keys, want);
     assert_eq!(v["frame"], "plus");
+    // The step kernel flies a quadrotor with RK4 (the default engine).
+    assert_eq!(v["engine"], "kernel");
     assert_eq!(v["options"]["derivative"], "error");
     assert!(v["max_abs_roll_deg"].as_f64().expect("number") > 10.0);
     let mut step: Vec<&str> = v["step_response"]

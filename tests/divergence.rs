@@ -93,27 +93,45 @@ fn absurd_gains_stop_at_the_body_rate_bound_and_the_csv_stays_valid() {
 }
 
 /// No roll gains at all: the 45° roll error is never corrected and its integral grows
-/// as (π/4) t, crossing MAX_INTEGRAL at t = MAX_INTEGRAL / (π/4) ≈ 1273.2 s.
+/// as (π/4) t, crossing MAX_INTEGRAL at t = MAX_INTEGRAL / (π/4) ≈ 1273.2 s, on either
+/// engine. The step, 20 ms, keeps RK4 stable on the pitch and yaw loops, which still
+/// hold the level attitude: at 0.1 s they are not (a disturbance grows about 60-fold a
+/// step), and only the readable model's exactly symmetric arithmetic stays on that
+/// unstable equilibrium, where the kernel's round-off leaves it within a second.
 #[test]
 fn an_uncorrected_error_stops_when_the_integral_winds_up() {
-    let (code, stderr, csv) = run(
-        "wind_up",
-        "[params.gains.roll]\nkp = 0.0\nki = 0.0\nkd = 0.0\n",
-        &["--scenario", "roll45", "--dt", "0.1", "--duration", "2000"],
-    );
-    assert_eq!(code, Some(1), "{stderr}");
-    let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "{stderr}");
-    insta::assert_snapshot!(lines[0], @"error: run diverged at t = 1273.300000 s: integral.roll (PID integral wound up beyond 1000 rad·s) = 1000.047");
-    let crossing = MAX_INTEGRAL / std::f64::consts::FRAC_PI_4;
-    let (rows, last_t) = check_csv(&csv);
-    // The last row written is the last step inside the envelope: within one step of
-    // the crossing, before it.
-    assert!(
-        last_t < crossing && crossing - last_t < 0.1 + 1e-9,
-        "{last_t}"
-    );
-    assert_eq!(rows, 12733);
+    for engine in ["kernel", "readable"] {
+        let (code, stderr, csv) = run(
+            &format!("wind_up_{engine}"),
+            "[params.gains.roll]\nkp = 0.0\nki = 0.0\nkd = 0.0\n",
+            &[
+                "--scenario",
+                "roll45",
+                "--dt",
+                "0.02",
+                "--duration",
+                "2000",
+                "--engine",
+                engine,
+            ],
+        );
+        assert_eq!(code, Some(1), "{stderr}");
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert_eq!(lines.len(), 1, "{stderr}");
+        // The same line from both engines.
+        insta::allow_duplicates! {
+            insta::assert_snapshot!(lines[0], @"error: run diverged at t = 1273.240000 s: integral.roll (PID integral wound up beyond 1000 rad·s) = 1000.000");
+        }
+        let crossing = MAX_INTEGRAL / std::f64::consts::FRAC_PI_4;
+        let (rows, last_t) = check_csv(&csv);
+        // The last row written is the last step inside the envelope: within one step of
+        // the crossing, before it.
+        assert!(
+            last_t < crossing && crossing - last_t < 0.02 + 1e-9,
+            "{engine}: {last_t}"
+        );
+        assert_eq!(rows, 63_662, "{engine}");
+    }
 }
 
 /// The library check names the first non-finite component, with its time and value.

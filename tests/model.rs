@@ -194,7 +194,18 @@ fn the_summary_step_response_is_the_roll_angle_of_a_roll_step() {
     );
     assert!((a - b).abs() < 1e-6, "{a} vs {b}");
     assert!((got.metrics.settling_time_s - want.settling_time_s).abs() < 1e-6);
-    let hover = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Hover);
-    let held = quadspec::scenario::simulate::<4>(&hover, &mut ()).expect("runs");
-    assert!(held.setup.step_response.is_none());
+    // The scenarios that hold their set-point report no step, whatever their trimmed
+    // attitude (the forward flights' is tilted, and along the diagonal yawed too).
+    for scenario in [
+        ScenarioKind::Hover,
+        ScenarioKind::Forward,
+        ScenarioKind::ForwardDiag,
+    ] {
+        for model in Model::ALL {
+            let mut cfg = SimConfig::new(Frame::Plus, model, scenario);
+            cfg.duration = 0.05;
+            let held = quadspec::scenario::simulate::<4>(&cfg, &mut ()).expect("runs");
+            assert_eq!(held.setup.step_response, None, "{model} {scenario:?}");
+        }
+    }
 }

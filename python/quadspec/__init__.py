@@ -114,10 +114,11 @@ def simulate(
     model: str = "paper",
     *,
     params: Optional[Mapping[str, Any]] = None,
+    engine: str = "kernel",
     **options: Any,
 ) -> RunResult:
     """One closed-loop scenario: ``quadspec simulate --frame FRAME --scenario SCENARIO
-    --model MODEL --json --csv``.
+    --model MODEL --engine ENGINE --json --csv``.
 
     Args:
         frame: plus, cross, hexa-plus, hexa-x, octa-plus, octa-x.
@@ -125,6 +126,9 @@ def simulate(
         model: paper (Euler angles, η̇ = ω, linear world drag) or reference (quaternion,
             quadratic body drag).
         params: parameter overrides, keys as in :func:`params` (nested ``gains``).
+        engine: "kernel" (the step kernel where it flies the run: four rotors and rk4;
+            the readable model otherwise) or "readable" (the reference model); the
+            numbers agree to round-off, ``summary["engine"]`` names the one that flew.
         **options: the CLI's options: duration (s), dt (s), integrator (euler,
             semi-implicit, rk4, dopri5), c9, gyroscopic, reaction, limits,
             exact_euler_rates (bools), drag (none, linear, quadratic,
@@ -134,7 +138,7 @@ def simulate(
             (m/s), config (path of a TOML settings file, laid under the keywords).
     """
     settings = _quadspec.sim_settings(frame, scenario, model, _tables(params=params), **options)
-    return _result(_quadspec.simulate(settings))
+    return _result(_quadspec.simulate(settings, engine))
 
 
 def replay(

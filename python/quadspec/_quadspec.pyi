@@ -67,8 +67,9 @@ def sim_settings(
 class SimSettings:
     """A resolved closed-loop run (opaque)."""
 
-def simulate(settings: SimSettings) -> RunOutput:
-    """Flies ``settings`` (``quadspec simulate --json --csv``); releases the GIL."""
+def simulate(settings: SimSettings, engine: Optional[str] = None) -> RunOutput:
+    """Flies ``settings`` with ``engine`` ("kernel", the default, or "readable": ``quadspec
+    simulate --engine ENGINE --json --csv``); releases the GIL."""
 
 class Batch:
     """n quadrotors of one closed loop, stepped in place (see ``quadspec.Batch``)."""

@@ -21,7 +21,7 @@ use quadspec::dynamics::State;
 use quadspec::error::{Error, ErrorKind};
 use quadspec::params::{ParamsPatch, UpperLimit};
 use quadspec::replay::{InputKind, ReplayConfig, Source};
-use quadspec::run::{self, Observer, PerRotorCount, Run, csv};
+use quadspec::run::{self, Engine, Observer, PerRotorCount, Run, csv};
 
 mod batch;
 
@@ -267,11 +267,35 @@ fn sim_settings(
     resolve().map(SimSettings).map_err(|e| py_err(py, e))
 }
 
-/// Flies `settings` (`quadspec simulate --json --csv`), without the GIL.
+/// Flies `settings` with `engine` (`quadspec simulate --engine ENGINE --json --csv`:
+/// the step kernel where it flies the run, by default), without the GIL.
 #[pyfunction]
-fn simulate<'py>(py: Python<'py>, settings: &SimSettings) -> PyResult<RunResult<'py>> {
+#[pyo3(signature = (settings, engine=None))]
+fn simulate<'py>(
+    py: Python<'py>,
+    settings: &SimSettings,
+    engine: Option<String>,
+) -> PyResult<RunResult<'py>> {
     let cfg = &settings.0;
-    let recorded = py.detach(|| record(cfg)).map_err(|e| py_err(py, e))?;
+    let engine = match engine {
+        Some(e) => e.parse().map_err(|e| py_err(py, e))?,
+        None => Engine::Kernel,
+    };
+    let recorded = py
+        .detach(|| {
+            if engine == Engine::Kernel && quadspec::kernel::flies(cfg) {
+                let mut rows = Rows::default();
+                let summary = quadspec::kernel::simulate(cfg, &mut rows)?;
+                Ok(Recorded {
+                    summary: summary.to_json(),
+                    rows: rows.0,
+                    rotors: 4,
+                })
+            } else {
+                record(cfg)
+            }
+        })
+        .map_err(|e| py_err(py, e))?;
     to_python(py, recorded)
 }
 

@@ -99,6 +99,23 @@ def test_simulate_trajectory_equals_the_cli_csv(tmp_path):
     assert r.summary["options"]["jr"] == 0.002
 
 
+def test_the_engines_agree_and_the_summary_names_the_one_that_flew():
+    fast = quadspec.simulate("cross", "diag45", model="reference", timing="500", duration=2.0)
+    slow = quadspec.simulate(
+        "cross", "diag45", model="reference", timing="500", duration=2.0, engine="readable"
+    )
+    assert (fast.summary["engine"], slow.summary["engine"]) == ("kernel", "readable")
+    np.testing.assert_array_equal(fast.t, slow.t)
+    # The kernel's round-off bound (tests/kernel/mod.rs): 1e-6 relative to max(1, |x|).
+    np.testing.assert_allclose(fast.state, slow.state, rtol=1e-6, atol=1e-6)
+    # The kernel flies four rotors with rk4 only: the rest falls to the readable model.
+    assert quadspec.simulate("hexa-x", "hover", duration=0.1).summary["engine"] == "readable"
+    dopri = quadspec.simulate(duration=0.1, integrator="dopri5")
+    assert dopri.summary["engine"] == "readable"
+    with pytest.raises(ValueError, match="unknown engine `warp`: expected one of kernel, readable"):
+        quadspec.simulate(engine="warp")
+
+
 @needs_cli
 def test_every_simulate_keyword_is_the_cli_flag():
     opts = dict(

@@ -49,10 +49,10 @@ use crate::scenario::{DEFAULT_SPEED, ScenarioKind, SimConfig};
 use crate::units;
 use serde::Serialize;
 
+pub use crate::run::Engine;
 use claims::{Claim, Number, Outcome, Unit, Verdict, registry};
 use facts::Facts;
 use report::*;
-pub use runs::Engine;
 use runs::{RunPlan, RunRequest, RunStore};
 use setup::{Choice, NamedConfig, Setup, propeller_jr};
 use sweeps::{SweepSpec, Swept};

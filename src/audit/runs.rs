@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::kernel::{Fleet, LaneObserver, LaneSample};
 use crate::response::{AttitudeStep, StepMetrics};
-use crate::run::{Observer, execute};
+use crate::run::{Engine, Observer, execute};
 use crate::scenario::{ScenarioKind, SimConfig, attitude_step, build, simulate};
 use nalgebra::Vector4;
 use rayon::prelude::*;
@@ -294,32 +294,6 @@ impl LaneObserver for Probe {
         Ok(())
     }
 }
-
-/// How the audit flies its runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Engine {
-    /// Every run on the readable model, one [`crate::scenario::simulate`] per run.
-    Readable,
-    /// The runs of the corrected models as lanes of the step kernel's fleets
-    /// ([`crate::kernel::Fleet`], tested equal to the readable model); the as-printed
-    /// equations, which the kernel does not implement, on the readable run loop.
-    Kernel,
-}
-
-impl Engine {
-    /// Both engines.
-    pub const ALL: [Engine; 2] = [Engine::Kernel, Engine::Readable];
-
-    /// The name (`--engine`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Engine::Kernel => "kernel",
-            Engine::Readable => "readable",
-        }
-    }
-}
-
-crate::error::name_enum!(Engine, "audit engine");
 
 /// A run ready to fly: its configuration and the probe that will measure it.
 fn prepare(

@@ -363,7 +363,10 @@ impl Fleet {
 
     /// As [`Fleet::run`], the blocks split into one contiguous chunk per thread of the
     /// rayon pool; the results are identical.
-    pub fn run_par<O: LaneObserver>(&mut self, observers: &mut [O]) -> Result<(), FleetError> {
+    pub fn run_par<O: LaneObserver + Send>(
+        &mut self,
+        observers: &mut [O],
+    ) -> Result<(), FleetError> {
         self.start(observers)?;
         self.advance_par(observers, self.done, self.span.steps());
         Ok(())
@@ -402,7 +405,7 @@ impl Fleet {
     }
 
     /// Steps `from..to`, the blocks in one contiguous chunk per thread.
-    fn advance_par<O: LaneObserver>(&mut self, observers: &mut [O], from: u64, to: u64) {
+    fn advance_par<O: LaneObserver + Send>(&mut self, observers: &mut [O], from: u64, to: u64) {
         let job = Job {
             kernel: &self.kernel,
             span: &self.span,
@@ -437,7 +440,7 @@ impl Fleet {
 /// The blocks (with their numbers, running lanes, lanes' failures and observers) in
 /// `threads` contiguous chunks, each with the fleet index of its first lane.
 #[allow(clippy::type_complexity)]
-fn chunks<'a, T: Lane + Send + Sync, O: LaneObserver>(
+fn chunks<'a, T: Lane + Send + Sync, O: LaneObserver + Send>(
     quads: &'a mut [Quad<T>],
     coefs: &'a [Coef<T>],
     alive: &'a mut [u32],
@@ -997,7 +1000,7 @@ impl LaneSample<'_> {
 }
 
 /// Receives the samples of one lane of a [`Fleet`] (t = 0 and after every step).
-pub trait LaneObserver: Send {
+pub trait LaneObserver {
     /// False when the observer needs no samples (the fleet then builds none).
     const SAMPLES: bool = true;
 
@@ -1066,7 +1069,7 @@ impl<A: LaneObserver, B: LaneObserver> LaneObserver for (A, B) {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Readable<O>(pub O);
 
-impl<O: Observer<4> + Send> LaneObserver for Readable<O> {
+impl<O: Observer<4>> LaneObserver for Readable<O> {
     fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
         self.0.observe(s.t(), &s.state(), &s.outputs())
     }

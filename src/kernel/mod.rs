@@ -79,6 +79,7 @@
 pub(crate) mod fleet;
 mod lane;
 pub(crate) mod model;
+mod simulate;
 
 #[cfg(feature = "cpp-baseline")]
 pub mod baseline;
@@ -88,6 +89,7 @@ pub use fleet::{
 };
 pub use lane::{Lane, SIN_COS_LIMIT, V, asin, atan2, sin_cos};
 pub use model::{Quad, Shared, SharedOption};
+pub use simulate::{flies, simulate, simulate_any};
 
 #[cfg(target_arch = "x86_64")]
 use lane::Y;

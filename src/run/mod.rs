@@ -47,6 +47,34 @@ use crate::integrate::{Integrator, Stepper, System};
 use nalgebra::Vector3;
 use std::io::Write;
 
+/// How a closed-loop run is flown. Both engines run the same loop (the time grid, the
+/// controller's samples, the divergence check, the samples every observer sees) and
+/// their numbers agree to round-off in a well-conditioned run (`tests/kernel/`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Engine {
+    /// The readable model ([`crate::scenario::simulate`]): the reference, every option.
+    Readable,
+    /// The step kernel ([`crate::kernel`]) where it flies the run (four rotors, RK4, the
+    /// corrected models); the readable model for the rest (another rotor count or
+    /// integrator, the audit's as-printed equations).
+    Kernel,
+}
+
+impl Engine {
+    /// Both engines.
+    pub const ALL: [Engine; 2] = [Engine::Kernel, Engine::Readable];
+
+    /// The name (`--engine`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Kernel => "kernel",
+            Engine::Readable => "readable",
+        }
+    }
+}
+
+crate::error::name_enum!(Engine, "engine");
+
 /// Largest number of steps one run may take (the step budget): 20 000 000 steps of the
 /// readable model take about ten seconds; more is a mistake in dt or the duration.
 pub const MAX_STEPS: u64 = 20_000_000;

@@ -1,6 +1,6 @@
 //! What a run reports: one summary type for every kind of run.
 
-use super::{Grid, RunEnd};
+use super::{Engine, Grid, RunEnd};
 use crate::dynamics::{ModelOptions, State};
 use crate::integrate::Integrator;
 use crate::params::Params;
@@ -100,7 +100,7 @@ pub trait RunKind {
 }
 
 /// The summary of a run; serialised as one JSON object with the keys `frame`, `model`,
-/// the setup's keys, `duration_s`, `dt_s`, `integrator`, the final state, and the
+/// the setup's keys, `duration_s`, `dt_s`, `integrator`, `engine`, the final state, and the
 /// fields from `max_abs_roll_deg` on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary<K> {
@@ -116,6 +116,8 @@ pub struct Summary<K> {
     pub dt_s: f64,
     /// Integrator name.
     pub integrator: String,
+    /// The engine that flew the run.
+    pub engine: Engine,
     /// The final state.
     pub final_state: FinalState,
     /// max |φ|, degrees.
@@ -135,13 +137,14 @@ pub struct Summary<K> {
 }
 
 impl<K> Summary<K> {
-    /// The summary of the run that ended in `end` on `grid`.
+    /// The summary of the run that `engine` flew on `grid` and that ended in `end`.
     pub fn new<const R: usize>(
         frame: impl Into<String>,
         model: impl Into<String>,
         setup: K,
         grid: &Grid,
         integrator: Integrator,
+        engine: Engine,
         end: &RunEnd<R>,
     ) -> Self {
         let (x, out, maxima) = (&end.state, &end.outputs, &end.maxima);
@@ -153,6 +156,7 @@ impl<K> Summary<K> {
             duration_s: grid.duration(),
             dt_s: grid.dt(),
             integrator: integrator.name().into(),
+            engine,
             final_state: FinalState::new(x, &out.euler),
             max_abs_roll_deg: deg.x,
             max_abs_pitch_deg: deg.y,
@@ -181,6 +185,7 @@ impl<K: RunKind> Serialize for Summary<K> {
         m.serialize_entry("duration_s", &self.duration_s)?;
         m.serialize_entry("dt_s", &self.dt_s)?;
         m.serialize_entry("integrator", &self.integrator)?;
+        m.serialize_entry("engine", &self.engine)?;
         m.serialize_entry(K::FINAL_KEY, &self.final_state)?;
         m.serialize_entry("max_abs_roll_deg", &self.max_abs_roll_deg)?;
         m.serialize_entry("max_abs_pitch_deg", &self.max_abs_pitch_deg)?;

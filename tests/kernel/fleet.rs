@@ -151,7 +151,7 @@ fn distance(cfg: &SimConfig, a: &Sample<4>, b: &Sample<4>) -> (f64, &'static str
 }
 
 /// A readable run: its samples and its outcome.
-fn readable(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
+pub(super) fn readable(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
     let mut t = Trajectory::<4>::every(1);
     let outcome = scenario::simulate::<4>(cfg, &mut t).err();
     (t.samples, outcome)
@@ -201,7 +201,11 @@ fn shadow(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
 
 /// Checks lane `got` (its samples and failure) against the readable run of `cfg`;
 /// true when every sample was compared (the readable run stayed determined to the end).
-fn check_lane(cfg: &SimConfig, got: &[Sample<4>], failure: Option<&Error>) -> Result<bool, String> {
+pub(super) fn check_lane(
+    cfg: &SimConfig,
+    got: &[Sample<4>],
+    failure: Option<&Error>,
+) -> Result<bool, String> {
     let (want, outcome) = readable(cfg);
     let (shadow, shadow_outcome) = shadow(cfg);
     let describe = || {
@@ -422,7 +426,7 @@ fn fleet_follows_simulate_for_ten_seconds() {
 }
 
 /// `edit` applied to the roll step of `model` with the limits off.
-fn roll_variant(model: Model, edit: impl FnOnce(&mut ParamsSpec)) -> SimConfig {
+pub(super) fn roll_variant(model: Model, edit: impl FnOnce(&mut ParamsSpec)) -> SimConfig {
     let mut c = SimConfig::new(Frame::Plus, model, ScenarioKind::Roll45);
     c.duration = 1.0;
     c.model.limits = false;

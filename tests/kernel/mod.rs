@@ -4,7 +4,8 @@
 //! readable ClosedLoop + Stepper(RK4) trajectory to round-off; every build (x86-64
 //! baseline, AVX2, AVX-512: lane widths 4 and 8) and the single-vehicle path are
 //! bit-identical; the polynomial functions agree with libm to a few ulp. The fleet
-//! (`fleet.rs`) follows `scenario::simulate` run by run; the plain C++ baseline
+//! (`fleet.rs`) follows `scenario::simulate` run by run, and so does the kernel's own
+//! `simulate` (`simulate.rs`), summary and samples; the plain C++ baseline
 //! (`baseline.rs`, with `--features cpp-baseline`) follows the kernel.
 
 use nalgebra::Vector3;
@@ -17,6 +18,7 @@ use quadspec::integrate::{Integrator, Stepper};
 #[cfg(feature = "cpp-baseline")]
 mod baseline;
 mod fleet;
+mod simulate;
 
 use quadspec::kernel::{self, Batch, FastQuad, Simd};
 use quadspec::scenario::{self, ScenarioKind, SimConfig};

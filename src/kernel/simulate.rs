@@ -1,0 +1,110 @@
+//! One closed-loop run on the step kernel: [`crate::scenario::simulate`] as a fleet of
+//! one lane, with the same summary and the same samples for the observer (the CSV
+//! rows, a trajectory), and the choice between the two engines ([`simulate_any`]).
+//!
+//! The fleet runs exactly the readable run loop (the grid, the controller's samples
+//! and projections, the divergence check after every step: [`super::fleet`]), so a
+//! run that diverges there stops here at the same step with the same error, and an
+//! observer's error stops it as it stops the readable run. The numbers are the
+//! kernel's: equal to the readable model's to round-off in a well-conditioned run
+//! (the bound and its derivation are in `tests/kernel/`), not bit for bit.
+//!
+//! One vehicle fills one block of the 4-lane build ([`super::Simd`]): a block of 8
+//! would step seven idle lanes.
+
+use super::Simd;
+use super::fleet::{Fleet, LaneObserver, LaneSample, Span};
+use crate::closed_loop::Outputs;
+use crate::dynamics::State;
+use crate::error::{Error, Result};
+use crate::integrate::Integrator;
+use crate::response::AttitudeStep;
+use crate::run::{self, Engine, Maxima, Observer, RunEnd};
+use crate::scenario::{self, SimConfig, Summary, attitude_step};
+use std::io::Write;
+
+/// True when the kernel flies `cfg`: four rotors (any layout) and RK4. Every other
+/// option of the readable model is the kernel's too.
+pub fn flies(cfg: &SimConfig) -> bool {
+    cfg.rotor_count() == 4 && cfg.integrator == Integrator::Rk4
+}
+
+/// What the lane's observer folds: the step response, the maxima and the last sample,
+/// as [`crate::run::execute`] does; every sample then goes on to `observer`.
+struct Lane<'a> {
+    observer: &'a mut dyn Observer<4>,
+    attitude: AttitudeStep,
+    maxima: Maxima,
+    last: Option<(State<4>, Outputs<4>)>,
+}
+
+impl LaneObserver for Lane<'_> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> Result<()> {
+        let (x, out) = (s.state(), s.outputs());
+        self.attitude.push(s.t(), &x.quaternion);
+        self.maxima.add(&out);
+        self.observer.observe(s.t(), &x, &out)?;
+        self.last = Some((x, out));
+        Ok(())
+    }
+}
+
+/// [`crate::scenario::simulate`] on the step kernel: `cfg` flown as a fleet of one
+/// lane, every sample (t = 0 and after every step) passed to `observer`, the summary
+/// reporting [`Engine::Kernel`]. A configuration the kernel does not fly ([`flies`])
+/// is refused with the reason; a divergence or an observer's error ends the run with
+/// that error, as in the readable run.
+pub fn simulate(cfg: &SimConfig, observer: &mut dyn Observer<4>) -> Result<Summary> {
+    if cfg.rotor_count() != 4 {
+        return Err(Error::invalid(
+            "rotors",
+            cfg.rotor_count(),
+            "the step kernel flies quadrotors (4 rotors) only",
+        ));
+    }
+    // Checks the grid and the sample period, and refuses another integrator than RK4.
+    let span = Span::of(cfg)?;
+    let (sys, x0) = scenario::build::<4>(cfg)?;
+    let mut lane = [Lane {
+        observer,
+        attitude: attitude_step(&sys, &x0, cfg.scenario),
+        maxima: Maxima::default(),
+        last: None,
+    }];
+    let mut fleet = Fleet::with_simd(&[(sys, x0)], span, Simd::detect().single())
+        .map_err(|e| Error::internal(format!("one run as a fleet: {e}")))?;
+    fleet
+        .run(&mut lane)
+        .map_err(|e| Error::internal(format!("the fleet of one run: {e}")))?;
+    if let Some(e) = fleet.failure(0) {
+        return Err(e.clone());
+    }
+    let [lane] = lane;
+    let (state, outputs) = lane
+        .last
+        .ok_or_else(|| Error::internal("the fleet of one run reported no sample"))?;
+    let end = RunEnd {
+        state,
+        outputs,
+        maxima: lane.maxima,
+    };
+    Ok(cfg.summary(&cfg.grid()?, &lane.attitude, Engine::Kernel, &end))
+}
+
+/// Runs `cfg` with `engine` where that engine flies it (the kernel: [`flies`]) and on
+/// the readable model otherwise, writing the CSV trajectory to `csv` when given (on a
+/// second thread, as [`crate::scenario::simulate_any`] does); the summary names the
+/// engine that flew the run.
+pub fn simulate_any(
+    cfg: &SimConfig,
+    engine: Engine,
+    csv: Option<(&mut dyn Write, &str)>,
+) -> Result<Summary> {
+    if engine != Engine::Kernel || !flies(cfg) {
+        return scenario::simulate_any(cfg, csv);
+    }
+    match csv {
+        None => simulate(cfg, &mut ()),
+        Some((out, path)) => run::csv::record::<4, _>(out, path, |rows| simulate(cfg, rows)),
+    }
+}
