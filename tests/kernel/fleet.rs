@@ -717,3 +717,21 @@ fn observers_lane_and_block_level() {
         }
     }
 }
+
+/// A span is its configuration's grid (the last step ending at the duration) and its
+/// controller's stride; the kernel integrates with RK4 only.
+#[test]
+fn a_span_is_the_grid_and_the_stride_of_its_configuration() {
+    let mut cfg = SimConfig::new(Frame::Plus, Model::Reference, ScenarioKind::Roll45);
+    cfg.duration = 0.95;
+    cfg.dt = 2e-3;
+    let span = Span::of(&cfg).expect("span");
+    assert_eq!(
+        (span.dt(), span.duration(), span.steps(), span.stride()),
+        (2e-3, 0.95, 475, None)
+    );
+    cfg.controller.timing = Timing::Sampled { rate_hz: 125.0 };
+    assert_eq!(Span::of(&cfg).expect("span").stride(), Some(4));
+    cfg.integrator = Integrator::Dopri5;
+    assert!(matches!(Span::of(&cfg), Err(Error::InvalidValue { .. })));
+}
