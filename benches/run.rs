@@ -4,12 +4,13 @@
 //! Ids: `run_10s/<model>/plus/<csv>` with `<csv>` one of
 //! - `none`: no CSV (`simulate_any(cfg, None)`);
 //! - `thread`: the CSV to a sink through the run engine, its formatting on a second
-//!   thread (`simulate_any(cfg, Some((sink, _)))`, what `--csv` does);
+//!   thread (`simulate_any(cfg, Some((sink, _)))`, what `--csv` does with
+//!   `--engine readable`);
 //! - `inline`: the CSV to a sink formatted on the step thread ([`CsvWriter`] as the
 //!   observer), for what the second thread buys;
 //! - `kernel_none` and `kernel_thread`: `none` and `thread` on the step kernel
-//!   (`kernel::simulate_any(cfg, Engine::Kernel, _)`, what `quadspec simulate` runs by
-//!   default); the others are on the readable model;
+//!   (`kernel::simulate_any(cfg, Engine::Kernel, _)`, what `quadspec simulate` and
+//!   `--csv` run by default); the others are on the readable model;
 //!
 //! `run_10s_ratio/<model>/plus/thread_over_none`, the two runs alternated (`thread`,
 //! `none`, `thread`, ...) so that both see the same load on a shared machine, whose
@@ -114,6 +115,9 @@ fn runs(c: &mut Criterion) {
         let fast = kernel::simulate_any(&cfg, Engine::Kernel, None).expect("run");
         assert_eq!(fast.engine, Engine::Kernel);
         check(&fast);
+        let mut rows = Counting::default();
+        check(&kernel::simulate_any(&cfg, Engine::Kernel, Some((&mut rows, "sink"))).expect("run"));
+        assert_eq!(rows.lines, 10_002, "header + 10 001 rows on the kernel too");
         g.bench_function(id("kernel_none"), |b| {
             b.iter(|| kernel::simulate_any(black_box(&cfg), Engine::Kernel, None))
         });

@@ -20,9 +20,11 @@ use quadspec::closed_form::{QuadCommand, hover_power};
 use quadspec::dynamics::{Model, ModelOptions, Plant};
 use quadspec::frame::{Frame, Geometry};
 use quadspec::integrate::Integrator;
+use quadspec::kernel;
 use quadspec::mixer::Mixer;
 use quadspec::params::Params;
-use quadspec::scenario::{ScenarioKind, SimConfig, simulate_any};
+use quadspec::run::Engine;
+use quadspec::scenario::{ScenarioKind, SimConfig};
 
 /// The crate's hover power: the mixer's hover command through the plant.
 fn crate_hover_power<const R: usize>(frame: Frame, p: &Params) -> (f64, f64) {
@@ -185,12 +187,15 @@ proptest! {
         cfg.integrator = integrator;
         cfg.duration = duration;
         cfg.dt = dt;
-        let s = simulate_any(&cfg, None).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let want = hover_power(&p, frame.rotor_count()) * duration;
-        // Constant power integrated over ≤ 2000 steps: relative round-off ≤ 2000 ε·few;
-        // 1e−10 leaves a wide margin and is far below the 1e−3 any drift would give.
-        prop_assert!((s.energy_j - want).abs() <= 1e-10 * want, "{frame} {integrator}: {} J vs {want} J", s.energy_j);
-        prop_assert!((s.mean_power_w - hover_power(&p, frame.rotor_count())).abs() <= 1e-10 * want / duration);
+        // Both engines (the kernel flies the quadrotors with RK4 among these).
+        for engine in Engine::ALL {
+            let s = kernel::simulate_any(&cfg, engine, None).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            // Constant power integrated over ≤ 2000 steps: relative round-off ≤ 2000 ε·few;
+            // 1e−10 leaves a wide margin and is far below the 1e−3 any drift would give.
+            prop_assert!((s.energy_j - want).abs() <= 1e-10 * want, "{frame} {integrator} {}: {} J vs {want} J", s.engine, s.energy_j);
+            prop_assert!((s.mean_power_w - hover_power(&p, frame.rotor_count())).abs() <= 1e-10 * want / duration);
+        }
     }
 }
 

@@ -13,8 +13,10 @@ use quadspec::controller::{Collective, ControllerOptions, DerivativeMode, Timing
 use quadspec::dynamics::{DragLaw, Model, ModelOptions, Plant, State};
 use quadspec::frame::{Frame, Geometry, Rotor, Spin};
 use quadspec::integrate::Integrator;
+use quadspec::kernel;
 use quadspec::mixer::Mixer;
 use quadspec::params::{Gains, Params, ParamsSpec, PidGains, UpperLimit};
+use quadspec::run::Engine;
 use quadspec::scenario::{ScenarioKind, SimConfig, level_flight_trim, simulate_any};
 
 /// Checks that every number is finite, naming the first that is not.
@@ -242,10 +244,13 @@ proptest! {
         if n > MAX_RUN_STEPS {
             return Ok(());
         }
-        if let Ok(s) = simulate_any(&cfg, None) {
-            let json = s.to_json();
-            prop_assert!(stray_null(&json).is_none(), "non-finite number in the summary: {json}");
-            all_finite("summary", [s.energy_j, s.mean_power_w, s.max_abs_roll_deg, s.max_abs_omega_r, s.saturated_fraction].iter()).map_err(TestCaseError::fail)?;
+        // Both engines: the kernel flies the quadrotors with RK4 among these.
+        for engine in Engine::ALL {
+            if let Ok(s) = kernel::simulate_any(&cfg, engine, None) {
+                let json = s.to_json();
+                prop_assert!(stray_null(&json).is_none(), "non-finite number in the summary ({engine}): {json}");
+                all_finite("summary", [s.energy_j, s.mean_power_w, s.max_abs_roll_deg, s.max_abs_omega_r, s.saturated_fraction].iter()).map_err(TestCaseError::fail)?;
+            }
         }
     }
 

@@ -321,9 +321,10 @@ struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true, value_name = "M_S")]
     speed: Option<f64>,
     /// How the run is flown: `kernel` (the step kernel, where it flies the run: four
-    /// rotors and rk4; the readable model otherwise) or `readable` (the reference
-    /// model); the numbers agree to round-off, the summary names the engine
-    /// [default: kernel].
+    /// rotors and rk4; the readable model otherwise) or `readable` (the readable model,
+    /// the reference). They agree to round-off in a well-conditioned run; a run held on
+    /// an unstable equilibrium only by exact symmetry may leave it on the kernel. The
+    /// summary names the engine [default: kernel].
     #[arg(long, value_name = "ENGINE")]
     engine: Option<String>,
     /// The flags every run shares.

@@ -202,7 +202,16 @@ impl<const R: usize> Mixer<R> {
             };
         }
         let applied = requested.map(|w| w.clamp(self.limits.w_min, self.limits.w_max));
-        let clipped = (requested - applied).amax();
+        // The largest clipping, NaN when a requested speed is NaN (`amax` would keep or
+        // skip a NaN by its position).
+        let largest = (requested - applied)
+            .iter()
+            .fold(0.0f64, |m, d| m.max(d.abs()));
+        let clipped = if requested.iter().any(|w| w.is_nan()) {
+            f64::NAN
+        } else {
+            largest
+        };
         Mix {
             requested,
             applied,
@@ -290,6 +299,15 @@ mod tests {
         assert!(m.saturated && m.clipped > 0.0);
         let free = mx.mix(&Vector4::new(p.weight(), 10.0, 0.0, 0.0), false);
         assert!(!free.saturated && free.applied == free.requested);
+        // A NaN command is not clipped to a limit: it stays NaN, and so does the
+        // clipping, whichever rotor it reaches first (the divergence check sees it).
+        for k in 1..4 {
+            let mut u = Vector4::new(p.weight(), 0.0, 0.0, 0.0);
+            u[k] = f64::NAN;
+            let m = mx.mix(&u, true);
+            assert!(m.applied.iter().any(|w| w.is_nan()), "{k}");
+            assert!(m.clipped.is_nan() && !m.saturated, "{k}: {}", m.clipped);
+        }
     }
 
     #[test]

@@ -16,6 +16,43 @@ fn tmp(name: &str) -> std::path::PathBuf {
     dir.join(name)
 }
 
+/// `--engine` reaches the engine it names (the summary says which flew), falls back to
+/// the readable model where the kernel does not fly the run, and refuses a name it
+/// does not know with exit status 2.
+#[test]
+fn the_engine_flag_chooses_the_engine() {
+    let engine = |extra: &[&str]| -> String {
+        let mut args = vec![
+            "simulate",
+            "--scenario",
+            "yaw45",
+            "--duration",
+            "0.2",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = quadspec(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        v["engine"].as_str().expect("an engine").to_string()
+    };
+    assert_eq!(engine(&[]), "kernel");
+    assert_eq!(engine(&["--engine", "kernel"]), "kernel");
+    assert_eq!(engine(&["--engine", "readable"]), "readable");
+    assert_eq!(engine(&["--integrator", "dopri5"]), "readable");
+    assert_eq!(engine(&["--frame", "octa-x"]), "readable");
+    let out = quadspec(&["simulate", "--engine", "warp"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr).trim(),
+        "error: unknown engine `warp`: expected one of kernel, readable"
+    );
+}
+
 #[test]
 fn simulate_json_has_the_documented_fields() {
     let out = quadspec(&[

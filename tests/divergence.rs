@@ -134,6 +134,41 @@ fn an_uncorrected_error_stops_when_the_integral_winds_up() {
     }
 }
 
+/// The engines part where exact arithmetic decides: at dt = 0.1 s RK4 is unstable on
+/// the pitch and yaw loops, and the level attitude they hold is an unstable
+/// equilibrium. The readable model's exactly symmetric arithmetic never leaves it, so
+/// its run goes on until the roll integral winds up; the kernel's round-off (1e-18)
+/// grows about 60-fold a step and the body-rate bound stops the run within 2 s. Both
+/// are the same unstable system; `--engine readable` is the reference.
+#[test]
+fn an_unstable_equilibrium_is_left_on_the_kernel_and_held_on_the_readable_model() {
+    let outcome = |engine: &str| {
+        let (code, stderr, csv) = run(
+            &format!("equilibrium_{engine}"),
+            "[params.gains.roll]\nkp = 0.0\nki = 0.0\nkd = 0.0\n",
+            &[
+                "--scenario",
+                "roll45",
+                "--dt",
+                "0.1",
+                "--duration",
+                "2000",
+                "--engine",
+                engine,
+            ],
+        );
+        assert_eq!(code, Some(1), "{stderr}");
+        (stderr, check_csv(&csv).1)
+    };
+    let (readable, _) = outcome("readable");
+    insta::assert_snapshot!(readable.trim(), @"error: run diverged at t = 1273.300000 s: integral.roll (PID integral wound up beyond 1000 rad·s) = 1000.047");
+    let (kernel, last_t) = outcome("kernel");
+    assert!(
+        kernel.contains("body_rates") && last_t < 2.0,
+        "{kernel} after {last_t} s"
+    );
+}
+
 /// The library check names the first non-finite component, with its time and value.
 #[test]
 fn a_non_finite_state_names_its_component() {

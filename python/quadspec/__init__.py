@@ -127,8 +127,10 @@ def simulate(
             quadratic body drag).
         params: parameter overrides, keys as in :func:`params` (nested ``gains``).
         engine: "kernel" (the step kernel where it flies the run: four rotors and rk4;
-            the readable model otherwise) or "readable" (the reference model); the
-            numbers agree to round-off, ``summary["engine"]`` names the one that flew.
+            the readable model otherwise) or "readable" (the readable model, the
+            reference). They agree to round-off in a well-conditioned run; a run held
+            on an unstable equilibrium only by exact symmetry may leave it on the
+            kernel. ``summary["engine"]`` names the one that flew.
         **options: the CLI's options: duration (s), dt (s), integrator (euler,
             semi-implicit, rk4, dopri5), c9, gyroscopic, reaction, limits,
             exact_euler_rates (bools), drag (none, linear, quadratic,

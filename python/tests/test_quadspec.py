@@ -81,15 +81,16 @@ def test_simulate_summary_equals_the_cli_json(frame):
 
 
 @needs_cli
-def test_simulate_trajectory_equals_the_cli_csv(tmp_path):
-    opts = dict(duration=0.5, dt=0.002, integrator="dopri5", model="reference", timing="250")
+@pytest.mark.parametrize("integrator", ["dopri5", "rk4"])  # the readable model, the kernel
+def test_simulate_trajectory_equals_the_cli_csv(tmp_path, integrator):
+    opts = dict(duration=0.5, dt=0.002, integrator=integrator, model="reference", timing="250")
     r = quadspec.simulate("cross", "diag45", params={"jr": 0.002, "mass": 0.9}, **opts)
     cfg = tmp_path / "p.toml"
     cfg.write_text("[params]\njr = 0.002\nmass = 0.9\n")
     header, table = cli_csv(
         tmp_path,
         "simulate", "--frame", "cross", "--scenario", "diag45", "--config", str(cfg),
-        "--duration", "0.5", "--dt", "0.002", "--integrator", "dopri5",
+        "--duration", "0.5", "--dt", "0.002", "--integrator", integrator,
         "--model", "reference", "--timing", "250",
     )
     assert ("t_s",) + r.columns == tuple(header)
@@ -97,6 +98,7 @@ def test_simulate_trajectory_equals_the_cli_csv(tmp_path):
     np.testing.assert_array_equal(r.t, table[:, 0])
     np.testing.assert_array_equal(r.state, table[:, 1:])
     assert r.summary["options"]["jr"] == 0.002
+    assert r.summary["engine"] == ("kernel" if integrator == "rk4" else "readable")
 
 
 def test_the_engines_agree_and_the_summary_names_the_one_that_flew():
@@ -337,7 +339,9 @@ def test_batch_state_is_a_view_the_steps_update_in_place():
 def test_batch_flies_as_simulate_with_the_controller_sampled_every_step(frame, model):
     b = quadspec.Batch(3, frame, "roll45", model, timing="1000")
     b.step(500)
-    r = quadspec.simulate(frame, "roll45", model, timing="1000", duration=0.5)
+    # Against the readable model: the kernel's own simulate would compare it with itself.
+    r = quadspec.simulate(frame, "roll45", model, timing="1000", duration=0.5, engine="readable")
+    assert r.summary["engine"] == "readable"
     end = r.state[-1]
     for batch_col, sim_col, scale in [
         ("roll_rad", "roll_deg", 180 / math.pi),

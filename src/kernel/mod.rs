@@ -12,19 +12,19 @@
 //! limits on/off, η̇ = ω or η̇ = T ω, motor lag τ_m ≥ 0, both derivative modes, both
 //! collective laws, the continuous or the sampled controller.
 //!
-//! # One formulation difference
-//! The reference model integrates the velocity in the body frame:
+//! # The same formulation
+//! The kernel integrates the same state as the readable model, in the same
+//! coordinates: for the reference model the world-frame velocity,
+//! m v̇ = −m g e_z + R (u1 e_z + F_B(Rᵀ v)), with the drag on the body-frame velocity
+//! Rᵀ v. (Integrating v_B = Rᵀ v instead,
 //!
 //! $$\dot v_B = -\omega \times v_B + \frac{u_1 e_z + F_B(v_B)}{m} - g R^\top e_z,
 //! \qquad \dot r = R v_B,$$
 //!
-//! the same physics as the readable model's world-frame m v̇ = −m g e_z + R (u1 e_z +
-//! F_B(Rᵀ v)) (v = R v_B, and Ṙ = R \[ω\]×). The drag, its √ and the division by m
-//! then act on the state directly, not behind Rᵀ v and R F: each RK4 stage's
-//! dependency chain is about 30 cycles shorter. RK4 applied to the two coordinates
-//! gives results that differ by its truncation error (O(h⁵) a step), not round-off:
-//! `tests/kernel/mod.rs` derives and checks that bound. [`FastQuad::load`] and
-//! [`FastQuad::store`] convert (v_B = Rᵀ v).
+//! would take Rᵀ v and R F off each RK4 stage's dependency chain, at the price of
+//! results that differ from the readable model's by RK4's truncation error rather than
+//! round-off; it is not implemented.) [`FastQuad::load`] and [`FastQuad::store`] copy
+//! the state.
 //!
 //! # What makes it fast
 //! - One flat, branch-light function over plain arrays, generic over the number type

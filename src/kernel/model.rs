@@ -359,8 +359,9 @@ impl Shared {
 /// so that every variant is compiled without the fields, terms and branches it does
 /// not use.
 pub(crate) trait Shape {
-    /// Reference model (quaternion and body-frame velocity integrated) rather than the
-    /// paper model (Euler angles and world velocity).
+    /// Reference model (quaternion and world velocity integrated, the drag on the
+    /// body-frame velocity) rather than the paper model (Euler angles and world
+    /// velocity).
     const REF: bool;
     /// Sampled controller (command held over the step, no controller states in the
     /// ODE) rather than the continuous one.
@@ -728,7 +729,11 @@ impl Kernel {
     fn mix<T: Lane>(&self, c: &Coef<T>, u: &[T; 4]) -> Mixed<T> {
         let requested = map4(&c.m, |r| dot4(u, &r));
         let applied = if self.shared.limits {
-            map4(&requested, |w| w.max(c.w_min).min(c.w_max))
+            // `f64::clamp`, as the readable mixer: a NaN stays NaN (max and min alone
+            // would turn it into a limit and hide it from the divergence check).
+            map4(&requested, |w| {
+                T::if_eq(w, w, w.max(c.w_min).min(c.w_max), w)
+            })
         } else {
             requested
         };
@@ -1012,12 +1017,16 @@ impl Kernel {
             x.rotor_speeds = speeds;
         }
         let d = map4(&[0, 1, 2, 3], |i| (mix.requested[i] - mix.applied[i]).abs());
+        // The largest clipping, NaN when a requested speed is NaN (as the readable
+        // mixer): the sum of the d ≥ 0 is NaN exactly then.
+        let sum = (d[0] + d[1]) + (d[2] + d[3]);
+        let largest = d[0].max(d[1]).max(d[2].max(d[3]));
         Signals {
             euler,
             command,
             mix,
             rotors: self.rotors(c, &speeds),
-            clipped: d[0].max(d[1]).max(d[2].max(d[3])),
+            clipped: T::if_eq(sum, sum, largest, sum),
         }
     }
 }

@@ -109,7 +109,13 @@ fn distance(cfg: &SimConfig, a: &Sample<4>, b: &Sample<4>) -> (f64, &'static str
     let mg = cfg.params.weight();
     let mut worst = (0.0, "");
     let mut put = |name: &'static str, x: f64, y: f64, scale: f64| {
-        let d = (x - y).abs() / x.abs().max(scale);
+        // The same value (infinities included) or NaN in both (the command of a run
+        // about to diverge) agrees; NaN in one does not.
+        let d = if x == y || (x.is_nan() && y.is_nan()) {
+            0.0
+        } else {
+            (x - y).abs() / x.abs().max(scale)
+        };
         if d.is_nan() || d > worst.0 {
             worst = (d, name);
         }

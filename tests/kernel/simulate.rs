@@ -7,9 +7,9 @@
 use super::fleet::{check_lane, readable, roll_variant};
 use quadspec::Error;
 use quadspec::closed_loop::Outputs;
-use quadspec::controller::Timing;
+use quadspec::controller::{DerivativeMode, Timing};
 use quadspec::dynamics::{Model, State};
-use quadspec::frame::Frame;
+use quadspec::frame::{Frame, Rotor, Spin};
 use quadspec::integrate::Integrator;
 use quadspec::kernel;
 use quadspec::run::{Engine, Observer, Trajectory};
@@ -82,7 +82,9 @@ fn the_kernels_simulate_follows_the_readable_one() {
                     }
                     let mut got = Trajectory::<4>::every(1);
                     let fast = kernel::simulate(&cfg, &mut got).expect("flies");
-                    check_lane(&cfg, &got.samples, None).unwrap_or_else(|e| panic!("{e}"));
+                    let whole =
+                        check_lane(&cfg, &got.samples, None).unwrap_or_else(|e| panic!("{e}"));
+                    assert!(whole, "{model} {frame} {scenario:?}: compared to the end");
                     let slow = scenario::simulate::<4>(&cfg, &mut Trajectory::<4>::every(1))
                         .expect("flies");
                     assert_eq!(
@@ -103,31 +105,87 @@ fn the_kernels_simulate_follows_the_readable_one() {
     assert_eq!(n, 2 * 2 * 7 * 3);
 }
 
-/// A run that diverges (a derivative gain 50× the paper's) ends with the readable
-/// run's error: the same time, component and value within the tolerance.
+/// A run that diverges ends with the readable run's error: the same time and
+/// component, the value within the tolerance (or NaN in both). A derivative gain 50×
+/// the paper's leaves the body-rate bound; a derivative filter of N = 1e308 makes the
+/// command NaN at the first step, which the kernel's mixer clamp must pass on as the
+/// readable one does (a NaN clamped to a motor limit would hide it).
 #[test]
 fn a_divergence_ends_the_run_with_the_readable_error() {
-    for model in Model::ALL {
-        let cfg = roll_variant(model, |s| s.gains.roll.kd *= 50.0);
+    let mut cfgs: Vec<SimConfig> = Model::ALL
+        .into_iter()
+        .map(|model| roll_variant(model, |s| s.gains.roll.kd *= 50.0))
+        .collect();
+    let mut nan = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
+    nan.controller.derivative = DerivativeMode::Error;
+    nan.controller.filter_n = 1e308;
+    cfgs.push(nan);
+    for cfg in &cfgs {
         let mut got = Trajectory::<4>::every(1);
-        let e = kernel::simulate(&cfg, &mut got).expect_err("diverges");
-        let (want, outcome) = readable(&cfg);
+        let e = kernel::simulate(cfg, &mut got).expect_err("diverges");
+        let (want, outcome) = readable(cfg);
         match (&e, outcome) {
             (
                 Error::Diverged {
-                    time, component, ..
+                    time,
+                    component,
+                    value,
                 },
                 Some(Error::Diverged {
                     time: t,
                     component: c,
-                    ..
+                    value: v,
                 }),
-            ) => assert_eq!((time, component), (&t, &c)),
-            (e, o) => panic!("{model}: kernel {e:?}, readable {o:?}"),
+            ) => {
+                assert_eq!((time, component), (&t, &c));
+                let same = (value.is_nan() && v.is_nan())
+                    || (value - v).abs() <= super::TOL * v.abs().max(1.0);
+                assert!(same, "{component}: {value} against {v}");
+            }
+            (e, o) => panic!("{}: kernel {e:?}, readable {o:?}", cfg.model.model),
         }
         assert_eq!(got.samples.len(), want.len());
-        check_lane(&cfg, &got.samples, Some(&e)).unwrap_or_else(|e| panic!("{e}"));
+        check_lane(cfg, &got.samples, Some(&e)).unwrap_or_else(|e| panic!("{e}"));
     }
+}
+
+/// A user's own four-rotor layout (no symmetry at all: the dense mixer) flies on the
+/// kernel as on the readable model.
+#[test]
+fn an_asymmetric_layout_flies_alike() {
+    let mut cfg = SimConfig::new(Frame::Plus, Model::Reference, ScenarioKind::Diag45);
+    cfg.duration = 2.0;
+    let (cw, ccw) = (Spin::Clockwise, Spin::CounterClockwise);
+    cfg.rotors = Some(vec![
+        Rotor {
+            x: 0.25,
+            y: -0.05,
+            spin: cw,
+        },
+        Rotor {
+            x: -0.03,
+            y: -0.21,
+            spin: ccw,
+        },
+        Rotor {
+            x: -0.22,
+            y: 0.02,
+            spin: cw,
+        },
+        Rotor {
+            x: 0.04,
+            y: 0.24,
+            spin: ccw,
+        },
+    ]);
+    assert!(kernel::flies(&cfg));
+    let mut got = Trajectory::<4>::every(1);
+    let fast = kernel::simulate(&cfg, &mut got).expect("flies");
+    assert!(check_lane(&cfg, &got.samples, None).unwrap_or_else(|e| panic!("{e}")));
+    let slow = scenario::simulate::<4>(&cfg, &mut ()).expect("flies");
+    let (d, at) =
+        summary_distance(&json(&fast), &json(&slow), "").unwrap_or_else(|e| panic!("{e}"));
+    assert!(d <= super::TOL, "{at} differs by {d:e}");
 }
 
 /// Fails at the first sample after `after` seconds.
@@ -190,9 +248,12 @@ fn the_engine_is_the_kernel_exactly_where_it_flies_the_run() {
     kernel::simulate_any(&quad, Engine::Readable, Some((&mut b, "b"))).expect("flies");
     let rows = |v: &[u8]| String::from_utf8(v.to_vec()).expect("utf-8");
     let (a, b) = (rows(&a), rows(&b));
-    assert_eq!(a.lines().count(), 10_002);
-    assert_eq!(a.lines().next(), b.lines().next(), "one header");
+    assert_eq!((a.lines().count(), b.lines().count()), (10_002, 10_002));
+    let header = a.lines().next().expect("a header");
+    assert_eq!(Some(header), b.lines().next(), "one header");
+    let width = header.split(',').count();
     for (r, s) in a.lines().zip(b.lines()).skip(1) {
+        assert_eq!((r.split(',').count(), s.split(',').count()), (width, width));
         for (x, y) in r.split(',').zip(s.split(',')) {
             let (x, y): (f64, f64) = (x.parse().expect("number"), y.parse().expect("number"));
             assert!((x - y).abs() <= super::TOL * x.abs().max(1.0), "{r}\n{s}");
