@@ -741,3 +741,42 @@ fn a_span_is_the_grid_and_the_stride_of_its_configuration() {
     cfg.integrator = Integrator::Dopri5;
     assert!(matches!(Span::of(&cfg), Err(Error::InvalidValue { .. })));
 }
+
+/// A fleet's clock and size: 0 s before the first step, one dt after it, exactly the
+/// duration at the end; never empty (no runs is refused).
+#[test]
+fn a_fleets_time_and_size() {
+    let mut cfg = SimConfig::new(Frame::Cross, Model::Paper, ScenarioKind::Pitch45);
+    cfg.duration = 0.0105;
+    let runs = vec![scenario::build::<4>(&cfg).expect("builds"); 3];
+    let mut fleet = Fleet::new(&runs, Span::of(&cfg).expect("span")).expect("one fleet");
+    assert_eq!((fleet.len(), fleet.is_empty()), (3, false));
+    let mut obs = [(), (), ()];
+    assert_eq!(fleet.time(), 0.0);
+    assert!(fleet.step(&mut obs).expect("observers"));
+    assert_eq!(fleet.time(), 1e-3);
+    fleet.run(&mut obs).expect("observers");
+    // 11 steps, the last one of 0.5 ms ending at the duration.
+    assert_eq!((fleet.steps_taken(), fleet.time()), (11, 0.0105));
+    assert_eq!(Fleet::new(&[], Span::of(&cfg).expect("span")), Err(FleetError::Empty));
+}
+
+/// A run whose controller samples 1 ns a period slower than the span (250 Hz) is
+/// refused: the periods must agree to 1e-9 of the period, not to a nanosecond.
+#[test]
+fn a_sample_period_off_by_a_nanosecond_is_refused() {
+    let mut cfg = SimConfig::new(Frame::Plus, Model::Reference, ScenarioKind::Hover);
+    cfg.controller.timing = Timing::Sampled { rate_hz: 250.0 };
+    let span = Span::of(&cfg).expect("span");
+    let mut off = cfg.clone();
+    off.controller.timing = Timing::Sampled {
+        rate_hz: 1.0 / (0.004 + 1e-9),
+    };
+    let run = scenario::build::<4>(&off).expect("builds");
+    assert!(matches!(
+        Fleet::new(&[run], span),
+        Err(FleetError::SamplePeriod { run: 0, .. })
+    ));
+    let same = scenario::build::<4>(&cfg).expect("builds");
+    assert!(Fleet::new(&[same], span).is_ok());
+}
