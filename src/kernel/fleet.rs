@@ -33,18 +33,34 @@ pub struct Span {
     stride: Option<u64>,
 }
 
+/// Why the kernel does not fly `cfg` (`None` when it does): it flies four rotors (any
+/// layout) with RK4; every other option of the readable model is the kernel's too.
+pub fn refusal(cfg: &SimConfig) -> Option<Error> {
+    if cfg.rotor_count() != 4 {
+        Some(Error::invalid(
+            "rotors",
+            cfg.rotor_count(),
+            "the step kernel flies quadrotors (4 rotors) only (the readable model flies 6 and 8)",
+        ))
+    } else if cfg.integrator != Integrator::Rk4 {
+        Some(Error::invalid(
+            "integrator",
+            cfg.integrator.name(),
+            "the step kernel integrates with rk4 only (the readable model has the others)",
+        ))
+    } else {
+        None
+    }
+}
+
 impl Span {
-    /// The grid of `cfg` (checked by [`SimConfig::grid`] and [`SimConfig::stride`]); the
-    /// kernel integrates with RK4 only, so another integrator is refused.
+    /// The grid of `cfg` (checked by [`SimConfig::grid`] and [`SimConfig::stride`]); a
+    /// run the kernel does not fly ([`refusal`]) is refused.
     pub fn of(cfg: &SimConfig) -> crate::Result<Span> {
         let grid = cfg.grid()?;
         let stride = cfg.stride(&grid)?;
-        if cfg.integrator != Integrator::Rk4 {
-            return Err(Error::invalid(
-                "integrator",
-                cfg.integrator.name(),
-                "the kernel's fleet integrates with rk4 only (use scenario::simulate for dopri5)",
-            ));
+        if let Some(e) = refusal(cfg) {
+            return Err(e);
         }
         Ok(Span { grid, stride })
     }
@@ -261,13 +277,6 @@ impl Fleet {
         for (run, cfg) in cfgs.iter().enumerate() {
             let build = |e| FleetError::Build { run, source: e };
             let span = Span::of(cfg).map_err(build)?;
-            if cfg.rotor_count() != 4 {
-                return Err(build(Error::invalid(
-                    "rotors",
-                    cfg.rotor_count(),
-                    "the kernel flies quadrotors (4 rotors) only",
-                )));
-            }
             let pair = crate::scenario::build::<4>(cfg).map_err(build)?;
             let key = (Shared::of(&pair.0), span);
             match keys.iter_mut().find(|(k, _)| *k == key) {

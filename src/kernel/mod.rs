@@ -85,7 +85,7 @@ mod simulate;
 pub mod baseline;
 
 pub use fleet::{
-    BlockSample, Fleet, FleetError, FleetGroup, LaneObserver, LaneSample, Readable, Span,
+    BlockSample, Fleet, FleetError, FleetGroup, LaneObserver, LaneSample, Readable, Span, refusal,
 };
 pub use lane::{Lane, SIN_COS_LIMIT, V, asin, atan2, sin_cos};
 pub use model::{Quad, Shared, SharedOption};

@@ -13,32 +13,30 @@
 //! would step seven idle lanes.
 
 use super::Simd;
-use super::fleet::{Fleet, LaneObserver, LaneSample, Span};
+use super::fleet::{Fleet, LaneObserver, LaneSample, Span, refusal};
 use crate::closed_loop::Outputs;
 use crate::dynamics::State;
 use crate::error::{Error, Result};
-use crate::integrate::Integrator;
 use crate::response::AttitudeStep;
 use crate::run::{self, Engine, Maxima, Observer, RunEnd};
 use crate::scenario::{self, SimConfig, Summary, attitude_step};
 use std::io::Write;
 
-/// True when the kernel flies `cfg`: four rotors (any layout) and RK4. Every other
-/// option of the readable model is the kernel's too.
+/// True when the kernel flies `cfg` ([`refusal`] says why not).
 pub fn flies(cfg: &SimConfig) -> bool {
-    cfg.rotor_count() == 4 && cfg.integrator == Integrator::Rk4
+    refusal(cfg).is_none()
 }
 
 /// What the lane's observer folds: the step response, the maxima and the last sample,
 /// as [`crate::run::execute`] does; every sample then goes on to `observer`.
-struct Lane<'a> {
+struct OneLane<'a> {
     observer: &'a mut dyn Observer<4>,
     attitude: AttitudeStep,
     maxima: Maxima,
     last: Option<(State<4>, Outputs<4>)>,
 }
 
-impl LaneObserver for Lane<'_> {
+impl LaneObserver for OneLane<'_> {
     fn observe(&mut self, s: &LaneSample<'_>) -> Result<()> {
         let (x, out) = (s.state(), s.outputs());
         self.attitude.push(s.t(), &x.quaternion);
@@ -55,17 +53,10 @@ impl LaneObserver for Lane<'_> {
 /// is refused with the reason; a divergence or an observer's error ends the run with
 /// that error, as in the readable run.
 pub fn simulate(cfg: &SimConfig, observer: &mut dyn Observer<4>) -> Result<Summary> {
-    if cfg.rotor_count() != 4 {
-        return Err(Error::invalid(
-            "rotors",
-            cfg.rotor_count(),
-            "the step kernel flies quadrotors (4 rotors) only",
-        ));
-    }
-    // Checks the grid and the sample period, and refuses another integrator than RK4.
+    // Checks the grid and the sample period, and refuses what the kernel does not fly.
     let span = Span::of(cfg)?;
     let (sys, x0) = scenario::build::<4>(cfg)?;
-    let mut lane = [Lane {
+    let mut lane = [OneLane {
         observer,
         attitude: attitude_step(&sys, &x0, cfg.scenario),
         maxima: Maxima::default(),

@@ -758,7 +758,10 @@ fn a_fleets_time_and_size() {
     fleet.run(&mut obs).expect("observers");
     // 11 steps, the last one of 0.5 ms ending at the duration.
     assert_eq!((fleet.steps_taken(), fleet.time()), (11, 0.0105));
-    assert_eq!(Fleet::new(&[], Span::of(&cfg).expect("span")), Err(FleetError::Empty));
+    assert_eq!(
+        Fleet::new(&[], Span::of(&cfg).expect("span")),
+        Err(FleetError::Empty)
+    );
 }
 
 /// A run whose controller samples 1 ns a period slower than the span (250 Hz) is
