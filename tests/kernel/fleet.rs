@@ -743,7 +743,7 @@ fn a_span_is_the_grid_and_the_stride_of_its_configuration() {
 }
 
 /// A fleet's clock and size: 0 s before the first step, one dt after it, exactly the
-/// duration at the end; never empty (no runs is refused).
+/// duration at the end; never empty (no runs is refused); its lanes are its runs.
 #[test]
 fn a_fleets_time_and_size() {
     let mut cfg = SimConfig::new(Frame::Cross, Model::Paper, ScenarioKind::Pitch45);
@@ -758,6 +758,9 @@ fn a_fleets_time_and_size() {
     fleet.run(&mut obs).expect("observers");
     // 11 steps, the last one of 0.5 ms ending at the duration.
     assert_eq!((fleet.steps_taken(), fleet.time()), (11, 0.0105));
+    // Lanes 0 to 2 and no more (the block's padding lanes are not lanes).
+    assert!(fleet.state(2).is_some() && fleet.state(3).is_none());
+    assert!(fleet.failure(3).is_none());
     assert_eq!(
         Fleet::new(&[], Span::of(&cfg).expect("span")),
         Err(FleetError::Empty)
