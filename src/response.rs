@@ -307,10 +307,17 @@ impl AttitudeStep {
         let initial = crate::dynamics::quaternion_from_euler(initial);
         let setpoint = crate::dynamics::quaternion_from_euler(setpoint);
         let (step, axis) = relative_rotation(&initial, &setpoint);
+        let axis = if step > 0.0 { axis } else { Vector3::zeros() };
+        AttitudeStep::of(initial, setpoint, step, axis)
+    }
+
+    /// The step by `step` about the unit `axis` (zero without a step) from the
+    /// quaternion `initial` to `setpoint`, before any sample.
+    fn of(initial: Vector4<f64>, setpoint: Vector4<f64>, step: f64, axis: Vector3<f64>) -> Self {
         AttitudeStep {
             initial,
             setpoint,
-            axis: if step > 0.0 { axis } else { Vector3::zeros() },
+            axis,
             step,
             tracker: StepTracker::new(),
             max_cross: CrossAxis::ZERO,
@@ -326,16 +333,7 @@ impl AttitudeStep {
         // vector part (about 1e-20), which would make a step of that angle about an
         // axis of noise, and the step's metrics of noise.
         let setpoint = crate::dynamics::quaternion_from_euler(setpoint);
-        AttitudeStep {
-            initial: setpoint,
-            setpoint,
-            axis: Vector3::zeros(),
-            step: 0.0,
-            tracker: StepTracker::new(),
-            max_cross: CrossAxis::ZERO,
-            last_cross: CrossAxis::ZERO,
-            last_along: 0.0,
-        }
+        AttitudeStep::of(setpoint, setpoint, 0.0, Vector3::zeros())
     }
 
     /// The commanded rotation, rad (0 for a held attitude).
@@ -627,6 +625,30 @@ mod tests {
         for (x, want) in cases {
             assert_abs_diff_eq!(wrap_pi(x), want, epsilon = 1e-15);
         }
+    }
+
+    /// A held tilted attitude is no step at all, not a step of round-off (q⁻¹ ⊗ q of many
+    /// of these set-points has a vector part of about 1e-20).
+    #[test]
+    fn a_held_tilted_attitude_has_no_step() {
+        for i in -6..=6 {
+            for j in -6..=6 {
+                for yaw in [0.0, 0.785, 2.0] {
+                    let s = Vector3::new(0.05 * f64::from(i), 0.05 * f64::from(j), yaw);
+                    let held = AttitudeStep::held(&s);
+                    assert_eq!((held.step(), held.axis), (0.0, Vector3::zeros()), "{s}");
+                }
+            }
+        }
+        let setpoint = Vector3::new(0.05, -0.12, 0.785);
+        let mut held = AttitudeStep::held(&setpoint);
+        let q = quaternion_from_euler(&Vector3::new(0.06, -0.12, 0.785));
+        held.push(0.0, &q);
+        assert_eq!(held.metrics(), None);
+        assert_eq!(held.response(), None);
+        // The whole attitude error is cross-axis: here 0.01 rad, give or take the
+        // coupling of the Euler angles.
+        assert!((held.max_cross_axis() - 0.01).abs() < 1e-3);
     }
 
     #[test]
