@@ -65,6 +65,11 @@ impl Span {
         Ok(Span { grid, stride })
     }
 
+    /// The time grid (checked when the span was made).
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
     /// The step, s.
     pub fn dt(&self) -> f64 {
         self.grid.dt()

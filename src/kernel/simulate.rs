@@ -79,7 +79,7 @@ pub fn simulate(cfg: &SimConfig, observer: &mut dyn Observer<4>) -> Result<Summa
         outputs,
         maxima: lane.maxima,
     };
-    Ok(cfg.summary(&cfg.grid()?, &lane.attitude, Engine::Kernel, &end))
+    Ok(cfg.summary(span.grid(), &lane.attitude, Engine::Kernel, &end))
 }
 
 /// Runs `cfg` with `engine` where that engine flies it (the kernel: [`flies`]) and on
