@@ -282,8 +282,8 @@ fn simulate<'py>(
         None => Engine::Kernel,
     };
     let recorded = py
-        .detach(|| {
-            if engine == Engine::Kernel && quadspec::kernel::flies(cfg) {
+        .detach(|| match quadspec::kernel::engine_for(cfg, engine) {
+            Engine::Kernel => {
                 let mut rows = Rows::default();
                 let summary = quadspec::kernel::simulate(cfg, &mut rows)?;
                 Ok(Recorded {
@@ -291,9 +291,8 @@ fn simulate<'py>(
                     rows: rows.0,
                     rotors: 4,
                 })
-            } else {
-                record(cfg)
             }
+            Engine::Readable => record(cfg),
         })
         .map_err(|e| py_err(py, e))?;
     to_python(py, recorded)

@@ -19,7 +19,7 @@ use crate::dynamics::State;
 use crate::error::Error;
 use crate::integrate::Integrator;
 use crate::mixer::Mix;
-use crate::run::{Grid, MAX_BODY_RATE, MAX_INTEGRAL, Maxima, Observer, check_state};
+use crate::run::{self, Grid, MAX_BODY_RATE, MAX_INTEGRAL, Maxima, Observer, check_state};
 use crate::scenario::SimConfig;
 use nalgebra::{SVector, Vector3, Vector4};
 use rayon::prelude::*;
@@ -211,7 +211,7 @@ impl Fleet {
             let span_period = span.stride.map(|k| k as f64 * span.dt());
             let agree = match (loop_period, span_period) {
                 (None, None) => true,
-                (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a,
+                (Some(a), Some(b)) => run::same_period(a, b),
                 _ => false,
             };
             if !agree {

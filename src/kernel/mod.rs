@@ -89,7 +89,7 @@ pub use fleet::{
 };
 pub use lane::{Lane, SIN_COS_LIMIT, V, asin, atan2, sin_cos};
 pub use model::{Quad, Shared, SharedOption};
-pub use simulate::{flies, simulate, simulate_any};
+pub use simulate::{engine_for, flies, simulate, simulate_any};
 
 #[cfg(target_arch = "x86_64")]
 use lane::Y;

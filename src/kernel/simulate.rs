@@ -27,6 +27,16 @@ pub fn flies(cfg: &SimConfig) -> bool {
     refusal(cfg).is_none()
 }
 
+/// The engine that flies `cfg` when `requested` is asked for: the kernel where it
+/// flies the run ([`flies`]), the readable model otherwise. [`simulate_any`] and the
+/// Python binding dispatch on this one rule.
+pub fn engine_for(cfg: &SimConfig, requested: Engine) -> Engine {
+    match requested {
+        Engine::Kernel if flies(cfg) => Engine::Kernel,
+        Engine::Kernel | Engine::Readable => Engine::Readable,
+    }
+}
+
 /// What the lane's observer folds: the step response, the maxima and the last sample,
 /// as [`crate::run::execute`] does; every sample then goes on to `observer`.
 struct OneLane<'a> {
@@ -91,11 +101,11 @@ pub fn simulate_any(
     engine: Engine,
     csv: Option<(&mut dyn Write, &str)>,
 ) -> Result<Summary> {
-    if engine != Engine::Kernel || !flies(cfg) {
-        return scenario::simulate_any(cfg, csv);
-    }
-    match csv {
-        None => simulate(cfg, &mut ()),
-        Some((out, path)) => run::csv::record::<4, _>(out, path, |rows| simulate(cfg, rows)),
+    match (engine_for(cfg, engine), csv) {
+        (Engine::Readable, csv) => scenario::simulate_any(cfg, csv),
+        (Engine::Kernel, None) => simulate(cfg, &mut ()),
+        (Engine::Kernel, Some((out, path))) => {
+            run::csv::record::<4, _>(out, path, |rows| simulate(cfg, rows))
+        }
     }
 }

@@ -109,6 +109,11 @@ pub const STEP_COUNT_SLACK: f64 = 1e-9;
 /// number of steps (the same round-off as [`STEP_COUNT_SLACK`]).
 pub const SAMPLE_PERIOD_SLACK: f64 = 1e-9;
 
+/// True when the sample period `b` is `a` to within [`SAMPLE_PERIOD_SLACK`] of `a`.
+pub fn same_period(a: f64, b: f64) -> bool {
+    (a - b).abs() <= SAMPLE_PERIOD_SLACK * a
+}
+
 /// The time grid of a run: `steps` steps of `dt`, the last one ending at `duration`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Grid {
@@ -172,7 +177,7 @@ impl Grid {
     pub fn stride(&self, rate_hz: f64) -> Result<u64> {
         ensure_positive("sample_rate_hz", rate_hz)?;
         let k = (1.0 / (rate_hz * self.dt)).round();
-        if k < 1.0 || ((k * self.dt) - 1.0 / rate_hz).abs() > SAMPLE_PERIOD_SLACK / rate_hz {
+        if k < 1.0 || !same_period(1.0 / rate_hz, k * self.dt) {
             return Err(Error::SamplePeriod {
                 rate_hz,
                 dt: self.dt,
@@ -499,5 +504,20 @@ mod tests {
         assert_eq!(g.stride(1000.0), Ok(1));
         assert!(matches!(g.stride(333.0), Err(Error::SamplePeriod { .. })));
         assert!(matches!(g.stride(2000.0), Err(Error::SamplePeriod { .. })));
+    }
+
+    /// The slack is relative to the period: 4 ms and 4 ms + 1e−12 s are one period
+    /// (2.5e−10 of it apart), 4 ms and 4.001 ms are not (2.5e−4), whatever the scale.
+    #[test]
+    fn two_sample_periods_are_the_same_within_the_relative_slack() {
+        for scale in [1e-6, 1.0, 1e3] {
+            let a = 4e-3 * scale;
+            assert!(same_period(a, a));
+            assert!(same_period(a, a + 1e-12 * scale));
+            assert!(same_period(a, a - 1e-12 * scale));
+            assert!(!same_period(a, 4.001e-3 * scale));
+            assert!(!same_period(a, a + 1e-8 * scale), "{scale}");
+        }
+        assert!(!same_period(4e-3, f64::NAN));
     }
 }

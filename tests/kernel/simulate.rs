@@ -231,6 +231,7 @@ fn the_engine_is_the_kernel_exactly_where_it_flies_the_run() {
         (&dopri, Engine::Kernel, Engine::Readable),
         (&hexa, Engine::Kernel, Engine::Readable),
     ] {
+        assert_eq!(kernel::engine_for(cfg, engine), flown);
         let s = kernel::simulate_any(cfg, engine, None).expect("flies");
         assert_eq!(
             s.engine, flown,
