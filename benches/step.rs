@@ -1,6 +1,7 @@
 //! Criterion benches of the step. Ids are hierarchical:
 //! `derivative/{paper,reference}/{plus,cross}`, `rk4_step/...`, `scenario_10s/...`,
-//! `scenario_10s_csv/...`, `csv_rows_10s/...` (the CSV formatting alone),
+//! `scenario_10s_csv/...`, `csv_writer_10s/...` (the CSV alone: the rows of a recorded run
+//! through `CsvWriter`, on this thread; `benches/run.rs` has the formatting alone),
 //! `fast_rk4_step/...` (the kernel's single-vehicle path), `batch/N`, `batch_avx2/N`
 //! (the 4-lane build), `batch_paper/N`, `batch_lag/N` (τ_m = 0.03 s), `batch_par/N`
 //! (both cores), `fleet/N` and `fleet/N_maxima` (the per-lane batch, without and with
@@ -177,8 +178,8 @@ fn scenario_10s(c: &mut Criterion) {
     }
     g.finish();
 
-    // The formatting alone: the 10 001 rows of a recorded run written again.
-    let mut g = c.benchmark_group("csv_rows_10s");
+    // The CSV alone: the 10 001 rows of a recorded run written again.
+    let mut g = c.benchmark_group("csv_writer_10s");
     g.sample_size(10);
     g.throughput(Throughput::Elements(10_001));
     for (id, frame, model) in cases() {
