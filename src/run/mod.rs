@@ -520,4 +520,42 @@ mod tests {
         }
         assert!(!same_period(4e-3, f64::NAN));
     }
+
+    /// A controller rate whose period is 1 ns off a whole number of 1 ms steps is
+    /// refused (2.5e−7 of the period, far above the slack); one whose period is off by
+    /// round-off only (1 / 250 Hz against 4 × 1 ms) is 4 steps.
+    #[test]
+    fn a_sample_period_one_nanosecond_off_the_grid_is_refused() {
+        let g = Grid::new(1.0, 1e-3).unwrap();
+        for off in [1e-9, -1e-9] {
+            let rate = 1.0 / (4e-3 + off);
+            assert!(
+                matches!(g.stride(rate), Err(Error::SamplePeriod { .. })),
+                "{rate} Hz"
+            );
+        }
+        assert_eq!(g.stride(1.0 / (4e-3 + 1e-18)), Ok(4));
+    }
+
+    /// `Trajectory::every(k)` keeps samples 0, k, 2k, ... of those it is shown.
+    #[test]
+    fn a_trajectory_keeps_every_kth_sample() {
+        let cfg = crate::scenario::SimConfig::new(
+            crate::frame::Frame::Plus,
+            crate::dynamics::Model::Paper,
+            crate::scenario::ScenarioKind::Hover,
+        );
+        let (sys, x) = crate::scenario::build::<4>(&cfg).unwrap();
+        let out = sys.outputs(&x);
+        for (stride, kept) in [(1, 10), (3, 4), (4, 3), (20, 1), (0, 10)] {
+            let mut traj = Trajectory::<4>::every(stride);
+            for i in 0..10 {
+                traj.observe(i as f64, &x, &out).unwrap();
+            }
+            let times: Vec<f64> = traj.samples.iter().map(|s| s.t).collect();
+            let want: Vec<f64> = (0..10).step_by(stride.max(1)).map(|i| i as f64).collect();
+            assert_eq!(times, want, "every({stride})");
+            assert_eq!(times.len(), kept);
+        }
+    }
 }
