@@ -202,15 +202,12 @@ impl<const R: usize> Mixer<R> {
             };
         }
         let applied = requested.map(|w| w.clamp(self.limits.w_min, self.limits.w_max));
-        // The largest clipping, NaN when a requested speed is NaN (`amax` would keep or
-        // skip a NaN by its position).
-        let largest = (requested - applied)
-            .iter()
-            .fold(0.0f64, |m, d| m.max(d.abs()));
+        // The largest clipping, NaN when a requested speed is NaN (`amax` alone would
+        // keep or skip a NaN by its position).
         let clipped = if requested.iter().any(|w| w.is_nan()) {
             f64::NAN
         } else {
-            largest
+            (requested - applied).amax()
         };
         Mix {
             requested,
