@@ -739,4 +739,55 @@ mod tests {
         assert!((x.x - 3f64.cos()).abs() < 1e-9, "{}", x.x - 3f64.cos());
         assert!(stats.accepted > 5);
     }
+
+    /// A scalar whose error estimate is pinned at SAFETY⁵, where the step-size factor
+    /// SAFETY · err^(−1/5) is 1: every sub-step is accepted and the step never changes
+    /// (up to the rounding of the factor, 1 ± 2⁻⁵², which over 10⁷ steps moves it by
+    /// about 10⁻⁹ of itself).
+    #[derive(Clone, Copy)]
+    struct Pinned(f64);
+    impl OdeState for Pinned {
+        fn axpy(&self, a: f64, d: &Self) -> Self {
+            Pinned(self.0 + a * d.0)
+        }
+        fn kinematic_part(&self) -> Self {
+            *self
+        }
+        fn dynamic_part(&self) -> Self {
+            Pinned(0.0)
+        }
+        fn error_norm(_: &Self, _: &Self, _: &Self, _: f64, _: f64) -> f64 {
+            SAFETY.powi(5)
+        }
+    }
+
+    /// ẋ = 1 on a [`Pinned`] state.
+    struct Drift;
+    impl System for Drift {
+        type State = Pinned;
+        fn derivative(&self, _t: f64, _x: &Pinned) -> Pinned {
+            Pinned(1.0)
+        }
+    }
+
+    #[test]
+    fn dopri5_stops_after_its_sub_step_cap() {
+        // Steps of a 2·10⁷th of the interval, never changed: the interval would take
+        // twice the cap. The run stops with an error once the cap is reached, after
+        // exactly MAX_SUBSTEPS accepted steps, half way along.
+        let h = 1.0 / (2 * MAX_SUBSTEPS) as f64;
+        let mut stats = Dopri5Stats::default();
+        let tol = Tolerances::default();
+        let out = dopri5(&Drift, 0.0, &Pinned(0.0), 1.0, Some(h), tol, &mut stats);
+        match out {
+            Err(Error::Integration {
+                integrator: "dopri5",
+                time,
+                ..
+            }) => assert!((time - 0.5).abs() < 1e-6, "stopped at t = {time}"),
+            Err(e) => panic!("another error: {e}"),
+            Ok((x, _)) => panic!("ran to the end past the cap, x = {}", x.0),
+        }
+        assert_eq!((stats.accepted, stats.rejected), (MAX_SUBSTEPS, 0));
+    }
 }

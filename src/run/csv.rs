@@ -444,3 +444,53 @@ pub fn record_with<const R: usize, T>(
         finished.map(|()| value)
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_row_ends_with_its_limit_flag_as_1_or_0() {
+        // Two rows of three numbers, the last the flag: set on the first, clear on the
+        // second. The numbers read back exactly (shortest round-trip digits).
+        let values = [0.1, -2.5e-7, 1.0, 3.0, 1e300, 0.0];
+        let mut text = Vec::new();
+        format_rows(&values, 3, &mut text);
+        let text = String::from_utf8(text).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 2, "{text}");
+        for (line, row) in lines.iter().zip(values.chunks_exact(3)) {
+            let fields: Vec<&str> = line.split(',').collect();
+            assert_eq!(fields.len(), 3, "{line}");
+            for (f, v) in fields[..2].iter().zip(&row[..2]) {
+                assert_eq!(f.parse::<f64>().unwrap(), *v, "{line}");
+            }
+            assert_eq!(fields[2], if row[2] != 0.0 { "1" } else { "0" }, "{line}");
+        }
+        assert!(text.ends_with('\n'));
+    }
+
+    /// Takes every byte and fails to flush, as a full disk or a closed pipe can.
+    struct FlushFails(usize);
+    impl Write for FlushFails {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            self.0 += buf.len();
+            Ok(buf.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Err(std::io::Error::other("device full"))
+        }
+    }
+
+    #[test]
+    fn a_failed_flush_is_an_error_naming_the_output() {
+        let w = CsvWriter::new(FlushFails(0), "out.csv");
+        match w.finish() {
+            Err(Error::Io { path, message }) => {
+                assert_eq!(path, "out.csv");
+                assert!(message.contains("device full"), "{message}");
+            }
+            other => panic!("the flush error is lost: {other:?}"),
+        }
+    }
+}
