@@ -246,9 +246,12 @@ pub fn dopri5<S: System>(
         }
         let last = t + h >= t1;
         let hh = if last { t1 - t } else { h };
-        // A step that does not move the time (zero, subnormal, or below the spacing of
-        // floats at t) would repeat forever: stop with an error instead.
-        if hh.is_nan() || hh <= 0.0 || t + hh == t {
+        // A step that does not move the time (negative, zero, subnormal, or below the
+        // spacing of floats at t) would repeat forever: stop with an error instead. It
+        // is never NaN: a NaN proposal `h0` gives way to the span in `f64::min`, and
+        // every later step is the last one times a finite factor or what is left of
+        // the interval.
+        if hh <= 0.0 || t + hh == t {
             return Err(Error::Integration {
                 integrator: "dopri5",
                 time: t,

@@ -470,6 +470,45 @@ mod tests {
         assert!(text.ends_with('\n'));
     }
 
+    #[test]
+    fn the_formatting_thread_formats_the_blocks_handed_to_it() {
+        // Eight full blocks handed on with room for all of them on the shelf: the step
+        // thread formats none of them, and the formatting thread, given time, takes and
+        // formats every one. It needs microseconds a block; the minute's bound is only
+        // for a loaded machine.
+        const BLOCKS: usize = 8;
+        let width = row_width(4);
+        let mut out = Vec::new();
+        let here = record_with::<4, _>(&mut out, "thread", BLOCKS, |rows| {
+            for b in 0..BLOCKS {
+                let numbers = std::iter::repeat_n(b as f64 + 0.5, BLOCK_ROWS * width);
+                rows.block.numbers.extend(numbers);
+                rows.hand_on()?;
+            }
+            let start = std::time::Instant::now();
+            loop {
+                let shelf = rows.queue.lock();
+                if shelf.waiting.is_empty() && !shelf.busy {
+                    break;
+                }
+                drop(shelf);
+                assert!(
+                    start.elapsed() < std::time::Duration::from_secs(60),
+                    "the formatting thread has taken no block in a minute"
+                );
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            Ok(rows.formatted_here())
+        })
+        .unwrap();
+        assert_eq!(here, 0);
+        let mut want = Vec::new();
+        for b in 0..BLOCKS {
+            format_rows(&vec![b as f64 + 0.5; BLOCK_ROWS * width], width, &mut want);
+        }
+        assert!(out == want, "the blocks are not written whole and in order");
+    }
+
     /// Takes every byte and fails to flush, as a full disk or a closed pipe can.
     struct FlushFails(usize);
     impl Write for FlushFails {
