@@ -623,6 +623,82 @@ mod tests {
         assert!(err.to_string().contains("below the floor"), "{err}");
     }
 
+    /// ẋ = 1 on a scalar whose error estimate is always 10¹⁰: every sub-step is
+    /// rejected and the next proposal is cut by [`MAX_SHRINK`] (0.9 · 10⁻² is below it).
+    #[derive(Clone, Copy)]
+    struct Rejected(f64);
+    impl OdeState for Rejected {
+        fn axpy(&self, a: f64, d: &Self) -> Self {
+            Rejected(self.0 + a * d.0)
+        }
+        fn kinematic_part(&self) -> Self {
+            *self
+        }
+        fn dynamic_part(&self) -> Self {
+            Rejected(0.0)
+        }
+        fn error_norm(_: &Self, _: &Self, _: &Self, _: f64, _: f64) -> f64 {
+            1e10
+        }
+    }
+    struct AlwaysRejected;
+    impl System for AlwaysRejected {
+        type State = Rejected;
+        fn derivative(&self, _t: f64, _x: &Rejected) -> Rejected {
+            Rejected(1.0)
+        }
+    }
+
+    #[test]
+    fn a_proposal_exactly_at_the_step_floor_is_still_tried() {
+        // The floor is exclusive: a proposal cut to exactly span · MIN_STEP_FRACTION is
+        // tried once more, and only the next cut, below it, stops the run. The first
+        // proposal is chosen so that one cut lands on the floor to the bit.
+        let floor = MIN_STEP_FRACTION;
+        let mut h0 = floor / MAX_SHRINK;
+        for _ in 0..64 {
+            let landed = h0 * MAX_SHRINK;
+            if landed == floor {
+                break;
+            }
+            let bits = h0.to_bits();
+            h0 = f64::from_bits(if landed < floor { bits + 1 } else { bits - 1 });
+        }
+        assert_eq!(h0 * MAX_SHRINK, floor, "no proposal lands on the floor");
+        let mut stats = Dopri5Stats::default();
+        let out = dopri5(
+            &AlwaysRejected,
+            0.0,
+            &Rejected(0.0),
+            1.0,
+            Some(h0),
+            Tolerances::default(),
+            &mut stats,
+        );
+        assert!(matches!(out, Err(Error::Integration { time: 0.0, .. })));
+        assert_eq!((stats.accepted, stats.rejected), (0, 2));
+    }
+
+    #[test]
+    fn a_stepper_keeps_the_tolerances_it_is_given() {
+        let tight = Tolerances {
+            atol: 1e-12,
+            rtol: 1e-11,
+        };
+        assert_ne!(tight, Tolerances::default());
+        let stepper = Stepper::with_tolerances(Integrator::Dopri5, tight);
+        assert_eq!(stepper.tolerances, tight);
+        assert_eq!(stepper.integrator, Integrator::Dopri5);
+        // And it steps with them: more sub-steps than the defaults over the same span.
+        let count = |mut stepper: Stepper| {
+            stepper
+                .step(&Oscillator, 0.0, &Vector2::new(1.0, 0.0), 1.0)
+                .unwrap();
+            stepper.stats.accepted
+        };
+        assert!(count(stepper) > count(Stepper::new(Integrator::Dopri5)));
+    }
+
     /// Records the time of the last projection.
     struct Recorder(std::cell::Cell<f64>);
     impl System for Recorder {

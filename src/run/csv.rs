@@ -251,7 +251,28 @@ pub struct CsvRows<'w, const R: usize> {
     header_done: bool,
 }
 
-impl<const R: usize> CsvRows<'_, R> {
+impl<'w, const R: usize> CsvRows<'w, R> {
+    /// The step thread's end, with an empty first block, writing to `out`.
+    fn new(out: &'w mut dyn Write, path: &'w str, queue: &'w Queue, in_flight: usize) -> Self {
+        CsvRows {
+            out,
+            path,
+            queue,
+            block: Block {
+                seq: 0,
+                numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
+                text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 20),
+            },
+            spare: Vec::new(),
+            ready: Vec::new(),
+            in_flight,
+            formatted_here: 0,
+            next_seq: 1,
+            next_write: 0,
+            header_done: false,
+        }
+    }
+
     fn fresh(&mut self) -> Block {
         let mut b = self.spare.pop().unwrap_or_else(|| Block {
             seq: 0,
@@ -417,23 +438,7 @@ pub fn record_with<const R: usize, T>(
             }
         }
         let _close = Close(&queue);
-        let mut rows = CsvRows::<R> {
-            out,
-            path,
-            queue: &queue,
-            block: Block {
-                seq: 0,
-                numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
-                text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 20),
-            },
-            spare: Vec::new(),
-            ready: Vec::new(),
-            in_flight,
-            formatted_here: 0,
-            next_seq: 1,
-            next_write: 0,
-            header_done: false,
-        };
+        let mut rows = CsvRows::<R>::new(out, path, &queue, in_flight);
         let result = body(&mut rows);
         let finished = match &result {
             // A write error stopped the run: the output is broken, write no more.
@@ -505,6 +510,37 @@ mod tests {
         let mut want = Vec::new();
         for b in 0..BLOCKS {
             format_rows(&vec![b as f64 + 0.5; BLOCK_ROWS * width], width, &mut want);
+        }
+        assert!(out == want, "the blocks are not written whole and in order");
+    }
+
+    #[test]
+    fn at_most_in_flight_blocks_wait_and_the_step_thread_formats_the_oldest_beyond() {
+        // No formatting thread: nothing leaves the shelf but what the step thread takes
+        // back. With room for two, the third block handed on sends the oldest back to
+        // be formatted here, and so on; at the end every block is written in order.
+        const BLOCKS: usize = 5;
+        let width = row_width(4);
+        let queue = Queue::default();
+        let mut out = Vec::new();
+        let mut rows = CsvRows::<4>::new(&mut out, "rows", &queue, 2);
+        for k in 1..=BLOCKS {
+            rows.block
+                .numbers
+                .extend(std::iter::repeat_n(k as f64, BLOCK_ROWS * width));
+            rows.hand_on().unwrap();
+            assert_eq!(queue.lock().waiting.len(), k.min(2), "after block {k}");
+            assert_eq!(
+                rows.formatted_here(),
+                k.saturating_sub(2),
+                "after block {k}"
+            );
+        }
+        rows.finish().unwrap();
+        assert_eq!(rows.formatted_here(), BLOCKS);
+        let mut want = Vec::new();
+        for k in 1..=BLOCKS {
+            format_rows(&vec![k as f64; BLOCK_ROWS * width], width, &mut want);
         }
         assert!(out == want, "the blocks are not written whole and in order");
     }
