@@ -545,6 +545,63 @@ mod tests {
         assert!(out == want, "the blocks are not written whole and in order");
     }
 
+    #[test]
+    fn after_a_run_error_the_rows_before_it_are_written() {
+        // The run stops with an error of its own (here an input file's): the three rows
+        // it recorded still reach the CSV, and the run's error is the one returned.
+        let width = row_width(4);
+        let mut out = Vec::new();
+        let result = record_with::<4, ()>(&mut out, "rows.csv", 0, |rows| {
+            rows.block
+                .numbers
+                .extend(std::iter::repeat_n(1.5, 3 * width));
+            Err(Error::Io {
+                path: "input.csv".into(),
+                message: "unreadable".into(),
+            })
+        });
+        assert!(matches!(result, Err(Error::Io { ref path, .. }) if path == "input.csv"));
+        let mut want = Vec::new();
+        format_rows(&vec![1.5; 3 * width], width, &mut want);
+        assert!(out == want, "the rows before the error are lost");
+    }
+
+    /// Fails every write, counting the writes and the flushes asked of it.
+    #[derive(Default)]
+    struct Broken {
+        writes: usize,
+        flushes: usize,
+    }
+    impl Write for Broken {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            self.writes += 1;
+            Err(std::io::Error::other("broken pipe"))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.flushes += 1;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn after_a_write_error_on_the_csv_nothing_more_is_written() {
+        // The first block's write fails and stops the run; the broken output is then
+        // left alone: no other write, no flush.
+        let width = row_width(4);
+        let mut out = Broken::default();
+        let result = record_with::<4, ()>(&mut out, "rows.csv", 0, |rows| {
+            for _ in 0..2 {
+                rows.block
+                    .numbers
+                    .extend(std::iter::repeat_n(1.5, BLOCK_ROWS * width));
+                rows.hand_on()?;
+            }
+            Ok(())
+        });
+        assert!(matches!(result, Err(Error::Io { ref path, .. }) if path == "rows.csv"));
+        assert_eq!((out.writes, out.flushes), (1, 0));
+    }
+
     /// Takes every byte and fails to flush, as a full disk or a closed pipe can.
     struct FlushFails(usize);
     impl Write for FlushFails {
