@@ -557,6 +557,39 @@ mod tests {
     use super::*;
 
     #[test]
+    fn each_step_scenario_steps_its_own_angles() {
+        use ScenarioKind::*;
+        let a = 45f64.to_radians();
+        // Roll, pitch and yaw: 45° on their own axis, nothing on the others.
+        for (kind, axis) in [(Roll45, 0), (Pitch45, 1), (Yaw45, 2)] {
+            let step = kind.step_setpoint();
+            for i in 0..3 {
+                assert_eq!(step[i], if i == axis { a } else { 0.0 }, "{kind:?}[{i}]");
+            }
+        }
+        // The diagonal: the same 45° tilt shared equally by roll and pitch, so that the
+        // vector's length is 45° (to round-off: a/√2 is rounded twice).
+        let d = Diag45.step_setpoint();
+        assert_eq!((d.x, d.z), (d.y, 0.0));
+        assert!((d.norm() - a).abs() <= 4.0 * f64::EPSILON * a, "{d}");
+        for kind in [Hover, Forward, ForwardDiag] {
+            assert_eq!(kind.step_setpoint(), Vector3::zeros(), "{kind:?}");
+        }
+    }
+
+    #[test]
+    fn the_forward_scenarios_fly_level_unit_directions() {
+        use ScenarioKind::*;
+        assert_eq!(Forward.flight_direction(), Some(Vector3::x()));
+        let d = ForwardDiag.flight_direction().expect("a direction");
+        assert_eq!((d.x, d.z), (d.y, 0.0));
+        assert!((d.norm() - 1.0).abs() <= 2.0 * f64::EPSILON, "{d}");
+        for kind in [Hover, Roll45, Pitch45, Yaw45, Diag45] {
+            assert_eq!(kind.flight_direction(), None, "{kind:?}");
+        }
+    }
+
+    #[test]
     fn the_level_flight_trim_converges_well_inside_its_cap() {
         for frame in Frame::QUADS {
             for model in Model::ALL {
