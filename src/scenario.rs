@@ -557,6 +557,26 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_forward_trim_collective_holds_the_weight_on_the_paper_model() {
+        // The paper model's drag is along the (level) velocity, so at the level-flight
+        // trim the thrust's vertical part u1 cos φ cos θ is the weight alone, to the
+        // round-off of the product (a few ε of it), while u1 itself is larger.
+        for frame in Frame::QUADS {
+            let mut cfg = SimConfig::new(frame, Model::Paper, ScenarioKind::Forward);
+            cfg.speed = 15.0;
+            let (closed, _) = build::<4>(&cfg).unwrap();
+            let trim = closed.trim();
+            let weight = cfg.params.weight();
+            assert!(trim.u1 > 1.01 * weight, "{frame}: u1 {}", trim.u1);
+            assert!(
+                (trim.vertical - weight).abs() <= 8.0 * f64::EPSILON * weight,
+                "{frame}: vertical {} N, weight {weight} N",
+                trim.vertical
+            );
+        }
+    }
+
+    #[test]
     fn each_step_scenario_steps_its_own_angles() {
         use ScenarioKind::*;
         let a = 45f64.to_radians();
