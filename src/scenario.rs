@@ -557,12 +557,42 @@ mod tests {
     use super::*;
 
     #[test]
+    fn check_refuses_what_build_refuses() {
+        // A custom layout of four rotors all spinning one way has no yaw authority: its
+        // grid, speed and controller options are fine, but the mixer refuses it when
+        // the loop is built, and `check` says so before any run, with the same error.
+        let mut cfg = SimConfig::new(Frame::Cross, Model::Paper, ScenarioKind::Hover);
+        let arm = 0.2;
+        let one_way = |x, y| crate::frame::Rotor {
+            x,
+            y,
+            spin: crate::frame::Spin::CounterClockwise,
+        };
+        cfg.rotors = Some(vec![
+            one_way(arm, 0.0),
+            one_way(0.0, arm),
+            one_way(-arm, 0.0),
+            one_way(0.0, -arm),
+        ]);
+        cfg.grid().expect("the grid and options are valid");
+        let built = build::<4>(&cfg).err().expect("the build fails");
+        let checked = cfg.check().expect_err("the check fails");
+        assert_eq!(checked.to_string(), built.to_string());
+        assert!(matches!(checked, Error::Layout { .. }), "{checked}");
+    }
+
+    #[test]
     fn the_forward_trim_collective_holds_the_weight_on_the_paper_model() {
         // The paper model's drag is along the (level) velocity, so at the level-flight
         // trim the thrust's vertical part u1 cos φ cos θ is the weight alone, to the
         // round-off of the product (a few ε of it), while u1 itself is larger.
-        for frame in Frame::QUADS {
-            let mut cfg = SimConfig::new(frame, Model::Paper, ScenarioKind::Forward);
+        for (frame, scenario) in [
+            (Frame::Plus, ScenarioKind::Forward),
+            (Frame::Cross, ScenarioKind::Forward),
+            (Frame::Plus, ScenarioKind::ForwardDiag),
+            (Frame::Cross, ScenarioKind::ForwardDiag),
+        ] {
+            let mut cfg = SimConfig::new(frame, Model::Paper, scenario);
             cfg.speed = 15.0;
             let (closed, _) = build::<4>(&cfg).unwrap();
             let trim = closed.trim();
