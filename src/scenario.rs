@@ -575,7 +575,7 @@ mod tests {
             one_way(0.0, -arm),
         ]);
         cfg.grid().expect("the grid and options are valid");
-        let built = build::<4>(&cfg).err().expect("the build fails");
+        let built = build::<4>(&cfg).expect_err("the build fails");
         let checked = cfg.check().expect_err("the check fails");
         assert_eq!(checked.to_string(), built.to_string());
         assert!(matches!(checked, Error::Layout { .. }), "{checked}");
