@@ -582,6 +582,25 @@ mod tests {
     }
 
     #[test]
+    fn a_level_flight_trim_the_iteration_does_not_find_is_refused() {
+        // Body drag a hundred times larger across x and y than along z, at 20 m/s on
+        // the reference model: the fixed-point iteration does not settle (its residual
+        // stays hundreds of newtons, finite), and the speed is refused rather than an
+        // unbalanced trim returned.
+        let mut cfg = SimConfig::new(Frame::Cross, Model::Reference, ScenarioKind::Forward);
+        cfg.params = cfg.params.with(|p| p.drag = [1.0, 1.0, 0.01]).unwrap();
+        let geometry = cfg.geometry::<4>().unwrap();
+        let mixer = Mixer::new(&geometry, &cfg.params).unwrap();
+        let plant = Plant::new(cfg.params, &geometry, cfg.model);
+        let out = level_flight_trim(&plant, &mixer, Vector3::x() * 20.0);
+        assert!(
+            matches!(out, Err(Error::InvalidValue { .. })),
+            "{:?}",
+            out.map(|t| t.residual)
+        );
+    }
+
+    #[test]
     fn the_forward_trim_collective_holds_the_weight_on_the_paper_model() {
         // The paper model's drag is along the (level) velocity, so at the level-flight
         // trim the thrust's vertical part u1 cos φ cos θ is the weight alone, to the
