@@ -623,32 +623,6 @@ mod tests {
         assert!(err.to_string().contains("below the floor"), "{err}");
     }
 
-    /// ẋ = 1 on a scalar whose error estimate is always 10¹⁰: every sub-step is
-    /// rejected and the next proposal is cut by [`MAX_SHRINK`] (0.9 · 10⁻² is below it).
-    #[derive(Clone, Copy)]
-    struct Rejected(f64);
-    impl OdeState for Rejected {
-        fn axpy(&self, a: f64, d: &Self) -> Self {
-            Rejected(self.0 + a * d.0)
-        }
-        fn kinematic_part(&self) -> Self {
-            *self
-        }
-        fn dynamic_part(&self) -> Self {
-            Rejected(0.0)
-        }
-        fn error_norm(_: &Self, _: &Self, _: &Self, _: f64, _: f64) -> f64 {
-            1e10
-        }
-    }
-    struct AlwaysRejected;
-    impl System for AlwaysRejected {
-        type State = Rejected;
-        fn derivative(&self, _t: f64, _x: &Rejected) -> Rejected {
-            Rejected(1.0)
-        }
-    }
-
     #[test]
     fn a_proposal_exactly_at_the_step_floor_is_still_tried() {
         // The floor is exclusive: a proposal cut to exactly span · MIN_STEP_FRACTION is
@@ -667,9 +641,9 @@ mod tests {
         assert_eq!(h0 * MAX_SHRINK, floor, "no proposal lands on the floor");
         let mut stats = Dopri5Stats::default();
         let out = dopri5(
-            &AlwaysRejected,
+            &Drift::<true>,
             0.0,
-            &Rejected(0.0),
+            &Pinned(0.0),
             1.0,
             Some(h0),
             Tolerances::default(),
@@ -819,13 +793,14 @@ mod tests {
         assert!(stats.accepted > 5);
     }
 
-    /// A scalar whose error estimate is pinned at SAFETY⁵, where the step-size factor
-    /// SAFETY · err^(−1/5) is 1: every sub-step is accepted and the step never changes
-    /// (up to the rounding of the factor, 1 ± 2⁻⁵², which over 10⁷ steps moves it by
-    /// about 10⁻⁹ of itself).
+    /// A scalar whose error estimate is pinned: at 10¹⁰ when `REJECT` (every sub-step
+    /// is rejected, and the next proposal cut by [`MAX_SHRINK`], since 0.9 · 10⁻² is
+    /// below it), else at SAFETY⁵, where the step-size factor SAFETY · err^(−1/5) is 1:
+    /// every sub-step is accepted and the step never changes (up to the rounding of the
+    /// factor, 1 ± 2⁻⁵², which over 10⁷ steps moves it by about 10⁻⁹ of itself).
     #[derive(Clone, Copy)]
-    struct Pinned(f64);
-    impl OdeState for Pinned {
+    struct Pinned<const REJECT: bool>(f64);
+    impl<const REJECT: bool> OdeState for Pinned<REJECT> {
         fn axpy(&self, a: f64, d: &Self) -> Self {
             Pinned(self.0 + a * d.0)
         }
@@ -836,15 +811,15 @@ mod tests {
             Pinned(0.0)
         }
         fn error_norm(_: &Self, _: &Self, _: &Self, _: f64, _: f64) -> f64 {
-            SAFETY.powi(5)
+            if REJECT { 1e10 } else { SAFETY.powi(5) }
         }
     }
 
     /// ẋ = 1 on a [`Pinned`] state.
-    struct Drift;
-    impl System for Drift {
-        type State = Pinned;
-        fn derivative(&self, _t: f64, _x: &Pinned) -> Pinned {
+    struct Drift<const REJECT: bool>;
+    impl<const REJECT: bool> System for Drift<REJECT> {
+        type State = Pinned<REJECT>;
+        fn derivative(&self, _t: f64, _x: &Self::State) -> Self::State {
             Pinned(1.0)
         }
     }
@@ -857,7 +832,15 @@ mod tests {
         let h = 1.0 / (2 * MAX_SUBSTEPS) as f64;
         let mut stats = Dopri5Stats::default();
         let tol = Tolerances::default();
-        let out = dopri5(&Drift, 0.0, &Pinned(0.0), 1.0, Some(h), tol, &mut stats);
+        let out = dopri5(
+            &Drift::<false>,
+            0.0,
+            &Pinned(0.0),
+            1.0,
+            Some(h),
+            tol,
+            &mut stats,
+        );
         match out {
             Err(Error::Integration {
                 integrator: "dopri5",
