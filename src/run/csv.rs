@@ -152,6 +152,16 @@ struct Block {
 }
 
 impl Block {
+    /// An empty block with room for [`BLOCK_ROWS`] rows of `width` numbers and their
+    /// text (about 20 bytes a number).
+    fn with_room(width: usize) -> Self {
+        Block {
+            seq: 0,
+            numbers: Vec::with_capacity(BLOCK_ROWS * width),
+            text: Vec::with_capacity(BLOCK_ROWS * width * 20),
+        }
+    }
+
     fn format(&mut self, width: usize) {
         self.text.clear();
         format_rows(&self.numbers, width, &mut self.text);
@@ -258,11 +268,7 @@ impl<'w, const R: usize> CsvRows<'w, R> {
             out,
             path,
             queue,
-            block: Block {
-                seq: 0,
-                numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
-                text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 20),
-            },
+            block: Block::with_room(row_width(R)),
             spare: Vec::new(),
             ready: Vec::new(),
             in_flight,
@@ -274,11 +280,10 @@ impl<'w, const R: usize> CsvRows<'w, R> {
     }
 
     fn fresh(&mut self) -> Block {
-        let mut b = self.spare.pop().unwrap_or_else(|| Block {
-            seq: 0,
-            numbers: Vec::with_capacity(BLOCK_ROWS * row_width(R)),
-            text: Vec::with_capacity(BLOCK_ROWS * row_width(R) * 20),
-        });
+        let mut b = self
+            .spare
+            .pop()
+            .unwrap_or_else(|| Block::with_room(row_width(R)));
         b.numbers.clear();
         b.seq = self.next_seq;
         self.next_seq += 1;
@@ -454,6 +459,22 @@ pub fn record_with<const R: usize, T>(
 mod tests {
     use super::*;
 
+    /// `count` rows of four rotors, every number `value`, into the block being filled.
+    fn fill(rows: &mut CsvRows<'_, 4>, value: f64, count: usize) {
+        let numbers = std::iter::repeat_n(value, count * row_width(4));
+        rows.block.numbers.extend(numbers);
+    }
+
+    /// The CSV text of `count` such rows for each `(value, count)`, in order.
+    fn text_of(runs: &[(f64, usize)]) -> Vec<u8> {
+        let width = row_width(4);
+        let mut text = Vec::new();
+        for &(value, count) in runs {
+            format_rows(&vec![value; count * width], width, &mut text);
+        }
+        text
+    }
+
     #[test]
     fn a_row_ends_with_its_limit_flag_as_1_or_0() {
         // Two rows of three numbers, the last the flag: set on the first, clear on the
@@ -482,12 +503,11 @@ mod tests {
         // formats every one. It needs microseconds a block; the minute's bound is only
         // for a loaded machine.
         const BLOCKS: usize = 8;
-        let width = row_width(4);
+        let value = |b: usize| b as f64 + 0.5;
         let mut out = Vec::new();
         let here = record_with::<4, _>(&mut out, "thread", BLOCKS, |rows| {
             for b in 0..BLOCKS {
-                let numbers = std::iter::repeat_n(b as f64 + 0.5, BLOCK_ROWS * width);
-                rows.block.numbers.extend(numbers);
+                fill(rows, value(b), BLOCK_ROWS);
                 rows.hand_on()?;
             }
             let start = std::time::Instant::now();
@@ -507,11 +527,11 @@ mod tests {
         })
         .unwrap();
         assert_eq!(here, 0);
-        let mut want = Vec::new();
-        for b in 0..BLOCKS {
-            format_rows(&vec![b as f64 + 0.5; BLOCK_ROWS * width], width, &mut want);
-        }
-        assert!(out == want, "the blocks are not written whole and in order");
+        let want: Vec<_> = (0..BLOCKS).map(|b| (value(b), BLOCK_ROWS)).collect();
+        assert!(
+            out == text_of(&want),
+            "the blocks are not written whole and in order"
+        );
     }
 
     #[test]
@@ -520,14 +540,11 @@ mod tests {
         // back. With room for two, the third block handed on sends the oldest back to
         // be formatted here, and so on; at the end every block is written in order.
         const BLOCKS: usize = 5;
-        let width = row_width(4);
         let queue = Queue::default();
         let mut out = Vec::new();
         let mut rows = CsvRows::<4>::new(&mut out, "rows", &queue, 2);
         for k in 1..=BLOCKS {
-            rows.block
-                .numbers
-                .extend(std::iter::repeat_n(k as f64, BLOCK_ROWS * width));
+            fill(&mut rows, k as f64, BLOCK_ROWS);
             rows.hand_on().unwrap();
             assert_eq!(queue.lock().waiting.len(), k.min(2), "after block {k}");
             assert_eq!(
@@ -538,32 +555,30 @@ mod tests {
         }
         rows.finish().unwrap();
         assert_eq!(rows.formatted_here(), BLOCKS);
-        let mut want = Vec::new();
-        for k in 1..=BLOCKS {
-            format_rows(&vec![k as f64; BLOCK_ROWS * width], width, &mut want);
-        }
-        assert!(out == want, "the blocks are not written whole and in order");
+        let want: Vec<_> = (1..=BLOCKS).map(|k| (k as f64, BLOCK_ROWS)).collect();
+        assert!(
+            out == text_of(&want),
+            "the blocks are not written whole and in order"
+        );
     }
 
     #[test]
     fn after_a_run_error_the_rows_before_it_are_written() {
         // The run stops with an error of its own (here an input file's): the three rows
         // it recorded still reach the CSV, and the run's error is the one returned.
-        let width = row_width(4);
         let mut out = Vec::new();
         let result = record_with::<4, ()>(&mut out, "rows.csv", 0, |rows| {
-            rows.block
-                .numbers
-                .extend(std::iter::repeat_n(1.5, 3 * width));
+            fill(rows, 1.5, 3);
             Err(Error::Io {
                 path: "input.csv".into(),
                 message: "unreadable".into(),
             })
         });
         assert!(matches!(result, Err(Error::Io { ref path, .. }) if path == "input.csv"));
-        let mut want = Vec::new();
-        format_rows(&vec![1.5; 3 * width], width, &mut want);
-        assert!(out == want, "the rows before the error are lost");
+        assert!(
+            out == text_of(&[(1.5, 3)]),
+            "the rows before the error are lost"
+        );
     }
 
     /// Fails every write, counting the writes and the flushes asked of it.
@@ -587,13 +602,10 @@ mod tests {
     fn after_a_write_error_on_the_csv_nothing_more_is_written() {
         // The first block's write fails and stops the run; the broken output is then
         // left alone: no other write, no flush.
-        let width = row_width(4);
         let mut out = Broken::default();
         let result = record_with::<4, ()>(&mut out, "rows.csv", 0, |rows| {
             for _ in 0..2 {
-                rows.block
-                    .numbers
-                    .extend(std::iter::repeat_n(1.5, BLOCK_ROWS * width));
+                fill(rows, 1.5, BLOCK_ROWS);
                 rows.hand_on()?;
             }
             Ok(())
@@ -603,10 +615,9 @@ mod tests {
     }
 
     /// Takes every byte and fails to flush, as a full disk or a closed pipe can.
-    struct FlushFails(usize);
+    struct FlushFails;
     impl Write for FlushFails {
         fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-            self.0 += buf.len();
             Ok(buf.len())
         }
         fn flush(&mut self) -> std::io::Result<()> {
@@ -616,7 +627,7 @@ mod tests {
 
     #[test]
     fn a_failed_flush_is_an_error_naming_the_output() {
-        let w = CsvWriter::new(FlushFails(0), "out.csv");
+        let w = CsvWriter::new(FlushFails, "out.csv");
         match w.finish() {
             Err(Error::Io { path, message }) => {
                 assert_eq!(path, "out.csv");
