@@ -575,6 +575,106 @@ mod tests {
     }
 
     #[test]
+    fn each_drag_law_is_its_formula_and_opposes_the_velocity() {
+        // Hand-worked: v∘|v| = (1, −4, 9) and ‖v‖ = √14 for v = (1, −2, 3).
+        let kd = Vector3::new(0.1, 0.2, 0.3);
+        let v = Vector3::new(1.0, -2.0, 3.0);
+        let linear = Vector3::new(-0.1, 0.4, -0.9);
+        let table = [
+            (DragLaw::None, Vector3::zeros()),
+            (DragLaw::Linear, linear),
+            (DragLaw::Quadratic, linear * 14f64.sqrt()),
+            (DragLaw::QuadraticPerAxis, Vector3::new(-0.1, 0.8, -2.7)),
+        ];
+        for (law, want) in table {
+            let f = law.force(&kd, &v);
+            // A product or two of short decimals: a few ulps of values below 4.
+            assert_relative_eq!(f, want, epsilon = 1e-15);
+            // Drag takes power from the motion and never adds it: F·v ≤ 0.
+            assert!(f.dot(&v) <= 0.0, "{}: F·v = {}", law.name(), f.dot(&v));
+        }
+    }
+
+    #[test]
+    fn a_state_at_rest_keeps_its_attitude_in_both_forms() {
+        let e = Vector3::new(0.2, -0.1, 0.7);
+        let w = SVector::<f64, 4>::new(400.0, 410.0, 420.0, 430.0);
+        let x = State::at_rest(e, w);
+        assert_eq!(x.euler, e);
+        assert_eq!(x.quaternion, quaternion_from_euler(&e));
+        assert_eq!(x.rotor_speeds, w);
+        let rest = State::<4> {
+            euler: e,
+            quaternion: x.quaternion,
+            rotor_speeds: w,
+            ..State::zeros()
+        };
+        assert_eq!(x, rest, "at the origin, not moving, nothing integrated");
+    }
+
+    #[test]
+    fn every_component_is_visited_once_in_field_order() {
+        let mut x = State::<6>::zeros();
+        let mut k = 0.0;
+        // Number the components through the public fields, in the documented order.
+        for field in [&mut x.position, &mut x.velocity, &mut x.euler] {
+            for c in field.iter_mut() {
+                k += 1.0;
+                *c = k;
+            }
+        }
+        for c in x.quaternion.iter_mut() {
+            k += 1.0;
+            *c = k;
+        }
+        for c in x.body_rates.iter_mut() {
+            k += 1.0;
+            *c = k;
+        }
+        for c in x.rotor_speeds.iter_mut() {
+            k += 1.0;
+            *c = k;
+        }
+        k += 1.0;
+        x.energy = k;
+        for field in [&mut x.integral, &mut x.filter] {
+            for c in field.iter_mut() {
+                k += 1.0;
+                *c = k;
+            }
+        }
+        let mut seen = Vec::new();
+        x.for_each_component(|field, i, v| seen.push((component_name(field, i), v)));
+        // 3 + 3 + 3 + 4 + 3 + R + 1 + 3 + 3 components for R = 6.
+        assert_eq!(seen.len(), 29);
+        for (j, (_, v)) in seen.iter().enumerate() {
+            assert_eq!(*v, (j + 1) as f64, "component {j} out of order");
+        }
+        assert_eq!(seen[0].0, "position.x");
+        assert_eq!(seen[13].0, "body_rates.p");
+        assert_eq!(seen[21].0, "rotor_speeds.6");
+        assert_eq!(seen[22].0, "energy");
+        assert_eq!(seen[28].0, "filter.yaw");
+    }
+
+    #[test]
+    fn the_first_non_finite_component_is_named_with_its_value() {
+        let mut x = State::<4>::zeros();
+        assert_eq!(x.first_non_finite(), None);
+        x.filter.z = f64::INFINITY;
+        x.body_rates.y = f64::NEG_INFINITY;
+        assert_eq!(
+            x.first_non_finite(),
+            Some(("body_rates.q".to_string(), f64::NEG_INFINITY))
+        );
+        x.rotor_speeds[2] = f64::NAN;
+        x.body_rates.y = 0.0;
+        let (name, v) = x.first_non_finite().expect("a NaN speed");
+        assert_eq!(name, "rotor_speeds.3");
+        assert!(v.is_nan());
+    }
+
+    #[test]
     fn names_are_distinct_and_the_cli_spellings() {
         let drag: Vec<&str> = DragLaw::ALL.iter().map(|d| d.name()).collect();
         assert_eq!(drag, ["none", "linear", "quadratic", "quadratic-per-axis"]);
