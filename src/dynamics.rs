@@ -553,9 +553,7 @@ mod tests {
 
     #[test]
     fn sync_attitude_normalises_and_leaves_a_degenerate_quaternion_alone() {
-        let frame = crate::frame::Frame::Plus;
-        let g = frame.geometry::<4>(0.25).expect("plus geometry");
-        let plant = Plant::new(frame.paper_params(), &g, ModelOptions::REFERENCE);
+        let plant = plus_plant(ModelOptions::REFERENCE);
         let mut x = State::<4>::zeros();
         x.quaternion = Vector4::new(2.0, 0.0, 0.0, 0.0);
         plant.sync_attitude(&mut x);
@@ -672,6 +670,110 @@ mod tests {
         let (name, v) = x.first_non_finite().expect("a NaN speed");
         assert_eq!(name, "rotor_speeds.3");
         assert!(v.is_nan());
+    }
+
+    /// A plus-frame plant of the paper's parameters with `options`.
+    fn plus_plant(options: ModelOptions) -> Plant<4> {
+        let frame = crate::frame::Frame::Plus;
+        let g = frame.geometry::<4>(0.25).expect("plus geometry");
+        Plant::new(frame.paper_params(), &g, options)
+    }
+
+    #[test]
+    fn omega_r_is_the_signed_sum_of_the_rotor_speeds() {
+        let plant = plus_plant(ModelOptions::PAPER);
+        let s = *plant.spin_signs();
+        // Two rotors each way, so equal speeds cancel.
+        assert_eq!(s.sum(), 0.0);
+        assert!(s.iter().all(|v| v.abs() == 1.0), "spin signs {s:?}");
+        assert_eq!(plant.omega_r(&SVector::repeat(400.0)), 0.0);
+        for i in 0..4 {
+            let mut w = SVector::<f64, 4>::zeros();
+            w[i] = 50.0;
+            assert_eq!(plant.omega_r(&w), 50.0 * s[i], "rotor {}", i + 1);
+        }
+    }
+
+    #[test]
+    fn the_body_rates_follow_eulers_equations_written_per_axis() {
+        // The per-axis form of the module docs, with each switch as a 0/1 factor:
+        //   ṗ = [q r (I_y − I_z) − g_G J_r q Ω_r + u2]/I_x
+        //   q̇ = [p r (I_z − I_x) + g_G J_r p Ω_r + u3]/I_y
+        //   ṙ = [p q (I_x − I_y) + u4 − c9 J_r Ω_r − g_R J_r Ω̇_r]/I_z
+        let speeds = SVector::<f64, 4>::new(380.0, 420.0, 400.0, 445.0);
+        let accel = SVector::<f64, 4>::new(50.0, -30.0, 20.0, 10.0);
+        let mut x = State::at_rest(Vector3::new(0.1, -0.2, 0.3), speeds);
+        x.body_rates = Vector3::new(1.5, -2.0, 0.7);
+        let (p, q, r) = (1.5, -2.0, 0.7);
+        for model in Model::ALL {
+            for bits in 0..8u8 {
+                let options = ModelOptions {
+                    gyroscopic: bits & 1 != 0,
+                    reaction: bits & 2 != 0,
+                    c9: bits & 4 != 0,
+                    ..ModelOptions::defaults(model)
+                };
+                let plant = plus_plant(options);
+                let s = *plant.spin_signs();
+                let (omega_r, omega_r_dot) = (s.dot(&speeds), s.dot(&accel));
+                let pp = plant.params();
+                let [ix, iy, iz] = pp.inertia;
+                let (gg, gr, c9) = (
+                    f64::from(bits & 1),
+                    f64::from((bits >> 1) & 1),
+                    f64::from(bits >> 2),
+                );
+                let u = plant.wrench(&speeds);
+                let want = Vector3::new(
+                    (q * r * (iy - iz) - gg * pp.jr * q * omega_r + u[1]) / ix,
+                    (p * r * (iz - ix) + gg * pp.jr * p * omega_r + u[2]) / iy,
+                    (p * q * (ix - iy) + u[3] - c9 * pp.jr * omega_r - gr * pp.jr * omega_r_dot)
+                        / iz,
+                );
+                let got = plant.rigid_body(&x, &speeds, &accel).body_rates;
+                // Sums of a few terms up to ~10³ rad/s² each: round-off well below 1e-9.
+                assert_relative_eq!(got, want, max_relative = 1e-12, epsilon = 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn drag_takes_power_from_the_motion_in_both_models() {
+        // Rotors stopped, body not turning: what is left of m v̇ + m g e_z is the drag.
+        let v = Vector3::new(3.0, -2.0, 1.0);
+        let mut x = State::<4>::at_rest(Vector3::new(0.2, -0.1, 0.3), SVector::zeros());
+        x.velocity = v;
+        for model in Model::ALL {
+            for law in DragLaw::ALL {
+                let plant = plus_plant(ModelOptions {
+                    drag: law,
+                    ..ModelOptions::defaults(model)
+                });
+                let pp = plant.params();
+                let d = plant.rigid_body(&x, &SVector::zeros(), &SVector::zeros());
+                assert_eq!(d.position, v, "ṙ = v");
+                let drag = (d.velocity + Vector3::new(0.0, 0.0, pp.gravity)) * pp.mass;
+                let kd = Vector3::from(pp.drag);
+                // Paper: per world axis; reference: per body axis, turned back to W.
+                let want = match model {
+                    Model::Paper => law.force(&kd, &v),
+                    Model::Reference => {
+                        let rot = plant.rotation(&x);
+                        rot * law.force(&kd, &(rot.transpose() * v))
+                    }
+                };
+                assert_relative_eq!(drag, want, epsilon = 1e-12);
+                if law != DragLaw::None {
+                    assert!(
+                        drag.dot(&v) < 0.0,
+                        "{} {}: F·v = {}",
+                        model.name(),
+                        law.name(),
+                        drag.dot(&v)
+                    );
+                }
+            }
+        }
     }
 
     #[test]
