@@ -738,6 +738,46 @@ mod tests {
     }
 
     #[test]
+    fn the_attitude_turns_at_the_body_rates_in_each_model() {
+        // Ṙ = R [ω]×, body→world: checked by a central difference of the attitude
+        // along its derivative, error O(h² ‖ω‖³) plus round-off O(ε/h) ≈ 2e-10.
+        let w = Vector3::new(1.5, -2.0, 0.7);
+        let mut x = State::<4>::at_rest(Vector3::new(0.3, -0.4, 1.1), SVector::repeat(400.0));
+        x.body_rates = w;
+        let w_cross = w.cross_matrix();
+        let h = 1e-6;
+        let at = |plant: &Plant<4>, d: &State<4>, t: f64| {
+            let mut y = x;
+            y.euler += d.euler * t;
+            y.quaternion += d.quaternion * t;
+            plant.rotation(&y)
+        };
+        for (options, integrates) in [
+            (ModelOptions::REFERENCE, "q̇ = ½ q ⊗ (0, ω)"),
+            (
+                ModelOptions {
+                    exact_euler_rates: true,
+                    ..ModelOptions::PAPER
+                },
+                "η̇ = T(φ, θ) ω",
+            ),
+        ] {
+            let plant = plus_plant(options);
+            let d = plant.rigid_body(&x, &x.rotor_speeds, &SVector::zeros());
+            let r_dot = (at(&plant, &d, h) - at(&plant, &d, -h)) / (2.0 * h);
+            assert_relative_eq!(r_dot, plant.rotation(&x) * w_cross, epsilon = 1e-8);
+            // The other attitude is not integrated: `sync_attitude` derives it.
+            match options.model {
+                Model::Paper => assert_eq!(d.quaternion, Vector4::zeros(), "{integrates}"),
+                Model::Reference => assert_eq!(d.euler, Vector3::zeros(), "{integrates}"),
+            }
+        }
+        // The paper's small-angle shortcut: η̇ = ω.
+        let d = plus_plant(ModelOptions::PAPER).rigid_body(&x, &x.rotor_speeds, &SVector::zeros());
+        assert_eq!(d.euler, w);
+    }
+
+    #[test]
     fn drag_takes_power_from_the_motion_in_both_models() {
         // Rotors stopped, body not turning: what is left of m v̇ + m g e_z is the drag.
         let v = Vector3::new(3.0, -2.0, 1.0);
