@@ -778,6 +778,26 @@ mod tests {
     }
 
     #[test]
+    fn thrust_lifts_along_the_body_axis_and_the_rotors_draw_their_shaft_power() {
+        // At rest (no drag): m (v̇ + g e_z) = u1 R e_z, u1 = K_f Σ Ω², and Ė = K_h Σ Ω³.
+        let speeds = SVector::<f64, 4>::new(380.0, 420.0, 400.0, 445.0);
+        let x = State::at_rest(Vector3::new(0.2, -0.1, 0.3), speeds);
+        for model in Model::ALL {
+            let plant = plus_plant(ModelOptions::defaults(model));
+            let pp = plant.params();
+            let d = plant.rigid_body(&x, &speeds, &SVector::zeros());
+            let u1 = pp.kf * speeds.iter().map(|w| w * w).sum::<f64>();
+            let lift = plant.rotation(&x).column(2) * u1;
+            let f = (d.velocity + Vector3::new(0.0, 0.0, pp.gravity)) * pp.mass;
+            // ~10 N from sums of four squares: a few ulps of 10 N.
+            assert_relative_eq!(f, lift, epsilon = 1e-12);
+            let power = pp.kh * speeds.iter().map(|w| w * w * w).sum::<f64>();
+            assert_relative_eq!(d.energy, power, max_relative = 1e-14);
+            assert_eq!(plant.power(&speeds), d.energy);
+        }
+    }
+
+    #[test]
     fn drag_takes_power_from_the_motion_in_both_models() {
         // Rotors stopped, body not turning: what is left of m v̇ + m g e_z is the drag.
         let v = Vector3::new(3.0, -2.0, 1.0);
