@@ -11,7 +11,7 @@ use crate::linearise::{LinSpec, drag_jacobian, linearise};
 use crate::mixer::Mixer;
 use crate::params::Params;
 use crate::scenario::{ScenarioKind, SimConfig, build};
-use nalgebra::{Vector3, Vector4};
+use nalgebra::{DMatrix, Vector3, Vector4};
 use serde::Serialize;
 
 use super::setup::Vehicle;
@@ -198,7 +198,15 @@ fn translational_damping(
         Model::Reference => opts.drag,
     };
     let j = drag_jacobian(law, &kd, &v) / p.mass;
-    let mut ev: Vec<f64> = j.complex_eigenvalues().iter().map(|z| z.re).collect();
+    // The crate's eigen-decomposition, not nalgebra's `complex_eigenvalues`: that one
+    // iterates without a cap and never returns on a non-finite matrix, where this one
+    // refuses it with a typed error.
+    let j = DMatrix::from_column_slice(3, 3, j.as_slice());
+    let mut ev: Vec<f64> = crate::eigen::eigen(&j)?
+        .values
+        .iter()
+        .map(|z| z.re)
+        .collect();
     ev.sort_by(f64::total_cmp);
     Ok(Damping {
         model,
