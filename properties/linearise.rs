@@ -418,6 +418,12 @@ proptest! {
         // the trim is an equilibrium of everything but the position:
         // Newton stops at 1e−13 g; the derivative's round-off is ~1e−15 g
         prop_assert!(lm.trim().residual <= 1e-9, "residual {}", lm.trim().residual);
+        // and it is the state handed out: there ṙ = v at the commanded speed and the
+        // rest of the derivative vanishes (the same 1e-9 bound)
+        let f = lm.open_rhs(&lm.trim_state(), &lm.trim_inputs());
+        let v = Vector3::new(f[0], f[1], f[2]);
+        prop_assert!((v.norm() - speed).abs() <= 1e-9 * speed, "ṙ = {v:?} at {speed} m/s");
+        prop_assert!(f.rows(3, N - 3).norm() <= 1e-9, "derivative at the trim {f:?}");
     }
 }
 
