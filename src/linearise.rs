@@ -872,11 +872,37 @@ fn forward_trim<const R: usize>(
     let weight = plant.params().weight();
     // Initial guess: the fixed-point trim of the scenarios, solved in the heading frame.
     let local = Vector3::new(speed, 0.0, 0.0);
-    let mut z = match crate::scenario::level_flight_trim(plant, mixer, local) {
+    let z0 = match crate::scenario::level_flight_trim(plant, mixer, local) {
         Ok(t) => Vector3::new(t.euler.x, t.euler.y, t.u1),
         Err(_) => Vector3::new(0.0, 0.0, weight),
     };
-    let accel = |z: &Vector3<f64>| -> Vector3<f64> {
+    let accel = straight_flight_acceleration(plant, mixer, velocity, heading);
+    let newton = trim_newton(&accel, z0, plant.params().gravity, weight);
+    let (z, residual, iterations) = (newton.z, newton.residual(), newton.iterations());
+    if !residual.is_finite()
+        || residual > TRIM_ACCEPT_TOLERANCE * plant.params().gravity
+        || z.z <= 0.0
+    {
+        return Err(Error::invalid(
+            "trim speed",
+            speed,
+            format!(
+                "no straight-flight trim found (acceleration residual {residual:e} m/s² after {iterations} Newton steps)"
+            ),
+        ));
+    }
+    Ok((Vector3::new(z.x, z.y, heading), velocity, z.z, iterations))
+}
+
+/// v̇ of the production plant at velocity `velocity`, ψ = `heading` and
+/// z = (φ, θ, u1): thrust u1 through the mixer, no moments, body rates zero.
+fn straight_flight_acceleration<'a, const R: usize>(
+    plant: &'a Plant<R>,
+    mixer: &'a Mixer<R>,
+    velocity: Vector3<f64>,
+    heading: f64,
+) -> impl Fn(&Vector3<f64>) -> Vector3<f64> + 'a {
+    move |z: &Vector3<f64>| {
         let eta = Vector3::new(z.x, z.y, heading);
         let w = mixer.matrix() * Vector4::new(z.z, 0.0, 0.0, 0.0);
         let mut s = State::at_rest(eta, w.map(signed_sqrt));
@@ -885,12 +911,42 @@ fn forward_trim<const R: usize>(
         plant
             .rigid_body(&s, &s.rotor_speeds, &SVector::zeros())
             .velocity
-    };
-    let g = plant.params().gravity;
-    let mut iterations = 0;
+    }
+}
+
+/// Newton's iterates on a trim's acceleration residual.
+#[derive(Debug, Clone)]
+struct TrimNewton {
+    /// The last iterate (φ, θ, u1).
+    z: Vector3<f64>,
+    /// ‖v̇‖ at the start and after each Newton step.
+    residuals: Vec<f64>,
+}
+
+impl TrimNewton {
+    fn residual(&self) -> f64 {
+        self.residuals.last().copied().unwrap_or(f64::NAN)
+    }
+
+    fn iterations(&self) -> usize {
+        self.residuals.len().saturating_sub(1)
+    }
+}
+
+/// Newton on `accel`(z) = 0 from `z0`, with central-difference Jacobians (steps
+/// [`TRIM_FD_ANGLE`] in the angles, [`TRIM_FD_THRUST`] of `weight` in the thrust): it
+/// stops at the first iterate with ‖v̇‖ ≤ [`TRIM_NEWTON_TOLERANCE`] g, after
+/// [`TRIM_NEWTON_STEPS`], or at a singular Jacobian.
+fn trim_newton(
+    accel: &dyn Fn(&Vector3<f64>) -> Vector3<f64>,
+    z0: Vector3<f64>,
+    g: f64,
+    weight: f64,
+) -> TrimNewton {
+    let mut z = z0;
     let mut r = accel(&z);
-    while r.norm() > TRIM_NEWTON_TOLERANCE * g && iterations < TRIM_NEWTON_STEPS {
-        iterations += 1;
+    let mut residuals = vec![r.norm()];
+    while r.norm() > TRIM_NEWTON_TOLERANCE * g && residuals.len() <= TRIM_NEWTON_STEPS {
         let mut jac = Matrix3::zeros();
         for k in 0..3 {
             let h = if k == 2 {
@@ -907,18 +963,9 @@ fn forward_trim<const R: usize>(
         let Some(inv) = jac.try_inverse() else { break };
         z -= inv * r;
         r = accel(&z);
+        residuals.push(r.norm());
     }
-    let residual = r.norm();
-    if !residual.is_finite() || residual > TRIM_ACCEPT_TOLERANCE * g || z.z <= 0.0 {
-        return Err(Error::invalid(
-            "trim speed",
-            speed,
-            format!(
-                "no straight-flight trim found (acceleration residual {residual:e} m/s² after {iterations} Newton steps)"
-            ),
-        ));
-    }
-    Ok((Vector3::new(z.x, z.y, heading), velocity, z.z, iterations))
+    TrimNewton { z, residuals }
 }
 
 /// The linear model of `spec` (any preset frame).
@@ -1706,6 +1753,94 @@ mod tests {
     }
 
     #[test]
+    fn trim_newton_from_a_cold_start_stops_at_the_first_converged_iterate() {
+        // From (φ, θ, u1) = (0, 0, mg), which is no trim in flight (drag needs a tilt),
+        // Newton must iterate, stop at the first iterate within TRIM_NEWTON_TOLERANCE g,
+        // and land on the trim found from the scenarios' fixed-point guess. Both ends have
+        // ‖v̇‖ ≤ 1e−13 g; ∂v̇/∂(φ, θ) is of size g and ∂v̇/∂u1 = 1/m, so they agree to
+        // ~1e−13 rad and ~1e−13 mg, and 1e−9 leaves room for the round-off of the
+        // finite-difference Jacobians that steered each run. (Much faster, the cold start
+        // leaves the basin: at 14 m/s it lands on an inverted solution, u1 < 0, which is
+        // why the trim starts from the fixed-point guess.)
+        for frame in [Frame::Plus, Frame::Cross] {
+            for (speed, heading) in [(2.0_f64, 0.0_f64), (5.0, 0.5), (10.0, -1.7), (8.0, 3.0)] {
+                let spec = LinSpec::new(frame, Model::Reference);
+                let params = spec.params;
+                let geometry = frame.geometry::<4>(params.arm_length).unwrap();
+                let mixer = Mixer::new(&geometry, &params).unwrap();
+                let plant = Plant::new(params, &geometry, spec.model);
+                let (g, weight) = (params.gravity, params.weight());
+                let velocity = Vector3::new(heading.cos(), heading.sin(), 0.0) * speed;
+                let accel = straight_flight_acceleration(&plant, &mixer, velocity, heading);
+                let cold = trim_newton(&accel, Vector3::new(0.0, 0.0, weight), g, weight);
+                let case = format!("{frame:?} {speed} m/s at {heading} rad: {cold:?}");
+                let (last, before) = cold.residuals.split_last().expect("a start residual");
+                assert!(!before.is_empty(), "{case}");
+                assert!(*last <= TRIM_NEWTON_TOLERANCE * g, "{case}");
+                assert!(
+                    before.iter().all(|r| *r > TRIM_NEWTON_TOLERANCE * g),
+                    "{case}"
+                );
+                assert!((accel(&cold.z).norm() - *last).abs() == 0.0, "{case}");
+                let (eta, v, u1, _) = forward_trim(&plant, &mixer, speed, heading).unwrap();
+                assert_eq!(v, velocity);
+                assert!((cold.z.x - eta.x).abs() < 1e-9, "{case}");
+                assert!((cold.z.y - eta.y).abs() < 1e-9, "{case}");
+                assert!((cold.z.z - u1).abs() < 1e-9 * weight, "{case}");
+            }
+        }
+    }
+
+    #[test]
+    fn attitude_pole_mismatch_is_the_relative_distance_to_the_nearest_pole() {
+        let params = Params::paper_plus();
+        let roots: Vec<Complex<f64>> = attitude_characteristic_roots(&params)
+            .into_iter()
+            .flatten()
+            .collect();
+        let poles =
+            |scale: f64| -> Vec<Pole> { roots.iter().map(|r| Pole::new(r * scale, 0.0)).collect() };
+        assert_eq!(attitude_pole_mismatch(&params, &poles(1.0)), 0.0);
+        // Every pole moved by the same relative δ: each root's nearest pole is its own
+        // (the roots are further apart than δ |λ|), at |δ λ| / |λ| = δ up to round-off.
+        let delta = 1e-6;
+        let m = attitude_pole_mismatch(&params, &poles(1.0 + delta));
+        assert!((m - delta).abs() < 1e-12, "{m:e}");
+        // No poles at all: no root has a nearest pole.
+        assert_eq!(attitude_pole_mismatch(&params, &[]), f64::INFINITY);
+    }
+
+    #[test]
+    fn controllability_threshold_and_the_empty_system() {
+        // The threshold is STAIRCASE_TOL_FACTOR rank tolerances of the n × (n + m) block
+        // [B, A] at the larger Frobenius norm.
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 3.0]);
+        let r = controllability(&a, &b).unwrap();
+        assert_eq!(r.rank, 2);
+        assert_eq!(
+            r.tolerance,
+            STAIRCASE_TOL_FACTOR * eigen::rank_tolerance(2, 3, 3.0)
+        );
+        // No states: rank 0 and no staircase step at all.
+        let r = controllability(&DMatrix::zeros(0, 0), &DMatrix::zeros(0, 2)).unwrap();
+        assert_eq!((r.rank, r.states, r.steps.len()), (0, 0, 0));
+    }
+
+    #[test]
+    fn render_matrix_prints_round_off_as_zero() {
+        let m = DMatrix::from_row_slice(2, 2, &[1.0, 1e-12, -2.5, 3e-12]);
+        let names = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        // The floor is RENDER_ZERO × 2.5: 1e−12 prints as 0, 3e−12 does not.
+        assert_eq!(
+            render_matrix(&m, &names(&["a", "bb"]), &names(&["x", "y"])),
+            "             x           y\n\
+             a     1.0000e0           0\n\
+             bb   -2.5000e0  3.0000e-12\n"
+        );
+    }
+
+    #[test]
     fn attitude_poles_are_the_roots_of_the_axis_cubics() {
         let mut spec = LinSpec::new(Frame::Plus, Model::Paper);
         spec.closed_loop = true;
@@ -1792,17 +1927,27 @@ mod tests {
     #[test]
     fn cubic_roots_solve_the_cubic() {
         for (a, b, c) in [
-            (6.0, 11.0, 6.0),
+            (6.0_f64, 11.0_f64, 6.0_f64),
             (1.0, 1.0, 1.0),
             (71.7, 18.8, 1.1),
             (0.0, 0.0, -8.0),
         ] {
-            for r in cubic_roots(a, b, c) {
+            let scale = 1.0 + a.abs() + b.abs() + c.abs();
+            let roots = cubic_roots(a, b, c);
+            for r in roots {
                 let v = ((r + a) * r + b) * r + c;
-                assert!(
-                    v.norm() < 1e-9 * (1.0 + a.abs() + b.abs() + c.abs()),
-                    "{a} {b} {c}: {r}"
-                );
+                assert!(v.norm() < 1e-9 * scale, "{a} {b} {c}: {r}");
+            }
+            // Vieta: the three are the cubic's roots with their multiplicity, not one
+            // root three times (a complex pair must be conjugate).
+            let [r1, r2, r3] = roots;
+            let coef = [
+                -(r1 + r2 + r3),
+                r1 * r2 + r1 * r3 + r2 * r3,
+                -(r1 * r2 * r3),
+            ];
+            for (got, want) in coef.iter().zip([a, b, c]) {
+                assert!((got - want).norm() < 1e-9 * scale, "{a} {b} {c}: {roots:?}");
             }
         }
     }
