@@ -80,6 +80,8 @@ pub(crate) mod fleet;
 mod lane;
 pub(crate) mod model;
 mod simulate;
+#[cfg(test)]
+mod tests;
 
 #[cfg(feature = "cpp-baseline")]
 pub mod baseline;

@@ -1,0 +1,283 @@
+//! The kernel against the readable model, inside the library: a fixed covering set of
+//! configurations (every shape, every model option, drag law, scenario, frame, motor
+//! lag, derivative mode, collective and timing appear) flown on the single-vehicle
+//! path, on the batch of every build this CPU runs, and compared with the readable
+//! `ClosedLoop` + RK4 step by step. The integration suite (`tests/kernel/`) draws the
+//! same comparison over random configurations; this one is deterministic and small
+//! enough to run with the unit tests at any optimisation level.
+
+use super::{Batch, FastQuad, MAX_LANES, Simd, asin, atan2, sin_cos};
+use crate::closed_loop::ClosedLoop;
+use crate::controller::{Collective, DerivativeMode, Timing};
+use crate::dynamics::{DragLaw, Model, State, quaternion_from_euler};
+use crate::frame::Frame;
+use crate::integrate::{Integrator, Stepper};
+use crate::scenario::{self, ScenarioKind, SimConfig};
+use nalgebra::Vector3;
+
+/// Steps per case: 0.1 s at 1 ms, long enough for the controller, the mixer limits
+/// and the motor lag to act.
+const STEPS: usize = 100;
+const DT: f64 = 1e-3;
+
+/// Relative tolerance against the readable model: the integration suite's, with its
+/// derivation there (round-off near 1e−14, up to ~1e−8 where Ω = sign(w)√|w| meets a
+/// rotor near w = 0; a modelling difference is above 1e−4).
+const TOL: f64 = 1e-6;
+
+/// Configurations in the covering set: three rounds of the 8 shapes.
+const CASES: usize = 24;
+
+/// Case `k`: the shape (model, timing, motor lag) from the low three bits, so that
+/// every 8 consecutive cases hold all 8 shapes, and the other options cycled at
+/// periods that do not divide 8, so each meets every shape. Returns the configuration
+/// and a perturbation in [−1, 1]¹⁰ of the initial state.
+fn case(k: usize) -> (SimConfig, [f64; 10]) {
+    let bit = |j: usize| (k >> j) & 1 == 1;
+    let model = if bit(0) {
+        Model::Reference
+    } else {
+        Model::Paper
+    };
+    let scen = ScenarioKind::ALL[k % ScenarioKind::ALL.len()];
+    let frame = Frame::QUADS[(k / 3) % 2];
+    let mut cfg = SimConfig::new(frame, model, scen);
+    if bit(1) {
+        cfg.controller.timing = Timing::Sampled { rate_hz: 1.0 / DT };
+    }
+    let tau = if bit(2) { 0.02 } else { 0.0 };
+    cfg.params = cfg.params.with(|s| s.tau_m = tau).expect("valid tau_m");
+    cfg.model.drag = DragLaw::ALL[(k / 2 + k / 8) % DragLaw::ALL.len()];
+    let switch = |period: usize, phase: usize| (k + phase) % period != 0;
+    cfg.model.c9 = switch(3, 0);
+    cfg.model.gyroscopic = switch(5, 1);
+    cfg.model.reaction = switch(3, 1);
+    cfg.model.limits = switch(5, 3);
+    cfg.model.exact_euler_rates = !switch(3, 2);
+    cfg.controller.derivative = DerivativeMode::ALL[(k / 5) % 2];
+    if k % 7 < 3 {
+        cfg.controller.collective = Collective::ALTITUDE_HOLD;
+    }
+    let pert = std::array::from_fn(|i| (k as f64 * 7.1 + i as f64 * 1.3).sin());
+    (cfg, pert)
+}
+
+/// The closed loop of `cfg` and its initial state moved by `pert` (attitude ±0.3 rad,
+/// rates ±2 rad/s, velocity ±2 m/s, altitude ±1 m, controller states, rotor speeds).
+fn setup(cfg: &SimConfig, pert: &[f64; 10]) -> (ClosedLoop<4>, State<4>) {
+    let (sys, mut x) = scenario::build::<4>(cfg).expect("config builds");
+    x.euler += Vector3::new(pert[0], pert[1], pert[2]) * 0.3;
+    x.quaternion = quaternion_from_euler(&x.euler);
+    x.body_rates = Vector3::new(pert[3], pert[4], pert[5]) * 2.0;
+    x.velocity += Vector3::new(pert[6], pert[7], 0.0) * 2.0;
+    x.position.z = pert[8];
+    x.integral = Vector3::new(pert[9], -pert[9], 0.5 * pert[9]) * 0.1;
+    x.filter = Vector3::new(-pert[9], pert[0], pert[1]) * 0.1;
+    x.rotor_speeds *= 1.0 + 0.05 * pert[9];
+    (sys, x)
+}
+
+/// The readable trajectory from `x` (sampled first, as a run starts): `STEPS` states
+/// after the initial one.
+fn readable(mut sys: ClosedLoop<4>, mut x: State<4>) -> Vec<State<4>> {
+    let mut stepper = Stepper::new(Integrator::Rk4);
+    let sampled = sys.sample_period().is_some();
+    if sampled {
+        sys.sample(&mut x);
+    }
+    (0..STEPS)
+        .map(|i| {
+            x = stepper
+                .step(&sys, i as f64 * DT, &x, DT)
+                .expect("rk4 never fails");
+            if sampled {
+                sys.sample(&mut x);
+            }
+            x
+        })
+        .collect()
+}
+
+/// The largest difference relative to max(1, |value|), and where; rotor speeds as
+/// Ω|Ω| relative to max(|w|, w_h) (the integration suite's measure, with its reason).
+fn worst(a: &State<4>, b: &State<4>, w_hover: f64) -> (f64, String) {
+    let sq = |f: &str, v: f64| if f == "rotor_speeds" { v * v.abs() } else { v };
+    let mut fa = Vec::new();
+    a.for_each_component(|f, i, v| fa.push((format!("{f}[{i}]"), sq(f, v), f == "rotor_speeds")));
+    let mut fb = Vec::new();
+    b.for_each_component(|f, _, v| fb.push(sq(f, v)));
+    assert_eq!(fa.len(), fb.len());
+    fa.iter()
+        .zip(fb)
+        .map(|((name, va, rotor), vb)| {
+            let scale = if *rotor { w_hover } else { 1.0 };
+            let d = (va - vb).abs() / va.abs().max(scale);
+            (if d.is_nan() { f64::INFINITY } else { d }, name.clone())
+        })
+        .fold((0.0, String::new()), |m, e| if e.0 > m.0 { e } else { m })
+}
+
+#[test]
+fn the_covering_set_covers_every_option() {
+    let cases: Vec<SimConfig> = (0..CASES).map(|k| case(k).0).collect();
+    let shapes: std::collections::BTreeSet<(bool, bool, bool)> = cases
+        .iter()
+        .map(|c| {
+            (
+                c.model.model == Model::Reference,
+                c.controller.timing != Timing::Continuous,
+                c.params.tau_m > 0.0,
+            )
+        })
+        .collect();
+    assert_eq!(shapes.len(), 8);
+    for d in DragLaw::ALL {
+        assert!(cases.iter().any(|c| c.model.drag == d), "{d:?}");
+    }
+    for s in ScenarioKind::ALL {
+        assert!(cases.iter().any(|c| c.scenario == s), "{s:?}");
+    }
+    for f in Frame::QUADS {
+        assert!(cases.iter().any(|c| c.frame == f), "{f:?}");
+    }
+    for d in DerivativeMode::ALL {
+        assert!(cases.iter().any(|c| c.controller.derivative == d), "{d:?}");
+    }
+    type Pick = fn(&SimConfig) -> bool;
+    let switches: [(&str, Pick); 6] = [
+        ("c9", |c| c.model.c9),
+        ("gyroscopic", |c| c.model.gyroscopic),
+        ("reaction", |c| c.model.reaction),
+        ("limits", |c| c.model.limits),
+        ("exact_euler_rates", |c| c.model.exact_euler_rates),
+        ("altitude hold", |c| {
+            c.controller.collective == Collective::ALTITUDE_HOLD
+        }),
+    ];
+    for (name, on) in switches {
+        assert!(cases.iter().any(on), "{name} never on");
+        assert!(!cases.iter().all(on), "{name} never off");
+    }
+}
+
+#[test]
+fn fast_path_follows_the_readable_model_on_every_shape() {
+    for k in 0..CASES {
+        let (cfg, pert) = case(k);
+        let (sys, x0) = setup(&cfg, &pert);
+        let w_hover = cfg.params.weight() / (4.0 * cfg.params.kf);
+        let fast = FastQuad::new(&sys);
+        assert_eq!(fast.is_sampled(), sys.sample_period().is_some(), "case {k}");
+        let base = fast.clone().with_simd(Simd::Baseline);
+        assert_eq!(base.simd(), Simd::Baseline);
+        // load and store are inverse to the bit.
+        assert_eq!(fast.store(&fast.load(&x0)), x0, "case {k}");
+        let mut q = fast.load(&x0);
+        fast.sample(&mut q);
+        let mut b = q;
+        for (i, want) in readable(sys, x0).iter().enumerate() {
+            fast.step_and_sample(&mut q, DT);
+            base.step(&mut b, DT);
+            base.sample(&mut b);
+            assert_eq!(q, b, "case {k} step {i}: the builds differ");
+            let (err, at) = worst(want, &fast.store(&q), w_hover);
+            assert!(
+                err <= TOL,
+                "case {k} ({cfg:?}) step {i}: {at} differs by {err:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn batches_of_every_build_equal_the_fast_path() {
+    // One case per shape, MAX_LANES + 1 vehicles: full blocks and a padded one on every
+    // build, the vehicles spread in their body rates.
+    for k in 0..8 {
+        let (cfg, pert) = case(k);
+        let (sys, _) = setup(&cfg, &pert);
+        let states: Vec<State<4>> = (0..=MAX_LANES)
+            .map(|v| {
+                let mut p = pert;
+                for (j, p) in p[3..6].iter_mut().enumerate() {
+                    *p = (*p + 0.2 * (v as f64) * (j as f64 - 1.0)).clamp(-1.0, 1.0);
+                }
+                setup(&cfg, &p).1
+            })
+            .collect();
+        let fast = FastQuad::new(&sys);
+        let mut batches: Vec<Batch> = Simd::ALL
+            .iter()
+            .filter(|s| s.available())
+            .map(|&s| Batch::with_simd(fast.clone(), &states, s))
+            .collect();
+        assert!(batches.iter().any(|b| b.simd() == Simd::Baseline));
+        let mut singles: Vec<_> = states.iter().map(|x| fast.load(x)).collect();
+        for b in batches.iter_mut() {
+            assert_eq!((b.len(), b.is_empty()), (states.len(), false));
+            assert_eq!(b.get(MAX_LANES), Some(states[MAX_LANES]));
+            b.sample();
+        }
+        for q in singles.iter_mut() {
+            fast.sample(q);
+        }
+        for i in 0..STEPS / 4 {
+            for b in batches.iter_mut() {
+                b.step(DT);
+            }
+            for (v, q) in singles.iter_mut().enumerate() {
+                fast.step_and_sample(q, DT);
+                for b in &batches {
+                    assert_eq!(b.quad(v), Some(*q), "case {k} vehicle {v} step {i}: {b:?}");
+                }
+            }
+        }
+        for b in &batches {
+            assert!(b.quad(states.len()).is_none());
+            assert!(b.get(states.len()).is_none());
+        }
+    }
+}
+
+#[test]
+fn the_empty_batch_steps_nothing() {
+    let (cfg, pert) = case(0);
+    let (sys, _) = setup(&cfg, &pert);
+    let mut b = Batch::new(FastQuad::new(&sys), &[]);
+    assert_eq!((b.len(), b.is_empty()), (0, true));
+    b.sample();
+    b.step(DT);
+    assert!(b.quad(0).is_none());
+}
+
+#[test]
+fn polynomial_functions_match_libm_on_a_grid() {
+    // Within 2 ulp of libm (the integration suite's bound, derived there): atan2 over
+    // every quadrant and both axes, asin over [−1, 1], sin and cos relative to
+    // max(|value|, 1e−3) over ±100 rad.
+    let grid: Vec<f64> = (-40..=40).map(|i| i as f64 * 0.25).collect();
+    for &y in &grid {
+        for &x in &grid {
+            let (got, want) = (atan2(y, x), y.atan2(x));
+            assert!(
+                (got - want).abs() <= 2.0 * f64::EPSILON * want.abs(),
+                "atan2({y}, {x}): {got} vs {want}"
+            );
+        }
+    }
+    for i in -200..=200 {
+        let x = i as f64 / 200.0;
+        let (got, want) = (asin(x), x.asin());
+        assert!(
+            (got - want).abs() <= 2.0 * f64::EPSILON * want.abs(),
+            "asin({x}): {got} vs {want}"
+        );
+    }
+    for i in -1000..=1000 {
+        let x = i as f64 * 0.1 + 0.013;
+        let (s, c) = sin_cos(x);
+        let tol = |v: f64| 2.0 * f64::EPSILON * v.abs().max(1e-3);
+        assert!((s - x.sin()).abs() <= tol(x.sin()), "sin {x}: {s}");
+        assert!((c - x.cos()).abs() <= tol(x.cos()), "cos {x}: {c}");
+    }
+}
