@@ -6,12 +6,14 @@
 //! same comparison over random configurations; this one is deterministic and small
 //! enough to run with the unit tests at any optimisation level.
 
-use super::{Batch, FastQuad, MAX_LANES, Simd, asin, atan2, sin_cos};
-use crate::closed_loop::ClosedLoop;
+use super::{Batch, FastQuad, Fleet, MAX_LANES, Readable, Simd, Span, asin, atan2, sin_cos};
+use crate::Error;
+use crate::closed_loop::{ClosedLoop, Outputs};
 use crate::controller::{Collective, DerivativeMode, Timing};
 use crate::dynamics::{DragLaw, Model, State, quaternion_from_euler};
 use crate::frame::Frame;
 use crate::integrate::{Integrator, Stepper};
+use crate::run::{Sample, Trajectory};
 use crate::scenario::{self, ScenarioKind, SimConfig};
 use nalgebra::Vector3;
 
@@ -279,5 +281,153 @@ fn polynomial_functions_match_libm_on_a_grid() {
         let tol = |v: f64| 2.0 * f64::EPSILON * v.abs().max(1e-3);
         assert!((s - x.sin()).abs() <= tol(x.sin()), "sin {x}: {s}");
         assert!((c - x.cos()).abs() <= tol(x.cos()), "cos {x}: {c}");
+    }
+}
+
+/// The largest difference of the outputs relative to their scales (1 for angles, Ω²
+/// at hover for the mixer's Ω² and for Ω|Ω|, √ of it for Ω_r, m g for the wrench and
+/// its command, the hover power for the power), and where; a saturation flag that
+/// differs counts as infinite.
+fn worst_outputs(cfg: &SimConfig, a: &Outputs<4>, b: &Outputs<4>) -> (f64, &'static str) {
+    let w_h = cfg.params.weight() / (4.0 * cfg.params.kf);
+    let p_h = 4.0 * cfg.params.kh * w_h.powf(1.5);
+    let mg = cfg.params.weight();
+    let mut worst = (0.0, "");
+    let mut put = |name: &'static str, x: f64, y: f64, scale: f64| {
+        let d = if x == y {
+            0.0
+        } else {
+            (x - y).abs() / x.abs().max(scale)
+        };
+        if d.is_nan() || d > worst.0 {
+            worst = (if d.is_nan() { f64::INFINITY } else { d }, name);
+        }
+    };
+    let sq = |w: f64| w * w.abs();
+    for k in 0..3 {
+        put("euler", a.euler[k], b.euler[k], 1.0);
+    }
+    for k in 0..4 {
+        put("speeds", sq(a.speeds[k]), sq(b.speeds[k]), w_h);
+        put("command", a.command[k], b.command[k], mg);
+        put("wrench", a.wrench[k], b.wrench[k], mg);
+        put("requested", a.mix.requested[k], b.mix.requested[k], w_h);
+        put("applied", a.mix.applied[k], b.mix.applied[k], w_h);
+    }
+    put("omega_r", a.omega_r, b.omega_r, w_h.sqrt());
+    put("power", a.power, b.power, p_h);
+    put("clipped", a.mix.clipped, b.mix.clipped, w_h);
+    if a.mix.saturated != b.mix.saturated {
+        put("saturated", 0.0, f64::INFINITY, 1.0);
+    }
+    worst
+}
+
+/// The readable run of `cfg` ([`scenario::simulate`]): its samples and its outcome.
+fn simulated(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
+    let mut t = Trajectory::<4>::every(1);
+    let outcome = scenario::simulate::<4>(cfg, &mut t).err();
+    (t.samples, outcome)
+}
+
+#[test]
+fn fleets_follow_simulate_on_the_covering_set() {
+    // Each case as the scenario starts it, 50 ms at 1 ms; grouped by shared options
+    // (the 8 shapes and the switches make several fleets of a few lanes each).
+    let cfgs: Vec<SimConfig> = (0..CASES)
+        .map(|k| {
+            let mut c = case(k).0;
+            c.duration = 0.05;
+            c.dt = DT;
+            c
+        })
+        .collect();
+    let groups = Fleet::from_configs(&cfgs).expect("the covering set makes fleets");
+    let mut seen: Vec<usize> = groups.iter().flat_map(|g| g.runs.clone()).collect();
+    seen.sort_unstable();
+    assert_eq!(seen, (0..CASES).collect::<Vec<_>>());
+    for g in groups {
+        let mut fleet = g.fleet;
+        assert_eq!(fleet.len(), g.runs.len());
+        let mut par = fleet.clone();
+        let mut obs = vec![Readable(Trajectory::<4>::every(1)); fleet.len()];
+        let mut obs_par = obs.clone();
+        fleet.run(&mut obs).expect("one observer per lane");
+        par.run_par(&mut obs_par).expect("one observer per lane");
+        assert_eq!(obs, obs_par, "run_par differs from run");
+        assert_eq!(fleet.steps_taken(), fleet.span().steps());
+        assert_eq!(fleet.steps_taken(), 50);
+        for (lane, &run) in g.runs.iter().enumerate() {
+            let cfg = &cfgs[run];
+            let (want, outcome) = simulated(cfg);
+            assert!(
+                outcome.is_none() && fleet.failure(lane).is_none(),
+                "case {run}"
+            );
+            let got = &obs[lane].0.samples;
+            assert_eq!(got.len(), want.len(), "case {run}");
+            let w_hover = cfg.params.weight() / (4.0 * cfg.params.kf);
+            for (a, b) in want.iter().zip(got) {
+                assert_eq!(a.t, b.t, "case {run}");
+                let (err, at) = worst(&a.state, &b.state, w_hover);
+                assert!(
+                    err <= TOL,
+                    "case {run} t = {}: {at} differs by {err:e}",
+                    a.t
+                );
+                let (err, at) = worst_outputs(cfg, &a.outputs, &b.outputs);
+                assert!(
+                    err <= TOL,
+                    "case {run} t = {}: {at} differs by {err:e}",
+                    a.t
+                );
+            }
+            let last = want.last().expect("samples").state;
+            let (err, at) = worst(&last, &fleet.state(lane).expect("lane"), w_hover);
+            assert!(err <= TOL, "case {run}: final {at} differs by {err:e}");
+        }
+        assert!(fleet.state(fleet.len()).is_none());
+    }
+}
+
+#[test]
+fn a_diverging_lane_stops_at_the_readable_step_and_its_neighbour_flies_on() {
+    // A roll derivative gain 50× the paper's, limits off: the readable run diverges
+    // within 20 ms; the paper's gains beside it do not.
+    for model in Model::ALL {
+        let roll = |kd: f64| {
+            let mut c = SimConfig::new(Frame::Plus, model, ScenarioKind::Roll45);
+            c.duration = 0.05;
+            c.model.limits = false;
+            c.params = c.params.with(|s| s.gains.roll.kd *= kd).expect("valid");
+            c
+        };
+        let cfgs = [roll(50.0), roll(1.0)];
+        let runs: Vec<_> = cfgs
+            .iter()
+            .map(|c| scenario::build::<4>(c).expect("builds"))
+            .collect();
+        let span = Span::of(&cfgs[0]).expect("span");
+        let mut fleet = Fleet::new(&runs, span).expect("one fleet");
+        let mut obs = vec![Readable(Trajectory::<4>::every(1)); 2];
+        fleet.run(&mut obs).expect("observers");
+        let (want, outcome) = simulated(&cfgs[0]);
+        let Some(Error::Diverged {
+            time, component, ..
+        }) = outcome
+        else {
+            panic!("{model:?}: the readable run diverges");
+        };
+        match fleet.failure(0) {
+            Some(Error::Diverged {
+                time: t,
+                component: c,
+                ..
+            }) => assert_eq!((*t, c), (time, &component), "{model:?}"),
+            other => panic!("{model:?}: lane 0 ended with {other:?}"),
+        }
+        assert_eq!(obs[0].0.samples.len(), want.len(), "{model:?}");
+        assert!(fleet.failure(1).is_none());
+        assert_eq!(obs[1].0.samples.len(), 51);
     }
 }
