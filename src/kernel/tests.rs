@@ -213,7 +213,9 @@ fn batches_of_every_build_equal_the_fast_path() {
             .filter(|s| s.available())
             .map(|&s| Batch::with_simd(fast.clone(), &states, s))
             .collect();
-        assert!(batches.iter().any(|b| b.simd() == Simd::Baseline));
+        let builds: Vec<Simd> = batches.iter().map(Batch::simd).collect();
+        let available: Vec<Simd> = Simd::ALL.into_iter().filter(|s| s.available()).collect();
+        assert_eq!(builds, available);
         let mut singles: Vec<_> = states.iter().map(|x| fast.load(x)).collect();
         for b in batches.iter_mut() {
             assert_eq!((b.len(), b.is_empty()), (states.len(), false));
@@ -430,4 +432,38 @@ fn a_diverging_lane_stops_at_the_readable_step_and_its_neighbour_flies_on() {
         assert!(fleet.failure(1).is_none());
         assert_eq!(obs[1].0.samples.len(), 51);
     }
+}
+
+#[test]
+fn a_build_is_available_when_the_cpu_has_its_features() {
+    // The standard library's detection, written out per build (x86-64 only: elsewhere
+    // only the baseline runs).
+    let cpu = |f: &str| -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match f {
+                "avx2" => std::arch::is_x86_feature_detected!("avx2"),
+                "fma" => std::arch::is_x86_feature_detected!("fma"),
+                _ => std::arch::is_x86_feature_detected!("avx512f"),
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = f;
+            false
+        }
+    };
+    let avx2 = cpu("avx2") && cpu("fma");
+    assert!(Simd::Baseline.available());
+    assert_eq!(Simd::Avx2.available(), avx2);
+    if cfg!(quadspec_avx512) {
+        assert_eq!(Simd::Avx512.available(), avx2 && cpu("avx512f"));
+    } else {
+        assert!(!Simd::Avx512.available());
+    }
+    // detect() is the widest available build, and the lane counts are the widths.
+    let widest = Simd::ALL.into_iter().rfind(|s| s.available());
+    assert_eq!(Some(Simd::detect()), widest);
+    let lanes: Vec<usize> = Simd::ALL.iter().map(|s| s.lanes()).collect();
+    assert_eq!(lanes, [4, 4, MAX_LANES]);
 }
