@@ -251,6 +251,7 @@ fn the_empty_batch_steps_nothing() {
     assert_eq!((b.len(), b.is_empty()), (0, true));
     b.sample();
     b.step(DT);
+    b.step_par(DT);
     assert!(b.quad(0).is_none());
 }
 
@@ -466,4 +467,41 @@ fn a_build_is_available_when_the_cpu_has_its_features() {
     assert_eq!(Some(Simd::detect()), widest);
     let lanes: Vec<usize> = Simd::ALL.iter().map(|s| s.lanes()).collect();
     assert_eq!(lanes, [4, 4, MAX_LANES]);
+}
+
+#[test]
+fn a_sample_reads_the_attitude_the_model_integrates() {
+    // The reference model integrates the quaternion: a state whose Euler field is stale
+    // (zero here, the quaternion tilted) must be sampled at the quaternion's attitude,
+    // as the readable loop does; the paper model integrates the Euler angles.
+    for model in Model::ALL {
+        let mut cfg = SimConfig::new(Frame::Plus, model, ScenarioKind::Hover);
+        cfg.controller.timing = Timing::Sampled { rate_hz: 1.0 / DT };
+        let (mut sys, mut x) = scenario::build::<4>(&cfg).expect("builds");
+        let tilt = Vector3::new(0.2, -0.1, 0.3);
+        match model {
+            Model::Reference => x.quaternion = quaternion_from_euler(&tilt),
+            Model::Paper => x.euler = tilt,
+        }
+        let fast = FastQuad::new(&sys);
+        let mut q = fast.load(&x);
+        fast.sample(&mut q);
+        sys.sample(&mut x);
+        let got = fast.store(&q);
+        // One sample moves the integral by e·T_s ≈ 0.3 × 1 ms; the kernel's atan2 is
+        // within 2 ulp of libm's, so the two differ by ~1e−19. A stale attitude would
+        // differ by the tilt × T_s ≈ 1e−4.
+        for k in 0..3 {
+            assert!(
+                (got.integral[k] - x.integral[k]).abs() <= 1e-15,
+                "{model:?}: {got:?} vs {x:?}"
+            );
+            assert!((got.filter[k] - x.filter[k]).abs() <= 1e-15, "{model:?}");
+        }
+        assert_ne!(
+            x.integral,
+            Vector3::zeros(),
+            "{model:?}: the sample saw no error"
+        );
+    }
 }
