@@ -222,6 +222,8 @@ fn batches_of_every_build_equal_the_fast_path() {
             assert_eq!(b.get(MAX_LANES), Some(states[MAX_LANES]));
             b.sample();
         }
+        // The same batch stepped on the rayon pool, in chunks of blocks.
+        let mut par = batches[0].clone();
         for q in singles.iter_mut() {
             fast.sample(q);
         }
@@ -229,6 +231,8 @@ fn batches_of_every_build_equal_the_fast_path() {
             for b in batches.iter_mut() {
                 b.step(DT);
             }
+            par.step_par(DT);
+            assert_eq!(par, batches[0], "case {k} step {i}: step_par ≠ step");
             for (v, q) in singles.iter_mut().enumerate() {
                 fast.step_and_sample(q, DT);
                 for b in &batches {
