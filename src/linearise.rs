@@ -879,10 +879,7 @@ fn forward_trim<const R: usize>(
     let accel = straight_flight_acceleration(plant, mixer, velocity, heading);
     let newton = trim_newton(&accel, z0, plant.params().gravity, weight);
     let (z, residual, iterations) = (newton.z, newton.residual(), newton.iterations());
-    if !residual.is_finite()
-        || residual > TRIM_ACCEPT_TOLERANCE * plant.params().gravity
-        || z.z <= 0.0
-    {
+    if !newton.accepted(plant.params().gravity) {
         return Err(Error::invalid(
             "trim speed",
             speed,
@@ -930,6 +927,13 @@ impl TrimNewton {
 
     fn iterations(&self) -> usize {
         self.residuals.len().saturating_sub(1)
+    }
+
+    /// A trim: ‖v̇‖ finite and at most [`TRIM_ACCEPT_TOLERANCE`] g, and a positive
+    /// thrust (an inverted solution, u1 < 0, is no trim of a quadrotor).
+    fn accepted(&self, g: f64) -> bool {
+        let r = self.residual();
+        r.is_finite() && r <= TRIM_ACCEPT_TOLERANCE * g && self.z.z > 0.0
     }
 }
 
@@ -1792,6 +1796,38 @@ mod tests {
     }
 
     #[test]
+    fn trim_newton_and_acceptance_at_their_thresholds() {
+        // A start exactly at the stop tolerance is converged: no Newton step. The map
+        // z ↦ z is its own exact residual, and √(x²) = |x| in IEEE arithmetic, so
+        // ‖v̇‖ is the tolerance to the bit.
+        let g = 9.80665;
+        let at = Vector3::new(TRIM_NEWTON_TOLERANCE * g, 0.0, 0.0);
+        let identity = |z: &Vector3<f64>| *z;
+        let n = trim_newton(&identity, at, g, 1.0);
+        assert_eq!(
+            (n.iterations(), n.residual()),
+            (0, TRIM_NEWTON_TOLERANCE * g)
+        );
+        // Twice the tolerance: one exact Newton step on a linear map reaches the root.
+        let n = trim_newton(&identity, at * 2.0, g, 1.0);
+        assert_eq!(n.iterations(), 1);
+        assert!(n.residual() <= TRIM_NEWTON_TOLERANCE * g, "{n:?}");
+        // Acceptance: up to and including TRIM_ACCEPT_TOLERANCE g, finite, u1 > 0.
+        let with = |r: f64, u1: f64| TrimNewton {
+            z: Vector3::new(0.0, 0.0, u1),
+            residuals: vec![1.0, r],
+        };
+        let limit = TRIM_ACCEPT_TOLERANCE * g;
+        assert!(with(limit, 1.0).accepted(g));
+        assert!(with(0.5 * limit, 1.0).accepted(g));
+        assert!(!with(limit * (1.0 + f64::EPSILON), 1.0).accepted(g));
+        assert!(!with(f64::NAN, 1.0).accepted(g));
+        assert!(!with(f64::INFINITY, 1.0).accepted(g));
+        assert!(!with(0.0, 0.0).accepted(g));
+        assert!(!with(0.0, -1.0).accepted(g));
+    }
+
+    #[test]
     fn attitude_pole_mismatch_is_the_relative_distance_to_the_nearest_pole() {
         let params = Params::paper_plus();
         let roots: Vec<Complex<f64>> = attitude_characteristic_roots(&params)
@@ -1894,6 +1930,13 @@ mod tests {
             steps: vec![vec![4.0, 0.25], vec![1e-12, 0.5]],
         };
         assert_eq!(r.smallest_accepted(), Some(0.25));
+        // A value equal to the threshold is not counted by the rank, so not accepted.
+        let edge = RankReport {
+            steps: vec![vec![2.0, 1e-9]],
+            ..r.clone()
+        };
+        assert_eq!(eigen::rank(&edge.steps[0], edge.tolerance), 1);
+        assert_eq!(edge.smallest_accepted(), Some(2.0));
         let none = RankReport {
             steps: vec![vec![1e-12]],
             ..r
