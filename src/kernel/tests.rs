@@ -6,7 +6,9 @@
 //! same comparison over random configurations; this one is deterministic and small
 //! enough to run with the unit tests at any optimisation level.
 
-use super::{Batch, FastQuad, Fleet, MAX_LANES, Readable, Simd, Span, asin, atan2, sin_cos};
+use super::{
+    Batch, FastQuad, Fleet, Lane, MAX_LANES, Readable, Simd, Span, V, asin, atan2, sin_cos,
+};
 use crate::Error;
 use crate::closed_loop::{ClosedLoop, Outputs};
 use crate::controller::{Collective, DerivativeMode, Timing};
@@ -508,4 +510,148 @@ fn a_sample_reads_the_attitude_the_model_integrates() {
             "{model:?}: the sample saw no error"
         );
     }
+}
+
+/// Values for the lane contract: signed zeros, subnormals, infinities, NaN, angles on
+/// both sides of ±π, and ordinary numbers; eight of them, two packs of four.
+const SPECIAL: [f64; 8] = [
+    0.0,
+    -0.0,
+    f64::MIN_POSITIVE / 4.0,
+    -3.5,
+    f64::INFINITY,
+    f64::NAN,
+    std::f64::consts::PI,
+    -7.25,
+];
+
+/// The same bits, or NaN in both.
+fn same(a: f64, b: f64) -> bool {
+    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+}
+
+/// Every method of [`Lane`] on `T`, lane by lane, against the IEEE operation on `f64`
+/// (the crate's own functions for the signed root and the angle wrap), bit for bit.
+fn lane_contract<T: Lane>() {
+    let lanes = |v: &[f64]| T::from_lanes(v);
+    let get = |t: T| -> Vec<f64> { (0..T::N).map(|i| t.lane(i)).collect() };
+    // Pairs of packs from SPECIAL and its reverse, at every offset.
+    let rev: Vec<f64> = SPECIAL.iter().rev().copied().collect();
+    for start in 0..=(SPECIAL.len() - T::N) {
+        let xs = &SPECIAL[start..start + T::N];
+        let ys = &rev[start..start + T::N];
+        let (x, y) = (lanes(xs), lanes(ys));
+        let mut out = vec![0.0; T::N];
+        x.write(&mut out);
+        assert!(
+            out.iter().zip(xs).all(|(a, b)| same(*a, *b)),
+            "write {xs:?}"
+        );
+        assert_eq!(get(T::splat(2.5)), vec![2.5; T::N]);
+        let want_mask = xs
+            .iter()
+            .enumerate()
+            .fold(0u32, |m, (i, v)| m | (u32::from(*v != 0.0) << i));
+        assert_eq!(x.mask(), want_mask, "mask {xs:?}");
+        type Bin = fn(f64, f64) -> f64;
+        type BinT<T> = fn(T, T) -> T;
+        fn checks<T: Lane>() -> Vec<(&'static str, BinT<T>, Bin)> {
+            vec![
+                ("+", |a, b| a + b, |a, b| a + b),
+                ("-", |a, b| a - b, |a, b| a - b),
+                ("*", |a, b| a * b, |a, b| a * b),
+                ("/", |a, b| a / b, |a, b| a / b),
+                ("max", |a, b| a.max(b), f64::max),
+                ("min", |a, b| a.min(b), f64::min),
+                (
+                    "copysign",
+                    |a, b| a.copysign(b),
+                    |a: f64, b| a.abs().copysign(b),
+                ),
+                ("mul_add", |a, b| a.mul_add(b, a), |a, b| a.mul_add(b, a)),
+                (
+                    "if_gt",
+                    |a, b| T::if_gt(a, b, a, b),
+                    |a, b| if a > b { a } else { b },
+                ),
+                (
+                    "if_eq",
+                    |a, b| T::if_eq(a, b, b, a),
+                    |a, b| if a == b { b } else { a },
+                ),
+            ]
+        }
+        for (name, op, want) in checks::<T>() {
+            let got = get(op(x, y));
+            for i in 0..T::N {
+                assert!(
+                    same(got[i], want(xs[i], ys[i])),
+                    "{name}({}, {})",
+                    xs[i],
+                    ys[i]
+                );
+            }
+        }
+        type Un = fn(f64) -> f64;
+        type UnT<T> = fn(T) -> T;
+        let unary: [(&str, UnT<T>, Un); 10] = [
+            ("neg", |a| -a, |a| -a),
+            ("+ 1.5", |a| a + 1.5, |a| a + 1.5),
+            ("- 1.5", |a| a - 1.5, |a| a - 1.5),
+            ("* 1.5", |a| a * 1.5, |a| a * 1.5),
+            ("/ 1.5", |a| a / 1.5, |a| a / 1.5),
+            ("sqrt", |a| a.sqrt(), f64::sqrt),
+            ("abs", |a| a.abs(), f64::abs),
+            ("mul_add_f", |a| a.mul_add_f(1.5, a), |a| a.mul_add(1.5, a)),
+            (
+                "signed_sqrt",
+                |a| a.signed_sqrt(),
+                crate::mixer::signed_sqrt,
+            ),
+            (
+                "wrap_angle",
+                |a| a.wrap_angle(),
+                crate::controller::wrap_angle,
+            ),
+        ];
+        for (name, op, want) in unary {
+            let got = get(op(x));
+            for i in 0..T::N {
+                assert!(same(got[i], want(xs[i])), "{name}({})", xs[i]);
+            }
+        }
+        let guard = get(x.norm_guard());
+        for i in 0..T::N {
+            let n = xs[i];
+            let want = if n > 0.0 && n < f64::INFINITY { n } else { 1.0 };
+            assert!(same(guard[i], want), "norm_guard({n})");
+        }
+        assert!(same(get(x.each(f64::exp))[0], xs[0].exp()));
+        let all_below = xs.iter().all(|v| v.abs() < 4.0);
+        assert_eq!(x.all_below(4.0), all_below, "all_below {xs:?}");
+        let all_in = xs.iter().all(|v| (-4.0..3.5).contains(v));
+        assert_eq!(x.all_in(-4.0, 3.5), all_in, "all_in {xs:?}");
+    }
+    // All in range, and all finite and small: the fast paths' conditions hold.
+    let small = lanes(&[0.5, -0.25, 1.0, -3.0, 0.125, 2.0, -1.5, 3.0][..T::N]);
+    assert!(small.all_below(3.5) && small.all_in(-3.0, 3.5));
+    assert!(!small.all_in(-2.9, 3.5) || T::N == 1);
+    // The three- and four-fold helpers are the single ones applied each time.
+    let a = [small, small * 0.5, -small];
+    let three = T::sin_cos3(a);
+    let at = T::atan2_3(a, [small + 2.0, small, small - 5.0]);
+    let four = T::signed_sqrt4([small, -small, small * 3.0, small - 1.0]);
+    for k in 0..3 {
+        assert_eq!(get(three[k].0), get(a[k].sin_cos().0));
+        assert_eq!(get(three[k].1), get(a[k].sin_cos().1));
+    }
+    assert_eq!(get(at[0]), get(small.atan2(small + 2.0)));
+    assert_eq!(get(at[2]), get((-small).atan2(small - 5.0)));
+    assert_eq!(get(four[3]), get((small - 1.0).signed_sqrt()));
+}
+
+#[test]
+fn every_lane_type_is_the_lane_wise_ieee_operation() {
+    lane_contract::<f64>();
+    lane_contract::<V>();
 }
