@@ -7,7 +7,8 @@
 //! enough to run with the unit tests at any optimisation level.
 
 use super::{
-    Batch, FastQuad, Fleet, Lane, MAX_LANES, Readable, Simd, Span, V, asin, atan2, sin_cos,
+    Batch, FastQuad, Fleet, Lane, MAX_LANES, Readable, Shared, SharedOption, Simd, Span, V, asin,
+    atan2, sin_cos,
 };
 use crate::Error;
 use crate::closed_loop::{ClosedLoop, Outputs};
@@ -654,4 +655,59 @@ fn lane_contract<T: Lane>() {
 fn every_lane_type_is_the_lane_wise_ieee_operation() {
     lane_contract::<f64>();
     lane_contract::<V>();
+}
+
+#[test]
+fn shared_options_are_told_apart_and_named() {
+    let (cfg, _) = case(0);
+    let (sys, _) = scenario::build::<4>(&cfg).expect("builds");
+    let base = Shared::of(&sys);
+    assert_eq!(base.difference(&base), None);
+    type Edit = fn(&mut Shared);
+    let edits: [(SharedOption, Edit); 11] = [
+        (SharedOption::Model, |s| {
+            s.model = match s.model {
+                Model::Paper => Model::Reference,
+                Model::Reference => Model::Paper,
+            }
+        }),
+        (SharedOption::Drag, |s| {
+            s.drag = *DragLaw::ALL
+                .iter()
+                .find(|d| **d != s.drag)
+                .expect("two laws")
+        }),
+        (SharedOption::C9, |s| s.c9 = !s.c9),
+        (SharedOption::Gyroscopic, |s| s.gyroscopic = !s.gyroscopic),
+        (SharedOption::Reaction, |s| s.reaction = !s.reaction),
+        (SharedOption::Limits, |s| s.limits = !s.limits),
+        (SharedOption::ExactEulerRates, |s| {
+            s.exact_euler_rates = !s.exact_euler_rates
+        }),
+        (SharedOption::Derivative, |s| {
+            s.derivative = *DerivativeMode::ALL
+                .iter()
+                .find(|d| **d != s.derivative)
+                .expect("two modes")
+        }),
+        (SharedOption::Collective, |s| {
+            s.altitude_hold = !s.altitude_hold
+        }),
+        (SharedOption::Timing, |s| {
+            s.timing = Timing::Sampled { rate_hz: 321.0 }
+        }),
+        (SharedOption::MotorLag, |s| s.motor_lag = !s.motor_lag),
+    ];
+    let mut names = std::collections::BTreeSet::new();
+    for (option, edit) in edits {
+        let mut other = base;
+        edit(&mut other);
+        let (found, a, b) = base.difference(&other).expect("one option differs");
+        assert_eq!(found, option);
+        assert_ne!(a, b, "{option}: both values printed alike");
+        assert!(!option.name().is_empty());
+        assert_eq!(option.to_string(), option.name());
+        names.insert(option.name());
+    }
+    assert_eq!(names.len(), 11, "every option has a name of its own");
 }
