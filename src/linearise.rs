@@ -1828,6 +1828,19 @@ mod tests {
     }
 
     #[test]
+    fn every_preset_linearises_with_its_own_rotor_count() {
+        // One input per rotor in Ω² form: the dispatch over the rotor count picks the
+        // frame's own model (a six-rotor frame is not an eight-rotor one).
+        for frame in Frame::ALL {
+            let mut spec = LinSpec::new(frame, Model::Reference);
+            spec.inputs = InputKind::RotorSquared;
+            let lin = linearise(&spec).unwrap_or_else(|e| panic!("{frame:?}: {e}"));
+            assert_eq!(lin.b.ncols(), frame.rotor_count(), "{frame:?}");
+            assert_eq!(lin.frame, frame);
+        }
+    }
+
+    #[test]
     fn attitude_pole_mismatch_is_the_relative_distance_to_the_nearest_pole() {
         let params = Params::paper_plus();
         let roots: Vec<Complex<f64>> = attitude_characteristic_roots(&params)
@@ -1890,6 +1903,8 @@ mod tests {
         assert_eq!(snap6(4e-7), 0.0);
         assert_eq!(snap6(-4e-7), 0.0);
         assert_eq!(snap6(6e-7), 6e-7);
+        // Half a unit of the 6th decimal itself prints (the cut is strict).
+        assert_eq!(snap6(5e-7), 5e-7);
         assert_eq!(snap6(-1.5), -1.5);
     }
 
