@@ -1841,6 +1841,40 @@ mod tests {
     }
 
     #[test]
+    fn rotation_partials_are_the_derivatives_of_the_rotation() {
+        // Central differences of R(φ, θ, ψ) at a general attitude (no angle at 0 or
+        // ±π/2, so that no entry's derivative vanishes by symmetry): step 1e−5,
+        // truncation h²/6 ‖R‴‖ ≈ 2e−11, round-off ε/h ≈ 2e−11.
+        let eta = Vector3::new(0.4, -0.7, 2.1);
+        let h = 1e-5;
+        let dr = rotation_partials(&eta);
+        for (k, d) in dr.iter().enumerate() {
+            let mut up = eta;
+            let mut down = eta;
+            up[k] += h;
+            down[k] -= h;
+            let fd = (rotation_from_euler(&up) - rotation_from_euler(&down)) / (2.0 * h);
+            let err = (d - fd).amax();
+            assert!(err < 1e-9, "angle {k}: {err:e}");
+        }
+    }
+
+    #[test]
+    fn an_output_named_after_a_state_reads_that_state() {
+        let spec = LinSpec::new(Frame::Cross, Model::Reference);
+        let states = LinearModel::<4>::new(&spec).unwrap().state_names(false);
+        for (k, name) in states.iter().enumerate() {
+            let mut spec = spec.clone();
+            spec.outputs = vec![name.clone()];
+            let lin = linearise(&spec).unwrap();
+            let mut want = DMatrix::zeros(1, states.len());
+            want[(0, k)] = 1.0;
+            assert_eq!(lin.c, want, "{name}");
+            assert_eq!(lin.d, DMatrix::zeros(1, lin.b.ncols()), "{name}");
+        }
+    }
+
+    #[test]
     fn attitude_pole_mismatch_is_the_relative_distance_to_the_nearest_pole() {
         let params = Params::paper_plus();
         let roots: Vec<Complex<f64>> = attitude_characteristic_roots(&params)
