@@ -633,9 +633,23 @@ fn lane_contract<T: Lane>() {
         let all_in = xs.iter().all(|v| (-4.0..3.5).contains(v));
         assert_eq!(x.all_in(-4.0, 3.5), all_in, "all_in {xs:?}");
     }
-    // The bounds themselves: below is strict, [lo, hi) is closed at lo only.
-    assert!(!T::splat(4.0).all_below(4.0) && !T::splat(-4.0).all_below(4.0));
-    assert!(T::splat(-4.0).all_in(-4.0, 3.5) && !T::splat(3.5).all_in(-4.0, 3.5));
+    // The bounds themselves, in each lane alone: below is strict, [lo, hi) is closed
+    // at lo only.
+    for i in 0..T::N {
+        let one = |v: f64| {
+            let mut l = vec![0.0; T::N];
+            l[i] = v;
+            lanes(&l)
+        };
+        assert!(
+            !one(4.0).all_below(4.0) && !one(-4.0).all_below(4.0),
+            "lane {i}"
+        );
+        assert!(
+            one(-4.0).all_in(-4.0, 3.5) && !one(3.5).all_in(-4.0, 3.5),
+            "lane {i}"
+        );
+    }
     // All in range, and all finite and small: the fast paths' conditions hold.
     let small = lanes(&[0.5, -0.25, 1.0, -3.0, 0.125, 2.0, -1.5, 3.0][..T::N]);
     assert!(small.all_below(3.5) && small.all_in(-3.0, 3.5));
