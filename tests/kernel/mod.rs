@@ -75,70 +75,15 @@ fn case() -> impl Strategy<Value = (SimConfig, [f64; 10])> {
     )
 }
 
-/// The closed loop of `cfg` and its initial state moved by `pert` (attitude ±0.3 rad,
-/// rates ±2 rad/s, velocity ±2 m/s, altitude ±1 m, controller states, rotor speeds).
-fn setup(cfg: &SimConfig, pert: &[f64; 10]) -> (ClosedLoop<4>, State<4>) {
-    let (sys, mut x) = scenario::build::<4>(cfg).expect("config builds");
-    x.euler += Vector3::new(pert[0], pert[1], pert[2]) * 0.3;
-    x.quaternion = quaternion_from_euler(&x.euler);
-    x.body_rates = Vector3::new(pert[3], pert[4], pert[5]) * 2.0;
-    x.velocity += Vector3::new(pert[6], pert[7], 0.0) * 2.0;
-    x.position.z = pert[8];
-    x.integral = Vector3::new(pert[9], -pert[9], 0.5 * pert[9]) * 0.1;
-    x.filter = Vector3::new(-pert[9], pert[0], pert[1]) * 0.1;
-    x.rotor_speeds *= 1.0 + 0.05 * pert[9];
-    (sys, x)
-}
-
 /// Ω² of every rotor at hover, m g / (4 K_f).
 fn hover_w(cfg: &SimConfig) -> f64 {
     cfg.params.weight() / (4.0 * cfg.params.kf)
 }
 
-/// The readable trajectory from `x` (sampled first, as a run starts): `STEPS` states
-/// after the initial one.
-fn readable(mut sys: ClosedLoop<4>, mut x: State<4>) -> Vec<State<4>> {
-    let mut stepper = Stepper::new(Integrator::Rk4);
-    let sampled = sys.sample_period().is_some();
-    if sampled {
-        sys.sample(&mut x);
-    }
-    (0..STEPS)
-        .map(|i| {
-            x = stepper
-                .step(&sys, i as f64 * DT, &x, DT)
-                .expect("rk4 never fails");
-            if sampled {
-                sys.sample(&mut x);
-            }
-            x
-        })
-        .collect()
-}
-
-/// The largest difference relative to max(1, |value|), and where. Rotor speeds are
-/// compared as Ω|Ω|, the quantity the mixer computes: a commanded speed is √w, and
-/// near a rotor stopped by the lower limit (w → 0) √ turns a round-off δw into √δw;
-/// and relative to max(|w|, w_h) with w_h the hover Ω², the size of the terms B⁺ u
-/// sums (near w = 0 with the limits off those terms cancel).
-fn worst(a: &State<4>, b: &State<4>, w_hover: f64) -> (f64, String) {
-    let sq = |f: &str, v: f64| if f == "rotor_speeds" { v * v.abs() } else { v };
-    let mut fa = Vec::new();
-    a.for_each_component(|f, i, v| fa.push((format!("{f}[{i}]"), sq(f, v))));
-    let mut fb = Vec::new();
-    b.for_each_component(|f, _, v| fb.push(sq(f, v)));
-    fa.iter()
-        .zip(fb)
-        .map(|((name, va), vb)| {
-            let scale = if name.starts_with("rotor_speeds") {
-                w_hover
-            } else {
-                1.0
-            };
-            ((va - vb).abs() / va.abs().max(scale), name.clone())
-        })
-        .fold((0.0, String::new()), |m, e| if e.0 > m.0 { e } else { m })
-}
+// `setup`, `readable` and `worst`, shared with the kernel's unit tests.
+#[path = "../../src/kernel/tests/readable.rs"]
+mod readable;
+use readable::{readable, setup, worst};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
