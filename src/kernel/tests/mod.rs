@@ -677,3 +677,19 @@ fn shared_options_are_told_apart_and_named() {
     }
     assert_eq!(names.len(), 11, "every option has a name of its own");
 }
+
+#[test]
+fn a_batch_prints_its_lanes() {
+    // Debug output is what a failing comparison shows: every build's pack prints its
+    // lanes' numbers.
+    let (cfg, pert) = case(0);
+    let (sys, mut x) = setup(&cfg, &pert);
+    x.position.x = 1.25;
+    let fast = FastQuad::new(&sys);
+    for simd in Simd::ALL.into_iter().filter(|s| s.available()) {
+        let b = Batch::with_simd(fast.clone(), &vec![x; simd.lanes()], simd);
+        let text = format!("{b:?}");
+        let lanes = vec!["1.25"; simd.lanes()].join(", ");
+        assert!(text.contains(&format!("[{lanes}]")), "{simd:?}: {text}");
+    }
+}
