@@ -174,17 +174,21 @@ fn batches_of_every_build_equal_the_fast_path() {
             assert_eq!(b.get(MAX_LANES), Some(states[MAX_LANES]));
             b.sample();
         }
-        // The same batch stepped on the rayon pool, in chunks of blocks.
-        let mut par = batches[0].clone();
+        // The same batches stepped on the rayon pool, in chunks of blocks.
+        let mut pars = batches.clone();
         for q in singles.iter_mut() {
             fast.sample(q);
         }
         for i in 0..STEPS / 4 {
             for b in batches.iter_mut() {
+                let before = b.clone();
                 b.step(DT);
+                assert_ne!(*b, before, "case {k} step {i}: {:?} did not move", b.simd());
             }
-            par.step_par(DT);
-            assert_eq!(par, batches[0], "case {k} step {i}: step_par ≠ step");
+            for (p, b) in pars.iter_mut().zip(&batches) {
+                p.step_par(DT);
+                assert_eq!(p, b, "case {k} step {i}: step_par ≠ step");
+            }
             for (v, q) in singles.iter_mut().enumerate() {
                 fast.step_and_sample(q, DT);
                 for b in &batches {
