@@ -697,3 +697,26 @@ fn a_batch_prints_its_lanes() {
         assert!(text.contains(&format!("[{lanes}]")), "{simd:?}: {text}");
     }
 }
+
+#[test]
+fn the_yaw_error_is_wrapped_across_pi() {
+    // Yaw at +3 rad against a set-point of −3 rad: the error, −6 rad, is 0.28 rad the
+    // short way round, and the fast path must turn that way as the readable loop does.
+    for model in Model::ALL {
+        let cfg = SimConfig::new(Frame::Plus, model, ScenarioKind::Hover);
+        let (mut sys, mut x) = scenario::build::<4>(&cfg).expect("builds");
+        let mut sp = sys.setpoint();
+        sp.z = -3.0;
+        sys.set_setpoint(sp);
+        x.euler.z = 3.0;
+        x.quaternion = quaternion_from_euler(&x.euler);
+        let w_hover = cfg.params.weight() / (4.0 * cfg.params.kf);
+        let fast = FastQuad::new(&sys);
+        let mut q = fast.load(&x);
+        for (i, want) in readable(sys, x).iter().enumerate() {
+            fast.step_and_sample(&mut q, DT);
+            let (err, at) = worst(want, &fast.store(&q), w_hover);
+            assert!(err <= TOL, "{model:?} step {i}: {at} differs by {err:e}");
+        }
+    }
+}
