@@ -876,10 +876,11 @@ fn forward_trim<const R: usize>(
         Ok(t) => Vector3::new(t.euler.x, t.euler.y, t.u1),
         Err(_) => Vector3::new(0.0, 0.0, weight),
     };
+    let g = plant.params().gravity;
     let accel = straight_flight_acceleration(plant, mixer, velocity, heading);
-    let newton = trim_newton(&accel, z0, plant.params().gravity, weight);
+    let newton = trim_newton(&accel, z0, g, weight);
     let (z, residual, iterations) = (newton.z, newton.residual(), newton.iterations());
-    if !newton.accepted(plant.params().gravity) {
+    if !newton.accepted(g) {
         return Err(Error::invalid(
             "trim speed",
             speed,
