@@ -1,7 +1,8 @@
 //! The fleet (per-lane batch) against `scenario::simulate`, run by run, on every
 //! variant the audit flies; divergence flagged at the readable run's step; a lane's
 //! numbers independent of its neighbours, the block width, the grouping and the
-//! thread count; typed errors for runs that cannot share a fleet.
+//! thread count. The runs a fleet refuses, its observers, its span and its clock are
+//! the library's own tests (`src/kernel/tests/fleet.rs`).
 //!
 //! # Tolerance
 //! The fleet runs the kernel, which differs from the readable model by round-off
@@ -35,13 +36,13 @@ use quadspec::closed_loop::ClosedLoop;
 use quadspec::controller::{DerivativeMode, Timing};
 use quadspec::dynamics::{Model, State};
 use quadspec::frame::Frame;
-use quadspec::integrate::{Integrator, Stepper, System};
-use quadspec::kernel::{
-    BlockSample, Fleet, FleetError, LaneObserver, LaneSample, Readable, SharedOption, Simd, Span,
-};
+use quadspec::integrate::{Stepper, System};
+use quadspec::kernel::{Fleet, Readable, Simd, Span};
 use quadspec::params::ParamsSpec;
-use quadspec::run::{self, Maxima, Sample, Trajectory};
+use quadspec::run::{self, Sample, Trajectory};
 use quadspec::scenario::{self, ScenarioKind, SimConfig};
+
+use super::readable::simulated;
 
 /// The change of the initial body rates of the readable sensitivity run, rad/s.
 const EPS: f64 = 1e-12;
@@ -156,13 +157,6 @@ fn distance(cfg: &SimConfig, a: &Sample<4>, b: &Sample<4>) -> (f64, &'static str
     worst
 }
 
-/// A readable run: its samples and its outcome.
-pub(super) fn readable(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
-    let mut t = Trajectory::<4>::every(1);
-    let outcome = scenario::simulate::<4>(cfg, &mut t).err();
-    (t.samples, outcome)
-}
-
 /// The readable run of `cfg` from initial body rates moved by [`EPS`], with the loop of
 /// `scenario::simulate` (sample, projection after a sample, the last step ending at the
 /// duration, the divergence check after each step).
@@ -212,7 +206,7 @@ pub(super) fn check_lane(
     got: &[Sample<4>],
     failure: Option<&Error>,
 ) -> Result<bool, String> {
-    let (want, outcome) = readable(cfg);
+    let (want, outcome) = simulated(cfg);
     let (shadow, shadow_outcome) = shadow(cfg);
     let describe = || {
         format!(
@@ -461,7 +455,7 @@ fn divergence_is_flagged_at_the_readable_step_and_the_others_go_on() {
             .collect();
         fleet.run(&mut obs).expect("observers");
         for (lane, cfg) in cfgs.iter().enumerate() {
-            let (_, outcome) = readable(cfg);
+            let (_, outcome) = simulated(cfg);
             if lane == 1 {
                 assert!(outcome.is_none() && fleet.failure(1).is_none());
                 assert_eq!(obs[1].0.samples.len(), 1001);
@@ -550,239 +544,4 @@ fn lanes_do_not_depend_on_their_neighbours() {
         let alone = fly(std::slice::from_ref(run), span, Simd::Baseline, 2);
         assert!(alone[0] == reference[i], "lane {i} alone");
     }
-}
-
-#[test]
-fn runs_that_cannot_share_a_fleet_are_refused_or_grouped() {
-    let a = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
-    let mut b = a.clone();
-    b.model.c9 = true;
-    let span = Span::of(&a).expect("span");
-    let runs: Vec<_> = [&a, &b, &a]
-        .iter()
-        .map(|c| scenario::build::<4>(c).expect("builds"))
-        .collect();
-    let e = Fleet::new(&runs, span).expect_err("c9 differs");
-    assert!(
-        matches!(
-            e,
-            FleetError::SharedOptionDiffers {
-                run: 1,
-                option: SharedOption::C9,
-                ..
-            }
-        ),
-        "{e}"
-    );
-    assert!(
-        e.to_string()
-            .contains("run 1: c9 is true, but run 0 has false"),
-        "{e}"
-    );
-    let groups = Fleet::group(&runs, span).expect("groups");
-    let members: Vec<Vec<usize>> = groups.iter().map(|g| g.runs.clone()).collect();
-    assert_eq!(members, [vec![0, 2], vec![1]]);
-    assert!(groups[1].fleet.shared().c9);
-    assert_eq!(Fleet::new(&[], span), Err(FleetError::Empty));
-
-    // A sampled loop in a continuous span, and the other way round.
-    let mut s = a.clone();
-    s.controller.timing = Timing::Sampled { rate_hz: 500.0 };
-    let sampled = [scenario::build::<4>(&s).expect("builds")];
-    let e = Fleet::new(&sampled, span).expect_err("span never samples");
-    assert!(
-        matches!(
-            e,
-            FleetError::SamplePeriod {
-                run: 0,
-                loop_period: Some(_),
-                span_period: None
-            }
-        ),
-        "{e}"
-    );
-    let e =
-        Fleet::new(&runs[..1], Span::of(&s).expect("span")).expect_err("the loop is continuous");
-    assert!(
-        matches!(
-            e,
-            FleetError::SamplePeriod {
-                loop_period: None,
-                span_period: Some(_),
-                ..
-            }
-        ),
-        "{e}"
-    );
-
-    // One observer per lane.
-    let mut fleet = Fleet::new(&runs[..1], span).expect("one run");
-    let e = fleet.run(&mut [(), ()]).expect_err("two observers");
-    assert_eq!(
-        e,
-        FleetError::Observers {
-            expected: 1,
-            found: 2
-        }
-    );
-
-    // Configurations the fleet does not fly.
-    let mut d = a.clone();
-    d.integrator = Integrator::Dopri5;
-    let e = Fleet::from_configs(&[a.clone(), d]).expect_err("dopri5");
-    assert!(matches!(e, FleetError::Build { run: 1, .. }), "{e}");
-    let hexa = SimConfig::new(Frame::HexaX, Model::Paper, ScenarioKind::Hover);
-    let e = Fleet::from_configs(&[hexa]).expect_err("six rotors");
-    assert!(e.to_string().contains("4 rotors"), "{e}");
-}
-
-/// An observer that fails at its 11th sample.
-struct FailsAt(usize);
-
-impl LaneObserver for FailsAt {
-    fn observe(&mut self, s: &LaneSample<'_>) -> quadspec::Result<()> {
-        self.0 += 1;
-        if self.0 == 11 && s.index() == 1 {
-            return Err(Error::invalid("observer", s.t(), "stops lane 1"));
-        }
-        Ok(())
-    }
-}
-
-/// Folds the roll maximum and counts samples, block by block over the arrays.
-#[derive(Default, Clone)]
-struct BlockMax {
-    roll: f64,
-    samples: u64,
-}
-
-impl LaneObserver for BlockMax {
-    fn observe(&mut self, _: &LaneSample<'_>) -> quadspec::Result<()> {
-        unreachable!("observe_block is overridden")
-    }
-    fn observe_block(
-        observers: &mut [Self],
-        block: &BlockSample,
-        _failure: &mut [Option<Error>],
-    ) -> u32 {
-        for (l, o) in observers.iter_mut().enumerate() {
-            if block.reported(l) {
-                o.roll = o.roll.max(block.euler()[0][l].abs());
-                o.samples += 1;
-            }
-        }
-        0
-    }
-}
-
-/// An observer's error stops its lane only, with that error; a block-level observer
-/// sees what the per-lane ones see; the maxima fold as `simulate`'s.
-#[test]
-fn observers_lane_and_block_level() {
-    let cfgs: Vec<SimConfig> = [Frame::Plus, Frame::Cross]
-        .iter()
-        .flat_map(|&f| ScenarioKind::STEPS.map(move |s| SimConfig::new(f, Model::Paper, s)))
-        .map(|mut c| {
-            c.duration = 0.3;
-            c
-        })
-        .collect();
-    let runs: Vec<_> = cfgs
-        .iter()
-        .map(|c| scenario::build::<4>(c).expect("builds"))
-        .collect();
-    let span = Span::of(&cfgs[0]).expect("span");
-    let mut fleet = Fleet::new(&runs, span).expect("fleet");
-    let mut obs: Vec<_> = (0..runs.len())
-        .map(|_| (FailsAt(0), Maxima::default()))
-        .collect();
-    fleet.run(&mut obs).expect("observers");
-    for (i, cfg) in cfgs.iter().enumerate() {
-        if i == 1 {
-            assert!(matches!(fleet.failure(1), Some(Error::InvalidValue { .. })));
-            assert_eq!(obs[1].1.samples, 10, "no sample after the error");
-            continue;
-        }
-        assert!(fleet.failure(i).is_none());
-        let s = scenario::simulate::<4>(cfg, &mut ()).expect("run");
-        let m = &obs[i].1;
-        assert_eq!(m.samples, 301);
-        assert!(
-            (m.euler.x.to_degrees() - s.max_abs_roll_deg).abs() < 1e-9,
-            "lane {i}"
-        );
-        assert!((m.omega_r - s.max_abs_omega_r).abs() < 1e-6 * s.max_abs_omega_r.max(1.0));
-        assert!((m.saturated_fraction() - s.saturated_fraction).abs() < 1e-12);
-    }
-    let mut fleet = Fleet::new(&runs, span).expect("fleet");
-    let mut block = vec![BlockMax::default(); runs.len()];
-    fleet.run_par(&mut block).expect("observers");
-    for (b, (_, m)) in block.iter().zip(&obs) {
-        if m.samples == 301 {
-            assert_eq!((b.roll, b.samples), (m.euler.x, m.samples));
-        }
-    }
-}
-
-/// A span is its configuration's grid (the last step ending at the duration) and its
-/// controller's stride; the kernel integrates with RK4 only.
-#[test]
-fn a_span_is_the_grid_and_the_stride_of_its_configuration() {
-    let mut cfg = SimConfig::new(Frame::Plus, Model::Reference, ScenarioKind::Roll45);
-    cfg.duration = 0.95;
-    cfg.dt = 2e-3;
-    let span = Span::of(&cfg).expect("span");
-    assert_eq!(
-        (span.dt(), span.duration(), span.steps(), span.stride()),
-        (2e-3, 0.95, 475, None)
-    );
-    cfg.controller.timing = Timing::Sampled { rate_hz: 125.0 };
-    assert_eq!(Span::of(&cfg).expect("span").stride(), Some(4));
-    cfg.integrator = Integrator::Dopri5;
-    assert!(matches!(Span::of(&cfg), Err(Error::InvalidValue { .. })));
-}
-
-/// A fleet's clock and size: 0 s before the first step, one dt after it, exactly the
-/// duration at the end; never empty (no runs is refused); its lanes are its runs.
-#[test]
-fn a_fleets_time_and_size() {
-    let mut cfg = SimConfig::new(Frame::Cross, Model::Paper, ScenarioKind::Pitch45);
-    cfg.duration = 0.0105;
-    let runs = vec![scenario::build::<4>(&cfg).expect("builds"); 3];
-    let mut fleet = Fleet::new(&runs, Span::of(&cfg).expect("span")).expect("one fleet");
-    assert_eq!((fleet.len(), fleet.is_empty()), (3, false));
-    let mut obs = [(), (), ()];
-    assert_eq!(fleet.time(), 0.0);
-    assert!(fleet.step(&mut obs).expect("observers"));
-    assert_eq!(fleet.time(), 1e-3);
-    fleet.run(&mut obs).expect("observers");
-    // 11 steps, the last one of 0.5 ms ending at the duration.
-    assert_eq!((fleet.steps_taken(), fleet.time()), (11, 0.0105));
-    // Lanes 0 to 2 and no more (the block's padding lanes are not lanes).
-    assert!(fleet.state(2).is_some() && fleet.state(3).is_none());
-    assert!(fleet.failure(3).is_none());
-    assert_eq!(
-        Fleet::new(&[], Span::of(&cfg).expect("span")),
-        Err(FleetError::Empty)
-    );
-}
-
-/// A run whose controller samples 1 ns a period slower than the span (250 Hz) is
-/// refused: the periods must agree to 1e-9 of the period, not to a nanosecond.
-#[test]
-fn a_sample_period_off_by_a_nanosecond_is_refused() {
-    let mut cfg = SimConfig::new(Frame::Plus, Model::Reference, ScenarioKind::Hover);
-    cfg.controller.timing = Timing::Sampled { rate_hz: 250.0 };
-    let span = Span::of(&cfg).expect("span");
-    let mut off = cfg.clone();
-    off.controller.timing = Timing::Sampled {
-        rate_hz: 1.0 / (0.004 + 1e-9),
-    };
-    let run = scenario::build::<4>(&off).expect("builds");
-    assert!(matches!(
-        Fleet::new(&[run], span),
-        Err(FleetError::SamplePeriod { run: 0, .. })
-    ));
-    let same = scenario::build::<4>(&cfg).expect("builds");
-    assert!(Fleet::new(&[same], span).is_ok());
 }

@@ -10,11 +10,13 @@
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use quadspec::Error;
 use quadspec::closed_loop::ClosedLoop;
 use quadspec::controller::{Collective, DerivativeMode, Timing};
 use quadspec::dynamics::{DragLaw, Model, State, quaternion_from_euler};
 use quadspec::frame::Frame;
 use quadspec::integrate::{Integrator, Stepper};
+use quadspec::run::{Sample, Trajectory};
 #[cfg(feature = "cpp-baseline")]
 mod baseline;
 mod fleet;

@@ -4,7 +4,8 @@
 //! the same divergence and observer errors; `kernel::simulate_any` takes the kernel
 //! exactly where it flies the run and names the engine in the summary.
 
-use super::fleet::{check_lane, readable, roll_variant};
+use super::fleet::{check_lane, roll_variant};
+use super::readable::simulated;
 use quadspec::Error;
 use quadspec::closed_loop::Outputs;
 use quadspec::controller::{DerivativeMode, Timing};
@@ -123,7 +124,7 @@ fn a_divergence_ends_the_run_with_the_readable_error() {
     for cfg in &cfgs {
         let mut got = Trajectory::<4>::every(1);
         let e = kernel::simulate(cfg, &mut got).expect_err("diverges");
-        let (want, outcome) = readable(cfg);
+        let (want, outcome) = simulated(cfg);
         match (&e, outcome) {
             (
                 Error::Diverged {

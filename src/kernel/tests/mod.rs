@@ -67,9 +67,11 @@ fn case(k: usize) -> (SimConfig, [f64; 10]) {
     (cfg, pert)
 }
 
+mod fleet;
+
 // `setup`, `readable` and `worst`, shared with the integration suite.
 mod readable;
-use readable::{readable, setup, worst};
+use readable::{readable, setup, simulated, worst};
 
 #[test]
 fn the_covering_set_covers_every_option() {
@@ -284,13 +286,6 @@ fn worst_outputs(cfg: &SimConfig, a: &Outputs<4>, b: &Outputs<4>) -> (f64, &'sta
         put("saturated", 0.0, f64::INFINITY, 1.0);
     }
     worst
-}
-
-/// The readable run of `cfg` ([`scenario::simulate`]): its samples and its outcome.
-fn simulated(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
-    let mut t = Trajectory::<4>::every(1);
-    let outcome = scenario::simulate::<4>(cfg, &mut t).err();
-    (t.samples, outcome)
 }
 
 #[test]

@@ -1,8 +1,9 @@
 //! Helpers shared by the kernel's unit tests (`src/kernel/tests/`) and its integration
 //! suite (`tests/kernel/`), which include this file by path: the perturbed initial
-//! state, the readable trajectory, and the distance between two states. The includer
-//! provides the names used here (`ClosedLoop`, `State`, `SimConfig`, `scenario`,
-//! `Stepper`, `Integrator`, `quaternion_from_euler`, `Vector3`, `STEPS`, `DT`).
+//! state, the readable trajectory, the readable run of a scenario, and the distance
+//! between two states. The includer provides the names used here (`ClosedLoop`,
+//! `State`, `SimConfig`, `scenario`, `Stepper`, `Integrator`, `quaternion_from_euler`,
+//! `Vector3`, `Sample`, `Trajectory`, `Error`, `STEPS`, `DT`).
 
 use super::*;
 
@@ -40,6 +41,14 @@ pub(super) fn readable(mut sys: ClosedLoop<4>, mut x: State<4>) -> Vec<State<4>>
             x
         })
         .collect()
+}
+
+/// The readable run of `cfg` ([`scenario::simulate`], every step sampled): its samples
+/// and its outcome.
+pub(super) fn simulated(cfg: &SimConfig) -> (Vec<Sample<4>>, Option<Error>) {
+    let mut t = Trajectory::<4>::every(1);
+    let outcome = scenario::simulate::<4>(cfg, &mut t).err();
+    (t.samples, outcome)
 }
 
 /// The largest difference relative to max(1, |value|), and where (NaN in either
