@@ -8,7 +8,9 @@ use crate::controller::Timing;
 use crate::dynamics::Model;
 use crate::frame::Frame;
 use crate::integrate::Integrator;
-use crate::kernel::{BlockSample, Fleet, FleetError, LaneObserver, LaneSample, SharedOption, Span};
+use crate::kernel::{
+    BlockSample, Fleet, FleetError, LaneObserver, LaneSample, SharedOption, Simd, Span,
+};
 use crate::run::Maxima;
 use crate::scenario::{self, ScenarioKind, SimConfig};
 
@@ -245,4 +247,59 @@ fn a_sample_period_off_by_a_nanosecond_is_refused() {
     ));
     let same = scenario::build::<4>(&cfg).expect("builds");
     assert!(Fleet::new(&[same], span).is_ok());
+}
+
+/// A block whose lanes have all stopped is stepped no more: a lane that diverged keeps
+/// its state after the step that stopped it, whichever block it is in. On each build,
+/// a fleet of `lanes` runs that fly and one that diverges, alone in the last block
+/// beside the padding. After the run, that lane's state is the one the same fleet
+/// reaches over a span that ends at the step where the lane stopped, to the bit.
+#[test]
+fn a_stopped_lane_keeps_the_state_of_the_step_that_stopped_it() {
+    // A roll derivative gain 50× the paper's, limits off: the run diverges within
+    // 20 ms of the 50 ms.
+    let roll = |kd: f64| {
+        let mut c = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
+        c.duration = 0.05;
+        c.model.limits = false;
+        c.params = c.params.with(|s| s.gains.roll.kd *= kd).expect("valid");
+        c
+    };
+    for simd in Simd::ALL.into_iter().filter(|s| s.available()) {
+        let w = simd.lanes();
+        let mut cfgs = vec![roll(1.0); w];
+        cfgs.push(roll(50.0));
+        let runs: Vec<_> = cfgs
+            .iter()
+            .map(|c| scenario::build::<4>(c).expect("builds"))
+            .collect();
+        let fly = |duration: f64| {
+            let mut c = cfgs[0].clone();
+            c.duration = duration;
+            let span = Span::of(&c).expect("span");
+            let mut fleet = Fleet::with_simd(&runs, span, simd).expect("one fleet");
+            assert_eq!(fleet.simd(), simd);
+            fleet
+                .run(&mut vec![(); w + 1])
+                .expect("one observer per lane");
+            fleet
+        };
+        let full = fly(0.05);
+        let Some(Error::Diverged { time, .. }) = full.failure(w) else {
+            panic!("{simd:?}: the last lane ends with {:?}", full.failure(w));
+        };
+        assert!(*time < 0.05 && (0..w).all(|i| full.failure(i).is_none()));
+        let cut = fly(*time);
+        assert_eq!(cut.steps_taken(), (time / 1e-3).round() as u64, "{simd:?}");
+        assert_eq!(
+            format!("{:?}", cut.failure(w)),
+            format!("{:?}", full.failure(w)),
+            "{simd:?}"
+        );
+        assert_eq!(
+            format!("{:?}", cut.state(w)),
+            format!("{:?}", full.state(w)),
+            "{simd:?}: the stopped lane moved on"
+        );
+    }
 }

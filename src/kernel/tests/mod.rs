@@ -300,10 +300,36 @@ fn fleets_follow_simulate_on_the_covering_set() {
             c
         })
         .collect();
-    let groups = Fleet::from_configs(&cfgs).expect("the covering set makes fleets");
+    fleets_follow_simulate(&cfgs);
+}
+
+#[test]
+fn a_fleets_controller_samples_every_stride_steps() {
+    // The covering set's sampled controllers sample every step; here every 4th
+    // (250 Hz at 1 ms), on both models, with and without the motor lag.
+    let cfgs: Vec<SimConfig> = [(Model::Paper, 0.0), (Model::Reference, 0.02)]
+        .into_iter()
+        .map(|(model, tau)| {
+            let mut c = SimConfig::new(Frame::Cross, model, ScenarioKind::Roll45);
+            c.duration = 0.05;
+            c.dt = DT;
+            c.controller.timing = Timing::Sampled { rate_hz: 250.0 };
+            c.params = c.params.with(|s| s.tau_m = tau).expect("valid tau_m");
+            c
+        })
+        .collect();
+    assert_eq!(Span::of(&cfgs[0]).expect("span").stride(), Some(4));
+    fleets_follow_simulate(&cfgs);
+}
+
+/// Flies `cfgs` in the fleets [`Fleet::from_configs`] groups them into, with `run` and
+/// with `run_par`, and checks every lane's samples and final state against its
+/// readable run ([`TOL`]).
+fn fleets_follow_simulate(cfgs: &[SimConfig]) {
+    let groups = Fleet::from_configs(cfgs).expect("the configurations make fleets");
     let mut seen: Vec<usize> = groups.iter().flat_map(|g| g.runs.clone()).collect();
     seen.sort_unstable();
-    assert_eq!(seen, (0..CASES).collect::<Vec<_>>());
+    assert_eq!(seen, (0..cfgs.len()).collect::<Vec<_>>());
     for g in groups {
         let mut fleet = g.fleet;
         assert_eq!(fleet.len(), g.runs.len());
@@ -314,9 +340,9 @@ fn fleets_follow_simulate_on_the_covering_set() {
         par.run_par(&mut obs_par).expect("one observer per lane");
         assert_eq!(obs, obs_par, "run_par differs from run");
         assert_eq!(fleet.steps_taken(), fleet.span().steps());
-        assert_eq!(fleet.steps_taken(), 50);
         for (lane, &run) in g.runs.iter().enumerate() {
             let cfg = &cfgs[run];
+            assert_eq!(fleet.steps_taken(), cfg.steps().expect("valid").0);
             let (want, outcome) = simulated(cfg);
             assert!(
                 outcome.is_none() && fleet.failure(lane).is_none(),
