@@ -256,19 +256,10 @@ fn a_sample_period_off_by_a_nanosecond_is_refused() {
 /// reaches over a span that ends at the step where the lane stopped, to the bit.
 #[test]
 fn a_stopped_lane_keeps_the_state_of_the_step_that_stopped_it() {
-    // A roll derivative gain 50× the paper's, limits off: the run diverges within
-    // 20 ms of the 50 ms.
-    let roll = |kd: f64| {
-        let mut c = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
-        c.duration = 0.05;
-        c.model.limits = false;
-        c.params = c.params.with(|s| s.gains.roll.kd *= kd).expect("valid");
-        c
-    };
     for simd in Simd::ALL.into_iter().filter(|s| s.available()) {
         let w = simd.lanes();
-        let mut cfgs = vec![roll(1.0); w];
-        cfgs.push(roll(50.0));
+        let mut cfgs = vec![super::roll_kd(Model::Paper, 1.0); w];
+        cfgs.push(super::roll_kd(Model::Paper, 50.0));
         let runs: Vec<_> = cfgs
             .iter()
             .map(|c| scenario::build::<4>(c).expect("builds"))

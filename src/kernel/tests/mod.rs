@@ -374,19 +374,20 @@ fn fleets_follow_simulate(cfgs: &[SimConfig]) {
     }
 }
 
+/// Roll 45° on the plus frame for 50 ms, the limits off, the roll derivative gain `kd`
+/// times the paper's: at 50 the readable run diverges within 20 ms, at 1 it flies.
+fn roll_kd(model: Model, kd: f64) -> SimConfig {
+    let mut c = SimConfig::new(Frame::Plus, model, ScenarioKind::Roll45);
+    c.duration = 0.05;
+    c.model.limits = false;
+    c.params = c.params.with(|s| s.gains.roll.kd *= kd).expect("valid");
+    c
+}
+
 #[test]
 fn a_diverging_lane_stops_at_the_readable_step_and_its_neighbour_flies_on() {
-    // A roll derivative gain 50× the paper's, limits off: the readable run diverges
-    // within 20 ms; the paper's gains beside it do not.
     for model in Model::ALL {
-        let roll = |kd: f64| {
-            let mut c = SimConfig::new(Frame::Plus, model, ScenarioKind::Roll45);
-            c.duration = 0.05;
-            c.model.limits = false;
-            c.params = c.params.with(|s| s.gains.roll.kd *= kd).expect("valid");
-            c
-        };
-        let cfgs = [roll(50.0), roll(1.0)];
+        let cfgs = [roll_kd(model, 50.0), roll_kd(model, 1.0)];
         let runs: Vec<_> = cfgs
             .iter()
             .map(|c| scenario::build::<4>(c).expect("builds"))
