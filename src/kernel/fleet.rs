@@ -304,9 +304,10 @@ impl Fleet {
         self.len
     }
 
-    /// True when there are no lanes.
+    /// Never: a fleet holds at least one run ([`Fleet::new`] refuses none with
+    /// [`FleetError::Empty`]).
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        false
     }
 
     /// The options every lane shares.

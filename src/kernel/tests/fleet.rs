@@ -9,9 +9,9 @@ use crate::dynamics::Model;
 use crate::frame::Frame;
 use crate::integrate::Integrator;
 use crate::kernel::{
-    BlockSample, Fleet, FleetError, LaneObserver, LaneSample, SharedOption, Simd, Span,
+    BlockSample, Fleet, FleetError, LaneObserver, LaneSample, Readable, SharedOption, Simd, Span,
 };
-use crate::run::Maxima;
+use crate::run::{Maxima, Trajectory};
 use crate::scenario::{self, ScenarioKind, SimConfig};
 
 #[test]
@@ -292,5 +292,47 @@ fn a_stopped_lane_keeps_the_state_of_the_step_that_stopped_it() {
             format!("{:?}", full.state(w)),
             "{simd:?}: the stopped lane moved on"
         );
+    }
+}
+
+/// `run_par` splits the blocks into one contiguous chunk per thread, with each chunk's
+/// lanes' failures and observers beside them: on every build, a fleet of two blocks
+/// and one lane more, on a pool of three threads (three chunks), gives every lane the
+/// samples `run` gives it.
+#[test]
+fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .expect("a pool of three threads");
+    for simd in Simd::ALL.into_iter().filter(|s| s.available()) {
+        let n = 2 * simd.lanes() + 1;
+        // Neighbouring lanes differ: scenarios and frames at coprime periods.
+        let cfgs: Vec<SimConfig> = (0..n)
+            .map(|i| {
+                let kind = ScenarioKind::ALL[i % ScenarioKind::ALL.len()];
+                let mut c = SimConfig::new(Frame::QUADS[i % 2], Model::Paper, kind);
+                c.duration = 0.02;
+                c
+            })
+            .collect();
+        let runs: Vec<_> = cfgs
+            .iter()
+            .map(|c| scenario::build::<4>(c).expect("builds"))
+            .collect();
+        let span = Span::of(&cfgs[0]).expect("span");
+        let fleet = Fleet::with_simd(&runs, span, simd).expect("one fleet");
+        let mut serial = fleet.clone();
+        let mut par = fleet;
+        let mut want = vec![Readable(Trajectory::<4>::every(1)); n];
+        let mut got = want.clone();
+        serial.run(&mut want).expect("one observer per lane");
+        pool.install(|| par.run_par(&mut got))
+            .expect("one observer per lane");
+        for (i, (a, b)) in want.iter().zip(&got).enumerate() {
+            assert_eq!(a.0.samples.len(), 21, "{simd:?} lane {i}");
+            assert!(a == b, "{simd:?} lane {i}: run_par differs from run");
+        }
+        assert!(want[0] != want[1], "neighbouring lanes differ");
     }
 }
