@@ -295,10 +295,50 @@ fn a_stopped_lane_keeps_the_state_of_the_step_that_stopped_it() {
     }
 }
 
+/// A lane observer that checks each sample is its own lane's, and counts them.
+#[derive(Debug, Clone, PartialEq)]
+struct Named {
+    lane: usize,
+    samples: usize,
+}
+
+impl LaneObserver for Named {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+        assert_eq!(
+            s.index(),
+            self.lane,
+            "a lane's sample went to another's observer"
+        );
+        self.samples += 1;
+        Ok(())
+    }
+}
+
+/// A block-level observer: lane 0 of each block records the block's first lane and
+/// width at every sample, and each block checks it was handed one observer per lane.
+#[derive(Debug, Clone, Default)]
+struct Blocks(Vec<(usize, usize)>);
+
+impl LaneObserver for Blocks {
+    fn observe(&mut self, _: &LaneSample<'_>) -> crate::Result<()> {
+        unreachable!("observe_block is overridden")
+    }
+    fn observe_block(
+        observers: &mut [Self],
+        block: &BlockSample,
+        _failure: &mut [Option<Error>],
+    ) -> u32 {
+        assert_eq!(observers.len(), block.lanes(), "one observer per lane");
+        observers[0].0.push((block.first(), block.lanes()));
+        0
+    }
+}
+
 /// `run_par` splits the blocks into one contiguous chunk per thread, with each chunk's
 /// lanes' failures and observers beside them: on every build, a fleet of two blocks
 /// and one lane more, on a pool of three threads (three chunks), gives every lane the
-/// samples `run` gives it.
+/// samples `run` gives it, each named with its own lane, and each block's observers
+/// see the block's own first lane and width.
 #[test]
 fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -306,7 +346,8 @@ fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
         .build()
         .expect("a pool of three threads");
     for simd in Simd::ALL.into_iter().filter(|s| s.available()) {
-        let n = 2 * simd.lanes() + 1;
+        let w = simd.lanes();
+        let n = 2 * w + 1;
         // Neighbouring lanes differ: scenarios and frames at coprime periods.
         let cfgs: Vec<SimConfig> = (0..n)
             .map(|i| {
@@ -322,17 +363,37 @@ fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
             .collect();
         let span = Span::of(&cfgs[0]).expect("span");
         let fleet = Fleet::with_simd(&runs, span, simd).expect("one fleet");
-        let mut serial = fleet.clone();
-        let mut par = fleet;
-        let mut want = vec![Readable(Trajectory::<4>::every(1)); n];
-        let mut got = want.clone();
-        serial.run(&mut want).expect("one observer per lane");
-        pool.install(|| par.run_par(&mut got))
+        let observers = || -> Vec<(Readable<Trajectory<4>>, Named)> {
+            (0..n)
+                .map(|lane| (Readable(Trajectory::every(1)), Named { lane, samples: 0 }))
+                .collect()
+        };
+        let (mut want, mut got) = (observers(), observers());
+        fleet.clone().run(&mut want).expect("one observer per lane");
+        pool.install(|| fleet.clone().run_par(&mut got))
             .expect("one observer per lane");
         for (i, (a, b)) in want.iter().zip(&got).enumerate() {
-            assert_eq!(a.0.samples.len(), 21, "{simd:?} lane {i}");
+            assert_eq!(a.1.samples, 21, "{simd:?} lane {i}");
             assert!(a == b, "{simd:?} lane {i}: run_par differs from run");
         }
-        assert!(want[0] != want[1], "neighbouring lanes differ");
+        assert!(want[0].0 != want[1].0, "neighbouring lanes differ");
+        for par in [false, true] {
+            let mut blocks = vec![Blocks::default(); n];
+            let mut f = fleet.clone();
+            if par {
+                pool.install(|| f.run_par(&mut blocks))
+            } else {
+                f.run(&mut blocks)
+            }
+            .expect("one observer per lane");
+            for (i, b) in blocks.iter().enumerate() {
+                let seen = if i % w == 0 {
+                    vec![(i, w.min(n - i)); 21]
+                } else {
+                    Vec::new()
+                };
+                assert_eq!(b.0, seen, "{simd:?} lane {i}, run_par {par}");
+            }
+        }
     }
 }
