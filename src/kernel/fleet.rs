@@ -664,7 +664,7 @@ impl Job<'_> {
 /// exactly then), a body rate beyond [`MAX_BODY_RATE`] or an integral beyond
 /// [`MAX_INTEGRAL`].
 #[inline(always)]
-fn bad_lanes<T: Lane>(x: &Quad<T>) -> u32 {
+pub(super) fn bad_lanes<T: Lane>(x: &Quad<T>) -> u32 {
     let zero = T::splat(0.0);
     let mut s = zero;
     let fields: [&[T]; 9] = [

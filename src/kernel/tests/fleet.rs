@@ -8,9 +8,13 @@ use crate::controller::Timing;
 use crate::dynamics::Model;
 use crate::frame::Frame;
 use crate::integrate::Integrator;
+use crate::kernel::fleet::bad_lanes;
+use crate::kernel::model::Kernel;
 use crate::kernel::{
-    BlockSample, Fleet, FleetError, LaneObserver, LaneSample, Readable, SharedOption, Simd, Span,
+    BlockSample, Fleet, FleetError, LaneObserver, LaneSample, Quad, Readable, Shared, SharedOption,
+    Simd, Span, V,
 };
+use crate::run::{MAX_BODY_RATE, MAX_INTEGRAL, check_state};
 use crate::run::{Maxima, Trajectory};
 use crate::scenario::{self, ScenarioKind, SimConfig};
 
@@ -314,10 +318,11 @@ impl LaneObserver for Named {
     }
 }
 
-/// A block-level observer: lane 0 of each block records the block's first lane and
-/// width at every sample, and each block checks it was handed one observer per lane.
+/// A block-level observer: lane 0 of each block records the block's time, first lane
+/// and width at every sample, and each block checks it was handed one observer per
+/// lane.
 #[derive(Debug, Clone, Default)]
-struct Blocks(Vec<(usize, usize)>);
+struct Blocks(Vec<(f64, usize, usize)>);
 
 impl LaneObserver for Blocks {
     fn observe(&mut self, _: &LaneSample<'_>) -> crate::Result<()> {
@@ -329,7 +334,9 @@ impl LaneObserver for Blocks {
         _failure: &mut [Option<Error>],
     ) -> u32 {
         assert_eq!(observers.len(), block.lanes(), "one observer per lane");
-        observers[0].0.push((block.first(), block.lanes()));
+        observers[0]
+            .0
+            .push((block.t(), block.first(), block.lanes()));
         0
     }
 }
@@ -338,7 +345,7 @@ impl LaneObserver for Blocks {
 /// lanes' failures and observers beside them: on every build, a fleet of two blocks
 /// and one lane more, on a pool of three threads (three chunks), gives every lane the
 /// samples `run` gives it, each named with its own lane, and each block's observers
-/// see the block's own first lane and width.
+/// see the block's own time, first lane and width.
 #[test]
 fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -387,8 +394,9 @@ fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
             }
             .expect("one observer per lane");
             for (i, b) in blocks.iter().enumerate() {
-                let seen = if i % w == 0 {
-                    vec![(i, w.min(n - i)); 21]
+                let seen: Vec<_> = if i % w == 0 {
+                    let times = want[i].0.0.samples.iter().map(|s| s.t);
+                    times.map(|t| (t, i, w.min(n - i))).collect()
                 } else {
                     Vec::new()
                 };
@@ -396,4 +404,90 @@ fn run_par_gives_every_lane_of_every_chunk_its_own_samples() {
             }
         }
     }
+}
+
+/// The fleet's check after a step flags a lane for `check_state` when its state is not
+/// finite, or a body rate or an integral is beyond its bound: each cause alone and
+/// every combination, in every lane of a block, and never a lane in the envelope.
+#[test]
+fn the_check_after_a_step_flags_each_cause_alone_and_together() {
+    let cfg = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Hover);
+    let (sys, x) = scenario::build::<4>(&cfg).expect("builds");
+    let k = Kernel {
+        shared: Shared::of(&sys),
+    };
+    let h = sys.held();
+    let fine = k.load(&x, [h.x, h.y, h.z, h.w]);
+    // Lane m has cause j when bit j of m is set: 0 a body rate, 1 an integral, 2 a
+    // non-finite position.
+    let lanes: Vec<Quad<f64>> = (0..8usize)
+        .map(|m| {
+            let mut q = fine;
+            if m & 1 != 0 {
+                q.body_rates[1] = -1.5 * MAX_BODY_RATE;
+            }
+            if m & 2 != 0 {
+                q.integral[2] = 1.5 * MAX_INTEGRAL;
+            }
+            if m & 4 != 0 {
+                q.position[0] = f64::NAN;
+            }
+            q
+        })
+        .collect();
+    for (m, q) in lanes.iter().enumerate() {
+        let want = u32::from(m != 0);
+        assert_eq!(bad_lanes::<f64>(q), want, "causes {m:03b}");
+        assert_eq!(
+            check_state(0.0, &k.store(q)).is_err(),
+            m != 0,
+            "causes {m:03b}"
+        );
+    }
+    for (b, block) in lanes.chunks(4).enumerate() {
+        let want = if b == 0 { 0b1110 } else { 0b1111 };
+        assert_eq!(bad_lanes::<V>(&Quad::pack::<V>(block)), want, "block {b}");
+    }
+}
+
+/// Two lanes of one block that diverge at different times each stop at their own
+/// readable run's step, with its component, whatever their place in the block; the
+/// lanes beside them fly on.
+#[test]
+fn two_lanes_of_a_block_diverge_each_at_its_own_step() {
+    // Lanes 1 and 3 of a block of 4: the roll derivative gain 200× and 50× the paper's.
+    let cfgs = [
+        super::roll_kd(Model::Paper, 1.0),
+        super::roll_kd(Model::Paper, 200.0),
+        super::roll_kd(Model::Paper, 1.0),
+        super::roll_kd(Model::Paper, 50.0),
+    ];
+    let runs: Vec<_> = cfgs
+        .iter()
+        .map(|c| scenario::build::<4>(c).expect("builds"))
+        .collect();
+    let span = Span::of(&cfgs[0]).expect("span");
+    let mut fleet = Fleet::with_simd(&runs, span, Simd::Baseline).expect("one fleet");
+    let mut obs = vec![Readable(Trajectory::<4>::every(1)); 4];
+    fleet.run(&mut obs).expect("one observer per lane");
+    let mut times = Vec::new();
+    for (i, cfg) in cfgs.iter().enumerate() {
+        let (want, outcome) = super::simulated(cfg);
+        assert_eq!(obs[i].0.samples.len(), want.len(), "lane {i}");
+        // The time and the component; the value differs by the kernel's round-off.
+        let at = |e: Option<&Error>| match e {
+            Some(Error::Diverged {
+                time, component, ..
+            }) => Some((*time, component.clone())),
+            None => None,
+            Some(other) => panic!("lane {i} ends with {other}"),
+        };
+        let want_at = at(outcome.as_ref());
+        assert_eq!(at(fleet.failure(i)), want_at, "lane {i}");
+        times.extend(want_at.map(|(t, _)| t));
+    }
+    assert!(
+        times.len() == 2 && times[0] < times[1],
+        "lanes 1 and 3 diverge, lane 1 first: {times:?}"
+    );
 }
