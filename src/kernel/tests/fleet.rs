@@ -491,3 +491,57 @@ fn two_lanes_of_a_block_diverge_each_at_its_own_step() {
         "lanes 1 and 3 diverge, lane 1 first: {times:?}"
     );
 }
+
+/// A block-level observer that reads every accessor: each array of the block against
+/// its lanes' accessors, and each lane's accessors against the lane's readable state
+/// and outputs (those two are checked against the readable model by the suites). Per
+/// lane it folds the maxima twice: as the kernel's observer does, and with
+/// [`Maxima::add`] on the outputs, as `scenario::simulate` does.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Reads {
+    pub(super) kernel: Maxima,
+    pub(super) readable: Maxima,
+}
+
+impl LaneObserver for Reads {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+        let (x, o) = (s.state(), s.outputs());
+        assert_eq!(s.body_rates(), <[f64; 3]>::from(x.body_rates));
+        assert_eq!(s.quaternion(), <[f64; 4]>::from(x.quaternion));
+        assert_eq!(s.energy(), x.energy);
+        assert_eq!(s.applied(), <[f64; 4]>::from(o.mix.applied));
+        assert_eq!(s.saturated(), o.mix.saturated);
+        self.readable.add(&o);
+        self.kernel.observe(s)
+    }
+    fn observe_block(
+        observers: &mut [Self],
+        block: &BlockSample,
+        failure: &mut [Option<Error>],
+    ) -> u32 {
+        let mut failed = 0;
+        for (l, (o, f)) in observers.iter_mut().zip(failure.iter_mut()).enumerate() {
+            if !block.reported(l) {
+                continue;
+            }
+            let s = block.lane(l);
+            assert_eq!(block.t(), s.t());
+            for k in 0..3 {
+                assert_eq!(block.euler()[k][l], s.euler()[k]);
+                assert_eq!(block.body_rates()[k][l], s.body_rates()[k]);
+            }
+            for k in 0..4 {
+                assert_eq!(block.command()[k][l], s.command()[k]);
+            }
+            assert_eq!(block.omega_r()[l], s.omega_r());
+            assert_eq!(block.power()[l], s.power());
+            assert_eq!(block.energy()[l], s.energy());
+            assert_eq!(block.clipped()[l] > 0.0, s.saturated());
+            if let Err(e) = o.observe(&s) {
+                *f = Some(e);
+                failed |= 1 << l;
+            }
+        }
+        failed
+    }
+}

@@ -300,7 +300,8 @@ fn fleets_follow_simulate_on_the_covering_set() {
             c
         })
         .collect();
-    fleets_follow_simulate(&cfgs);
+    let saturated = fleets_follow_simulate(&cfgs);
+    assert!(saturated > 0, "a motor limit is active in some sample");
 }
 
 #[test]
@@ -324,8 +325,10 @@ fn a_fleets_controller_samples_every_stride_steps() {
 
 /// Flies `cfgs` in the fleets [`Fleet::from_configs`] groups them into, with `run` and
 /// with `run_par`, and checks every lane's samples and final state against its
-/// readable run ([`TOL`]).
-fn fleets_follow_simulate(cfgs: &[SimConfig]) {
+/// readable run ([`TOL`]); once more with [`fleet::Reads`], whose maxima must be the
+/// readable fold of the same outputs. Returns the samples with a motor limit active.
+fn fleets_follow_simulate(cfgs: &[SimConfig]) -> u64 {
+    let mut saturated = 0;
     let groups = Fleet::from_configs(cfgs).expect("the configurations make fleets");
     let mut seen: Vec<usize> = groups.iter().flat_map(|g| g.runs.clone()).collect();
     seen.sort_unstable();
@@ -333,6 +336,16 @@ fn fleets_follow_simulate(cfgs: &[SimConfig]) {
     for g in groups {
         let mut fleet = g.fleet;
         assert_eq!(fleet.len(), g.runs.len());
+        let mut reads = vec![fleet::Reads::default(); fleet.len()];
+        fleet
+            .clone()
+            .run(&mut reads)
+            .expect("one observer per lane");
+        for (lane, r) in reads.iter().enumerate() {
+            assert_eq!(r.kernel, r.readable, "lane {lane}");
+            assert_eq!(r.kernel.samples, fleet.span().steps() + 1, "lane {lane}");
+            saturated += r.kernel.saturated;
+        }
         let mut par = fleet.clone();
         let mut obs = vec![Readable(Trajectory::<4>::every(1)); fleet.len()];
         let mut obs_par = obs.clone();
@@ -372,6 +385,7 @@ fn fleets_follow_simulate(cfgs: &[SimConfig]) {
         }
         assert!(fleet.state(fleet.len()).is_none());
     }
+    saturated
 }
 
 /// Roll 45° on the plus frame for 50 ms, the limits off, the roll derivative gain `kd`
