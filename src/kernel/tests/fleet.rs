@@ -545,3 +545,22 @@ impl LaneObserver for Reads {
         failed
     }
 }
+
+/// A pair of observers wants samples when either does: `()` beside an observer that
+/// counts them still sees every sample, in either order.
+#[test]
+fn a_pair_of_observers_sees_samples_when_either_wants_them() {
+    let mut cfg = SimConfig::new(Frame::Cross, Model::Paper, ScenarioKind::Roll45);
+    cfg.duration = 0.01;
+    let runs = [scenario::build::<4>(&cfg).expect("builds")];
+    let fleet = Fleet::new(&runs, Span::of(&cfg).expect("span")).expect("one fleet");
+    let named = || Named {
+        lane: 0,
+        samples: 0,
+    };
+    let mut first = [((), named())];
+    fleet.clone().run(&mut first).expect("one observer");
+    let mut second = [(named(), ())];
+    fleet.clone().run(&mut second).expect("one observer");
+    assert_eq!((first[0].1.samples, second[0].0.samples), (11, 11));
+}
