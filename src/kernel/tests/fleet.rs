@@ -451,11 +451,11 @@ fn the_check_after_a_step_flags_each_cause_alone_and_together() {
 }
 
 /// Two lanes of one block that diverge at different times each stop at their own
-/// readable run's step, with its component, whatever their place in the block; the
-/// lanes beside them fly on.
+/// readable run's step, with its component, whatever their place in the block, on
+/// every build; the lanes beside them fly on.
 #[test]
 fn two_lanes_of_a_block_diverge_each_at_its_own_step() {
-    // Lanes 1 and 3 of a block of 4: the roll derivative gain 200× and 50× the paper's.
+    // Lanes 1 and 3 of a block: the roll derivative gain 200× and 50× the paper's.
     let cfgs = [
         super::roll_kd(Model::Paper, 1.0),
         super::roll_kd(Model::Paper, 200.0),
@@ -467,29 +467,33 @@ fn two_lanes_of_a_block_diverge_each_at_its_own_step() {
         .map(|c| scenario::build::<4>(c).expect("builds"))
         .collect();
     let span = Span::of(&cfgs[0]).expect("span");
-    let mut fleet = Fleet::with_simd(&runs, span, Simd::Baseline).expect("one fleet");
-    let mut obs = vec![Readable(Trajectory::<4>::every(1)); 4];
-    fleet.run(&mut obs).expect("one observer per lane");
-    let mut times = Vec::new();
-    for (i, cfg) in cfgs.iter().enumerate() {
-        let (want, outcome) = super::simulated(cfg);
-        assert_eq!(obs[i].0.samples.len(), want.len(), "lane {i}");
-        // The time and the component; the value differs by the kernel's round-off.
-        let at = |e: Option<&Error>| match e {
-            Some(Error::Diverged {
-                time, component, ..
-            }) => Some((*time, component.clone())),
-            None => None,
-            Some(other) => panic!("lane {i} ends with {other}"),
-        };
-        let want_at = at(outcome.as_ref());
-        assert_eq!(at(fleet.failure(i)), want_at, "lane {i}");
-        times.extend(want_at.map(|(t, _)| t));
-    }
+    let readable: Vec<_> = cfgs.iter().map(super::simulated).collect();
+    // The time and the component; the value differs by the kernel's round-off.
+    let at = |e: Option<&Error>| match e {
+        Some(Error::Diverged {
+            time, component, ..
+        }) => Some((*time, component.clone())),
+        None => None,
+        Some(other) => panic!("a lane ends with {other}"),
+    };
+    let times: Vec<f64> = readable
+        .iter()
+        .filter_map(|(_, outcome)| at(outcome.as_ref()).map(|(t, _)| t))
+        .collect();
     assert!(
         times.len() == 2 && times[0] < times[1],
         "lanes 1 and 3 diverge, lane 1 first: {times:?}"
     );
+    for simd in Simd::ALL.into_iter().filter(|s| s.available()) {
+        let mut fleet = Fleet::with_simd(&runs, span, simd).expect("one fleet");
+        let mut obs = vec![Readable(Trajectory::<4>::every(1)); 4];
+        fleet.run(&mut obs).expect("one observer per lane");
+        for (i, (want, outcome)) in readable.iter().enumerate() {
+            assert_eq!(obs[i].0.samples.len(), want.len(), "{simd:?} lane {i}");
+            let got = at(fleet.failure(i));
+            assert_eq!(got, at(outcome.as_ref()), "{simd:?} lane {i}");
+        }
+    }
 }
 
 /// A block-level observer that reads every accessor: each array of the block against
