@@ -50,9 +50,12 @@ pub trait Lane:
     fn sqrt(self) -> Self;
     /// |x|.
     fn abs(self) -> Self;
-    /// max(x, o) (`f64::max`: the other operand where one is NaN).
+    /// max(x, o): `f64::max` on `f64` and `V` (the other operand where one is NaN).
+    /// The x86 packs give what `vmaxpd` gives, `if x > o { x } else { o }`: the same
+    /// where `x` is NaN, but NaN where `o` is, and `o` where both are zeros.
     fn max(self, o: Self) -> Self;
-    /// min(x, o) (`f64::min`).
+    /// min(x, o): `f64::min` on `f64` and `V`; on the x86 packs what `vminpd` gives,
+    /// `if x < o { x } else { o }`.
     fn min(self, o: Self) -> Self;
     /// |x| with the sign of `sign`.
     fn copysign(self, sign: Self) -> Self;
@@ -515,8 +518,9 @@ mod x86 {
         }
         #[inline(always)]
         fn max(self, o: Self) -> Self {
-            // vmaxpd returns its second operand where either is NaN: `o` for a NaN
-            // `self`, as f64::max. (Only the sign of a zero result may differ.)
+            // vmaxpd returns its second operand where either is NaN or both are
+            // zeros: `o` for a NaN `self`, as f64::max, but NaN for a NaN `o` (the
+            // trait's docs).
             simd!(Y(_mm256_max_pd(self.0, o.0)))
         }
         #[inline(always)]

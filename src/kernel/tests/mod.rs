@@ -520,9 +520,21 @@ fn same(a: f64, b: f64) -> bool {
     a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
 }
 
+/// How a pack's `max` and `min` treat NaN and zeros of either sign.
+#[derive(Clone, Copy)]
+enum MaxMin {
+    /// `f64::max` and `f64::min`: the other operand where one is NaN.
+    Ieee,
+    /// The x86 instructions (`vmaxpd`, `vminpd`): `if a > b { a } else { b }` and
+    /// `if a < b { a } else { b }`, so the second operand where either is NaN, and where
+    /// both are zeros.
+    X86,
+}
+
 /// Every method of [`Lane`] on `T`, lane by lane, against the IEEE operation on `f64`
-/// (the crate's own functions for the signed root and the angle wrap), bit for bit.
-fn lane_contract<T: Lane>() {
+/// (the crate's own functions for the signed root and the angle wrap; `max_min` for
+/// those two), bit for bit.
+fn lane_contract<T: Lane>(max_min: MaxMin) {
     let lanes = |v: &[f64]| T::from_lanes(v);
     let get = |t: T| -> Vec<f64> { (0..T::N).map(|i| t.lane(i)).collect() };
     // Pairs of packs from SPECIAL and its reverse, at every offset.
@@ -545,14 +557,21 @@ fn lane_contract<T: Lane>() {
         assert_eq!(x.mask(), want_mask, "mask {xs:?}");
         type Bin = fn(f64, f64) -> f64;
         type BinT<T> = fn(T, T) -> T;
-        fn checks<T: Lane>() -> Vec<(&'static str, BinT<T>, Bin)> {
+        fn checks<T: Lane>(max_min: MaxMin) -> Vec<(&'static str, BinT<T>, Bin)> {
+            let (max, min): (Bin, Bin) = match max_min {
+                MaxMin::Ieee => (f64::max, f64::min),
+                MaxMin::X86 => (
+                    |a, b| if a > b { a } else { b },
+                    |a, b| if a < b { a } else { b },
+                ),
+            };
             vec![
                 ("+", |a, b| a + b, |a, b| a + b),
                 ("-", |a, b| a - b, |a, b| a - b),
                 ("*", |a, b| a * b, |a, b| a * b),
                 ("/", |a, b| a / b, |a, b| a / b),
-                ("max", |a, b| a.max(b), f64::max),
-                ("min", |a, b| a.min(b), f64::min),
+                ("max", |a, b| a.max(b), max),
+                ("min", |a, b| a.min(b), min),
                 (
                     "copysign",
                     |a, b| a.copysign(b),
@@ -571,7 +590,7 @@ fn lane_contract<T: Lane>() {
                 ),
             ]
         }
-        for (name, op, want) in checks::<T>() {
+        for (name, op, want) in checks::<T>(max_min) {
             let got = get(op(x, y));
             for i in 0..T::N {
                 assert!(
@@ -659,8 +678,18 @@ fn lane_contract<T: Lane>() {
 
 #[test]
 fn every_lane_type_is_the_lane_wise_ieee_operation() {
-    lane_contract::<f64>();
-    lane_contract::<V>();
+    lane_contract::<f64>(MaxMin::Ieee);
+    lane_contract::<V>(MaxMin::Ieee);
+    // The x86 builds' packs, on a CPU that runs their build: the intrinsics their
+    // methods call need no more than that (the invariant of `lane::x86`).
+    #[cfg(target_arch = "x86_64")]
+    if Simd::Avx2.available() {
+        lane_contract::<super::Y>(MaxMin::X86);
+    }
+    #[cfg(quadspec_avx512)]
+    if Simd::Avx512.available() {
+        lane_contract::<super::Z>(MaxMin::X86);
+    }
 }
 
 #[test]
