@@ -145,6 +145,52 @@ fn fast_path_follows_the_readable_model_on_every_shape() {
     }
 }
 
+/// Every scenario holds altitude at z_ref = 0, where the error −z + z_ref and −z − z_ref
+/// agree. With z_ref = 0.7 m the two differ by 1.4 m of altitude error, kp · 1.4 · m
+/// newtons of collective, so a kernel that drops or flips z_ref leaves the readable
+/// model at the first step, far outside `TOL`.
+#[test]
+fn the_altitude_hold_tracks_a_reference_off_zero() {
+    let held: Vec<usize> = (0..CASES)
+        .filter(|&k| case(k).0.controller.collective == Collective::ALTITUDE_HOLD)
+        .collect();
+    assert!(
+        held.len() >= 3,
+        "the covering set holds altitude in {held:?}"
+    );
+    for k in held {
+        let (cfg, pert) = case(k);
+        let (sys, x0) = setup(&cfg, &pert);
+        let mut trim = *sys.trim();
+        trim.z_ref = 0.7;
+        let sys = ClosedLoop::new(
+            sys.plant().clone(),
+            sys.mixer().clone(),
+            sys.controller().clone(),
+            sys.setpoint(),
+            trim,
+        );
+        let w_hover = cfg.params.weight() / (4.0 * cfg.params.kf);
+        let fast = FastQuad::new(&sys);
+        let mut q = fast.load(&x0);
+        fast.sample(&mut q);
+        let want = readable(sys, x0);
+        for (i, want) in want.iter().enumerate() {
+            fast.step_and_sample(&mut q, DT);
+            let (err, at) = worst(want, &fast.store(&q), w_hover);
+            assert!(err <= TOL, "case {k} step {i}: {at} differs by {err:e}");
+        }
+        // The reference is felt: the climb toward 0.7 m differs from the one toward 0.
+        let (sys0, _) = setup(&cfg, &pert);
+        let end0 = readable(sys0, x0)[STEPS - 1].velocity.z;
+        let end = fast.store(&q).velocity.z;
+        assert!(
+            (end - end0).abs() > 1e-3,
+            "case {k}: ż {end} against {end0}"
+        );
+    }
+}
+
 #[test]
 fn batches_of_every_build_equal_the_fast_path() {
     // One case per shape, MAX_LANES + 1 vehicles: full blocks and a padded one on every
