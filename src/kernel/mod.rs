@@ -106,6 +106,40 @@ use std::sync::{Mutex, PoisonError};
 /// The widest block of any build (the AVX-512 pack).
 pub const MAX_LANES: usize = 8;
 
+/// The CPU features that decide which builds run ([`Simd::runs_on`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CpuFeatures {
+    /// AVX2.
+    pub avx2: bool,
+    /// Fused multiply-add (FMA3).
+    pub fma: bool,
+    /// AVX-512 Foundation (read only where the AVX-512 build is compiled; false
+    /// elsewhere).
+    pub avx512f: bool,
+}
+
+impl CpuFeatures {
+    /// This CPU's, as the standard library detects them (and caches); none off x86-64.
+    pub fn detect() -> CpuFeatures {
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[cfg(quadspec_avx512)]
+            let avx512f = std::arch::is_x86_feature_detected!("avx512f");
+            #[cfg(not(quadspec_avx512))]
+            let avx512f = false;
+            CpuFeatures {
+                avx2: std::arch::is_x86_feature_detected!("avx2"),
+                fma: std::arch::is_x86_feature_detected!("fma"),
+                avx512f,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            CpuFeatures::default()
+        }
+    }
+}
+
 /// The instruction sets the kernel is compiled for, narrowest first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Simd {
@@ -134,17 +168,19 @@ impl Simd {
 
     /// True when this CPU runs the build.
     pub fn available(self) -> bool {
+        self.runs_on(CpuFeatures::detect())
+    }
+
+    /// True when a CPU with the features `cpu` runs the build and this compiler built
+    /// it: AVX2 needs FMA beside it (the packs fuse multiply-adds), AVX-512 needs both
+    /// and AVX-512F.
+    pub fn runs_on(self, cpu: CpuFeatures) -> bool {
         match self {
             Simd::Baseline => true,
             #[cfg(target_arch = "x86_64")]
-            Simd::Avx2 => {
-                std::arch::is_x86_feature_detected!("avx2")
-                    && std::arch::is_x86_feature_detected!("fma")
-            }
+            Simd::Avx2 => cpu.avx2 && cpu.fma,
             #[cfg(quadspec_avx512)]
-            Simd::Avx512 => {
-                Simd::Avx2.available() && std::arch::is_x86_feature_detected!("avx512f")
-            }
+            Simd::Avx512 => Simd::Avx2.runs_on(cpu) && cpu.avx512f,
             // A build this compiler or target does not have.
             #[allow(unreachable_patterns)]
             _ => false,

@@ -7,8 +7,8 @@
 //! enough to run with the unit tests at any optimisation level.
 
 use super::{
-    Batch, FastQuad, Fleet, Lane, MAX_LANES, Readable, Shared, SharedOption, Simd, Span, V, asin,
-    atan2, sin_cos,
+    Batch, CpuFeatures, FastQuad, Fleet, Lane, MAX_LANES, Readable, Shared, SharedOption, Simd,
+    Span, V, asin, atan2, sin_cos,
 };
 use crate::Error;
 use crate::closed_loop::{ClosedLoop, Outputs};
@@ -496,6 +496,9 @@ fn a_build_is_available_when_the_cpu_has_its_features() {
             false
         }
     };
+    let found = CpuFeatures::detect();
+    assert_eq!((found.avx2, found.fma), (cpu("avx2"), cpu("fma")));
+    assert_eq!(found.avx512f, cfg!(quadspec_avx512) && cpu("avx512f"));
     let avx2 = cpu("avx2") && cpu("fma");
     assert!(Simd::Baseline.available());
     assert_eq!(Simd::Avx2.available(), avx2);
@@ -509,6 +512,24 @@ fn a_build_is_available_when_the_cpu_has_its_features() {
     assert_eq!(Some(Simd::detect()), widest);
     let lanes: Vec<usize> = Simd::ALL.iter().map(|s| s.lanes()).collect();
     assert_eq!(lanes, [4, 4, MAX_LANES]);
+}
+
+/// Which builds a CPU runs, over all eight sets of the three features, whatever this
+/// CPU has: the baseline always; AVX2 with AVX2 and FMA both (on x86-64); AVX-512 with
+/// those and AVX-512F, where the compiler built it.
+#[test]
+fn a_build_runs_on_exactly_the_cpus_with_its_features() {
+    for bits in 0..8 {
+        let cpu = CpuFeatures {
+            avx2: bits & 1 == 1,
+            fma: bits & 2 == 2,
+            avx512f: bits & 4 == 4,
+        };
+        let avx2 = cfg!(target_arch = "x86_64") && cpu.avx2 && cpu.fma;
+        let want = [true, avx2, cfg!(quadspec_avx512) && avx2 && cpu.avx512f];
+        let got = Simd::ALL.map(|s| s.runs_on(cpu));
+        assert_eq!(got, want, "{cpu:?}");
+    }
 }
 
 #[test]
