@@ -166,7 +166,7 @@ fn the_altitude_hold_tracks_a_reference_off_zero() {
         let sys = ClosedLoop::new(
             sys.plant().clone(),
             sys.mixer().clone(),
-            sys.controller().clone(),
+            *sys.controller(),
             sys.setpoint(),
             trim,
         );
