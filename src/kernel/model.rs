@@ -1017,16 +1017,23 @@ impl Kernel {
             x.rotor_speeds = speeds;
         }
         let d = map4(&[0, 1, 2, 3], |i| (mix.requested[i] - mix.applied[i]).abs());
-        // The largest clipping, NaN when a requested speed is NaN (as the readable
-        // mixer): the sum of the d ≥ 0 is NaN exactly then.
-        let sum = (d[0] + d[1]) + (d[2] + d[3]);
-        let largest = d[0].max(d[1]).max(d[2].max(d[3]));
         Signals {
             euler,
             command,
             mix,
             rotors: self.rotors(c, &speeds),
-            clipped: T::if_eq(sum, sum, largest, sum),
+            clipped: largest_clipping(d),
         }
     }
+}
+
+/// The largest of the four clippings d ≥ 0 (|requested − applied| per rotor), NaN when
+/// any d is NaN, as the readable mixer's maximum. The sum of the d is NaN exactly then:
+/// they are never negative, so no ∞ − ∞ arises, and an infinite d (a command that
+/// overflowed) leaves the sum and the maximum infinite.
+#[inline(always)]
+pub(super) fn largest_clipping<T: Lane>(d: [T; 4]) -> T {
+    let sum = (d[0] + d[1]) + (d[2] + d[3]);
+    let largest = d[0].max(d[1]).max(d[2].max(d[3]));
+    T::if_eq(sum, sum, largest, sum)
 }

@@ -6,6 +6,7 @@
 //! same comparison over random configurations; this one is deterministic and small
 //! enough to run with the unit tests at any optimisation level.
 
+use super::model::largest_clipping;
 use super::{
     Batch, CpuFeatures, FastQuad, Fleet, Lane, MAX_LANES, Readable, Shared, SharedOption, Simd,
     Span, V, asin, atan2, sin_cos,
@@ -529,6 +530,37 @@ fn a_build_runs_on_exactly_the_cpus_with_its_features() {
         let want = [true, avx2, cfg!(quadspec_avx512) && avx2 && cpu.avx512f];
         let got = Simd::ALL.map(|s| s.runs_on(cpu));
         assert_eq!(got, want, "{cpu:?}");
+    }
+}
+
+/// The largest clipping is the maximum of the four, NaN when one is NaN, and infinite
+/// (not NaN) when a command overflowed to an infinite clipping: the patterns put the
+/// infinities in each pair and across the pairs, so that a sum that subtracted or
+/// multiplied its terms (∞ − ∞, 0 · ∞) would turn one of them into NaN.
+#[test]
+fn the_largest_clipping_is_the_maximum_and_nan_only_from_nan() {
+    let inf = f64::INFINITY;
+    let cases = [
+        ([0.0, 0.5, 2.0, 1.0], 2.0),
+        ([0.0; 4], 0.0),
+        ([inf; 4], inf),
+        ([0.0, inf, 0.0, inf], inf),
+        ([inf, 0.0, inf, 0.0], inf),
+        ([0.0, 0.0, inf, inf], inf),
+        ([inf, inf, 0.0, 0.0], inf),
+        ([3.0, 0.0, 0.0, inf], inf),
+    ];
+    for (d, want) in cases {
+        assert_eq!(largest_clipping(d), want, "{d:?}");
+        let pack = largest_clipping(d.map(V::splat));
+        assert!((0..4).all(|i| pack.lane(i) == want), "{d:?}: {pack:?}");
+    }
+    for k in 0..4 {
+        let mut d = [1.0, inf, 0.0, 2.0];
+        d[k] = f64::NAN;
+        assert!(largest_clipping(d).is_nan(), "{d:?}");
+        let pack = largest_clipping(d.map(V::splat));
+        assert!((0..4).all(|i| pack.lane(i).is_nan()), "{d:?}: {pack:?}");
     }
 }
 
