@@ -76,7 +76,7 @@ pub const N: usize = 12;
 
 /// A pole with |λ| below this (rad/s) is a zero pole: an integrator (position, or a
 /// velocity without drag). At hover the integrator chains (x → v → θ → q) are
-/// nilpotent and faer returns exact zeros for them; off hover a Jordan block of size
+/// nilpotent and the Schur iteration returns exact zeros for them; off hover a Jordan block of size
 /// k can come out O(ε^{1/k} ‖A‖) from 0 (≈ 1e−7 for k = 2), which this threshold
 /// absorbs. No physical pole of these models is this slow (τ > 11 days).
 pub const ZERO_POLE: f64 = 1e-6;
