@@ -142,9 +142,8 @@ fn eigenvector(
         let mut v = start_vector(n);
         let mut solved = true;
         for _ in 0..INVERSE_ITERATION_STEPS {
-            match lu.solve(&v) {
-                Some(w) if w.norm().is_finite() && w.norm() > 0.0 => {
-                    let norm = w.norm();
+            match lu.solve(&v).map(|w| (w.norm(), w)) {
+                Some((norm, w)) if norm.is_finite() && norm > 0.0 => {
                     v = w / Complex::new(norm, 0.0);
                 }
                 _ => {
@@ -221,8 +220,9 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
 }
 
 /// One-sided Jacobi on the rows of `m` (r × c): plane rotations of row pairs until
-/// every pair is orthogonal (a row at round-off size counting as zero), accumulated into U (r × r, orthogonal), so that the rows
-/// of W = Uᵀ M are mutually orthogonal; then sorted by row norm, largest first. Row k
+/// every pair is orthogonal (a row at round-off size counting as zero), accumulated
+/// into U (r × r, orthogonal), so that the rows of W = Uᵀ M are mutually orthogonal;
+/// then sorted by row norm, largest first. Row k
 /// of W is σ_k v_kᵀ: its norm is the k-th singular value (0 past min(r, c)), and column
 /// k of U the left singular vector.
 ///
@@ -233,24 +233,19 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
 fn jacobi_rows(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>)> {
     let (r, c) = m.shape();
     let mut w = m.clone();
-    let mut u = DMatrix::<f64>::identity(r, r);
+    // Uᵀ: each rotation G of W's rows (W ← G W) is also G Uᵀ.
+    let mut ut = DMatrix::<f64>::identity(r, r);
     let tol = JACOBI_TOL_PER_ENTRY * c.max(1) as f64;
     // A row of norm below tol ‖M‖_F is zero to working precision: each rotation
     // against a large row writes rounding of that size into it, so it cannot be made
     // orthogonal to it, and it is left as it is (its norm, the singular value, is
     // round-off either way).
     let floor = (tol * m.norm()).powi(2);
-    let rotate = |x: &mut DMatrix<f64>, i: usize, j: usize, cs: f64, sn: f64, rows: bool| {
-        let n = if rows { x.ncols() } else { x.nrows() };
-        for k in 0..n {
-            let (p, q) = if rows {
-                ((i, k), (j, k))
-            } else {
-                ((k, i), (k, j))
-            };
-            let (xi, xj) = (x[p], x[q]);
-            x[p] = cs * xi - sn * xj;
-            x[q] = sn * xi + cs * xj;
+    let rotate = |x: &mut DMatrix<f64>, i: usize, j: usize, cs: f64, sn: f64| {
+        for k in 0..x.ncols() {
+            let (xi, xj) = (x[(i, k)], x[(j, k)]);
+            x[(i, k)] = cs * xi - sn * xj;
+            x[(j, k)] = sn * xi + cs * xj;
         }
     };
     let mut converged = false;
@@ -269,8 +264,8 @@ fn jacobi_rows(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>)> {
                 let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
                 let cs = 1.0 / (1.0 + t * t).sqrt();
                 let sn = cs * t;
-                rotate(&mut w, i, j, cs, sn, true);
-                rotate(&mut u, i, j, cs, sn, false);
+                rotate(&mut w, i, j, cs, sn);
+                rotate(&mut ut, i, j, cs, sn);
             }
         }
         if !rotated {
@@ -287,7 +282,7 @@ fn jacobi_rows(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>)> {
     let norms: Vec<f64> = (0..r).map(|k| w.row(k).norm()).collect();
     let mut order: Vec<usize> = (0..r).collect();
     order.sort_by(|&p, &q| norms[q].total_cmp(&norms[p]));
-    let sorted_u = DMatrix::from_fn(r, r, |i, k| u[(i, order[k])]);
+    let sorted_u = DMatrix::from_fn(r, r, |i, k| ut[(order[k], i)]);
     Ok((sorted_u, order.iter().map(|&k| norms[k]).collect()))
 }
 

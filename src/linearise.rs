@@ -76,9 +76,9 @@ pub const N: usize = 12;
 
 /// A pole with |λ| below this (rad/s) is a zero pole: an integrator (position, or a
 /// velocity without drag). At hover the integrator chains (x → v → θ → q) are
-/// nilpotent and the Schur iteration returns exact zeros for them; off hover a Jordan block of size
-/// k can come out O(ε^{1/k} ‖A‖) from 0 (≈ 1e−7 for k = 2), which this threshold
-/// absorbs. No physical pole of these models is this slow (τ > 11 days).
+/// nilpotent, and the Schur iteration returns them at 0 or within round-off of it
+/// (≤ 5e−14 for the frames here); off hover a Jordan block of size k can come out
+/// O(ε^{1/k} ‖A‖) from 0 (≈ 1e−7 for k = 2), which this threshold absorbs. No physical pole of these models is this slow (τ > 11 days).
 pub const ZERO_POLE: f64 = 1e-6;
 
 /// An eigenpair passes when ‖A v − λ v‖ / ‖A‖_F is below this (backward-stable

@@ -44,24 +44,32 @@ fn model_linearisations() -> Vec<(String, linearise::Linearisation)> {
     out
 }
 
-/// The checks on one state matrix: the same number of poles under `ZERO_POLE` in
-/// both solvers, and every other eigenvalue within the sum of the two solvers' first-
-/// order moves, 2 ‖E‖ / s_k (crate docs).
-fn check_eigenvalues(name: &str, a: &DMatrix<f64>) {
-    let ours = eigen::eigen(a).unwrap_or_else(|e| panic!("{name}: {e}"));
-    let n = a.nrows();
-    let e = backward_error(n, a.norm());
-    let reference: Vec<(Complex<f64>, f64)> = eigenvalue_conditions(a)
+/// faer's eigenvalues of `a` with |λ| ≥ `ZERO_POLE`, each with the sum of the two
+/// solvers' first-order moves, 2 ‖E‖ / s_k (crate docs), as its tolerance.
+fn nonzero_reference(a: &DMatrix<f64>) -> Vec<(Complex<f64>, f64)> {
+    let e = backward_error(a.nrows(), a.norm());
+    eigenvalue_conditions(a)
         .into_iter()
         .filter(|(z, _)| z.norm() >= ZERO_POLE)
         .map(|(z, cond)| (z, 2.0 * e * cond))
-        .collect();
-    let nonzero: Vec<Complex<f64>> = ours
-        .values
+        .collect()
+}
+
+/// The eigenvalues in `ours` (the crate's) with |λ| ≥ `ZERO_POLE`.
+fn nonzero_ours(ours: &eigen::Eigen) -> Vec<Complex<f64>> {
+    ours.values
         .iter()
         .copied()
         .filter(|z| z.norm() >= ZERO_POLE)
-        .collect();
+        .collect()
+}
+
+/// The checks on one state matrix: the same number of poles under `ZERO_POLE` in
+/// both solvers, and every other eigenvalue within its [`nonzero_reference`] tolerance.
+fn check_eigenvalues(name: &str, a: &DMatrix<f64>) {
+    let ours = eigen::eigen(a).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let reference = nonzero_reference(a);
+    let nonzero = nonzero_ours(&ours);
     let bad = spectra_mismatches(&nonzero, &reference).unwrap_or_else(|m| {
         panic!(
             "{name}: poles with |λ| ≥ ZERO_POLE: {m}; ours {:?}",
@@ -176,19 +184,8 @@ fn a_wrong_pole_is_caught() {
     // The check above must be able to fail: one pole of the plus frame's hover model
     // moved by a millionth of its size is out of tolerance.
     let lin = linearise::linearise(&LinSpec::new(Frame::Plus, Model::Paper)).unwrap();
-    let a = &lin.a;
-    let e = backward_error(a.nrows(), a.norm());
-    let reference: Vec<(Complex<f64>, f64)> = eigenvalue_conditions(a)
-        .into_iter()
-        .filter(|(z, _)| z.norm() >= ZERO_POLE)
-        .map(|(z, cond)| (z, 2.0 * e * cond))
-        .collect();
-    let mut ours: Vec<Complex<f64>> = eigen::eigen(a)
-        .unwrap()
-        .values
-        .into_iter()
-        .filter(|z| z.norm() >= ZERO_POLE)
-        .collect();
+    let reference = nonzero_reference(&lin.a);
+    let mut ours = nonzero_ours(&eigen::eigen(&lin.a).unwrap());
     assert!(!ours.is_empty());
     assert!(spectra_mismatches(&ours, &reference).unwrap().is_empty());
     ours[0] *= 1.0 + 1e-6;
