@@ -27,8 +27,10 @@
 //! - convention search: the crate's plus and cross conventions are found with their own B, mixer, Ω_r and spins; a randomly relabelled frame is found under exactly that relabelling and its mirror image (exactly it once the places are named); inconsistent hand-made rows, mixers and recipes are never found.
 //! - linearisation: the analytic Jacobians A and B (paper and reference model, open and closed loop) equal num-dual forward-mode AD of a scalar-generic restatement and central differences of the production derivative, at hover, forward trims and random states; hover attitude poles are the roots of I s³ + Kd s² + Kp s + Ki; Σλ = trace, Πλ = det; the Ω_r sensitivity matches its closed form.
 //! - statistics: the 95 % Wilson interval of a proportion covers a known probability at its nominal rate (a synthetic claim on a uniform variable); a random stream depends only on (seed, index); Spearman's ρ finds a monotone dependence.
+//! - agreement: the crate's eigenvalues (faer) equal nalgebra's Schur eigenvalues within Wilkinson's first-order bound (ε^{1/m} for a defective cluster of m), singular values within Weyl's, staircase ranks equal a staircase on nalgebra's pivoted QR, on every linearisation the crate builds and on random matrices.
 //! - robustness: arbitrary finite (and, where typed, non-finite) parameters, layouts, states, commands, run settings and texts give a finite value or a typed error, never a panic.
 
+mod agreement;
 mod convention_search;
 mod conventions;
 mod decoupling;

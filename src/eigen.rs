@@ -1,5 +1,6 @@
-//! Dense eigen-decomposition and singular values of small matrices, on nalgebra, behind
-//! a few functions that check what they return.
+//! Dense eigen-decomposition and singular values of small matrices: faer's solvers
+//! behind a thin typed wrapper, so that the rest of the crate sees nalgebra types and
+//! this crate's errors only.
 //!
 //! - [`eigen`]: the eigenvalues λ_k (complex) and unit eigenvectors v_k of a real
 //!   square matrix A, with the relative residual ‖A v_k − λ_k v_k‖ / ‖A‖_F of each
@@ -10,88 +11,32 @@
 //!
 //! # How
 //!
-//! **Eigenvalues** come from the real Schur form A = Q T Qᵀ (Hessenberg reduction,
-//! then Francis' implicit double-shift QR; `nalgebra::linalg::Schur`). T is
-//! quasi-triangular: a 1×1 block is a real eigenvalue, exactly real, and a 2×2 block a
-//! complex pair, exactly conjugate. Both solvers are backward stable: the computed λ
-//! are the exact eigenvalues of A + E with ‖E‖ a modest multiple of n ε ‖A‖.
+//! **Eigenvalues and eigenvectors** come from faer's real-input eigen-decomposition:
+//! Hessenberg reduction, Francis' implicit double-shift QR to the real Schur form
+//! A = Q T Qᵀ, and eigenvectors by back-substitution in T. The QR iteration is
+//! backward stable: the computed λ are the exact eigenvalues of A + E with
+//! ‖E‖ a modest multiple of n ε ‖A‖ (Golub & Van Loan, *Matrix Computations*,
+//! section 7.5.6). A defective λ (a Jordan block, as the integrator chains of a hover
+//! model are) has one eigenvector, and what the back-substitution returns for the
+//! others of its block is reported with its residual, which is the honest measure.
 //!
-//! **Eigenvectors** come from inverse iteration: for each λ, solve
-//! (A − σ I) w = v with σ = λ + δ, then v ← w / ‖w‖. Writing v in the eigenbasis,
-//! v = Σ c_j x_j, one step gives Σ c_j x_j / (λ_j − σ): the wanted component grows by
-//! 1/δ against 1/|λ_j − σ| for the others, so with δ at round-off scale one step
-//! leaves v along x_k to working precision and a second removes what the first
-//! solve's own rounding added ([`INVERSE_ITERATION_STEPS`]). δ =
-//! [`SHIFT_OFFSET_ULPS`] · ε · ‖A‖_F moves σ off λ by about what rounding already
-//! has, so that A − σ I is not exactly singular for the LU; a solve that still meets
-//! a zero pivot is tried again with δ a thousand times larger
-//! ([`SHIFT_RETRIES`]). The start vector has distinct, irregular entries, so that no
-//! symmetry of A makes it orthogonal to the vector sought. A defective λ (a Jordan
-//! block, as the integrator chains of a hover model are) has one eigenvector, and
-//! every λ of the block returns it, with the small residual that a defective pair
-//! allows.
+//! **Singular values and the left factor** come from faer's SVD (bidiagonalisation,
+//! then a divide-and-conquer or QR iteration on the bidiagonal), also backward
+//! stable: each σ_k is within ‖E‖₂ of the exact one (Weyl).
 //!
-//! **Singular values and left singular vectors** come from one-sided Jacobi (Hestenes'
-//! method) on the rows of M: plane rotations from the left, accumulated into an
-//! orthogonal U, until the rows of Uᵀ M are mutually orthogonal; their norms are the
-//! singular values. It returns the full square U for a matrix of any shape, needs no
-//! bidiagonal form, and is at least as accurate as the QR route (Demmel & Veselić,
-//! 1992), which matters where the staircase splits a rank-deficient block into the
-//! part a singular value reaches and the rest. nalgebra's own SVD is not used: on
-//! rank-deficient matrices its left vectors can miss their singular values (a row of
-//! Uᵀ M 13 % of σ_1 away from σ_k, found by comparing with faer).
-//!
-//! Both iterations are capped ([`schur_iteration_cap`], [`JACOBI_MAX_SWEEPS`], at
-//! LAPACK's limits), and a run past the cap is an [`Error::Numerical`] rather than a
-//! loop without end. Non-finite entries are refused first with
-//! [`Error::InvalidValue`]: neither iteration converges on them.
-//!
-//! An independent check: the workspace crate in `tests/oracle` compares every
-//! function here with faer's solvers on the model's own state matrices and on
-//! random ones.
+//! Non-finite entries are refused first with [`Error::InvalidValue`] (faer would
+//! otherwise return NaN or not converge); a decomposition faer reports as not
+//! converged is an [`Error::Numerical`]. The eigenvalues and singular values are
+//! checked against nalgebra's Schur form and SVD, an implementation that shares no
+//! code with faer, by the property suite `properties/agreement.rs`.
 
 use crate::error::{Error, Result};
 use nalgebra::{Complex, DMatrix, DVector};
 
-/// Steps of inverse iteration per eigenvalue. One step leaves v along the
-/// eigenvector to working precision when the shift is at round-off distance from λ
-/// (see the module docs); the second removes the rounding of the first solve.
-pub const INVERSE_ITERATION_STEPS: usize = 2;
-
-/// The shift's offset from λ, in units of ε ‖A‖_F: a few dozen ulps, the size of the
-/// backward error the Schur iteration already leaves in λ, so moving σ by it costs
-/// no accuracy and keeps the LU off an exact zero pivot.
-pub const SHIFT_OFFSET_ULPS: f64 = 64.0;
-
-/// Times the offset is multiplied by 1000 when the LU still meets a zero pivot,
-/// before the eigenvector is given up as a numerical failure.
-pub const SHIFT_RETRIES: usize = 3;
-
-/// The Schur iteration's deflation threshold: a subdiagonal entry of T below ε times
-/// its neighbours on the diagonal is set to zero (the standard criterion; LAPACK's
-/// `dlahqr` uses the same).
-const SCHUR_EPS: f64 = f64::EPSILON;
-
-/// Rotate two rows in one-sided Jacobi when |x · y| exceeds this times ‖x‖ ‖y‖ per
-/// entry of the rows: the rounding of a dot product of c entries is about c ε ‖x‖ ‖y‖,
-/// so below it x · y is noise and the pair is orthogonal to working precision.
-const JACOBI_TOL_PER_ENTRY: f64 = f64::EPSILON;
-
-/// One-sided Jacobi's cap on sweeps (LAPACK's `dgesvj` allows 30): convergence is
-/// quadratic once the rows are nearly orthogonal, and matrices of this crate's size
-/// take 5 to 10.
-pub const JACOBI_MAX_SWEEPS: usize = 30;
-
-/// The Schur iteration's cap for an n × n matrix: LAPACK's `dlahqr` allows
-/// 30 · max(10, n) QR sweeps; Francis' iteration takes two to four per eigenvalue.
-pub fn schur_iteration_cap(n: usize) -> usize {
-    30 * n.max(10)
-}
-
 /// The eigen-decomposition of a real square matrix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eigen {
-    /// λ_k, in the order of the Schur form's diagonal.
+    /// λ_k, in faer's order (that of the real Schur form's diagonal).
     pub values: Vec<Complex<f64>>,
     /// Column k is v_k, scaled to unit 2-norm.
     pub vectors: DMatrix<Complex<f64>>,
@@ -114,60 +59,22 @@ fn numerical(routine: &'static str, reason: String) -> Error {
     Error::Numerical { routine, reason }
 }
 
-/// The start vector of inverse iteration: entries 1 + frac(k φ) for the golden ratio
-/// φ, all distinct and in [1, 2), scaled to unit norm. No entry is zero and no two
-/// are equal, so no symmetry of A makes it orthogonal to an eigenvector.
-fn start_vector(n: usize) -> DVector<Complex<f64>> {
-    const PHI: f64 = 0.618_033_988_749_894_9;
-    let v = DVector::from_fn(n, |k, _| {
-        let x = k as f64 * PHI;
-        Complex::new(1.0 + (x - x.floor()), 0.0)
-    });
-    let norm = v.norm();
-    v / Complex::new(norm, 0.0)
+fn to_faer(m: &DMatrix<f64>) -> faer::Mat<f64> {
+    faer::Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
 }
 
-/// The unit eigenvector of `ac` (A as complex) for the eigenvalue `lambda`, by inverse
-/// iteration with the shift λ + δ, δ = [`SHIFT_OFFSET_ULPS`] · ε · `scale`.
-fn eigenvector(
-    ac: &DMatrix<Complex<f64>>,
-    lambda: Complex<f64>,
-    scale: f64,
-) -> Result<DVector<Complex<f64>>> {
-    let n = ac.nrows();
-    let mut offset = SHIFT_OFFSET_ULPS * f64::EPSILON * scale.max(f64::MIN_POSITIVE);
-    for _ in 0..=SHIFT_RETRIES {
-        let shift = lambda + Complex::new(offset, 0.0);
-        let lu = (ac - DMatrix::<Complex<f64>>::identity(n, n) * shift).lu();
-        let mut v = start_vector(n);
-        let mut solved = true;
-        for _ in 0..INVERSE_ITERATION_STEPS {
-            match lu.solve(&v).map(|w| (w.norm(), w)) {
-                Some((norm, w)) if norm.is_finite() && norm > 0.0 => {
-                    v = w / Complex::new(norm, 0.0);
-                }
-                _ => {
-                    solved = false;
-                    break;
-                }
-            }
-        }
-        if solved {
-            return Ok(v);
-        }
-        offset *= 1e3;
-    }
-    Err(numerical(
-        "eigen-decomposition",
-        format!(
-            "inverse iteration for λ = {} {:+} i met a singular A − σI at every shift tried",
-            lambda.re, lambda.im
-        ),
-    ))
-}
-
-/// Eigenvalues and unit eigenvectors of the square matrix `a` (the real Schur form
-/// and inverse iteration, see the module docs), with the residual of each pair.
+/// Eigenvalues and unit eigenvectors of the square matrix `a` (faer's real-input
+/// solver, see the module docs), with the residual of each pair.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// // The generator of a rotation at 3 rad/s: λ = ±3 i.
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, -3.0, 3.0, 0.0]);
+/// let e = quadspec::eigen::eigen(&a)?;
+/// assert!(e.values.iter().all(|z| z.re.abs() < 1e-14 && (z.im.abs() - 3.0).abs() < 1e-14));
+/// assert!(e.residuals.iter().all(|r| *r < 1e-14));
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
     let n = a.nrows();
     if a.ncols() != n {
@@ -185,14 +92,11 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
             residuals: Vec::new(),
         });
     }
-    let cap = schur_iteration_cap(n);
-    let schur = nalgebra::linalg::Schur::try_new(a.clone(), SCHUR_EPS, cap).ok_or_else(|| {
-        numerical(
-            "eigen-decomposition",
-            format!("the Schur iteration did not converge in {cap} sweeps"),
-        )
-    })?;
-    let values: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
+    let evd = to_faer(a)
+        .eigen()
+        .map_err(|e| numerical("eigen-decomposition", format!("faer: {e:?}")))?;
+    let (s, u) = (evd.S(), evd.U());
+    let values: Vec<Complex<f64>> = (0..n).map(|k| Complex::new(s[k].re, s[k].im)).collect();
     if values
         .iter()
         .any(|z| !z.re.is_finite() || !z.im.is_finite())
@@ -202,15 +106,25 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
             "non-finite eigenvalue".into(),
         ));
     }
+    let mut vectors = DMatrix::from_fn(n, n, |i, j| Complex::new(u[(i, j)].re, u[(i, j)].im));
     let ac = a.map(|v| Complex::new(v, 0.0));
     let scale = a.norm();
-    let mut vectors = DMatrix::zeros(n, n);
     let mut residuals = Vec::with_capacity(n);
     for (k, lambda) in values.iter().enumerate() {
-        let v = eigenvector(&ac, *lambda, scale)?;
+        let norm = vectors.column(k).norm();
+        if !(norm.is_finite() && norm > 0.0) {
+            return Err(numerical(
+                "eigen-decomposition",
+                format!(
+                    "eigenvector {k} (λ = {} {:+} i) has norm {norm}",
+                    lambda.re, lambda.im
+                ),
+            ));
+        }
+        vectors.column_mut(k).unscale_mut(norm);
+        let v: DVector<Complex<f64>> = vectors.column(k).into_owned();
         let r = (&ac * &v - &v * *lambda).norm();
         residuals.push(if scale > 0.0 { r / scale } else { r });
-        vectors.set_column(k, &v);
     }
     Ok(Eigen {
         values,
@@ -219,100 +133,51 @@ pub fn eigen(a: &DMatrix<f64>) -> Result<Eigen> {
     })
 }
 
-/// One-sided Jacobi on the rows of `m` (r × c): plane rotations of row pairs until
-/// every pair is orthogonal (a row at round-off size counting as zero), accumulated
-/// into U (r × r, orthogonal), so that the rows of W = Uᵀ M are mutually orthogonal;
-/// then sorted by row norm, largest first. Row k
-/// of W is σ_k v_kᵀ: its norm is the k-th singular value (0 past min(r, c)), and column
-/// k of U the left singular vector.
+/// The singular values of `m`, largest first (faer's SVD).
 ///
-/// The rotation of rows x, y with a = ‖x‖², b = ‖y‖², g = x · y: x ← c x − s y,
-/// y ← s x + c y makes them orthogonal when t = s / c solves t² + 2ζ t − 1 = 0,
-/// ζ = (b − a) / (2g); the smaller root t = sign ζ / (|ζ| + √(1 + ζ²)) turns by at most
-/// 45°, the choice that converges (Golub & Van Loan, section 8.6.3).
-fn jacobi_rows(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>)> {
-    let (r, c) = m.shape();
-    let mut w = m.clone();
-    // Uᵀ: each rotation G of W's rows (W ← G W) is also G Uᵀ.
-    let mut ut = DMatrix::<f64>::identity(r, r);
-    let tol = JACOBI_TOL_PER_ENTRY * c.max(1) as f64;
-    // A row of norm below tol ‖M‖_F is zero to working precision: each rotation
-    // against a large row writes rounding of that size into it, so it cannot be made
-    // orthogonal to it, and it is left as it is (its norm, the singular value, is
-    // round-off either way).
-    let floor = (tol * m.norm()).powi(2);
-    let rotate = |x: &mut DMatrix<f64>, i: usize, j: usize, cs: f64, sn: f64| {
-        for k in 0..x.ncols() {
-            let (xi, xj) = (x[(i, k)], x[(j, k)]);
-            x[(i, k)] = cs * xi - sn * xj;
-            x[(j, k)] = sn * xi + cs * xj;
-        }
-    };
-    let mut converged = false;
-    for _ in 0..JACOBI_MAX_SWEEPS {
-        let mut rotated = false;
-        for i in 0..r {
-            for j in i + 1..r {
-                let a = w.row(i).norm_squared();
-                let b = w.row(j).norm_squared();
-                let g = w.row(i).dot(&w.row(j));
-                if a.min(b) <= floor || g.abs() <= tol * (a * b).sqrt() {
-                    continue;
-                }
-                rotated = true;
-                let zeta = (b - a) / (2.0 * g);
-                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                let cs = 1.0 / (1.0 + t * t).sqrt();
-                let sn = cs * t;
-                rotate(&mut w, i, j, cs, sn);
-                rotate(&mut ut, i, j, cs, sn);
-            }
-        }
-        if !rotated {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        return Err(numerical(
-            "singular value decomposition",
-            format!("one-sided Jacobi did not converge in {JACOBI_MAX_SWEEPS} sweeps"),
-        ));
-    }
-    let norms: Vec<f64> = (0..r).map(|k| w.row(k).norm()).collect();
-    let mut order: Vec<usize> = (0..r).collect();
-    order.sort_by(|&p, &q| norms[q].total_cmp(&norms[p]));
-    let sorted_u = DMatrix::from_fn(r, r, |i, k| ut[(order[k], i)]);
-    Ok((sorted_u, order.iter().map(|&k| norms[k]).collect()))
-}
-
-/// The singular values of `m`, largest first (one-sided Jacobi on the shorter side's
-/// vectors, see [`svd_left`]).
+/// ```
+/// use nalgebra::DMatrix;
+/// let m = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]); // rank 1
+/// let s = quadspec::eigen::singular_values(&m)?;
+/// let tol = quadspec::eigen::rank_tolerance(2, 2, s[0]);
+/// assert_eq!(quadspec::eigen::rank(&s, tol), 1);
+/// assert!((s[0] - 5.0).abs() < 1e-14);
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 pub fn singular_values(m: &DMatrix<f64>) -> Result<Vec<f64>> {
     check_finite("M", m)?;
     if m.nrows() == 0 || m.ncols() == 0 {
         return Ok(Vec::new());
     }
-    let (_, s) = if m.nrows() <= m.ncols() {
-        jacobi_rows(m)?
-    } else {
-        jacobi_rows(&m.transpose())?
-    };
+    let mut s = to_faer(m)
+        .singular_values()
+        .map_err(|e| numerical("singular value decomposition", format!("faer: {e:?}")))?;
+    s.sort_by(|a, b| b.total_cmp(a));
     Ok(s)
 }
 
 /// The full SVD's left side for `m` (rows × cols): U (rows × rows, orthogonal) and the
 /// min(rows, cols) singular values, largest first, column k of U belonging to σ_k
-/// (one-sided Jacobi on the rows, module docs).
+/// (faer's SVD, whose order is non-increasing; checked here).
 pub fn svd_left(m: &DMatrix<f64>) -> Result<(DMatrix<f64>, Vec<f64>)> {
     check_finite("M", m)?;
     let (r, c) = m.shape();
     if r == 0 || c == 0 {
         return Ok((DMatrix::identity(r, r), Vec::new()));
     }
-    let (u, mut s) = jacobi_rows(m)?;
-    s.truncate(r.min(c));
-    Ok((u, s))
+    let svd = to_faer(m)
+        .svd()
+        .map_err(|e| numerical("singular value decomposition", format!("faer: {e:?}")))?;
+    let u = svd.U();
+    let s = svd.S().column_vector();
+    let sv: Vec<f64> = (0..r.min(c)).map(|k| s[k]).collect();
+    if sv.windows(2).any(|w| w[0] < w[1]) {
+        return Err(numerical(
+            "singular value decomposition",
+            "singular values not in non-increasing order".into(),
+        ));
+    }
+    Ok((DMatrix::from_fn(r, r, |i, j| u[(i, j)]), sv))
 }
 
 /// The rank tolerance for an `rows` × `cols` matrix with largest singular value
@@ -402,16 +267,6 @@ mod tests {
             args.windows(2).all(|w| w[1] - w[0] > 1.0),
             "distinct roots: {args:?}"
         );
-    }
-
-    #[test]
-    fn the_start_vector_has_distinct_nonzero_entries_and_unit_norm() {
-        let v = start_vector(12);
-        assert!((v.norm() - 1.0).abs() < 1e-15);
-        let mut re: Vec<f64> = v.iter().map(|z| z.re).collect();
-        assert!(re.iter().all(|x| *x > 0.0) && v.iter().all(|z| z.im == 0.0));
-        re.sort_by(f64::total_cmp);
-        assert!(re.windows(2).all(|w| w[1] > w[0]), "{re:?}");
     }
 
     #[test]
