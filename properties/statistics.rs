@@ -84,3 +84,61 @@ fn rank_correlation_finds_a_monotone_dependence_in_noise() {
     // Independent: |ρ| below 4 standard errors (1/√(n−1) ≈ 0.022).
     assert!(spearman(&x, &z).abs() < 0.09);
 }
+
+/// The textbook form (centre ± half) of the Wilson bounds, the reference of the
+/// agreement check below.
+fn wilson_textbook(k: usize, n: usize) -> (f64, f64) {
+    let (nf, z2) = (n as f64, Z_95 * Z_95);
+    let p = k as f64 / nf;
+    let denom = 1.0 + z2 / nf;
+    let centre = (p + z2 / (2.0 * nf)) / denom;
+    let half = Z_95 * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
+    (centre - half, centre + half)
+}
+
+/// For every k ≤ n and several n (small, a study's N, large): the interval lies in
+/// [0, 1] and contains its estimate k/n; it is exactly 0 below at k = 0 and exactly 1
+/// above at k = n, and neither elsewhere; k and n − k give mirrored intervals; and it
+/// agrees with the textbook form. Tolerance of the agreement: the textbook lower bound
+/// loses up to centre·ε/lo relative by cancellation, so the two are compared to
+/// 8 ε · max(1, centre), absolute (the bounds are O(1)), plus the residue it leaves at
+/// k = 0 (≈ 2e-19 at n = 1000).
+#[test]
+fn wilson_intervals_contain_their_estimate_and_end_exactly_at_0_and_1() {
+    let tol = 8.0 * f64::EPSILON;
+    for n in [1usize, 2, 3, 7, 10, 50, 333, 1000, 4096, 100_000] {
+        for k in 0..=n {
+            let w = wilson(k, n, Z_95).expect("0 ≤ k ≤ n, n > 0");
+            let p = k as f64 / n as f64;
+            assert_eq!(w.estimate, p);
+            assert!(
+                0.0 <= w.lo && w.lo <= p && p <= w.hi && w.hi <= 1.0,
+                "{k}/{n}: {w:?}"
+            );
+            assert_eq!(w.lo == 0.0, k == 0, "{k}/{n}: lo {}", w.lo);
+            assert_eq!(w.hi == 1.0, k == n, "{k}/{n}: hi {}", w.hi);
+            if 0 < k && k < n {
+                assert!(w.lo < p && p < w.hi, "{k}/{n} strictly inside: {w:?}");
+            }
+            let m = wilson(n - k, n, Z_95).expect("mirror");
+            assert!((w.lo - (1.0 - m.hi)).abs() <= tol && (w.hi - (1.0 - m.lo)).abs() <= tol);
+            let (lo, hi) = wilson_textbook(k, n);
+            assert!(
+                (w.lo - lo).abs() <= tol && (w.hi - hi).abs() <= tol,
+                "{k}/{n}: {w:?} vs ({lo}, {hi})"
+            );
+        }
+    }
+}
+
+/// Must-fail: the textbook form the interval replaced misses both exact ends at a
+/// study's N (the residue the check above would catch).
+#[test]
+fn the_textbook_form_misses_the_exact_ends() {
+    let (lo0, _) = wilson_textbook(0, 1000);
+    let (_, hi1) = wilson_textbook(1000, 1000);
+    assert!(
+        lo0 != 0.0 || hi1 != 1.0,
+        "textbook form exact here: {lo0}, {hi1}"
+    );
+}

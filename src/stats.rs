@@ -17,7 +17,8 @@
 //!
 //! (Wilson 1927; Brown, Cai & DasGupta, Statistical Science 16, 2001, recommend it over
 //! the Wald interval: it stays inside [0, 1] and covers near its nominal rate also for
-//! p̂ near 0 or 1).
+//! p̂ near 0 or 1). [`wilson`] evaluates each bound in a form without cancellation, so
+//! that it contains p̂ and is exactly [0, ·] at k = 0 and [·, 1] at k = n.
 //!
 //! # Rank correlation
 //! Spearman's ρ is Pearson's correlation of the ranks, ties given their average rank.
@@ -96,23 +97,45 @@ pub struct Proportion {
 }
 
 /// The Wilson score interval of `k` successes in `n` trials at the normal quantile `z`
-/// (`None` for n = 0).
+/// (`None` for n = 0 or k > n).
+///
+/// The bounds are the two roots θ of (1 + z²/n) θ² − (2p̂ + z²/n) θ + p̂² = 0. The
+/// textbook form centre ± half subtracts two nearly equal numbers for the lower root
+/// when p̂ is small (at k = 0 it leaves a round-off residue such as 2e-19 instead of 0),
+/// and for the upper root when p̂ is near 1. So each side is computed where it has no
+/// cancellation: for p̂ ≤ ½ the upper root by the sum, the lower one as the product of
+/// the roots, p̂²/(1 + z²/n), over it; for p̂ > ½ the same for 1 − p̂ = (n − k)/n,
+/// mirrored. Hence the bounds are exactly 0 at k = 0 and exactly 1 at k = n, and each
+/// root carries a relative error of a few ulp. Exact arithmetic gives lo < p̂ < hi for
+/// 0 < k < n with a margin of order z²/n relative, far above round-off for any n a
+/// study can run (below 10¹⁵): a property test checks it for every k ≤ n.
 pub fn wilson(k: usize, n: usize, z: f64) -> Option<Proportion> {
     if n == 0 || k > n {
         return None;
     }
     let nf = n as f64;
-    let p = k as f64 / nf;
-    let z2 = z * z;
-    let denom = 1.0 + z2 / nf;
-    let centre = (p + z2 / (2.0 * nf)) / denom;
-    let half = z * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
+    let estimate = k as f64 / nf;
+    // The interval of the smaller of the two proportions k/n and (n − k)/n.
+    let small_side = |j: usize| -> (f64, f64) {
+        let p = j as f64 / nf;
+        let z2n = z * z / nf;
+        let denom = 1.0 + z2n;
+        let hi = (p + 0.5 * z2n + z * (p * (1.0 - p) / nf + 0.25 * z2n / nf).sqrt()) / denom;
+        let lo = if j == 0 { 0.0 } else { p * p / (denom * hi) };
+        (lo, hi.min(1.0))
+    };
+    let (lo, hi) = if 2 * k <= n {
+        small_side(k)
+    } else {
+        let (lo_q, hi_q) = small_side(n - k);
+        (1.0 - hi_q, 1.0 - lo_q)
+    };
     Some(Proportion {
         k,
         n,
-        estimate: p,
-        lo: (centre - half).max(0.0),
-        hi: (centre + half).min(1.0),
+        estimate,
+        lo,
+        hi,
     })
 }
 
