@@ -1,4 +1,4 @@
-//! Laws of the linearisation (src/linearise.rs):
+//! Laws of the linearisation (src/linearise/):
 //! - the analytic Jacobians equal forward-mode automatic differentiation (num-dual) of
 //!   an independent, scalar-generic restatement of the model equations (the per-axis
 //!   form of the spec, not the cross-product form of the crate), at hover, at trims and
