@@ -28,9 +28,11 @@
 //! - linearisation: the analytic Jacobians A and B (paper and reference model, open and closed loop) equal num-dual forward-mode AD of a scalar-generic restatement and central differences of the production derivative, at hover, forward trims and random states; hover attitude poles are the roots of I s³ + Kd s² + Kp s + Ki; Σλ = trace, Πλ = det; the Ω_r sensitivity matches its closed form.
 //! - statistics: the 95 % Wilson interval of a proportion contains its estimate, is exactly 0 at k = 0 and 1 at k = n (every k ≤ n for several n), and covers a known probability at its nominal rate (a synthetic claim on a uniform variable); a random stream depends only on (seed, index); Spearman's ρ finds a monotone dependence.
 //! - agreement: the crate's eigenvalues (faer) equal nalgebra's Schur eigenvalues within Wilkinson's first-order bound (ε^{1/m} for a defective cluster of m), singular values within Weyl's, staircase ranks equal a staircase on nalgebra's pivoted QR, on every linearisation the crate builds and on random matrices.
+//! - budget: the moment budget's seven parts (command, clip, motor lag, rotor reaction, gyroscopic, inertial coupling, c9) add up to J ω̇ of the closed loop's derivative to round-off at random states, commands and switches, both models; a switched-off part is zero, the clip vanishes without limits and the lag without a motor lag.
 //! - robustness: arbitrary finite (and, where typed, non-finite) parameters, layouts, states, commands, run settings and texts give a finite value or a typed error, never a panic.
 
 mod agreement;
+mod budget;
 mod convention_search;
 mod conventions;
 mod decoupling;

@@ -53,6 +53,22 @@ impl<const R: usize> Outputs<R> {
     }
 }
 
+/// The actual rotor speeds and their rates in state `x` for the mixer result `mix`:
+/// first-order lags Ω̇_i = (Ω_cmd,i − Ω_i)/τ_m toward the commanded speeds, or the
+/// commanded speeds themselves (rates zero) for instantaneous motors (τ_m = 0).
+pub fn motors<const R: usize>(
+    tau_m: f64,
+    x: &State<R>,
+    mix: &Mix<R>,
+) -> (SVector<f64, R>, SVector<f64, R>) {
+    let cmd = mix.speeds();
+    if tau_m > 0.0 {
+        (x.rotor_speeds, (cmd - x.rotor_speeds) / tau_m)
+    } else {
+        (cmd, SVector::zeros())
+    }
+}
+
 /// Plant + mixer + controller.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClosedLoop<const R: usize> {
@@ -188,13 +204,7 @@ impl<const R: usize> ClosedLoop<R> {
 
     /// Actual rotor speeds and their rates for the mixer result `mix`.
     fn rotors(&self, x: &State<R>, mix: &Mix<R>) -> (SVector<f64, R>, SVector<f64, R>) {
-        let tau = self.plant.params().tau_m;
-        let cmd = mix.speeds();
-        if tau > 0.0 {
-            (x.rotor_speeds, (cmd - x.rotor_speeds) / tau)
-        } else {
-            (cmd, SVector::zeros())
-        }
+        motors(self.plant.params().tau_m, x, mix)
     }
 
     /// The signals at (t, x).

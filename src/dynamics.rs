@@ -360,6 +360,29 @@ pub fn quaternion_rate(q: &Vector4<f64>, w: &Vector3<f64>) -> Vector4<f64> {
     )
 }
 
+/// The terms of the rotational equation J ω̇ = M − ω × (J ω) − g_G ω × (J_r Ω_r e_z)
+/// − g_R J_r Ω̇_r e_z − c9 J_r Ω_r e_z, each a body-frame moment in N·m with its sign.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidMoments {
+    /// M = (u2, u3, u4), the moment the rotors deliver at their actual speeds.
+    pub rotors: Vector3<f64>,
+    /// −ω × (J ω): ((I_y − I_z) q r, (I_z − I_x) r p, (I_x − I_y) p q).
+    pub inertial: Vector3<f64>,
+    /// −g_G J_r Ω_r (q, −p, 0).
+    pub gyroscopic: Vector3<f64>,
+    /// −g_R J_r Ω̇_r e_z.
+    pub reaction: Vector3<f64>,
+    /// −c9 J_r Ω_r e_z (Eq 9's yaw row as printed).
+    pub c9: Vector3<f64>,
+}
+
+impl RigidMoments {
+    /// J ω̇: the sum of the terms.
+    pub fn total(&self) -> Vector3<f64> {
+        self.rotors + self.inertial + self.gyroscopic + self.reaction + self.c9
+    }
+}
+
 /// The vehicle without its controller: parameters, rotor layout and modelling choices.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plant<const R: usize> {
@@ -431,6 +454,42 @@ impl<const R: usize> Plant<R> {
         }
     }
 
+    /// The terms of the rotational equation J ω̇ = Σ terms at body rates `w`, actual
+    /// rotor speeds `speeds` and their rates `accel` (module docs), each switched off
+    /// term zero.
+    pub fn moments(
+        &self,
+        w: &Vector3<f64>,
+        speeds: &SVector<f64, R>,
+        accel: &SVector<f64, R>,
+    ) -> RigidMoments {
+        self.moments_of_wrench(w, &self.wrench(speeds), speeds, accel)
+    }
+
+    /// [`Plant::moments`] with the wrench `u` of `speeds` already computed.
+    fn moments_of_wrench(
+        &self,
+        w: &Vector3<f64>,
+        u: &Vector4<f64>,
+        speeds: &SVector<f64, R>,
+        accel: &SVector<f64, R>,
+    ) -> RigidMoments {
+        let p = &self.params;
+        let o = &self.options;
+        let omega_r = self.omega_r(speeds);
+        let [ix, iy, iz] = p.inertia;
+        let jw = Vector3::new(ix * w.x, iy * w.y, iz * w.z);
+        let on = |b: bool| if b { p.jr } else { 0.0 };
+        RigidMoments {
+            rotors: Vector3::new(u[1], u[2], u[3]),
+            inertial: -w.cross(&jw),
+            // ω × (J_r Ω_r e_z) = J_r Ω_r (q, −p, 0)
+            gyroscopic: -(on(o.gyroscopic) * omega_r * Vector3::new(w.y, -w.x, 0.0)),
+            reaction: Vector3::new(0.0, 0.0, -(on(o.reaction) * self.spin.dot(accel))),
+            c9: Vector3::new(0.0, 0.0, -(on(o.c9) * omega_r)),
+        }
+    }
+
     /// The rigid-body part of the state derivative, given the actual rotor speeds and
     /// their rates of change: position, velocity, attitude and body rates, plus the
     /// power in `energy`. The rotor and controller parts are left zero for the caller.
@@ -443,21 +502,9 @@ impl<const R: usize> Plant<R> {
         let p = &self.params;
         let o = &self.options;
         let u = self.wrench(speeds);
-        let omega_r = self.omega_r(speeds);
         let [ix, iy, iz] = p.inertia;
         let w = x.body_rates;
-        let jw = Vector3::new(ix * w.x, iy * w.y, iz * w.z);
-        let mut moment = Vector3::new(u[1], u[2], u[3]) - w.cross(&jw);
-        if o.gyroscopic {
-            // ω × (J_r Ω_r e_z) = J_r Ω_r (q, −p, 0)
-            moment -= p.jr * omega_r * Vector3::new(w.y, -w.x, 0.0);
-        }
-        if o.reaction {
-            moment.z -= p.jr * self.spin.dot(accel);
-        }
-        if o.c9 {
-            moment.z -= p.jr * omega_r;
-        }
+        let moment = self.moments_of_wrench(&w, &u, speeds, accel).total();
         let body_rates = Vector3::new(moment.x / ix, moment.y / iy, moment.z / iz);
         let kd = Vector3::from(p.drag);
         let rot = self.rotation(x);

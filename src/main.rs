@@ -89,7 +89,8 @@ struct AuditArgs {
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
     /// A TOML file whose `[uncertainty]` table overrides the parameter distributions
-    /// (keys as in `[params]`; docs/audit.md).
+    /// (keys: mass, arm_length, kf, kh, jr, inertia_xy, inertia_z, drag_xy, drag_z;
+    /// docs/audit.md).
     #[arg(long, value_name = "FILE")]
     config: Option<String>,
     /// How the runs are flown: `kernel` (the step kernel's fleets, the default) or

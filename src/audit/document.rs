@@ -618,8 +618,12 @@ fn sensitivity(r: &AuditReport) -> Block {
 }
 
 fn uncertainty(r: &AuditReport) -> Option<Block> {
+    use super::uncertainty::Distribution;
     let u = r.uncertainty.as_ref()?;
     let pct = |x: f64| fmt_value(100.0 * x, Unit::Pct);
+    let interval = |p: &crate::stats::Proportion| {
+        format!("{} [{}, {}]", pct(p.estimate), pct(p.lo), pct(p.hi))
+    };
     let rows = u
         .claims
         .iter()
@@ -628,24 +632,20 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
             let infl = c
                 .influential
                 .iter()
-                .map(|i| format!("{} (ρ = {})", i.parameter, fmt_value(i.spearman, Unit::One)))
+                .map(|i| {
+                    format!(
+                        "{} (ρ = {})",
+                        i.parameter.symbol(),
+                        fmt_value(i.spearman, Unit::One)
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join(", ");
             Some(vec![
                 Text(vec![link(c.claim, c.claim)]),
-                Text::plain(c.configuration),
-                Text::plain(format!(
-                    "{} [{}, {}]",
-                    pct(last.holds.estimate),
-                    pct(last.holds.lo),
-                    pct(last.holds.hi)
-                )),
-                Text::plain(format!(
-                    "{} [{}, {}]",
-                    pct(last.at_least_in_part.estimate),
-                    pct(last.at_least_in_part.lo),
-                    pct(last.at_least_in_part.hi)
-                )),
+                Text::plain(c.configuration.name()),
+                Text::plain(interval(&last.holds)),
+                Text::plain(interval(&last.at_least_in_part)),
                 Text::plain(infl),
                 Text::plain(format!(
                     "{}: {} / {} / {}",
@@ -657,20 +657,58 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
             ])
         })
         .collect();
+    let kept = |b: &super::uncertainty::Bin| b.agreement.map_or("–".into(), |p| pct(p.estimate));
+    let range = |x: [f64; 2]| {
+        format!(
+            "{}–{}",
+            fmt_value(x[0], Unit::One),
+            fmt_value(x[1], Unit::One)
+        )
+    };
+    let explained = u
+        .claims
+        .iter()
+        .filter_map(|c| {
+            let e = c.explanation.as_ref()?;
+            let terciles = e
+                .terciles
+                .iter()
+                .map(|b| format!("{}: {}", range(b.range), kept(b)))
+                .collect::<Vec<_>>()
+                .join("; ");
+            let cells = e
+                .cells
+                .chunks(3)
+                .map(|row| row.iter().map(kept).collect::<Vec<_>>().join(" / "))
+                .collect::<Vec<_>>()
+                .join(" | ");
+            Some(vec![
+                Text(vec![link(c.claim, c.claim)]),
+                Text::plain(c.configuration.name()),
+                Text(vec![badge(e.nominal)]),
+                Text::plain(interval(&e.agreement)),
+                Text::plain(format!("{} ({terciles})", e.most_influential.symbol())),
+                Text::plain(format!(
+                    "{} × {}: {} (standard error {})",
+                    e.pair[0].symbol(),
+                    e.pair[1].symbol(),
+                    fmt_value(e.interaction, Unit::One),
+                    fmt_value(e.interaction_se, Unit::One)
+                )),
+                Text::plain(cells),
+            ])
+        })
+        .collect::<Vec<_>>();
     let conv = u
         .claims
         .iter()
         .map(|c| {
-            let mut row = vec![Text::plain(c.claim), Text::plain(c.configuration)];
-            row.extend(c.convergence.iter().map(|x| {
-                Text::plain(format!(
-                    "{}: {} [{}, {}]",
-                    x.draws,
-                    pct(x.holds.estimate),
-                    pct(x.holds.lo),
-                    pct(x.holds.hi)
-                ))
-            }));
+            let mut row = vec![Text::plain(c.claim), Text::plain(c.configuration.name())];
+            row.extend(
+                c.convergence
+                    .iter()
+                    .map(|x| Text::plain(format!("{}: {}", x.draws, interval(&x.holds)))),
+            );
             row
         })
         .collect();
@@ -679,26 +717,37 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
         .distributions
         .iter()
         .map(|(d, dist)| {
+            let [lo, hi] = dist.bounds();
             vec![
-                Text::plain(d.key()),
+                Text::plain(format!("{} ({})", d.symbol(), d.key())),
                 Text::plain(match dist {
-                    super::uncertainty::Distribution::Fixed => "fixed".to_string(),
-                    super::uncertainty::Distribution::Relative(f) => {
-                        format!("log-uniform within ±{}", pct(*f))
-                    }
-                    super::uncertainty::Distribution::Range(lo, hi) => {
-                        format!("log-uniform over [{lo:.1e}, {hi:.1e}]")
-                    }
+                    Distribution::Fixed => "fixed".to_string(),
+                    Distribution::Relative(f) => format!(
+                        "log-uniform within ±{} ([{}, {}])",
+                        pct(*f),
+                        fmt_value(lo, Unit::One),
+                        fmt_value(hi, Unit::One)
+                    ),
+                    Distribution::Factor(f) => format!(
+                        "log-uniform within a factor {} ([{}, {}]) of the configuration's own value",
+                        fmt_value(*f, Unit::One),
+                        fmt_value(lo, Unit::One),
+                        fmt_value(hi, Unit::One)
+                    ),
                 }),
             ]
         })
         .collect();
     let mut blocks = vec![
         para(format!(
-            "Every claim decided again on {} paired draws of the paper's parameters per configuration (seed {}; configurations: {}; the as-printed equations are left out: they do not fly). The plus and cross frames of a draw share every parameter except the frame's own Table 1/2 entries. Holds: the fraction of draws in which the claim holds, with its {} % Wilson interval; most influential: the two drawn parameters with the largest Spearman rank correlation with the claim's deciding number; its {} %, {} % and {} % quantiles.",
+            "Every claim decided again on {} paired draws of the paper's parameters per configuration (seed {}; configurations: {}; the as-printed equations are left out: they do not fly). A draw is one relative error factor per parameter of Tables 1–2, applied to both frames' table values (I_x and I_y share one factor, as do K_dx and K_dy: each frame is symmetric under a quarter turn), so that the two frames stay one airframe turned by an eighth of a turn; J_r's factor multiplies each configuration's own J_r. Holds: the fraction of draws in which the claim holds, with its {} % Wilson interval; most influential: the two factors with the largest Spearman rank correlation with the claim's deciding number; its {} %, {} % and {} % quantiles.",
             u.draws,
             u.seed,
-            u.configurations.join(", "),
+            u.configurations
+                .iter()
+                .map(|n| n.name())
+                .collect::<Vec<_>>()
+                .join(", "),
             u.confidence_pct,
             u.quantile_pcts[0],
             u.quantile_pcts[1],
@@ -718,13 +767,32 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
             rows,
         ),
     ];
+    if !explained.is_empty() {
+        blocks.push(para(
+            "Where some draw's verdict differs from the nominal one (so that an interval above excludes it), the fraction of draws keeping the nominal verdict is given conditioned on the terciles of the factor that moves it most (factor range: fraction kept), and on the nine cells of the two terciles of the pair with the largest interaction (rows: the first factor's terciles, lowest first; columns: the second's). The interaction statistic is the correlation of the kept indicator with the product of the two factors' centred ranks: zero in expectation when the two act additively, with the standard error beside it.",
+        ));
+        blocks.push(table(
+            Some("uncertainty-explained"),
+            None,
+            &[
+                "claim",
+                "configuration",
+                "nominal",
+                "draws keeping it",
+                "by terciles of",
+                "largest interaction",
+                "kept per cell",
+            ],
+            explained,
+        ));
+    }
     for f in r.figures.iter().filter(|f| f.id.starts_with("mc-")) {
         blocks.push(Block::Figure(doc_figure(f)));
     }
     blocks.push(Block::Details {
         summary: "Distributions and convergence (the fraction at N/4, N/2 and N draws)".into(),
         blocks: vec![
-            table(None, None, &["parameter", "distribution"], dists),
+            table(None, None, &["factor", "distribution"], dists),
             table(
                 None,
                 None,
@@ -1029,7 +1097,7 @@ fn units(r: &AuditReport) -> Block {
     )
 }
 
-fn doc_figure(f: &super::figures::ReportFigure) -> DocFigure {
+pub(super) fn doc_figure(f: &super::figures::ReportFigure) -> DocFigure {
     DocFigure {
         id: f.id.clone(),
         file: f.figure.file_name.clone(),
@@ -1044,6 +1112,7 @@ fn shown_elsewhere(f: &super::figures::ReportFigure) -> Option<String> {
     match f.claim {
         Some(c) => Some(c.to_string()),
         None if f.id.starts_with("mc-") => Some("uncertainty".to_string()),
+        None if f.id.starts_with("budget-") => Some("moment-budgets".to_string()),
         None => None,
     }
 }
@@ -1100,6 +1169,7 @@ pub fn build(r: &AuditReport) -> Result<Document> {
     ));
     blocks.push(step_metrics(r));
     blocks.push(reproduction(r));
+    blocks.push(super::budget::section(&r.moment_budgets, &r.figures));
     blocks.extend(uncertainty(r));
     blocks.push(sensitivity(r));
     blocks.push(hover(r));

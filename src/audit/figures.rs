@@ -36,7 +36,7 @@ fn role(frame: Frame) -> Role {
     }
 }
 
-fn config_role(n: NamedConfig) -> Role {
+pub(super) fn config_role(n: NamedConfig) -> Role {
     match n {
         NamedConfig::PaperFaithful => Role::Other(0),
         NamedConfig::Physical => Role::Other(1),
@@ -240,7 +240,7 @@ fn instability(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
 }
 
 /// A grouped bar chart of one number per category and configuration.
-fn bars(
+pub(super) fn bars(
     id: &str,
     claim: &'static str,
     title: &str,
@@ -385,7 +385,7 @@ fn uncertainty_figures(u: &super::uncertainty::UncertaintyReport) -> Result<Vec<
     };
     let series = NamedConfig::ALL
         .iter()
-        .filter(|n| u.configurations.contains(&n.name()))
+        .filter(|n| u.configurations.contains(n))
         .map(|n| BarSeries {
             label: n.name().into(),
             role: config_role(*n),
@@ -394,7 +394,7 @@ fn uncertainty_figures(u: &super::uncertainty::UncertaintyReport) -> Result<Vec<
                 .map(|id| {
                     u.claims
                         .iter()
-                        .find(|c| c.claim == *id && c.configuration == n.name())
+                        .find(|c| c.claim == *id && c.configuration == *n)
                         .and_then(|c| c.convergence.last())
                         .map_or(
                             Bar {
@@ -431,7 +431,7 @@ fn uncertainty_figures(u: &super::uncertainty::UncertaintyReport) -> Result<Vec<
                 let c = u
                     .claims
                     .iter()
-                    .find(|c| c.claim == *id && c.configuration == n.name())?;
+                    .find(|c| c.claim == *id && c.configuration == *n)?;
                 Some(HistSeries {
                     label: n.name().into(),
                     role: config_role(*n),

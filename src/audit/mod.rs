@@ -25,6 +25,7 @@
 //! 5. Thresholds are derived from one yardstick, the resolution of the paper's plots
 //!    ([`thresholds`]).
 
+pub mod budget;
 pub mod claims;
 pub mod document;
 pub mod facts;
@@ -473,7 +474,14 @@ pub fn run_audit(
     let (reproduction, reproduction_scores) = reproduction(&named_outcomes)?;
     let evidence = misprints::evidence(&PaperInputs::paper()?)?;
     let uncertainty = if cfg.mc.draws > 0 {
-        Some(uncertainty::run(cfg, &cfg.mc, &needs, progress)?)
+        let mut u = uncertainty::run(cfg, &cfg.mc, &needs, progress)?;
+        let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
+        u.explain(&|claim, config| {
+            let (_, outcomes, _) = named_outcomes.iter().find(|(n, _, _)| *n == config)?;
+            let k = ids.iter().position(|id| *id == claim)?;
+            outcomes.get(k).map(|o| o.verdict)
+        });
+        Some(u)
     } else {
         None
     };
@@ -503,10 +511,14 @@ pub fn run_audit(
         linearisation: linearisation::linearisation_section()?,
         as_printed: as_printed_report(&store, &needs)?,
         uncertainty,
+        moment_budgets: budget::budgets(cfg)?,
         runs: store.len(),
         figures: Vec::new(),
     };
     report.figures = figures::figures(&store, &report)?;
+    report
+        .figures
+        .extend(budget::figures(&report.moment_budgets)?);
     Ok(report)
 }
 

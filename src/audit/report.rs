@@ -418,6 +418,8 @@ pub struct AuditReport {
     pub as_printed: AsPrintedReport,
     /// The verdicts over random draws of the parameters (absent with 0 draws).
     pub uncertainty: Option<super::uncertainty::UncertaintyReport>,
+    /// The moment budgets of the claims that argue a mechanism.
+    pub moment_budgets: super::budget::BudgetReport,
     /// Simulations run.
     pub runs: usize,
     /// The figures, rendered.

@@ -312,9 +312,7 @@ impl Setup {
         c.controller.filter_n = self.filter_n;
         let cross_drag = vehicle.cross.drag;
         c.params = vehicle.params(frame).with(|p| {
-            if vehicle.jr_from_setup {
-                p.jr = self.jr;
-            }
+            p.jr = self.jr * vehicle.jr_factor;
             p.tau_m = self.tau_m;
             match cf {
                 Counterfactual::None => {}
@@ -339,9 +337,9 @@ pub struct Vehicle {
     pub plus: Params,
     /// The cross frame's parameters.
     pub cross: Params,
-    /// True when the setup's J_r replaces the vehicle's (the paper's vehicle: the
-    /// configurations choose J_r); false for a draw, which draws J_r itself.
-    pub jr_from_setup: bool,
+    /// The factor on the setup's J_r (1 for the paper's vehicle; a draw's factor: the
+    /// study draws J_r around each configuration's own value).
+    pub jr_factor: f64,
 }
 
 impl Vehicle {
@@ -351,7 +349,7 @@ impl Vehicle {
             tag: 0,
             plus: Params::paper_plus(),
             cross: Params::paper_cross(),
-            jr_from_setup: true,
+            jr_factor: 1.0,
         }
     }
 

@@ -1,75 +1,102 @@
 //! Verdicts under uncertainty: every claim re-decided over random draws of the paper's
 //! parameters, per named configuration.
 //!
-//! # Distributions, stated once
+//! # One airframe, one error per parameter
 //! Every verdict of the audit rests on one parameter set, Tables 1–3 to four digits.
-//! The paper measured K_d in a flow simulator, estimated K_f and K_h on a test rig, took
-//! the inertias from a CAD model, and its J_r is tens of times a propeller's. The
-//! default distributions ([`Uncertainty::paper`]):
+//! The paper measured K_d in a flow simulator, estimated K_f and K_h on a test rig and
+//! took the inertias from a CAD model. Tables 1–2 describe one airframe turned by 45°:
+//! the two frames share m, L, K_f, K_h, J_r, I_z and K_dz, and their I_x = I_y and
+//! K_dx = K_dy (each frame is 4-fold symmetric) differ by the turn. A draw is therefore
+//! one relative error factor per parameter ([`Drawn`]), applied to both frames' table
+//! values: the frames keep the tables' differences and share the error of the one
+//! airframe behind them. The default distributions ([`Uncertainty::paper`]):
 //!
-//! | parameter | distribution | why |
+//! | factor of | distribution | why |
 //! |---|---|---|
-//! | m, L, K_f, K_h, K_dx, K_dy, K_dz | log-uniform within ±10 % of the table value | measured or estimated quantities: a tenth is the spread of a careful rig measurement or CAD estimate of a small vehicle; log-uniform, because the value is positive and its error multiplicative |
-//! | I_x, I_y, I_z | the same, truncated to physical bodies | Table 2's frames are nearly flat (I_z is 98 % of I_x + I_y), so independent draws often break I_z ≤ I_x + I_y; such a triple is drawn again (from the same stream, so still reproducible) |
-//! | J_r | log-uniform over [1e-5, 1e-2] kg·m² | from a propeller alone (a 10-inch propeller is about 8e-5) to beyond Table 1's 4.5e-3: the paper gives no derivation of its value |
-//! | the PID gains | fixed | they are the controller under test, not an uncertainty |
+//! | m, L, K_f, K_h, I_x = I_y, I_z, K_dx = K_dy, K_dz | log-uniform within ±10 % | measured or estimated quantities: a tenth is the spread of a careful rig measurement or CAD estimate of a small vehicle; log-uniform, because the value is positive and its error multiplicative |
+//! | I_x = I_y and I_z together | redrawn until both frames are physical bodies | the frames are nearly flat (I_z is 98 % of I_x + I_y), so a larger I_z factor than I_x's often breaks I_z ≤ I_x + I_y; such a pair is drawn again (from the same stream, so still reproducible) |
+//! | J_r | log-uniform within a factor [`DEFAULT_JR_FACTOR`] of the configuration's own J_r | each configuration's J_r is its own reading (Table 1's value, or a propeller's estimated as a thin rod, which a motor bell could double); the study asks whether the verdicts survive that reading's uncertainty, not a sweep over every rotor |
+//! | the PID gains (Table 3) | fixed | they are the controller under test, not a measurement |
 //! | g, τ_m, the motor limits | fixed | assumptions of the configuration, not measurements |
 //!
-//! A TOML `[uncertainty]` table overrides any of them with the keys of `[params]`:
-//! `mass = { relative = 0.05 }`, `jr = { range = [1e-5, 1e-3] }`, `drag = "fixed"`.
+//! A TOML `[uncertainty]` table overrides any of them with the keys of [`Drawn::key`]:
+//! `mass = { relative = 0.05 }`, `jr = { factor = 3 }`, `drag_xy = "fixed"`.
 //!
 //! # Paired draws
-//! Draw k fixes one value of every shared parameter (m, L, K_f, K_h, J_r) for both
-//! frames, and one value of each frame's own Table 1/2 entries (inertia, drag) for each
-//! frame; the plus and the cross frame of draw k therefore differ only where the paper
-//! gives them different values. A draw's numbers come from [`Stream::new`]`(seed, k)`:
-//! they depend on the seed and the draw's index only, not on the thread count.
+//! Draw k's factors multiply both frames' table values, so every shared parameter is
+//! the same number in both frames, bit for bit. A draw's numbers come from
+//! [`Stream::new`]`(seed, k)`: they depend on the seed and the draw's index only, not
+//! on the thread count.
 //!
 //! # What is reported
 //! Per claim and configuration: the fraction of draws in which the claim holds (and
 //! holds at least in part), each with its 95 % Wilson interval, at N/4, N/2 and N draws
-//! (so a reader sees it settle); the two parameters with the largest Spearman rank
+//! (so a reader sees it settle); the two factors with the largest Spearman rank
 //! correlation with the claim's deciding number; and that number's distribution.
+//!
+//! # Fractions that contradict the nominal verdict
+//! With the Wilson interval exact at its ends ([`crate::stats::wilson`]), a fraction's
+//! interval excludes the nominal verdict exactly when some draw's verdict differs from
+//! it. Every such case is explained by numbers ([`Explanation`]): the fraction of draws
+//! that keep the nominal verdict, conditioned on the terciles of the factor that moves
+//! it most, and on the 3 × 3 cells of the pair of factors with the largest interaction.
+//! The interaction statistic is the correlation of the agreement indicator y with the
+//! product of the two factors' centred ranks, (R_i − c)(R_j − c), c = (n + 1)/2. For
+//! independently drawn factors its expectation is zero for every additive dependence
+//! P(y | x) = g(x_i) + h(x_j) (E[g(x_i)(R_i − c)(R_j − c)] = E[g(x_i)(R_i − c)] E[R_j − c]
+//! = 0, and likewise for h): only a dependence on the two together moves it, and its
+//! standard error without interaction is about 1/√n. (The inertia factors are not
+//! quite independent, since the physical-body redraw couples them; their pair is
+//! reported with that caveat.)
 
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::params::Params;
-use crate::stats::{Proportion, Stream, Z_95, spearman, wilson};
+use crate::params::{Params, ParamsSpec};
+use crate::stats::{Proportion, Stream, Z_95, pearson, ranks, spearman, wilson};
 
-/// A parameter the Monte Carlo study draws, by its `[params]` key.
+use super::claims::Verdict;
+use super::setup::NamedConfig;
+
+/// A parameter of Tables 1–2 the Monte Carlo study draws one relative error factor for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Drawn {
-    /// m, shared.
+    /// m.
     Mass,
-    /// L, shared.
+    /// L.
     ArmLength,
-    /// K_f, shared.
+    /// K_f.
     Kf,
-    /// K_h, shared.
+    /// K_h.
     Kh,
-    /// J_r, shared.
+    /// J_r (of the configuration).
     Jr,
-    /// (I_x, I_y, I_z), per frame.
-    Inertia,
-    /// (K_dx, K_dy, K_dz), per frame.
-    Drag,
+    /// I_x and I_y (one factor: the frames are 4-fold symmetric).
+    InertiaXy,
+    /// I_z.
+    InertiaZ,
+    /// K_dx and K_dy (one factor, as for the inertias).
+    DragXy,
+    /// K_dz.
+    DragZ,
 }
 
 impl Drawn {
-    /// Every drawn parameter, in drawing order.
-    pub const ALL: [Drawn; 7] = [
+    /// Every drawn factor, in drawing order (the order of [`Draw::factors`]).
+    pub const ALL: [Drawn; 9] = [
         Drawn::Mass,
         Drawn::ArmLength,
         Drawn::Kf,
         Drawn::Kh,
         Drawn::Jr,
-        Drawn::Inertia,
-        Drawn::Drag,
+        Drawn::InertiaXy,
+        Drawn::InertiaZ,
+        Drawn::DragXy,
+        Drawn::DragZ,
     ];
 
-    /// The `[params]` key.
+    /// The `[uncertainty]` key.
     pub fn key(self) -> &'static str {
         match self {
             Drawn::Mass => "mass",
@@ -77,48 +104,66 @@ impl Drawn {
             Drawn::Kf => "kf",
             Drawn::Kh => "kh",
             Drawn::Jr => "jr",
-            Drawn::Inertia => "inertia",
-            Drawn::Drag => "drag",
+            Drawn::InertiaXy => "inertia_xy",
+            Drawn::InertiaZ => "inertia_z",
+            Drawn::DragXy => "drag_xy",
+            Drawn::DragZ => "drag_z",
         }
     }
 
-    /// Components: 1 for a scalar, 3 for a vector.
-    pub fn components(self) -> usize {
-        match self {
-            Drawn::Inertia | Drawn::Drag => 3,
-            _ => 1,
-        }
-    }
-
-    /// True when each frame draws its own value (its Table 1/2 entries differ).
-    pub fn per_frame(self) -> bool {
-        matches!(self, Drawn::Inertia | Drawn::Drag)
-    }
-
-    /// The name of component `k` for the influence table ("I_x", "K_dz", "m").
-    pub fn component_name(self, k: usize) -> &'static str {
+    /// The parameter's symbol ("I_x = I_y", "K_dz", "m").
+    pub fn symbol(self) -> &'static str {
         match self {
             Drawn::Mass => "m",
             Drawn::ArmLength => "L",
             Drawn::Kf => "K_f",
             Drawn::Kh => "K_h",
             Drawn::Jr => "J_r",
-            Drawn::Inertia => ["I_x", "I_y", "I_z"][k.min(2)],
-            Drawn::Drag => ["K_dx", "K_dy", "K_dz"][k.min(2)],
+            Drawn::InertiaXy => "I_x = I_y",
+            Drawn::InertiaZ => "I_z",
+            Drawn::DragXy => "K_dx = K_dy",
+            Drawn::DragZ => "K_dz",
+        }
+    }
+
+    /// Position in [`Drawn::ALL`].
+    fn index(self) -> usize {
+        Drawn::ALL.iter().position(|d| *d == self).unwrap_or(0)
+    }
+
+    /// Multiplies this parameter's table values in `spec` by `f` (J_r is the
+    /// configuration's: see [`Draw::jr_factor`]).
+    fn scale(self, spec: &mut ParamsSpec, f: f64) {
+        match self {
+            Drawn::Mass => spec.mass *= f,
+            Drawn::ArmLength => spec.arm_length *= f,
+            Drawn::Kf => spec.kf *= f,
+            Drawn::Kh => spec.kh *= f,
+            Drawn::Jr => {}
+            Drawn::InertiaXy => {
+                spec.inertia[0] *= f;
+                spec.inertia[1] *= f;
+            }
+            Drawn::InertiaZ => spec.inertia[2] *= f,
+            Drawn::DragXy => {
+                spec.drag[0] *= f;
+                spec.drag[1] *= f;
+            }
+            Drawn::DragZ => spec.drag[2] *= f,
         }
     }
 }
 
-/// How one parameter is drawn.
+/// How one factor is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Distribution {
-    /// The table value.
+    /// 1: the table value.
     Fixed,
-    /// Log-uniform within ± this fraction of the table value: [v (1 − f), v (1 + f)].
+    /// Log-uniform over [1 − f, 1 + f].
     Relative(f64),
-    /// Log-uniform over an absolute range [lo, hi].
-    Range(f64, f64),
+    /// Log-uniform over [1/f, f] (f > 1).
+    Factor(f64),
 }
 
 impl Distribution {
@@ -132,30 +177,37 @@ impl Distribution {
                 f,
                 "must be a fraction strictly between 0 and 1",
             )),
-            Distribution::Range(lo, hi)
-                if lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi =>
-            {
-                Ok(())
-            }
-            Distribution::Range(lo, hi) => Err(Error::invalid(
-                format!("uncertainty.{key}.range"),
-                format!("[{lo}, {hi}]"),
-                "must be two positive finite numbers, the first not above the second",
+            Distribution::Factor(f) if f.is_finite() && f > 1.0 => Ok(()),
+            Distribution::Factor(f) => Err(Error::invalid(
+                format!("uncertainty.{key}.factor"),
+                f,
+                "must be a finite number greater than 1 (the factor is drawn in [1/f, f])",
             )),
         }
     }
 
-    /// A draw for the table value `v`.
-    fn draw(&self, v: f64, s: &mut Stream) -> f64 {
+    /// The interval [lo, hi] of the factor.
+    pub fn bounds(&self) -> [f64; 2] {
         match *self {
-            Distribution::Fixed => v,
-            Distribution::Relative(f) => s.log_uniform(v * (1.0 - f), v * (1.0 + f)),
-            Distribution::Range(lo, hi) => s.log_uniform(lo, hi),
+            Distribution::Fixed => [1.0, 1.0],
+            Distribution::Relative(f) => [1.0 - f, 1.0 + f],
+            Distribution::Factor(f) => [1.0 / f, f],
+        }
+    }
+
+    /// A factor drawn from `s` (1 without drawing when fixed).
+    fn draw(&self, s: &mut Stream) -> f64 {
+        match *self {
+            Distribution::Fixed => 1.0,
+            _ => {
+                let [lo, hi] = self.bounds();
+                s.log_uniform(lo, hi)
+            }
         }
     }
 }
 
-/// The distributions of every drawn parameter.
+/// The distributions of every drawn factor.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Uncertainty {
     /// Per parameter, in [`Drawn::ALL`] order.
@@ -165,8 +217,9 @@ pub struct Uncertainty {
 /// The default spread of the measured and estimated parameters (±10 %).
 pub const DEFAULT_RELATIVE: f64 = 0.1;
 
-/// The default range of J_r, kg·m².
-pub const DEFAULT_JR_RANGE: [f64; 2] = [1e-5, 1e-2];
+/// The default factor of J_r about each configuration's own value: from half to twice
+/// it (a propeller's thin-rod estimate without or with a motor bell of the same order).
+pub const DEFAULT_JR_FACTOR: f64 = 2.0;
 
 impl Uncertainty {
     /// The defaults of the module table.
@@ -178,9 +231,7 @@ impl Uncertainty {
                     (
                         d,
                         match d {
-                            Drawn::Jr => {
-                                Distribution::Range(DEFAULT_JR_RANGE[0], DEFAULT_JR_RANGE[1])
-                            }
+                            Drawn::Jr => Distribution::Factor(DEFAULT_JR_FACTOR),
                             _ => Distribution::Relative(DEFAULT_RELATIVE),
                         },
                     )
@@ -224,7 +275,7 @@ impl Uncertainty {
         #[serde(deny_unknown_fields)]
         struct Table {
             relative: Option<f64>,
-            range: Option<[f64; 2]>,
+            factor: Option<f64>,
         }
         let file: File = crate::config::parse_toml(text, origin)?;
         let mut out = self.clone();
@@ -243,22 +294,22 @@ impl Uncertainty {
                     return Err(Error::invalid(
                         format!("uncertainty.{key}"),
                         w,
-                        "must be \"fixed\" or a table with `relative` or `range`",
+                        "must be \"fixed\" or a table with `relative` or `factor`",
                     ));
                 }
                 Spec::Table(Table {
                     relative: Some(f),
-                    range: None,
+                    factor: None,
                 }) => Distribution::Relative(f),
                 Spec::Table(Table {
                     relative: None,
-                    range: Some([lo, hi]),
-                }) => Distribution::Range(lo, hi),
+                    factor: Some(f),
+                }) => Distribution::Factor(f),
                 Spec::Table(_) => {
                     return Err(Error::invalid(
                         format!("uncertainty.{key}"),
                         "{…}",
-                        "needs exactly one of `relative` (a fraction) and `range` ([lo, hi])",
+                        "needs exactly one of `relative` (a fraction f: [1 − f, 1 + f]) and `factor` (f > 1: [1/f, f])",
                     ));
                 }
             };
@@ -272,7 +323,7 @@ impl Uncertainty {
     }
 }
 
-/// Inertia draws to try before giving up on a physical body.
+/// Inertia factor pairs to try before giving up on a physical body.
 pub const MAX_INERTIA_TRIES: usize = 1000;
 
 /// The triangle inequalities of a rigid body's principal inertias.
@@ -280,105 +331,88 @@ fn physical(i: &[f64; 3]) -> bool {
     i[0] <= i[1] + i[2] && i[1] <= i[0] + i[2] && i[2] <= i[0] + i[1]
 }
 
-/// One draw: the plus and the cross frame's parameters, and the drawn values in the
-/// order of [`columns`].
+/// One draw: a factor per parameter and the two frames' parameters they make.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Draw {
     /// The draw's index.
     pub index: u64,
-    /// The plus frame's parameters.
+    /// The factors, in [`Drawn::ALL`] order.
+    pub factors: [f64; 9],
+    /// The plus frame's parameters (Tables 1–2 times the factors; J_r as in Table 1:
+    /// the configuration's J_r times [`Draw::jr_factor`] is what flies).
     pub plus: Params,
     /// The cross frame's.
     pub cross: Params,
-    /// The drawn values, one per column of [`columns`].
-    pub values: Vec<f64>,
 }
 
-/// The names of the drawn values, in the order of [`Draw::values`]: shared parameters
-/// once, per-frame ones once per frame ("plus I_x", …).
-pub fn columns() -> Vec<String> {
-    let mut out = Vec::new();
-    for d in Drawn::ALL {
-        if d.per_frame() {
-            for frame in ["plus", "cross"] {
-                for k in 0..d.components() {
-                    out.push(format!("{frame} {}", d.component_name(k)));
-                }
-            }
-        } else {
-            out.push(d.component_name(0).to_string());
-        }
+impl Draw {
+    /// The factor of `d`.
+    pub fn factor(&self, d: Drawn) -> f64 {
+        self.factors[d.index()]
     }
-    out
+
+    /// The factor on the configuration's own J_r.
+    pub fn jr_factor(&self) -> f64 {
+        self.factor(Drawn::Jr)
+    }
 }
 
-/// Draw `index` under `seed`: shared parameters once for both frames, per-frame ones
-/// for each frame, in the fixed order of [`columns`].
+/// Draw `index` under `seed`: one factor per parameter, in [`Drawn::ALL`] order, the
+/// inertia pair redrawn until both frames are physical bodies.
 pub fn draw(u: &Uncertainty, seed: u64, index: u64) -> Result<Draw> {
     let mut s = Stream::new(seed, index);
-    let (mut p, mut c) = (Params::paper_plus().spec(), Params::paper_cross().spec());
-    let mut values = Vec::new();
-    for d in Drawn::ALL {
-        let dist = u.of(d);
-        match d {
-            Drawn::Mass | Drawn::ArmLength | Drawn::Kf | Drawn::Kh | Drawn::Jr => {
-                let slot_p: &mut f64 = match d {
-                    Drawn::Mass => &mut p.mass,
-                    Drawn::ArmLength => &mut p.arm_length,
-                    Drawn::Kf => &mut p.kf,
-                    Drawn::Kh => &mut p.kh,
-                    _ => &mut p.jr,
-                };
-                let v = dist.draw(*slot_p, &mut s);
-                *slot_p = v;
-                match d {
-                    Drawn::Mass => c.mass = v,
-                    Drawn::ArmLength => c.arm_length = v,
-                    Drawn::Kf => c.kf = v,
-                    Drawn::Kh => c.kh = v,
-                    _ => c.jr = v,
+    let (plus0, cross0) = (Params::paper_plus().spec(), Params::paper_cross().spec());
+    let mut factors = [1.0; 9];
+    let mut k = 0;
+    while k < Drawn::ALL.len() {
+        let d = Drawn::ALL[k];
+        if d == Drawn::InertiaXy {
+            let (dxy, dz) = (u.of(Drawn::InertiaXy), u.of(Drawn::InertiaZ));
+            let mut tries = 0;
+            loop {
+                let (fxy, fz) = (dxy.draw(&mut s), dz.draw(&mut s));
+                let ok = [plus0, cross0].iter().all(|t| {
+                    physical(&[t.inertia[0] * fxy, t.inertia[1] * fxy, t.inertia[2] * fz])
+                });
+                if ok {
+                    factors[k] = fxy;
+                    factors[k + 1] = fz;
+                    break;
                 }
-                values.push(v);
-            }
-            Drawn::Drag => {
-                for spec in [&mut p, &mut c] {
-                    for x in spec.drag.iter_mut() {
-                        *x = dist.draw(*x, &mut s);
-                        values.push(*x);
-                    }
+                tries += 1;
+                if tries >= MAX_INERTIA_TRIES {
+                    return Err(Error::invalid(
+                        "uncertainty.inertia_z",
+                        format!("{dz:?} with inertia_xy {dxy:?}"),
+                        format!(
+                            "no physical inertia (I_z ≤ I_x + I_y in both frames) in {MAX_INERTIA_TRIES} draws: narrow the distributions"
+                        ),
+                    ));
                 }
             }
-            Drawn::Inertia => {
-                for spec in [&mut p, &mut c] {
-                    let table = spec.inertia;
-                    let mut tries = 0;
-                    spec.inertia = loop {
-                        let i = table.map(|x| dist.draw(x, &mut s));
-                        if physical(&i) {
-                            break i;
-                        }
-                        tries += 1;
-                        if tries >= MAX_INERTIA_TRIES {
-                            return Err(Error::invalid(
-                                "uncertainty.inertia",
-                                format!("{table:?}"),
-                                format!(
-                                    "no physical inertia (I_z ≤ I_x + I_y and its permutations) in {MAX_INERTIA_TRIES} draws: narrow the distribution"
-                                ),
-                            ));
-                        }
-                    };
-                    values.extend(spec.inertia);
-                }
-            }
+            k += 2;
+        } else {
+            factors[k] = u.of(d).draw(&mut s);
+            k += 1;
         }
     }
+    let make = |mut spec: ParamsSpec| -> Result<Params> {
+        for (d, f) in Drawn::ALL.iter().zip(factors) {
+            d.scale(&mut spec, f);
+        }
+        Params::new(spec)
+    };
     Ok(Draw {
         index,
-        plus: Params::new(p)?,
-        cross: Params::new(c)?,
-        values,
+        factors,
+        plus: make(plus0)?,
+        cross: make(cross0)?,
     })
+}
+
+/// The names of the drawn factors, in the order of [`Draw::factors`].
+pub fn columns() -> Vec<String> {
+    Drawn::ALL.iter().map(|d| d.symbol().to_string()).collect()
 }
 
 /// The fraction of draws for which a claim holds, with its interval, at one N.
@@ -392,13 +426,50 @@ pub struct Convergence {
     pub at_least_in_part: Proportion,
 }
 
-/// A parameter's influence on a deciding number.
+/// A factor's influence on a deciding number.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Influence {
-    /// The parameter (a column of [`columns`]).
-    pub parameter: String,
+    /// The factor.
+    pub parameter: Drawn,
     /// Spearman's rank correlation with the deciding number.
     pub spearman: f64,
+}
+
+/// The fraction of draws that keep the nominal verdict in one bin of the factors.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bin {
+    /// The factor's range in the bin (first factor; a tercile's lowest and highest
+    /// drawn factor).
+    pub range: [f64; 2],
+    /// The second factor's range (two-way bins only).
+    pub second_range: Option<[f64; 2]>,
+    /// Draws in the bin keeping the nominal verdict, with the Wilson interval (`None`
+    /// for an empty bin).
+    pub agreement: Option<Proportion>,
+}
+
+/// Why a fraction contradicts the nominal verdict, in computed numbers (see the module
+/// docs, "Fractions that contradict the nominal verdict").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Explanation {
+    /// The verdict on Tables 1–3.
+    pub nominal: Verdict,
+    /// Draws keeping it, with the Wilson interval.
+    pub agreement: Proportion,
+    /// The factor whose terciles move the agreement most.
+    pub most_influential: Drawn,
+    /// The agreement in its terciles (lowest factors first).
+    pub terciles: Vec<Bin>,
+    /// The pair of factors with the largest |interaction statistic|.
+    pub pair: [Drawn; 2],
+    /// The interaction statistic of the pair: Pearson's correlation of the agreement
+    /// indicator with the product of the pair's centred ranks.
+    pub interaction: f64,
+    /// Its standard error without interaction, 1/√n.
+    pub interaction_se: f64,
+    /// The agreement in the 3 × 3 tercile cells of the pair, row-major (first factor's
+    /// tercile, then the second's).
+    pub cells: Vec<Bin>,
 }
 
 /// A claim under one configuration, over the draws.
@@ -407,7 +478,7 @@ pub struct ClaimUncertainty {
     /// The claim.
     pub claim: &'static str,
     /// The configuration.
-    pub configuration: &'static str,
+    pub configuration: NamedConfig,
     /// The deciding number's key (the claim's headline).
     pub deciding: &'static str,
     /// What it is, in words.
@@ -416,18 +487,23 @@ pub struct ClaimUncertainty {
     pub unit: super::claims::Unit,
     /// At N/4, N/2 and N draws.
     pub convergence: Vec<Convergence>,
-    /// The two parameters with the largest |ρ|.
+    /// The two factors with the largest |ρ|.
     pub influential: Vec<Influence>,
     /// The deciding number per draw (for the histogram).
     #[serde(skip)]
     pub values: Vec<f64>,
+    /// The verdict per draw.
+    #[serde(skip)]
+    pub verdicts: Vec<Verdict>,
     /// Its 5 %, 50 % and 95 % quantiles.
     pub quantiles: [f64; 3],
+    /// Present when some draw's verdict differs from the nominal one (so that an
+    /// interval excludes it): the conditional fractions that say where.
+    pub explanation: Option<Explanation>,
 }
 
-/// The fractions at N/4, N/2 and N of `verdicts` (1 holds, 0.5 in part, 0 not).
-pub fn convergence(verdicts: &[super::claims::Verdict]) -> Vec<Convergence> {
-    use super::claims::Verdict;
+/// The fractions at N/4, N/2 and N of `verdicts`.
+pub fn convergence(verdicts: &[Verdict]) -> Vec<Convergence> {
     let n = verdicts.len();
     [n / 4, n / 2, n]
         .into_iter()
@@ -435,7 +511,10 @@ pub fn convergence(verdicts: &[super::claims::Verdict]) -> Vec<Convergence> {
         .filter_map(|k| {
             let v = &verdicts[..k];
             let holds = v.iter().filter(|x| **x == Verdict::Holds).count();
-            let part = v.iter().filter(|x| **x != Verdict::DoesNotHold).count();
+            let part = v
+                .iter()
+                .filter(|x| matches!(x, Verdict::Holds | Verdict::HoldsInPart))
+                .count();
             Some(Convergence {
                 draws: k,
                 holds: wilson(holds, k, Z_95)?,
@@ -445,20 +524,28 @@ pub fn convergence(verdicts: &[super::claims::Verdict]) -> Vec<Convergence> {
         .collect()
 }
 
-/// The two columns with the largest |Spearman ρ| against `values` (finite pairs only).
-pub fn influential(columns: &[String], draws: &[Vec<f64>], values: &[f64]) -> Vec<Influence> {
-    let mut out: Vec<Influence> = columns
+/// The factors that are drawn (not fixed) under `u`.
+fn varied(u: &Uncertainty) -> Vec<Drawn> {
+    Drawn::ALL
+        .into_iter()
+        .filter(|d| u.of(*d) != Distribution::Fixed)
+        .collect()
+}
+
+/// The two varied factors with the largest |Spearman ρ| against `values` (finite pairs
+/// only); `factors[k]` is draw k's.
+pub fn influential(varied: &[Drawn], factors: &[[f64; 9]], values: &[f64]) -> Vec<Influence> {
+    let mut out: Vec<Influence> = varied
         .iter()
-        .enumerate()
-        .map(|(j, name)| {
-            let (x, y): (Vec<f64>, Vec<f64>) = draws
+        .map(|&d| {
+            let (x, y): (Vec<f64>, Vec<f64>) = factors
                 .iter()
                 .zip(values)
                 .filter(|(_, v)| v.is_finite())
-                .map(|(d, v)| (d[j], *v))
+                .map(|(f, v)| (f[d.index()], *v))
                 .unzip();
             Influence {
-                parameter: name.clone(),
+                parameter: d,
                 spearman: spearman(&x, &y),
             }
         })
@@ -466,6 +553,109 @@ pub fn influential(columns: &[String], draws: &[Vec<f64>], values: &[f64]) -> Ve
     out.sort_by(|a, b| b.spearman.abs().total_cmp(&a.spearman.abs()));
     out.truncate(2);
     out
+}
+
+/// The tercile (0, 1, 2) of each value by rank: the lowest third of the ranks, the
+/// middle and the highest (ties split by draw order, so the bins stay equal in size).
+pub fn terciles(x: &[f64]) -> Vec<usize> {
+    let n = x.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| x[a].total_cmp(&x[b]));
+    let mut out = vec![0; n];
+    for (rank, &i) in order.iter().enumerate() {
+        out[i] = (3 * rank / n.max(1)).min(2);
+    }
+    out
+}
+
+/// The agreement of the draws `member` admits, with the ranges of their factors `x`
+/// (and `y`).
+fn bin_of(agree: &[bool], x: &[f64], y: Option<&[f64]>, member: impl Fn(usize) -> bool) -> Bin {
+    let idx: Vec<usize> = (0..agree.len()).filter(|&k| member(k)).collect();
+    let range_of = |v: &[f64]| {
+        idx.iter()
+            .fold([f64::INFINITY, f64::NEG_INFINITY], |r, &k| {
+                [r[0].min(v[k]), r[1].max(v[k])]
+            })
+    };
+    Bin {
+        range: range_of(x),
+        second_range: y.map(range_of),
+        agreement: wilson(idx.iter().filter(|&&k| agree[k]).count(), idx.len(), Z_95),
+    }
+}
+
+/// The interaction statistic of factors `a` and `b` on the indicator `y` (module docs).
+pub fn interaction(y: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    let c = (y.len() as f64 + 1.0) / 2.0;
+    let product: Vec<f64> = ranks(a)
+        .iter()
+        .zip(ranks(b))
+        .map(|(ra, rb)| (ra - c) * (rb - c))
+        .collect();
+    pearson(y, &product)
+}
+
+/// The explanation of `verdicts` against `nominal` over draws of `factors` (`None`
+/// when every draw keeps the nominal verdict, or fewer than two factors vary).
+pub fn explain(
+    nominal: Verdict,
+    verdicts: &[Verdict],
+    factors: &[[f64; 9]],
+    varied: &[Drawn],
+) -> Option<Explanation> {
+    let n = verdicts.len();
+    let agree: Vec<bool> = verdicts.iter().map(|v| *v == nominal).collect();
+    let kept = agree.iter().filter(|a| **a).count();
+    if kept == n || varied.len() < 2 {
+        return None;
+    }
+    let column = |d: Drawn| -> Vec<f64> { factors.iter().map(|f| f[d.index()]).collect() };
+    let tercile_bins = |d: Drawn| -> Vec<Bin> {
+        let x = column(d);
+        let t = terciles(&x);
+        (0..3)
+            .map(|b| bin_of(&agree, &x, None, |k| t[k] == b))
+            .collect()
+    };
+    let spread = |bins: &[Bin]| {
+        let e: Vec<f64> = bins
+            .iter()
+            .filter_map(|b| b.agreement.map(|p| p.estimate))
+            .collect();
+        e.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - e.iter().copied().fold(f64::INFINITY, f64::min)
+    };
+    let (most_influential, terciles_of_most) = varied
+        .iter()
+        .map(|&d| (d, tercile_bins(d)))
+        .max_by(|a, b| spread(&a.1).total_cmp(&spread(&b.1)))?;
+    let y: Vec<f64> = agree.iter().map(|&a| f64::from(u8::from(a))).collect();
+    let mut best: Option<([Drawn; 2], f64)> = None;
+    for (i, &a) in varied.iter().enumerate() {
+        for &b in &varied[i + 1..] {
+            let s = interaction(&y, &column(a), &column(b));
+            if best.is_none_or(|(_, t)| s.abs() > t.abs()) {
+                best = Some(([a, b], s));
+            }
+        }
+    }
+    let (pair, stat) = best?;
+    let (xa, xb) = (column(pair[0]), column(pair[1]));
+    let (ta, tb) = (terciles(&xa), terciles(&xb));
+    let cells = (0..9)
+        .map(|c| bin_of(&agree, &xa, Some(&xb), |k| ta[k] == c / 3 && tb[k] == c % 3))
+        .collect();
+    Some(Explanation {
+        nominal,
+        agreement: wilson(kept, n, Z_95)?,
+        most_influential,
+        terciles: terciles_of_most,
+        pair,
+        interaction: stat,
+        interaction_se: 1.0 / (n as f64).sqrt(),
+        cells,
+    })
 }
 
 /// The probabilities of the quantiles reported for a deciding number.
@@ -483,70 +673,6 @@ pub fn quantiles(values: &[f64]) -> [f64; 3] {
     v.sort_by(f64::total_cmp);
     let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
     QUANTILES.map(q)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn draws_are_paired_and_depend_only_on_seed_and_index() {
-        let u = Uncertainty::paper();
-        let a = draw(&u, 7, 42).expect("draw");
-        let b = draw(&u, 7, 42).expect("draw");
-        assert_eq!(a, b);
-        // Shared parameters are the same in both frames; the frames' own entries differ.
-        assert_eq!(a.plus.mass, a.cross.mass);
-        assert_eq!(a.plus.jr, a.cross.jr);
-        assert_eq!(a.plus.kf, a.cross.kf);
-        assert_ne!(a.plus.inertia, a.cross.inertia);
-        assert_eq!(a.values.len(), columns().len());
-        // Within the stated ranges.
-        let p = Params::paper_plus();
-        assert!((a.plus.mass / p.mass - 1.0).abs() <= DEFAULT_RELATIVE);
-        assert!((DEFAULT_JR_RANGE[0]..=DEFAULT_JR_RANGE[1]).contains(&a.plus.jr));
-        assert_ne!(draw(&u, 7, 43).expect("draw"), a);
-    }
-
-    #[test]
-    fn the_toml_table_overrides_and_rejects_what_it_cannot_use() {
-        let u = Uncertainty::paper()
-            .with_toml("[uncertainty]\nmass = { relative = 0.05 }\njr = { range = [1e-4, 1e-3] }\ndrag = \"fixed\"\n", "t")
-            .expect("valid");
-        assert_eq!(u.of(Drawn::Mass), Distribution::Relative(0.05));
-        assert_eq!(u.of(Drawn::Jr), Distribution::Range(1e-4, 1e-3));
-        assert_eq!(u.of(Drawn::Drag), Distribution::Fixed);
-        let d = draw(&u, 1, 0).expect("draw");
-        assert_eq!(d.plus.drag, Params::paper_plus().drag);
-        for bad in [
-            "[uncertainty]\nmass = { relative = 1.5 }\n",
-            "[uncertainty]\nmas = \"fixed\"\n",
-            "[uncertainty]\njr = { range = [1e-3, 1e-4] }\n",
-            "[uncertainty]\nkf = { relative = 0.1, range = [1.0, 2.0] }\n",
-            "[uncertainty]\nkh = \"wide\"\n",
-        ] {
-            assert!(Uncertainty::paper().with_toml(bad, "t").is_err(), "{bad}");
-        }
-    }
-
-    #[test]
-    fn convergence_reports_quarter_half_and_all_draws() {
-        use crate::audit::claims::Verdict;
-        let v: Vec<Verdict> = (0..100)
-            .map(|k| {
-                if k % 4 == 0 {
-                    Verdict::Holds
-                } else {
-                    Verdict::DoesNotHold
-                }
-            })
-            .collect();
-        let c = convergence(&v);
-        assert_eq!(c.iter().map(|x| x.draws).collect::<Vec<_>>(), [25, 50, 100]);
-        assert_eq!(c[2].holds.k, 25);
-        assert!(c[2].holds.lo < 0.25 && 0.25 < c[2].holds.hi);
-        assert_eq!(quantiles(&[3.0, 1.0, 2.0, f64::NAN]), [1.0, 2.0, 3.0]);
-    }
 }
 
 /// How many draws to make, and from which seed.
@@ -570,10 +696,7 @@ const CHUNK: usize = 256;
 /// The named configurations the study draws for (the as-printed equations do not fly:
 /// every draw would diverge like the nominal runs, so it is left out and the report
 /// says so).
-pub const CONFIGURATIONS: [super::setup::NamedConfig; 2] = [
-    super::setup::NamedConfig::PaperFaithful,
-    super::setup::NamedConfig::Physical,
-];
+pub const CONFIGURATIONS: [NamedConfig; 2] = [NamedConfig::PaperFaithful, NamedConfig::Physical];
 
 /// The study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -588,14 +711,36 @@ pub struct UncertaintyReport {
     pub quantile_pcts: [f64; 3],
     /// The distributions.
     pub distributions: Uncertainty,
-    /// The drawn values' names.
-    pub columns: Vec<String>,
+    /// The drawn factors, in the order of [`Draw::factors`].
+    pub columns: Vec<Drawn>,
     /// The configurations drawn for.
-    pub configurations: Vec<&'static str>,
+    pub configurations: Vec<NamedConfig>,
     /// Per claim and configuration.
     pub claims: Vec<ClaimUncertainty>,
+    /// Every draw's factors, in draw order (for the explanations).
+    #[serde(skip)]
+    pub factors: Vec<[f64; 9]>,
     /// Simulations run.
     pub runs: usize,
+}
+
+impl UncertaintyReport {
+    /// Explains every fraction that contradicts its nominal verdict; `nominal(claim,
+    /// configuration)` is the verdict on Tables 1–3.
+    pub fn explain(&mut self, nominal: &dyn Fn(&str, NamedConfig) -> Option<Verdict>) {
+        let varied = varied(&self.distributions);
+        for c in &mut self.claims {
+            c.explanation = nominal(c.claim, c.configuration)
+                .and_then(|v| explain(v, &c.verdicts, &self.factors, &varied));
+        }
+    }
+
+    /// The study of `claim` under `configuration`.
+    pub fn of(&self, claim: &str, configuration: NamedConfig) -> Option<&ClaimUncertainty> {
+        self.claims
+            .iter()
+            .find(|c| c.claim == claim && c.configuration == configuration)
+    }
 }
 
 /// Runs the study: every claim under every configuration of [`CONFIGURATIONS`] on
@@ -606,7 +751,7 @@ pub fn run(
     needs: &[super::runs::RunRequest],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<UncertaintyReport> {
-    use super::claims::{Verdict, registry};
+    use super::claims::registry;
     use super::facts::Facts;
     use super::runs::RunPlan;
     use super::setup::Vehicle;
@@ -619,7 +764,7 @@ pub fn run(
     let mut verdicts =
         vec![vec![Vec::<Verdict>::with_capacity(mc.draws); claims.len()]; setups.len()];
     let mut numbers = vec![vec![Vec::<f64>::with_capacity(mc.draws); claims.len()]; setups.len()];
-    let mut drawn: Vec<Vec<f64>> = Vec::with_capacity(mc.draws);
+    let mut factors: Vec<[f64; 9]> = Vec::with_capacity(mc.draws);
     let mut labels: Vec<Option<(String, super::claims::Unit)>> = vec![None; claims.len()];
     let mut runs = 0;
     let total = mc.draws * setups.len() * needs.len();
@@ -634,7 +779,7 @@ pub fn run(
                 tag: d.index + 1,
                 plus: d.plus,
                 cross: d.cross,
-                jr_from_setup: false,
+                jr_factor: d.jr_factor(),
             })
             .collect();
         let mut plan = RunPlan::default();
@@ -665,25 +810,27 @@ pub fn run(
                 }
             }
         }
-        drawn.extend(draws.into_iter().map(|d| d.values));
+        factors.extend(draws.iter().map(|d| d.factors));
     }
-    let cols = columns();
+    let varied = varied(&mc.uncertainty);
     let mut out = Vec::new();
     for (ci, c) in claims.iter().enumerate() {
         for (si, n) in CONFIGURATIONS.iter().enumerate() {
             let values = std::mem::take(&mut numbers[si][ci]);
             out.push(ClaimUncertainty {
                 claim: c.id(),
-                configuration: n.name(),
+                configuration: *n,
                 deciding: c.headline(),
                 deciding_label: labels[ci].as_ref().map_or(String::new(), |l| l.0.clone()),
                 unit: labels[ci]
                     .as_ref()
                     .map_or(super::claims::Unit::One, |l| l.1),
                 convergence: convergence(&verdicts[si][ci]),
-                influential: influential(&cols, &drawn, &values),
+                influential: influential(&varied, &factors, &values),
                 quantiles: quantiles(&values),
                 values,
+                verdicts: std::mem::take(&mut verdicts[si][ci]),
+                explanation: None,
             });
         }
     }
@@ -693,9 +840,195 @@ pub fn run(
         confidence_pct: 100.0 * CONFIDENCE,
         quantile_pcts: QUANTILES.map(|q| 100.0 * q),
         distributions: mc.uncertainty.clone(),
-        columns: cols,
-        configurations: CONFIGURATIONS.iter().map(|n| n.name()).collect(),
+        columns: Drawn::ALL.to_vec(),
+        configurations: CONFIGURATIONS.to_vec(),
         claims: out,
+        factors,
         runs,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_depend_only_on_seed_and_index_and_stay_in_their_ranges() {
+        let u = Uncertainty::paper();
+        let a = draw(&u, 7, 42).expect("draw");
+        assert_eq!(a, draw(&u, 7, 42).expect("draw"));
+        assert_ne!(draw(&u, 7, 43).expect("draw"), a);
+        for d in Drawn::ALL {
+            let [lo, hi] = u.of(d).bounds();
+            assert!((lo..=hi).contains(&a.factor(d)), "{d:?}: {}", a.factor(d));
+        }
+        assert_eq!(columns().len(), Drawn::ALL.len());
+    }
+
+    /// Both frames are one airframe: every parameter Tables 1–2 give both frames is
+    /// the same number in both, bit for bit, and each frame's own entries are its
+    /// table value times the same factor (so the tables' differences are kept).
+    #[test]
+    fn paired_draws_share_the_shared_parameters_bit_for_bit() {
+        let u = Uncertainty::paper();
+        let (tp, tc) = (Params::paper_plus(), Params::paper_cross());
+        for k in 0..200 {
+            let d = draw(&u, 11, k).expect("draw");
+            let (p, c) = (&d.plus, &d.cross);
+            for (a, b) in [
+                (p.mass, c.mass),
+                (p.arm_length, c.arm_length),
+                (p.kf, c.kf),
+                (p.kh, c.kh),
+                (p.jr, c.jr),
+                (p.inertia[2], c.inertia[2]),
+                (p.drag[2], c.drag[2]),
+            ] {
+                assert_eq!(a.to_bits(), b.to_bits(), "draw {k}");
+            }
+            let fxy = d.factor(Drawn::InertiaXy);
+            let fd = d.factor(Drawn::DragXy);
+            for i in 0..2 {
+                assert_eq!(p.inertia[i].to_bits(), (tp.inertia[i] * fxy).to_bits());
+                assert_eq!(c.inertia[i].to_bits(), (tc.inertia[i] * fxy).to_bits());
+                assert_eq!(p.drag[i].to_bits(), (tp.drag[i] * fd).to_bits());
+                assert_eq!(c.drag[i].to_bits(), (tc.drag[i] * fd).to_bits());
+            }
+            assert!(physical(&p.inertia) && physical(&c.inertia), "draw {k}");
+        }
+    }
+
+    #[test]
+    fn the_toml_table_overrides_and_rejects_what_it_cannot_use() {
+        let u = Uncertainty::paper()
+            .with_toml(
+                "[uncertainty]\nmass = { relative = 0.05 }\njr = { factor = 3 }\ndrag_xy = \"fixed\"\n",
+                "t",
+            )
+            .expect("valid");
+        assert_eq!(u.of(Drawn::Mass), Distribution::Relative(0.05));
+        assert_eq!(u.of(Drawn::Jr), Distribution::Factor(3.0));
+        assert_eq!(u.of(Drawn::DragXy), Distribution::Fixed);
+        let d = draw(&u, 1, 0).expect("draw");
+        assert_eq!(d.plus.drag[0], Params::paper_plus().drag[0]);
+        for bad in [
+            "[uncertainty]\nmass = { relative = 1.5 }\n",
+            "[uncertainty]\nmas = \"fixed\"\n",
+            "[uncertainty]\njr = { factor = 0.5 }\n",
+            "[uncertainty]\njr = { range = [1e-5, 1e-3] }\n",
+            "[uncertainty]\nkf = { relative = 0.1, factor = 2.0 }\n",
+            "[uncertainty]\nkh = \"wide\"\n",
+        ] {
+            assert!(Uncertainty::paper().with_toml(bad, "t").is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn convergence_reports_quarter_half_and_all_draws() {
+        let v: Vec<Verdict> = (0..100)
+            .map(|k| {
+                if k % 4 == 0 {
+                    Verdict::Holds
+                } else {
+                    Verdict::DoesNotHold
+                }
+            })
+            .collect();
+        let c = convergence(&v);
+        assert_eq!(c.iter().map(|x| x.draws).collect::<Vec<_>>(), [25, 50, 100]);
+        assert_eq!(c[2].holds.k, 25);
+        assert!(c[2].holds.lo < 0.25 && 0.25 < c[2].holds.hi);
+        assert_eq!(quantiles(&[3.0, 1.0, 2.0, f64::NAN]), [1.0, 2.0, 3.0]);
+    }
+
+    /// Synthetic verdicts with a known cause: the claim keeps its nominal verdict
+    /// unless J_r's factor is high; and, separately, unless K_f's and K_h's factors are
+    /// both high (an interaction, no main effect alone strong enough to explain it).
+    #[test]
+    fn explanations_find_the_factor_and_the_pair_that_decide_the_verdict() {
+        let u = Uncertainty::paper();
+        let varied = varied(&u);
+        let factors: Vec<[f64; 9]> = (0..1200)
+            .map(|k| draw(&u, 5, k).expect("draw").factors)
+            .collect();
+        let f = |x: &[f64; 9], d: Drawn| x[d.index()];
+        // Main effect: fails in the top third of J_r's range [1/2, 2] (log-uniform).
+        let main: Vec<Verdict> = factors
+            .iter()
+            .map(|x| {
+                if f(x, Drawn::Jr) > 2f64.powf(1.0 / 3.0) {
+                    Verdict::DoesNotHold
+                } else {
+                    Verdict::Holds
+                }
+            })
+            .collect();
+        let e = explain(Verdict::Holds, &main, &factors, &varied).expect("contradicted");
+        assert_eq!(e.most_influential, Drawn::Jr);
+        let kept: Vec<f64> = e
+            .terciles
+            .iter()
+            .map(|b| b.agreement.expect("bin").estimate)
+            .collect();
+        // Rank terciles and the threshold differ by the sampling error of the count above
+        // it (±√(1200 · 2/9) ≈ 16 draws of 400): a few percent of a bin.
+        assert!(kept[0] == 1.0 && kept[1] > 0.9 && kept[2] < 0.1, "{kept:?}");
+        // Interaction: fails only where both K_f and K_h are above 1.
+        let both: Vec<Verdict> = factors
+            .iter()
+            .map(|x| {
+                if f(x, Drawn::Kf) > 1.0 && f(x, Drawn::Kh) > 1.0 {
+                    Verdict::HoldsInPart
+                } else {
+                    Verdict::DoesNotHold
+                }
+            })
+            .collect();
+        let e = explain(Verdict::DoesNotHold, &both, &factors, &varied).expect("contradicted");
+        assert_eq!(e.pair, [Drawn::Kf, Drawn::Kh]);
+        assert!(e.interaction.abs() > 5.0 * e.interaction_se, "{e:?}");
+        // The cell of both highest terciles keeps the nominal verdict least.
+        let worst = e.cells[8].agreement.expect("cell").estimate;
+        assert!(
+            e.cells
+                .iter()
+                .all(|c| c.agreement.expect("cell").estimate >= worst)
+        );
+        // Nothing to explain when every draw agrees.
+        assert_eq!(
+            explain(
+                Verdict::Holds,
+                &vec![Verdict::Holds; 1200],
+                &factors,
+                &varied
+            ),
+            None
+        );
+    }
+
+    /// The statistic's null: an additive dependence on two independent factors
+    /// gives a value within 4 standard errors of zero; a product dependence does not.
+    #[test]
+    fn the_interaction_statistic_ignores_additive_dependence() {
+        let mut s = Stream::new(9, 0);
+        let n = 4000;
+        let a: Vec<f64> = (0..n).map(|_| s.uniform()).collect();
+        let b: Vec<f64> = (0..n).map(|_| s.uniform()).collect();
+        let noise: Vec<f64> = (0..n).map(|_| s.uniform()).collect();
+        let additive: Vec<f64> = (0..n)
+            .map(|k| f64::from(u8::from(0.5 * a[k] + 0.5 * b[k] > noise[k])))
+            .collect();
+        let se = 1.0 / (n as f64).sqrt();
+        assert!(interaction(&additive, &a, &b).abs() < 4.0 * se);
+        let product: Vec<f64> = (0..n)
+            .map(|k| f64::from(u8::from((a[k] - 0.5) * (b[k] - 0.5) > 0.0)))
+            .collect();
+        assert!(interaction(&product, &a, &b) > 20.0 * se);
+    }
+
+    #[test]
+    fn terciles_split_into_equal_thirds_by_rank() {
+        let x = [5.0, 1.0, 3.0, 2.0, 6.0, 4.0];
+        assert_eq!(terciles(&x), [2, 0, 1, 0, 2, 1]);
+    }
 }
