@@ -7,7 +7,8 @@
 //!
 //! Layers, each importing only those before it:
 //! [`error`] → [`params`] → [`frame`] → [`mixer`] → [`dynamics`] → [`controller`] →
-//! [`integrate`] → [`closed_loop`] → [`run`] → [`budget`] → [`scenario`] → [`config`] → [`replay`]; the paper's printed
+//! [`integrate`] → [`closed_loop`] → [`run`] → [`budget`] → [`scenario`] → [`config`] → [`replay`]; the attainable moment sets of
+//! [`authority`] are taken from the [`mixer`]; the paper's printed
 //! equations and their checks are in [`misprints`], with the dimension type of
 //! [`units`].
 //!
@@ -18,6 +19,7 @@
 //! above, Ω_r = −Ω1 + Ω2 − Ω3 + Ω4.
 
 pub mod audit;
+pub mod authority;
 pub mod budget;
 pub mod closed_form;
 pub mod closed_loop;

@@ -35,6 +35,10 @@ enum Command {
     Params(ParamsArgs),
     /// Linearise about hover or straight flight: trim, named A and B, poles, ranks.
     Linearise(Box<LineariseArgs>),
+    /// A frame's control authority: its attainable moment set at a collective thrust
+    /// within the motor limits (support function samples, largest pure moments,
+    /// volume, isotropic radius, per-axis maxima).
+    Authority(AuthorityArgs),
     /// Audit the paper: its claims C1–C11 under three named configurations, the
     /// Monte Carlo study over its parameters, the misprints and the conventions;
     /// writes OUT/index.html, OUT/audit.md, OUT/audit.json and OUT/figures/*.svg
@@ -546,6 +550,77 @@ fn linearise(args: &LineariseArgs) -> Result<()> {
     Ok(())
 }
 
+#[derive(Debug, Args)]
+struct AuthorityArgs {
+    /// Frame preset: plus, cross, hexa-plus, hexa-x, octa-plus, octa-x.
+    #[arg(long, default_value = "plus")]
+    frame: String,
+    /// Upper motor limit as thrust-to-weight ratio (`none` leaves the set unbounded,
+    /// an error here) [default: 2].
+    #[arg(long, value_parser = parse_upper_limit, value_name = "RATIO|none", allow_negative_numbers = true)]
+    thrust_to_weight: Option<UpperLimit>,
+    /// Collective thrust at which the set is taken, N [default: hover, m g].
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
+    collective: Option<f64>,
+    /// Print the numbers (and the polytope's vertices) as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Write the figure of the largest roll-pitch moment against direction to PATH,
+    /// and the yaw authority against tilt demand beside it (PATH with `-yaw` before
+    /// the extension).
+    #[arg(long, value_name = "PATH")]
+    svg: Option<String>,
+}
+
+fn authority(args: &AuthorityArgs) -> Result<()> {
+    use quadspec::authority::{AttainableSet, AuthoritySummary, figures};
+    let frame: quadspec::frame::Frame = args.frame.parse()?;
+    let mut params = frame.paper_params();
+    if let Some(limit) = args.thrust_to_weight {
+        params = params.with(|s| s.thrust_to_weight = limit)?;
+    }
+    let set = AttainableSet::preset(frame, &params, args.collective)?;
+    let summary = AuthoritySummary::new(&set)?;
+    if let Some(path) = &args.svg {
+        let sets = [(&set, figures::role(frame))];
+        let subtitle = format!(
+            "the paper's parameters, thrust-to-weight {}, collective {:.4} N",
+            params.thrust_to_weight,
+            set.collective()
+        );
+        let path = std::path::Path::new(path);
+        let yaw_path = path.with_file_name(format!(
+            "{}-yaw.{}",
+            path.file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("authority"),
+            path.extension().and_then(|s| s.to_str()).unwrap_or("svg")
+        ));
+        for (fig, out) in [
+            (
+                figures::directions(&sets, "authority.svg", &subtitle)?,
+                path,
+            ),
+            (
+                figures::yaw_against_tilt(&sets, "authority-yaw.svg", &subtitle)?,
+                yaw_path.as_path(),
+            ),
+        ] {
+            let svg = quadspec::plot::render_svg(&fig)?;
+            std::fs::write(out, svg).map_err(|e| Error::Io {
+                path: out.display().to_string(),
+                message: e.to_string(),
+            })?;
+        }
+    }
+    if args.json {
+        emit(&summary.to_json());
+    } else {
+        emit(&summary.render());
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -570,6 +645,7 @@ fn main() -> ExitCode {
         Command::Params(args) => params(args),
         Command::Replay(args) => replay_cli::replay(args),
         Command::Linearise(args) => linearise(args),
+        Command::Authority(args) => authority(args),
         Command::Audit(args) => audit(args),
     };
     match result {
