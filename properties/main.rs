@@ -29,9 +29,11 @@
 //! - statistics: the 95 % Wilson interval of a proportion contains its estimate, is exactly 0 at k = 0 and 1 at k = n (every k ≤ n for several n), and covers a known probability at its nominal rate (a synthetic claim on a uniform variable); a random stream depends only on (seed, index); Spearman's ρ finds a monotone dependence.
 //! - agreement: the crate's eigenvalues (faer) equal nalgebra's Schur eigenvalues within Wilkinson's first-order bound (ε^{1/m} for a defective cluster of m), singular values within Weyl's, staircase ranks equal a staircase on nalgebra's pivoted QR, on every linearisation the crate builds and on random matrices.
 //! - budget: the moment budget's seven parts (command, clip, motor lag, rotor reaction, gyroscopic, inertial coupling, c9) add up to J ω̇ of the closed loop's derivative to round-off at random states, commands and switches, both models; a switched-off part is zero, the clip vanishes without limits and the lag without a motor lag.
+//! - authority: the support function of the attainable moment set equals the maximum over the slice's vertices and the largest pure moment the ray's exit through the hull, for random 4-, 6- and 8-rotor frames; a turned frame has the turned set; the volume equals a Monte Carlo estimate within four standard errors; plus and cross follow the closed forms along the body axes (pure ratio √2 everywhere, support ratio √2 only mid-range); a point range gives a point; an infeasible collective is a typed error.
 //! - robustness: arbitrary finite (and, where typed, non-finite) parameters, layouts, states, commands, run settings and texts give a finite value or a typed error, never a panic.
 
 mod agreement;
+mod authority;
 mod budget;
 mod convention_search;
 mod conventions;

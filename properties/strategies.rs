@@ -321,3 +321,19 @@ pub mod wild {
         [f64(), f64(), f64()]
     }
 }
+
+/// Valid parameters with a motor range that has a floor: [`params`] with an upper
+/// limit always (the attainable moment set is bounded only then) and Ω_min up to
+/// 0.8 of the hover speed of `rotors` rotors, so that hover stays inside the range.
+pub fn limited_params(rotors: usize) -> impl Strategy<Value = Params> {
+    (params(), ranges::THRUST_TO_WEIGHT, 0.0..0.8f64).prop_map(move |(p, r, floor)| {
+        let hover = quadspec::closed_form::hover_speed(&p, rotors);
+        valid(
+            p.with(|s| {
+                s.thrust_to_weight = UpperLimit::ThrustToWeight(r);
+                s.omega_min = floor * hover;
+            }),
+            "limited_params()",
+        )
+    })
+}

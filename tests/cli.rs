@@ -314,3 +314,112 @@ fn a_setting_of_the_other_command_is_an_error() {
         "`scenario` does not apply to `replay`",
     );
 }
+
+/// `quadspec authority` prints the support samples, the volume, the isotropic radius
+/// and the per-axis maxima for every preset, and the same numbers as JSON.
+#[test]
+fn authority_prints_the_set_of_every_preset() {
+    for frame in [
+        "plus",
+        "cross",
+        "hexa-plus",
+        "hexa-x",
+        "octa-plus",
+        "octa-x",
+    ] {
+        let out = quadspec(&["authority", "--frame", frame]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{frame}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        for needle in [
+            "volume",
+            "isotropic radius",
+            "roll ",
+            "pitch ",
+            "yaw ",
+            "45.0 deg",
+        ] {
+            assert!(text.contains(needle), "{frame}: no `{needle}` in\n{text}");
+        }
+        let out = quadspec(&[
+            "authority",
+            "--frame",
+            frame,
+            "--json",
+            "--thrust-to-weight",
+            "3",
+        ]);
+        assert!(out.status.success());
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        assert_eq!(v["frame"], frame);
+        assert!(v["volume_n3m3"].as_f64().expect("volume") > 0.0);
+        assert!(v["isotropic_radius_nm"].as_f64().expect("radius") > 0.0);
+        assert_eq!(v["axes"].as_array().expect("axes").len(), 3);
+        assert_eq!(v["roll_pitch"].as_array().expect("samples").len(), 24);
+        assert!(v["vertices"].as_array().expect("vertices").len() >= 6);
+    }
+}
+
+/// `--collective` moves the set: at a lower collective the roll authority of the
+/// cross frame falls, and `--svg` writes both figures.
+#[test]
+fn authority_collective_and_svg() {
+    let roll = |extra: &[&str]| -> f64 {
+        let mut args = vec!["authority", "--frame", "cross", "--json"];
+        args.extend_from_slice(extra);
+        let out = quadspec(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        v["axes"][0]["support_positive"].as_f64().expect("a number")
+    };
+    let hover = roll(&[]);
+    let low = roll(&["--collective", "4"]);
+    assert!(low < hover, "{low} vs {hover}");
+    let path = tmp("authority.svg");
+    let out = quadspec(&[
+        "authority",
+        "--frame",
+        "plus",
+        "--svg",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for p in [path.clone(), path.with_file_name("authority-yaw.svg")] {
+        let svg = std::fs::read_to_string(&p).expect("the figure is written");
+        assert!(svg.starts_with("<svg") || svg.contains("<svg"), "{p:?}");
+    }
+}
+
+/// Bad input to `quadspec authority`: exit status 2, nothing on stdout, one line on
+/// stderr that says what to change.
+#[test]
+fn authority_bad_input_exits_2_with_one_line() {
+    for (args, needle) in [
+        (vec!["--collective", "100"], "outside the range"),
+        (vec!["--collective", "-1"], "outside the range"),
+        (vec!["--collective", "nan"], "collective"),
+        (vec!["--thrust-to-weight", "none"], "unbounded"),
+        (vec!["--thrust-to-weight", "0.5"], "greater than 1"),
+        (vec!["--frame", "tri"], "unknown frame"),
+    ] {
+        let mut all = vec!["authority"];
+        all.extend_from_slice(&args);
+        let out = quadspec(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
