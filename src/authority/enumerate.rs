@@ -86,7 +86,8 @@ pub fn basic_solutions(
         let m = DMatrix::from_fn(k, k, |r, c| rows[r].0[basis[c]]);
         let hadamard: f64 = m.row_iter().map(|r| r.norm()).product();
         let lu = m.lu();
-        if !(lu.determinant().abs() > BASIS * hadamard) {
+        let det = lu.determinant().abs();
+        if det.is_nan() || det <= BASIS * hadamard {
             continue;
         }
         let others: Vec<usize> = (0..n).filter(|i| !basis.contains(i)).collect();
