@@ -27,7 +27,7 @@ use std::ops::ControlFlow;
 const BASIS: f64 = 1e-6;
 
 /// A basic solution is feasible when every Ω² is within this fraction of the larger
-/// bound outside [lo, hi]: above the ≈ 2e−10 round-off of a solve (see [`BASIS`]), and
+/// bound outside [lo, hi]: above the ≈ 2e−10 round-off of a solve (see the basis threshold), and
 /// far below any physical meaning (1e−9 of Ω²_max is a speed error of 5e−10 of Ω_max).
 pub const FEASIBLE: f64 = 1e-9;
 

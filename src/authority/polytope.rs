@@ -206,7 +206,7 @@ impl Polytope {
             .sum()
     }
 
-    /// True when `m` satisfies every facet's inequality (to [`ON`] of the set's size).
+    /// True when `m` satisfies every facet's inequality (to 1e−9 of the set's size).
     pub fn contains(&self, m: &Vector3<f64>) -> bool {
         let size = self.vertices.iter().map(|p| p.amax()).fold(0.0, f64::max);
         if self.facets.is_empty() {
