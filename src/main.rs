@@ -575,17 +575,14 @@ struct AuthorityArgs {
 fn authority(args: &AuthorityArgs) -> Result<()> {
     use quadspec::authority::{AttainableSet, AuthoritySummary, figures};
     let frame: quadspec::frame::Frame = args.frame.parse()?;
-    let mut params = frame.paper_params();
-    if let Some(limit) = args.thrust_to_weight {
-        params = params.with(|s| s.thrust_to_weight = limit)?;
-    }
-    let set = AttainableSet::preset(frame, &params, args.collective)?;
+    let set = AttainableSet::paper_preset(frame, args.thrust_to_weight, args.collective)?;
     let summary = AuthoritySummary::new(&set)?;
     if let Some(path) = &args.svg {
         let sets = [(&set, figures::role(frame))];
         let subtitle = format!(
-            "the paper's parameters, thrust-to-weight {}, collective {:.4} N",
-            params.thrust_to_weight,
+            "the paper's parameters, Ω² in [{:.1}, {:.1}] rad²/s², collective {:.4} N",
+            set.limits().w_min,
+            set.limits().w_max,
             set.collective()
         );
         let path = std::path::Path::new(path);

@@ -33,6 +33,9 @@ __all__ = [
     "Linearisation",
     "RunResult",
     "audit",
+    "authority",
+    "authority_support",
+    "authority_vertices",
     "linearise",
     "params",
     "replay",
@@ -286,6 +289,54 @@ def audit(
     ``config`` is a TOML file whose ``[uncertainty]`` table sets its distributions.
     """
     return json.loads(_quadspec.audit_json(out, quick=quick, draws=draws, seed=seed, config=config))
+
+
+def authority(
+    frame: str = "plus",
+    *,
+    thrust_to_weight: Optional[Any] = None,
+    collective: Optional[float] = None,
+) -> Dict[str, Any]:
+    """The attainable moment set of a preset at a collective thrust (``quadspec
+    authority --json``) as a dict: volume (N³·m³), isotropic radius (N·m), both
+    measures along each body axis and every 15° in the roll-pitch plane, vertices.
+    ``thrust_to_weight`` is the upper motor limit (default 2), ``collective`` the
+    thrust in N (default hover)."""
+    return json.loads(
+        _quadspec.authority_json(frame, thrust_to_weight=thrust_to_weight, collective=collective)
+    )
+
+
+def authority_support(
+    directions: Any,
+    frame: str = "plus",
+    *,
+    thrust_to_weight: Optional[Any] = None,
+    collective: Optional[float] = None,
+) -> np.ndarray:
+    """The support function h(d) = max d·m over the attainable moment set, N·m, along
+    each row of ``directions`` (shape (n, 3) or (3,): roll, pitch, yaw; normalised)."""
+    d = np.asarray(directions, dtype=np.float64)
+    one = d.ndim == 1
+    h = _quadspec.authority_support(
+        np.ascontiguousarray(d.reshape(1, -1) if one else d),
+        frame,
+        thrust_to_weight=thrust_to_weight,
+        collective=collective,
+    )
+    return h[0] if one else h
+
+
+def authority_vertices(
+    frame: str = "plus",
+    *,
+    thrust_to_weight: Optional[Any] = None,
+    collective: Optional[float] = None,
+) -> np.ndarray:
+    """The vertices of the attainable moment set, shape (k, 3): roll, pitch, yaw, N·m."""
+    return _quadspec.authority_vertices(
+        frame, thrust_to_weight=thrust_to_weight, collective=collective
+    )
 
 
 class Batch:

@@ -151,3 +151,30 @@ def audit_json(
 ) -> str:
     """audit.json of ``quadspec audit``; the report files under ``out`` when given.
     Releases the GIL while it runs."""
+
+def authority_support(
+    directions: npt.NDArray[np.float64],
+    frame: str = "plus",
+    *,
+    thrust_to_weight: Optional[Union[float, str]] = None,
+    collective: Optional[float] = None,
+) -> npt.NDArray[np.float64]:
+    """The support function h(d) of the attainable moment set (``quadspec authority``)
+    along each row of ``directions`` (shape (n, 3): roll, pitch, yaw; normalised), N·m,
+    shape (n,)."""
+
+def authority_vertices(
+    frame: str = "plus",
+    *,
+    thrust_to_weight: Optional[Union[float, str]] = None,
+    collective: Optional[float] = None,
+) -> npt.NDArray[np.float64]:
+    """The vertices of the attainable moment set, shape (k, 3): roll, pitch, yaw, N·m."""
+
+def authority_json(
+    frame: str = "plus",
+    *,
+    thrust_to_weight: Optional[Union[float, str]] = None,
+    collective: Optional[float] = None,
+) -> str:
+    """The JSON of ``quadspec authority --json``."""

@@ -565,6 +565,94 @@ fn audit_json(
     py.detach(go).map_err(|e| py_err(py, e))
 }
 
+/// The attainable moment set `quadspec authority` takes: a preset with the paper's
+/// parameters, its upper motor limit and the collective.
+fn authority_set(
+    frame: &str,
+    thrust_to_weight: Option<Limit>,
+    collective: Option<f64>,
+) -> quadspec::Result<quadspec::authority::AttainableSet> {
+    let frame: quadspec::frame::Frame = frame.parse()?;
+    let limit = thrust_to_weight.map(Limit::parse).transpose()?;
+    quadspec::authority::AttainableSet::paper_preset(frame, limit, collective)
+}
+
+/// The support function h(d) of the attainable moment set along each row d of
+/// `directions` (shape (n, 3): roll, pitch, yaw; normalised here), N·m, shape (n,).
+#[pyfunction]
+#[pyo3(signature = (directions, frame="plus", *, thrust_to_weight=None, collective=None))]
+fn authority_support<'py>(
+    py: Python<'py>,
+    directions: PyReadonlyArray2<'py, f64>,
+    frame: &str,
+    thrust_to_weight: Option<Limit>,
+    collective: Option<f64>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let d = directions.as_array();
+    if d.ncols() != 3 {
+        return Err(py_err(
+            py,
+            Error::invalid(
+                "directions",
+                format!("an array of shape ({}, {})", d.nrows(), d.ncols()),
+                "must have shape (n, 3): roll, pitch, yaw",
+            ),
+        ));
+    }
+    let rows: Vec<nalgebra::Vector3<f64>> = d
+        .rows()
+        .into_iter()
+        .map(|r| nalgebra::Vector3::new(r[0], r[1], r[2]))
+        .collect();
+    let go = || -> quadspec::Result<Vec<f64>> {
+        let set = authority_set(frame, thrust_to_weight, collective)?;
+        rows.iter()
+            .map(|d| set.support(d).map(|s| s.value))
+            .collect()
+    };
+    let values = py.detach(go).map_err(|e| py_err(py, e))?;
+    Ok(PyArray1::from_vec(py, values))
+}
+
+/// The vertices of the attainable moment set, shape (k, 3): roll, pitch, yaw, N·m.
+#[pyfunction]
+#[pyo3(signature = (frame="plus", *, thrust_to_weight=None, collective=None))]
+fn authority_vertices<'py>(
+    py: Python<'py>,
+    frame: &str,
+    thrust_to_weight: Option<Limit>,
+    collective: Option<f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let go = || -> quadspec::Result<Vec<f64>> {
+        let set = authority_set(frame, thrust_to_weight, collective)?;
+        Ok(set
+            .polytope()?
+            .vertices
+            .iter()
+            .flat_map(|v| [v.x, v.y, v.z])
+            .collect())
+    };
+    let flat = py.detach(go).map_err(|e| py_err(py, e))?;
+    let k = flat.len() / 3;
+    Ok(PyArray1::from_vec(py, flat).reshape([k, 3])?)
+}
+
+/// The numbers of `quadspec authority --json`.
+#[pyfunction]
+#[pyo3(signature = (frame="plus", *, thrust_to_weight=None, collective=None))]
+fn authority_json(
+    py: Python<'_>,
+    frame: &str,
+    thrust_to_weight: Option<Limit>,
+    collective: Option<f64>,
+) -> PyResult<String> {
+    let go = || -> quadspec::Result<String> {
+        let set = authority_set(frame, thrust_to_weight, collective)?;
+        Ok(quadspec::authority::AuthoritySummary::new(&set)?.to_json())
+    };
+    py.detach(go).map_err(|e| py_err(py, e))
+}
+
 #[pymodule]
 fn _quadspec(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -577,5 +665,8 @@ fn _quadspec(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(replay, m)?)?;
     m.add_function(wrap_pyfunction!(linearise_json, m)?)?;
     m.add_function(wrap_pyfunction!(audit_json, m)?)?;
+    m.add_function(wrap_pyfunction!(authority_support, m)?)?;
+    m.add_function(wrap_pyfunction!(authority_vertices, m)?)?;
+    m.add_function(wrap_pyfunction!(authority_json, m)?)?;
     Ok(())
 }

@@ -433,3 +433,33 @@ def test_long_runs_release_the_gil(run):
     # the loop only waits for the interpreter's switch interval (5 ms) and the OS.
     assert span["run"] > 0.05
     assert gaps.max() < 0.5 * span["run"], (gaps.max(), span["run"])
+
+
+def test_authority_support_is_the_largest_vertex_along_each_direction():
+    # The support function of a polytope is the largest d·v over its vertices: the
+    # library's knapsack and its hull agree to round-off (1e-9 of the moment scale).
+    rng = np.random.default_rng(7)
+    d = rng.normal(size=(50, 3))
+    for frame in ("plus", "cross", "hexa-x"):
+        v = quadspec.authority_vertices(frame)
+        assert v.ndim == 2 and v.shape[1] == 3 and v.shape[0] >= 6
+        h = quadspec.authority_support(d, frame)
+        unit = d / np.linalg.norm(d, axis=1, keepdims=True)
+        want = (unit @ v.T).max(axis=1)
+        np.testing.assert_allclose(h, want, rtol=0, atol=1e-9 * np.abs(v).max())
+    summary = quadspec.authority("cross")
+    roll = summary["axes"][0]
+    assert quadspec.authority_support([1.0, 0.0, 0.0], "cross") == pytest.approx(
+        roll["support_positive"], rel=1e-12
+    )
+
+
+def test_authority_bad_input_is_a_value_error():
+    with pytest.raises(ValueError, match="outside the range"):
+        quadspec.authority_vertices("plus", collective=100.0)
+    with pytest.raises(ValueError, match="finite and non-zero"):
+        quadspec.authority_support([[0.0, 0.0, 0.0]], "plus")
+    with pytest.raises(ValueError, match="shape"):
+        quadspec.authority_support(np.ones((2, 2)), "plus")
+    with pytest.raises(ValueError, match="unbounded"):
+        quadspec.authority("plus", thrust_to_weight="none")

@@ -77,7 +77,7 @@ pub use summary::{AuthoritySummary, AxisAuthority, DirectionSample, SAMPLE_STEP_
 use crate::error::{AuthorityFault, Error, Result, ensure_finite};
 use crate::frame::{Frame, Geometry};
 use crate::mixer::{Limits, Mixer};
-use crate::params::Params;
+use crate::params::{Params, UpperLimit};
 use nalgebra::{Vector3, Vector4};
 
 /// The largest rotor count handled: the enumerations cost n · 2ⁿ⁻¹ slice vertices and
@@ -204,6 +204,21 @@ impl AttainableSet {
                 "preset `{frame}` has {n} rotors, which no geometry size covers"
             ))),
         }
+    }
+
+    /// The set of a preset with the paper's parameters for its form, the upper motor
+    /// limit `thrust_to_weight` when given (the paper's assumed 2 otherwise), at
+    /// `collective` (hover when `None`): what `quadspec authority` takes.
+    pub fn paper_preset(
+        frame: Frame,
+        thrust_to_weight: Option<UpperLimit>,
+        collective: Option<f64>,
+    ) -> Result<Self> {
+        let mut params = frame.paper_params();
+        if let Some(limit) = thrust_to_weight {
+            params = params.with(|s| s.thrust_to_weight = limit)?;
+        }
+        Self::preset(frame, &params, collective)
     }
 
     /// The frame's name.
