@@ -34,6 +34,16 @@
 //!   entry into the band for good); 0 if y never leaves the band; the end of the run,
 //!   with `settled = false`, if y is outside the band at the end;
 //! - final error: |y(t_end) − 1| in % of the step.
+//!
+//! # Censored metrics
+//! A run ends at t_end whether or not its response got there. A rise or a settling
+//! that did not happen by then is not a number but a bound: the event lies beyond
+//! t_end (for the rise, beyond t_end − the time the response passed 10 %). [`Event`]
+//! carries either the measured time or that bound, and its comparisons say
+//! *undecided* wherever the bound leaves the answer open: two censored times are
+//! never alike (both could be anything beyond their bounds), while a censored time
+//! still fails a limit its bound already passes (settling beyond 10 s fails "settles
+//! within 5 s").
 
 use nalgebra::{Vector3, Vector4};
 use serde::Serialize;
@@ -150,6 +160,73 @@ fn wrap_pi(x: f64) -> f64 {
     }
 }
 
+/// The time of an event of a response: measured, or censored by the end of the run
+/// (the event lies beyond `beyond`, s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Event {
+    /// The event happened at this time, s.
+    Measured(f64),
+    /// The event did not happen within the run: its time is larger than `beyond`, s.
+    Censored {
+        /// The lower bound, s.
+        beyond: f64,
+    },
+}
+
+impl Event {
+    /// The measured time, if there is one.
+    pub fn measured(self) -> Option<f64> {
+        match self {
+            Event::Measured(t) => Some(t),
+            Event::Censored { .. } => None,
+        }
+    }
+
+    /// The time, or the bound it lies beyond, s.
+    pub fn bound(self) -> f64 {
+        match self {
+            Event::Measured(t) | Event::Censored { beyond: t } => t,
+        }
+    }
+
+    /// True when censored.
+    pub fn is_censored(self) -> bool {
+        matches!(self, Event::Censored { .. })
+    }
+
+    /// Whether the event happens by `limit`: `Some(t ≤ limit)` when measured;
+    /// `Some(false)` when censored beyond `limit` or at it (the event is later still);
+    /// `None` when censored below `limit` (it may or may not happen by then).
+    pub fn within(self, limit: f64) -> Option<bool> {
+        match self {
+            Event::Measured(t) => Some(t <= limit),
+            Event::Censored { beyond } if beyond >= limit => Some(false),
+            Event::Censored { .. } => None,
+        }
+    }
+
+    /// Whether two events are within `tolerance` of each other: `Some(|a − b| ≤ tol)`
+    /// when both are measured; `Some(false)` when one is measured at t and the other is
+    /// censored beyond t + tolerance (they differ by more, whatever the censored one's
+    /// time); `None` otherwise, in particular for two censored events, which are never
+    /// alike.
+    pub fn alike(self, other: Event, tolerance: f64) -> Option<bool> {
+        match (self, other) {
+            (Event::Measured(a), Event::Measured(b)) => Some((a - b).abs() <= tolerance),
+            (Event::Measured(t), Event::Censored { beyond })
+            | (Event::Censored { beyond }, Event::Measured(t)) => {
+                if beyond - t > tolerance {
+                    Some(false)
+                } else {
+                    None
+                }
+            }
+            (Event::Censored { .. }, Event::Censored { .. }) => None,
+        }
+    }
+}
+
 /// The step-response metrics of one run's commanded axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StepMetrics {
@@ -164,6 +241,35 @@ pub struct StepMetrics {
     pub settled: bool,
     /// |response − step| at the end, % of the step.
     pub final_error_pct: f64,
+    /// The time the response first reached [`RISE_FROM`] of the step, s (absent when
+    /// it never did).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rise_from_s: Option<f64>,
+    /// The time of the last sample, s: the end of the run.
+    pub end_s: f64,
+}
+
+impl StepMetrics {
+    /// The rise time as an [`Event`]: measured, or censored beyond the time from the
+    /// start of the rise (or from the start of the run) to the end.
+    pub fn rise(&self) -> Event {
+        match self.rise_time_s {
+            Some(t) => Event::Measured(t),
+            None => Event::Censored {
+                beyond: self.end_s - self.rise_from_s.unwrap_or(self.end_s),
+            },
+        }
+    }
+
+    /// The settling time as an [`Event`]: measured when the response is inside the
+    /// band at the end, else censored beyond the end of the run.
+    pub fn settling(&self) -> Event {
+        if self.settled {
+            Event::Measured(self.settling_time_s)
+        } else {
+            Event::Censored { beyond: self.end_s }
+        }
+    }
 }
 
 /// Folds samples (t, y) of a normalised step response (y = response / step) into
@@ -253,7 +359,7 @@ impl StepTracker {
 
     /// The metrics of the samples so far (`None` before the first sample).
     pub fn metrics(&self) -> Option<StepMetrics> {
-        let (_, last) = self.previous?;
+        let (end, last) = self.previous?;
         Some(StepMetrics {
             rise_time_s: match (self.rise_from, self.rise_to) {
                 (Some(a), Some(b)) => Some(b - a),
@@ -267,6 +373,8 @@ impl StepTracker {
             },
             settled: !self.outside,
             final_error_pct: 100.0 * (last - 1.0).abs(),
+            rise_from_s: self.rise_from,
+            end_s: end,
         })
     }
 }
@@ -493,12 +601,51 @@ mod tests {
         let m = track(|t| 0.05 * t, 1e-2, 1.0);
         assert_eq!(m.rise_time_s, None);
         assert!(!m.settled);
+        // y = 0.05 t reaches 0.1 at t = 2, after the run's end: the rise is censored
+        // beyond 0 s, the settling beyond the end.
+        assert_eq!(m.rise(), Event::Censored { beyond: 0.0 });
+        assert_eq!(m.settling(), Event::Censored { beyond: 1.0 });
+        // y = 0.5 t passes 0.1 at t = 0.2 and never 0.9 within 1 s: the rise lasts
+        // beyond 0.8 s (to interpolation round-off).
+        let half = track(|t| 0.5 * t, 1e-2, 1.0);
+        assert_abs_diff_eq!(half.rise().bound(), 0.8, epsilon = 1e-12);
+        assert!(half.rise().is_censored());
         assert_abs_diff_eq!(m.settling_time_s, 1.0, epsilon = 1e-12);
         assert_abs_diff_eq!(m.final_error_pct, 95.0, epsilon = 1e-9);
         // Already at the set-point and staying there: settled at 0, no rise needed.
         let m = track(|_| 1.0, 1e-2, 1.0);
         assert_eq!(m.settling_time_s, 0.0);
         assert_eq!(m.rise_time_s, Some(0.0));
+    }
+
+    /// y = 1 − e^{−t/τ} settles at τ ln 50 (a measured event); cut at a t_end before
+    /// that, it is censored beyond t_end, and the comparisons follow the bounds.
+    #[test]
+    fn censored_settling_compares_by_its_bound() {
+        let tau = 0.5;
+        let settle = tau * 50f64.ln();
+        let long = track(|t| 1.0 - (-t / tau).exp(), 1e-4, 10.0).settling();
+        assert_abs_diff_eq!(long.measured().expect("settles"), settle, epsilon = 1e-8);
+        let short = track(|t| 1.0 - (-t / tau).exp(), 1e-4, 1.0).settling();
+        assert_eq!(short, Event::Censored { beyond: 1.0 });
+        // Two censored settlings are never alike, not even with themselves.
+        assert_eq!(short.alike(short, 100.0), None);
+        // A censored settling beyond 1 s fails "within 0.5 s" and leaves "within 5 s"
+        // open; the measured one decides both.
+        assert_eq!(short.within(0.5), Some(false));
+        assert_eq!(short.within(1.0), Some(false));
+        assert_eq!(short.within(5.0), None);
+        assert_eq!(long.within(5.0), Some(true));
+        assert_eq!(long.within(1.0), Some(false));
+        // Measured at τ ln 50 ≈ 1.956 s against censored beyond 1 s: apart by more than
+        // 0.5 s is not known (the censored one may settle at 1.9 s); against censored
+        // beyond 3 s it is.
+        assert_eq!(long.alike(short, 0.5), None);
+        let later = Event::Censored { beyond: 3.0 };
+        assert_eq!(long.alike(later, 0.5), Some(false));
+        assert_eq!(later.alike(long, 0.5), Some(false));
+        assert_eq!(long.alike(Event::Measured(settle + 0.05), 0.1), Some(true));
+        assert_eq!(long.alike(Event::Measured(settle + 0.5), 0.1), Some(false));
     }
 
     /// The cross-axis angle does not depend on how the body axes are named: the same

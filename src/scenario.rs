@@ -58,6 +58,9 @@ pub const LAYOUT_SIZES: [usize; 3] = run::ROTOR_COUNTS;
 /// Default forward speed of the forward scenarios, m/s (not in the paper).
 pub const DEFAULT_SPEED: f64 = 5.0;
 
+/// Default angle of the step scenarios, degrees (the paper's 45°).
+pub const DEFAULT_STEP_DEG: f64 = 45.0;
+
 /// Most fixed-point iterations of [`level_flight_trim`]. The paper model's world drag
 /// does not depend on the attitude, so the map is exact after one iteration (two to see
 /// it converged); the reference model's body drag depends on it weakly, and the
@@ -128,7 +131,13 @@ impl ScenarioKind {
 
     /// The attitude step of the step scenarios, rad (zero for the others).
     pub fn step_setpoint(self) -> Vector3<f64> {
-        let a = 45f64.to_radians();
+        self.step_setpoint_of(DEFAULT_STEP_DEG)
+    }
+
+    /// The attitude step of the step scenarios for a step of `step_deg` degrees, rad
+    /// (zero for the others).
+    pub fn step_setpoint_of(self, step_deg: f64) -> Vector3<f64> {
+        let a = step_deg.to_radians();
         match self {
             ScenarioKind::Roll45 => Vector3::new(a, 0.0, 0.0),
             ScenarioKind::Pitch45 => Vector3::new(0.0, a, 0.0),
@@ -164,6 +173,8 @@ pub struct SimConfig {
     pub scenario: ScenarioKind,
     /// Forward speed of the forward scenarios, m/s.
     pub speed: f64,
+    /// Angle of the step scenarios, degrees (the scenario's name keeps its 45).
+    pub step_deg: f64,
     /// Duration, s.
     pub duration: f64,
     /// Step (output interval for dopri5), s.
@@ -186,6 +197,7 @@ impl SimConfig {
             controller: ControllerOptions::default(),
             scenario,
             speed: DEFAULT_SPEED,
+            step_deg: DEFAULT_STEP_DEG,
             duration: run::DEFAULT_DURATION,
             dt: run::DEFAULT_DT,
             integrator: run::DEFAULT_INTEGRATOR,
@@ -231,6 +243,7 @@ impl SimConfig {
     pub fn grid(&self) -> Result<Grid> {
         let grid = Grid::new(self.duration, self.dt)?;
         ensure_non_negative("speed", self.speed)?;
+        crate::error::ensure_positive("step", self.step_deg)?;
         if let Some(list) = &self.rotors
             && !LAYOUT_SIZES.contains(&list.len())
         {
@@ -368,7 +381,7 @@ pub fn build<const R: usize>(cfg: &SimConfig) -> Result<(ClosedLoop<R>, State<R>
         Some(dir) => level_flight_trim(&plant, &mixer, dir * cfg.speed)?,
         None => hover_trim(&mixer, &cfg.params),
     };
-    let setpoint = trim.euler + cfg.scenario.step_setpoint();
+    let setpoint = trim.euler + cfg.scenario.step_setpoint_of(cfg.step_deg);
     let speeds = trim.w.map(crate::mixer::signed_sqrt);
     let mut x0 = State::at_rest(trim.euler, speeds);
     x0.velocity = trim.velocity;

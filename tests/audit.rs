@@ -81,10 +81,22 @@ fn json_has_quotes_readings_and_a_verdict_per_named_configuration() {
             .collect();
         assert_eq!(names, ["paper-faithful", "physical", "as-printed"]);
         for x in v {
+            let verdict = &x["verdict"];
             assert!(
                 ["holds", "holds_in_part", "does_not_hold"]
-                    .contains(&x["verdict"].as_str().unwrap_or(""))
+                    .contains(&verdict.as_str().unwrap_or(""))
+                    || ["diverged", "censored", "not_physical"]
+                        .contains(&verdict["not_evaluable"].as_str().unwrap_or("")),
+                "{verdict}"
             );
+            let a = &x["admissibility"];
+            assert!(a["admissible"].is_boolean(), "{a}");
+            assert!(
+                a["peak_rotor_speed_over_hover"]
+                    .as_f64()
+                    .is_some_and(f64::is_finite)
+            );
+            assert!(a["max_reversed_time_s"].as_f64().is_some_and(|t| t >= 0.0));
             assert!(x["mechanism"].as_str().is_some_and(|m| m.len() > 40));
             for n in x["numbers"].as_array().expect("numbers") {
                 assert!(n["value"].as_f64().is_some_and(f64::is_finite), "{n}");
@@ -398,4 +410,65 @@ fn the_kernel_engine_equals_the_readable_engine() {
             );
         }
     }
+}
+
+/// Admissibility is part of every verdict: the configuration without motor limits
+/// reverses rotors (its runs are marked, with the numbers, and shown beside the
+/// admissible single changes, each of which is itself admissible); the one with limits
+/// never exceeds the limit's speed; a claim whose runs diverged is not evaluable.
+#[test]
+fn every_verdict_carries_the_admissibility_of_its_runs() {
+    use quadspec::audit::claims::{NotEvaluable, Verdict};
+    let r = quick();
+    let config = |name: &str| {
+        r.configurations
+            .iter()
+            .find(|c| c.name == name)
+            .expect("configuration")
+    };
+    let pf = &config("paper-faithful").admissibility;
+    assert!(!pf.admissible && pf.reversed_runs > 0 && pf.max_reversed_time_s > 0.0);
+    assert!(pf.peak_rotor_speed_over_hover > pf.bound_over_hover);
+    let ph = &config("physical").admissibility;
+    assert!(ph.peak_rotor_speed_over_hover <= ph.bound_over_hover * (1.0 + 1e-9));
+    assert_eq!(ph.reversed_runs, 0);
+    for c in &r.claims {
+        for v in &c.verdicts {
+            if v.admissibility.admissible {
+                assert!(
+                    v.admissible_alternatives.is_empty(),
+                    "{} {}",
+                    c.id,
+                    v.configuration
+                );
+            }
+            if v.admissibility.diverged_runs > 0 {
+                assert_eq!(
+                    v.verdict,
+                    Verdict::NotEvaluable(NotEvaluable::Diverged),
+                    "{} {}",
+                    c.id,
+                    v.configuration
+                );
+            }
+        }
+        let v = c
+            .verdicts
+            .iter()
+            .find(|v| v.configuration == "paper-faithful")
+            .expect("paper-faithful verdict");
+        if !v.admissibility.admissible {
+            // Motor limits on is a single change, and with limits no rotor reverses.
+            assert!(
+                v.admissible_alternatives
+                    .iter()
+                    .any(|f| f.value == "limits on"),
+                "{}: {:?}",
+                c.id,
+                v.admissible_alternatives
+            );
+        }
+    }
+    let table = document::summary_markdown(r);
+    assert!(table.contains("(inadmissible: rotor reversal"), "{table}");
 }

@@ -21,6 +21,7 @@ fn tone(v: Verdict) -> Tone {
         Verdict::Holds => Tone::Good,
         Verdict::HoldsInPart => Tone::Mixed,
         Verdict::DoesNotHold => Tone::Bad,
+        Verdict::NotEvaluable(_) => Tone::Neutral,
     }
 }
 
@@ -79,6 +80,90 @@ fn opt(v: Option<f64>, unit: Unit) -> String {
     v.map_or("–".into(), |x| fmt_value(x, unit))
 }
 
+/// The admissibility of runs in words, with its numbers.
+fn admissibility_words(a: &Admissibility) -> String {
+    if a.admissible {
+        return format!(
+            "admissible: {} runs, peak rotor speed {} × hover (motor limit {} ×), no rotor reversing, no divergence",
+            a.runs,
+            fmt_value(a.peak_rotor_speed_over_hover, Unit::One),
+            fmt_value(a.bound_over_hover, Unit::One)
+        );
+    }
+    let mut parts = Vec::new();
+    if a.reversed_runs > 0 {
+        parts.push(format!(
+            "a rotor spins backwards in {} of {} runs, for up to {}",
+            a.reversed_runs,
+            a.runs,
+            fmt_value(a.max_reversed_time_s, Unit::S)
+        ));
+    }
+    if a.overspeed_runs > 0 {
+        parts.push(format!(
+            "{} runs exceed the motor limit's speed, with a peak of {} × hover (limit {} ×)",
+            a.overspeed_runs,
+            fmt_value(a.peak_rotor_speed_over_hover, Unit::One),
+            fmt_value(a.bound_over_hover, Unit::One)
+        ));
+    }
+    if a.diverged_runs > 0 {
+        parts.push(format!("{} runs diverge", a.diverged_runs));
+    }
+    if a.reasons
+        .iter()
+        .any(|r| matches!(r, Inadmissible::DimensionallyWrongTerm))
+    {
+        parts.push("Eq 9's dimensionally wrong yaw term is on".into());
+    }
+    format!("inadmissible: {}", parts.join("; "))
+}
+
+/// A verdict with its admissibility mark, as a table cell's text.
+fn verdict_words(v: &VerdictReport) -> String {
+    if v.admissibility.admissible {
+        v.verdict.text().into()
+    } else {
+        format!("{}{}", v.verdict.text(), inadmissible_mark(v))
+    }
+}
+
+/// What a summary cell adds to an inadmissible verdict: the reasons and the verdicts
+/// of the admissible single changes.
+fn inadmissible_mark(v: &VerdictReport) -> String {
+    let alternatives = if v.admissible_alternatives.is_empty() {
+        "none admissible".to_string()
+    } else {
+        v.admissible_alternatives
+            .iter()
+            .map(|f| format!("{}: {}", f.value, f.verdict.text()))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    format!(
+        " (inadmissible: {}; single changes: {alternatives})",
+        v.admissibility.short()
+    )
+}
+
+/// The verdicts of the admissible single changes, in words.
+fn alternatives_words(v: &VerdictReport) -> String {
+    if v.admissibility.admissible {
+        return String::new();
+    }
+    if v.admissible_alternatives.is_empty() {
+        return "No single change of a choice makes the claim's runs admissible.".into();
+    }
+    format!(
+        "Admissible single changes: {}.",
+        v.admissible_alternatives
+            .iter()
+            .map(|f| format!("{} → {}", f.value, f.verdict.text()))
+            .collect::<Vec<_>>()
+            .join("; ")
+    )
+}
+
 /// The number `key` of claim `id` under `named`, printed; an internal error if absent.
 fn number(r: &AuditReport, id: &str, named: NamedConfig, key: &str) -> Result<String> {
     r.claim(id)
@@ -113,12 +198,18 @@ fn summary_words(r: &AuditReport) -> Result<Vec<Block>> {
             count(n, Verdict::HoldsInPart),
             count(n, Verdict::DoesNotHold),
         );
+        let open = r
+            .claims
+            .iter()
+            .filter(|c| c.under(n).is_some_and(|x| !x.verdict.is_decided()))
+            .count();
         let s = |k: usize| if k == 1 { "s" } else { "" };
         format!(
-            "{h} hold{}, {p} hold{} in part and {d} do{} not",
+            "{h} hold{}, {p} hold{} in part, {d} do{} not and {open} {} not evaluable",
             s(h),
             s(p),
-            if d == 1 { "es" } else { "" }
+            if d == 1 { "es" } else { "" },
+            if open == 1 { "is" } else { "are" }
         )
     };
     let s1 = format!(
@@ -172,7 +263,42 @@ fn summary_words(r: &AuditReport) -> Result<Vec<Block>> {
             "."
         }
     );
-    Ok(vec![para(s1), para(s2), para(s3), para(s4), para(s5)])
+    Ok(vec![
+        para(s1),
+        para(admissibility_summary(r)),
+        para(s2),
+        para(s3),
+        para(s4),
+        para(s5),
+    ])
+}
+
+/// One sentence per named configuration on whether its runs could be flown, and what
+/// that means for its verdicts.
+fn admissibility_summary(r: &AuditReport) -> String {
+    let mut out = Vec::new();
+    for c in &r.configurations {
+        let marked = r
+            .claims
+            .iter()
+            .filter(|cl| {
+                cl.verdicts
+                    .iter()
+                    .any(|v| v.configuration == c.name && !v.admissibility.admissible)
+            })
+            .count();
+        out.push(if c.admissibility.admissible {
+            format!("The {} configuration's runs are {}.", c.name, admissibility_words(&c.admissibility))
+        } else {
+            format!(
+                "The {} configuration's runs are {}: {} of its verdicts rest on such runs, marked so and shown beside the verdicts of the admissible single changes of the configuration.",
+                c.name,
+                admissibility_words(&c.admissibility),
+                marked
+            )
+        });
+    }
+    out.join(" ")
 }
 
 /// The summary table: claim × named configuration.
@@ -187,7 +313,8 @@ pub fn summary_table(r: &AuditReport) -> Block {
             let mut row = vec![Text(vec![link(c.id, c.id)]), Text::plain(c.title)];
             for n in NamedConfig::ALL {
                 row.push(match c.under(n) {
-                    Some(v) => Text(vec![badge(v.verdict)]),
+                    Some(v) if v.admissibility.admissible => Text(vec![badge(v.verdict)]),
+                    Some(v) => Text(vec![badge(v.verdict), Span::Plain(inadmissible_mark(v))]),
                     None => Text::plain("–"),
                 });
             }
@@ -211,9 +338,9 @@ pub fn summary_markdown(r: &AuditReport) -> String {
     out += &"---|".repeat(NamedConfig::ALL.len());
     out.push('\n');
     for c in &r.claims {
-        let cells: Vec<&str> = NamedConfig::ALL
+        let cells: Vec<String> = NamedConfig::ALL
             .iter()
-            .map(|n| c.under(*n).map_or("–", |v| v.verdict.text()))
+            .map(|n| c.under(*n).map_or("–".into(), verdict_words))
             .collect();
         out += &format!(
             "| {} | {} | {} |\n",
@@ -244,7 +371,13 @@ fn configurations(r: &AuditReport) -> Block {
         blocks.push(section(
             c.name,
             format!("{}: {}", c.name, c.description),
-            vec![table(None, None, &["choice", "value", "evidence"], rows)],
+            vec![
+                table(None, None, &["choice", "value", "evidence"], rows),
+                para(format!(
+                    "Its runs are {}.",
+                    admissibility_words(&c.admissibility)
+                )),
+            ],
         ));
     }
     blocks.push(misprints_needed(r));
@@ -319,6 +452,11 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
             vec![
                 Text::plain(v.configuration),
                 Text(vec![badge(v.verdict)]),
+                Text::plain(format!(
+                    "{} {}",
+                    admissibility_words(&v.admissibility),
+                    alternatives_words(v)
+                )),
                 Text::plain(v.mechanism.clone()),
             ]
         })
@@ -326,7 +464,7 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
     blocks.push(table(
         None,
         None,
-        &["configuration", "verdict", "mechanism"],
+        &["configuration", "verdict", "runs", "mechanism"],
         rows,
     ));
     for f in r.figures.iter().filter(|f| f.claim == Some(c.id)) {
@@ -370,8 +508,8 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
     }
     let f = &c.factorial;
     let mut fact = format!(
-        "Over the factorial: {} of {} combinations are admissible; of those, the claim holds in {}, holds in part in {} and does not hold in {}.",
-        f.admissible, f.combinations, f.holds, f.holds_in_part, f.does_not_hold
+        "Over the factorial: {} of {} combinations are admissible; of those, the claim holds in {}, holds in part in {}, does not hold in {} and is not evaluable in {}.",
+        f.admissible, f.combinations, f.holds, f.holds_in_part, f.does_not_hold, f.not_evaluable
     );
     if let Some(h) = &f.headline {
         fact += &format!(
@@ -528,11 +666,7 @@ fn sensitivity(r: &AuditReport) -> Block {
             } else {
                 row.inadmissible
                     .iter()
-                    .map(|i| match i {
-                        Inadmissible::RotorReversal { .. } => "rotor reversal",
-                        Inadmissible::RotorOverspeed { .. } => "rotor overspeed",
-                        Inadmissible::DimensionallyWrongTerm => "c9 (E3)",
-                    })
+                    .map(Inadmissible::short)
                     .collect::<Vec<_>>()
                     .join(", ")
             }));
@@ -542,7 +676,7 @@ fn sensitivity(r: &AuditReport) -> Block {
         .collect();
     let mut blocks = vec![
         para(format!(
-            "The factorial varies the six modelling choices around the paper-faithful configuration. A combination is admissible when no rotor reverses its spin, no rotor exceeds the motor limit's speed (thrust-to-weight {}) and Eq 9's dimensionally wrong yaw term is off; the headline numbers of the claims come from admissible combinations only.",
+            "The factorial varies the six modelling choices around the paper-faithful configuration. A combination is admissible when no rotor reverses its spin, no rotor exceeds the motor limit's speed (thrust-to-weight {}), no run diverges and Eq 9's dimensionally wrong yaw term is off; the headline numbers of the claims come from admissible combinations only.",
             r.thresholds.thrust_to_weight
         )),
         Block::Details {

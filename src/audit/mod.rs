@@ -25,6 +25,7 @@
 //! 5. Thresholds are derived from one yardstick, the resolution of the paper's plots
 //!    ([`thresholds`]).
 
+pub mod admissibility;
 pub mod budget;
 pub mod claims;
 pub mod document;
@@ -51,7 +52,8 @@ use crate::units;
 use serde::Serialize;
 
 pub use crate::run::Engine;
-use claims::{Claim, Number, Outcome, Unit, Verdict, registry};
+use admissibility::Admissibility;
+use claims::{Claim, NotEvaluable, Number, Outcome, Unit, Verdict, registry};
 use facts::Facts;
 use report::*;
 use runs::{RunPlan, RunRequest, RunStore};
@@ -266,11 +268,7 @@ fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcom
                         "{} {}{} at t = {} s: {} = {:e}",
                         r.frame.name(),
                         r.scenario.name(),
-                        match r.counterfactual {
-                            runs::Counterfactual::None => "",
-                            runs::Counterfactual::NoRotorInertia => " with J_r = 0",
-                            runs::Counterfactual::EqualDrag => " with equal drag",
-                        },
+                        r.counterfactual.suffix(),
                         d.time_s,
                         d.component,
                         d.value
@@ -286,9 +284,11 @@ fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcom
                 let shown_n = numbers.add("diverged_runs", "runs of the claim that diverged", n as f64, Unit::Count);
                 let shown_t = numbers.add("first_divergence_s", "time of the first divergence", t, Unit::S);
                 o.mechanism = format!(
-                    "{shown_n} of the claim's runs diverged, the first after {shown_t} (|body rate| or an integral beyond the envelope, or a non-finite state: value {v:.3e}); their numbers cover the time before. {}",
+                    "Not evaluable: {shown_n} of the claim's runs diverged, the first after {shown_t} (|body rate| or an integral beyond the envelope, or a non-finite state: value {v:.3e}); the numbers below cover the time before, and would give \"{}\". {}",
+                    o.verdict.text(),
                     o.mechanism
                 );
+                o.verdict = Verdict::NotEvaluable(NotEvaluable::Diverged);
                 let mut all = numbers.into_vec();
                 all.push(claims::Number {
                     key: "first_divergence_value".into(),
@@ -318,39 +318,6 @@ fn unit_reports() -> Vec<UnitReport> {
             consistent: c.consistent(),
         })
         .collect()
-}
-
-/// Why `setup`'s runs are not a flyable vehicle (empty when they are).
-fn inadmissible(
-    store: &RunStore,
-    setup: &Setup,
-    needs: &[RunRequest],
-    bound: f64,
-) -> Result<Vec<Inadmissible>> {
-    let runs = store.of(setup);
-    let mut out = Vec::new();
-    let mut fastest = 0.0f64;
-    let mut reversed = None;
-    for req in needs {
-        let r = runs.get(*req)?;
-        fastest = fastest.max(r.max_rotor_speed);
-        if reversed.is_none() && r.rotor_reversed {
-            reversed = Some(format!("{} {}", r.frame.name(), r.scenario.name()));
-        }
-    }
-    if let Some(run) = reversed {
-        out.push(Inadmissible::RotorReversal { run });
-    }
-    if fastest > bound * (1.0 + 1e-9) {
-        out.push(Inadmissible::RotorOverspeed {
-            max_rad_s: fastest,
-            bound_rad_s: bound,
-        });
-    }
-    if setup.c9 {
-        out.push(Inadmissible::DimensionallyWrongTerm);
-    }
-    Ok(out)
 }
 
 /// One of the paper's descriptions of its results, and how to read it off a claim's
@@ -479,7 +446,7 @@ pub fn run_audit(
         u.explain(&|claim, config| {
             let (_, outcomes, _) = named_outcomes.iter().find(|(n, _, _)| *n == config)?;
             let k = ids.iter().position(|id| *id == claim)?;
-            outcomes.get(k).map(|o| o.verdict)
+            outcomes.outcomes.get(k).map(|o| o.verdict)
         });
         Some(u)
     } else {
@@ -489,7 +456,7 @@ pub fn run_audit(
         config: cfg.clone(),
         thresholds: Thresholds::new(),
         verdict_counts: verdict_counts(&named_outcomes),
-        configurations: configuration_reports(&named),
+        configurations: configuration_reports(&store, &named, &needs, &facts)?,
         claims,
         step_metrics: step_metrics(&store, &named)?,
         reproduction,
@@ -557,15 +524,34 @@ fn named_outcomes(
 ) -> Result<NamedOutcomes> {
     let mut out = Vec::new();
     for (n, s) in named {
-        let base = evaluate(store, s, facts)?;
+        let base = evaluated(store, s, facts)?;
         let mut toggled = Vec::new();
         for c in Choice::ALL.into_iter().filter(|c| c.applies(s)) {
             let t = c.toggled(s);
-            toggled.push((c, c.value(&t), evaluate(store, &t, facts)?));
+            toggled.push((c, c.value(&t), evaluated(store, &t, facts)?));
         }
         out.push((*n, base, toggled));
     }
     Ok(out)
+}
+
+/// The claims' outcomes under `setup`, each with the admissibility of its runs.
+fn evaluated(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Evaluated> {
+    let runs = store.of(setup);
+    Ok(Evaluated {
+        outcomes: evaluate(store, setup, facts)?,
+        admissibility: registry()
+            .iter()
+            .map(|c| admissibility::check(&runs, &c.needs(), facts.omega_h))
+            .collect::<Result<_>>()?,
+    })
+}
+
+/// Every claim's outcome under one setup and the admissibility of its runs, in
+/// registry order.
+struct Evaluated {
+    outcomes: Vec<Outcome>,
+    admissibility: Vec<Admissibility>,
 }
 
 /// The factorial's rows (choices, admissibility, verdicts) and its outcomes.
@@ -576,12 +562,11 @@ fn factorial_rows(
     facts: &Facts,
 ) -> Result<(Vec<FactorialRow>, Vec<Vec<Outcome>>)> {
     let claims = registry();
-    let bound = thresholds::ADMISSIBLE_THRUST_TO_WEIGHT.sqrt() * facts.omega_h;
     let mut rows = Vec::new();
     let mut outcomes_all = Vec::new();
     for (k, s) in factorial.iter().enumerate() {
         let outcomes = evaluate(store, s, facts)?;
-        let reasons = inadmissible(store, s, needs, bound)?;
+        let reasons = admissibility::check(&store.of(s), needs, facts.omega_h)?.reasons;
         rows.push(FactorialRow {
             index: k + 1,
             choices: Choice::FACTORIAL
@@ -616,7 +601,21 @@ fn claim_reports(
         let verdicts = named_outcomes
             .iter()
             .map(|(n, base, toggled)| {
-                let o = &base[i];
+                let o = &base.outcomes[i];
+                let admissibility = base.admissibility[i].clone();
+                let admissible_alternatives = if admissibility.admissible {
+                    Vec::new()
+                } else {
+                    toggled
+                        .iter()
+                        .filter(|(_, _, t)| t.admissibility[i].admissible)
+                        .map(|(c, v, t)| Flip {
+                            choice: *c,
+                            value: v.clone(),
+                            verdict: t.outcomes[i].verdict,
+                        })
+                        .collect()
+                };
                 VerdictReport {
                     configuration: n.name(),
                     verdict: o.verdict,
@@ -624,13 +623,15 @@ fn claim_reports(
                     numbers: o.numbers.clone(),
                     flips: toggled
                         .iter()
-                        .filter(|(_, _, t)| t[i].verdict != o.verdict)
+                        .filter(|(_, _, t)| t.outcomes[i].verdict != o.verdict)
                         .map(|(c, v, t)| Flip {
                             choice: *c,
                             value: v.clone(),
-                            verdict: t[i].verdict,
+                            verdict: t.outcomes[i].verdict,
                         })
                         .collect(),
+                    admissibility,
+                    admissible_alternatives,
                 }
             })
             .collect();
@@ -696,35 +697,49 @@ fn verdict_counts(named_outcomes: &NamedOutcomes) -> Vec<VerdictCount> {
     named_outcomes
         .iter()
         .map(|(n, base, _)| {
-            let count = |v: Verdict| base.iter().filter(|o| o.verdict == v).count();
+            let count = |v: Verdict| base.outcomes.iter().filter(|o| o.verdict == v).count();
             VerdictCount {
                 configuration: n.name(),
-                claims: base.len(),
+                claims: base.outcomes.len(),
                 holds: count(Verdict::Holds),
                 holds_in_part: count(Verdict::HoldsInPart),
                 does_not_hold: count(Verdict::DoesNotHold),
+                not_evaluable: base
+                    .outcomes
+                    .iter()
+                    .filter(|o| !o.verdict.is_decided())
+                    .count(),
+                inadmissible: base.admissibility.iter().filter(|a| !a.admissible).count(),
             }
         })
         .collect()
 }
 
 /// The named configurations with every choice's value and evidence.
-fn configuration_reports(named: &[(NamedConfig, Setup)]) -> Vec<ConfigurationReport> {
+fn configuration_reports(
+    store: &RunStore,
+    named: &[(NamedConfig, Setup)],
+    needs: &[RunRequest],
+    facts: &Facts,
+) -> Result<Vec<ConfigurationReport>> {
     named
         .iter()
-        .map(|(n, s)| ConfigurationReport {
-            name: n.name(),
-            description: n.description(),
-            setup: *s,
-            choices: n
-                .evidence()
-                .iter()
-                .map(|(c, why)| ChoiceReport {
-                    choice: *c,
-                    value: c.value(s),
-                    evidence: why.clone(),
-                })
-                .collect(),
+        .map(|(n, s)| {
+            Ok(ConfigurationReport {
+                name: n.name(),
+                description: n.description(),
+                setup: *s,
+                choices: n
+                    .evidence()
+                    .iter()
+                    .map(|(c, why)| ChoiceReport {
+                        choice: *c,
+                        value: c.value(s),
+                        evidence: why.clone(),
+                    })
+                    .collect(),
+                admissibility: admissibility::check(&store.of(s), needs, facts.omega_h)?,
+            })
         })
         .collect()
 }
@@ -806,15 +821,15 @@ fn factorial_summary(
         holds: count(Verdict::Holds),
         holds_in_part: count(Verdict::HoldsInPart),
         does_not_hold: count(Verdict::DoesNotHold),
+        not_evaluable: admissible
+            .iter()
+            .filter(|&&k| !outcomes[k][i].verdict.is_decided())
+            .count(),
         headline,
     }
 }
 
-type NamedOutcomes = Vec<(
-    NamedConfig,
-    Vec<Outcome>,
-    Vec<(Choice, String, Vec<Outcome>)>,
-)>;
+type NamedOutcomes = Vec<(NamedConfig, Evaluated, Vec<(Choice, String, Evaluated)>)>;
 
 fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<ReproductionScore>)> {
     let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
@@ -826,7 +841,7 @@ fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<Repr
             .ok_or_else(|| internal(format!("no claim {}", d.claim)))?;
         let mut cells = Vec::new();
         for (n, base, _) in named {
-            let o = &base[i];
+            let o = &base.outcomes[i];
             let evidence = o
                 .number(d.key)
                 .cloned()

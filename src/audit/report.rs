@@ -42,6 +42,8 @@ pub struct ConfigurationReport {
     pub setup: Setup,
     /// Every choice with its evidence.
     pub choices: Vec<ChoiceReport>,
+    /// Whether its runs (every run the claims need) are a vehicle one could fly.
+    pub admissibility: Admissibility,
 }
 
 /// A single change of a configuration's choices that flips a verdict.
@@ -68,6 +70,11 @@ pub struct VerdictReport {
     pub numbers: Vec<Number>,
     /// The single changes of the configuration's choices that flip the verdict.
     pub flips: Vec<Flip>,
+    /// Whether the claim's runs under the configuration are a vehicle one could fly.
+    pub admissibility: Admissibility,
+    /// When they are not: the verdict under every single change of the
+    /// configuration's choices whose runs of the claim are admissible.
+    pub admissible_alternatives: Vec<Flip>,
 }
 
 /// The claim's headline number at its extreme over the admissible combinations.
@@ -94,6 +101,8 @@ pub struct FactorialSummary {
     pub holds_in_part: usize,
     /// Of the admissible: does not hold.
     pub does_not_hold: usize,
+    /// Of the admissible: not evaluable.
+    pub not_evaluable: usize,
     /// The headline number's largest value over the admissible combinations.
     pub headline: Option<Headline>,
 }
@@ -119,25 +128,7 @@ pub struct ClaimReport {
     pub factorial: FactorialSummary,
 }
 
-/// Why a combination of the factorial is not a vehicle one could fly.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "kebab-case", tag = "reason")]
-pub enum Inadmissible {
-    /// A rotor is asked to spin backwards (the ideal reversible rotors of limits off).
-    RotorReversal {
-        /// The run where it happens first (frame and scenario).
-        run: String,
-    },
-    /// A rotor runs faster than the motor limit's speed.
-    RotorOverspeed {
-        /// The largest rotor speed over the runs, rad/s.
-        max_rad_s: f64,
-        /// The bound, rad/s.
-        bound_rad_s: f64,
-    },
-    /// Eq 9's yaw term adds an angular momentum to a moment balance.
-    DimensionallyWrongTerm,
-}
+pub use super::admissibility::{Admissibility, Inadmissible};
 
 /// One choice's value in a factorial row.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -360,6 +351,10 @@ pub struct VerdictCount {
     pub holds_in_part: usize,
     /// Does not hold.
     pub does_not_hold: usize,
+    /// Not evaluable.
+    pub not_evaluable: usize,
+    /// Verdicts (of any state) whose runs are not admissible.
+    pub inadmissible: usize,
 }
 
 /// Everything the audit found.

@@ -48,6 +48,17 @@ pub enum Counterfactual {
     EqualDrag,
 }
 
+impl Counterfactual {
+    /// What a run's name adds for it ("", " with J_r = 0", " with equal drag").
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Counterfactual::None => "",
+            Counterfactual::NoRotorInertia => " with J_r = 0",
+            Counterfactual::EqualDrag => " with equal drag",
+        }
+    }
+}
+
 /// One run a claim needs, for a given setup.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct RunRequest {
@@ -145,6 +156,8 @@ pub struct RunMetrics {
     pub max_rotor_speed: f64,
     /// Some rotor was asked to spin backwards (Ω_i² < 0 applied).
     pub rotor_reversed: bool,
+    /// Time with some rotor spinning backwards, s.
+    pub reversed_time_s: f64,
     /// Time with a motor limit active, s.
     pub saturated_time_s: f64,
     /// Energy at the end, J.
@@ -175,7 +188,8 @@ struct Probe {
     max_speed: f64,
     reversed: bool,
     saturated_time: f64,
-    last: Option<(f64, bool)>,
+    reversed_time: f64,
+    last: Option<(f64, bool, bool)>,
     stride: usize,
     seen: usize,
     keep_trace: bool,
@@ -195,6 +209,7 @@ impl Probe {
             max_speed: 0.0,
             reversed: false,
             saturated_time: 0.0,
+            reversed_time: 0.0,
             last: None,
             stride,
             seen: 0,
@@ -235,12 +250,16 @@ impl Probe {
             .max((s.omega_r - self.omega_r_trim).abs());
         self.max_speed = s.speeds.iter().fold(self.max_speed, |m, w| m.max(w.abs()));
         self.reversed |= s.reversed;
-        if let Some((t0, saturated)) = self.last
-            && saturated
-        {
-            self.saturated_time += t - t0;
+        // A state held since the previous sample counts for the interval between.
+        if let Some((t0, saturated, reversed)) = self.last {
+            if saturated {
+                self.saturated_time += t - t0;
+            }
+            if reversed {
+                self.reversed_time += t - t0;
+            }
         }
-        self.last = Some((t, s.saturated));
+        self.last = Some((t, s.saturated, s.reversed));
         let in_transient = t <= TRANSIENT_S;
         if self.keep_trace && (in_transient || self.seen % self.stride == 0) {
             let (along, cross) = self.attitude.last();
@@ -421,7 +440,7 @@ fn finish(req: &RunRequest, probe: Probe, result: Result<()>) -> Result<RunMetri
         ),
         Err(e) => return Err(e),
     };
-    let end = probe.last.map(|(t, _)| t).unwrap_or(0.0);
+    let end = probe.last.map(|(t, ..)| t).unwrap_or(0.0);
     Ok(RunMetrics {
         frame: req.frame,
         scenario: req.scenario,
@@ -443,6 +462,7 @@ fn finish(req: &RunRequest, probe: Probe, result: Result<()>) -> Result<RunMetri
         max_omega_r_change: probe.max_omega_r_change,
         max_rotor_speed: probe.max_speed,
         rotor_reversed: probe.reversed,
+        reversed_time_s: probe.reversed_time,
         saturated_time_s: probe.saturated_time,
         energy_j: energy,
         mean_power_w: if end > 0.0 { energy / end } else { 0.0 },
@@ -451,16 +471,14 @@ fn finish(req: &RunRequest, probe: Probe, result: Result<()>) -> Result<RunMetri
 }
 
 /// The identity of a run: the setup's key, the frame, the scenario, the counterfactual.
-type RunKey = ([u64; 10], u64, Frame, ScenarioKind, Counterfactual);
+type RunKey = ([u64; 14], u64, Frame, ScenarioKind, Counterfactual);
 
+/// The key of `req` under `setup`: conditions the run cannot see (a speed for a step,
+/// a step for a level flight) are dropped, so that such runs are flown once.
 fn key_of(setup: &Setup, tag: u64, req: &RunRequest) -> RunKey {
-    (
-        setup.key(),
-        tag,
-        req.frame,
-        req.scenario,
-        req.counterfactual,
-    )
+    let mut s = *setup;
+    s.conditions = s.conditions.seen_by(req.scenario);
+    (s.key(), tag, req.frame, req.scenario, req.counterfactual)
 }
 
 /// Every run to do, each once.

@@ -57,6 +57,49 @@ pub struct Setup {
     /// The paper's equations exactly as printed ([`super::printed`]) instead of the
     /// corrected paper model.
     pub printed: bool,
+    /// The scenario conditions the paper does not state, where a condition sweep sets
+    /// them (the audit's own otherwise).
+    #[serde(skip_serializing_if = "Conditions::is_default")]
+    pub conditions: Conditions,
+}
+
+/// The scenario conditions of a setup: the forward speed of the level flights and the
+/// angle of the attitude steps; `None` keeps the audit's (its speed, the paper's 45°).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct Conditions {
+    /// Forward speed, m/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed_m_s: Option<f64>,
+    /// Step angle, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step_deg: Option<f64>,
+}
+
+impl Conditions {
+    /// True when both are the audit's.
+    pub fn is_default(&self) -> bool {
+        *self == Conditions::default()
+    }
+
+    /// The conditions a run of `scenario` can see: the speed only in level flight, the
+    /// step only in a step.
+    pub fn seen_by(self, scenario: ScenarioKind) -> Conditions {
+        Conditions {
+            speed_m_s: self
+                .speed_m_s
+                .filter(|_| scenario.flight_direction().is_some()),
+            step_deg: self
+                .step_deg
+                .filter(|_| scenario.step_setpoint().norm() > 0.0),
+        }
+    }
+
+    fn key(self) -> [u64; 4] {
+        let part = |x: Option<f64>| x.map_or([0, 0], |v| [1, v.to_bits()]);
+        let [a, b] = part(self.speed_m_s);
+        let [c, d] = part(self.step_deg);
+        [a, b, c, d]
+    }
 }
 
 /// A modelling choice, by name (the columns of the factorial and the one-at-a-time
@@ -258,7 +301,7 @@ impl Setup {
     /// A key equal for two setups exactly when every choice is equal, once the values
     /// a run cannot see are normalised: N without derivative on error, the reaction
     /// torque without a motor lag, c9 and the gyroscopic term without rotor inertia.
-    pub fn key(&self) -> [u64; 10] {
+    pub fn key(&self) -> [u64; 14] {
         let mut s = *self;
         if s.derivative == DerivativeMode::Measurement {
             s.filter_n = DEFAULT_FILTER_N;
@@ -271,6 +314,7 @@ impl Setup {
             s.gyroscopic = true;
             s.reaction = false;
         }
+        let [c0, c1, c2, c3] = s.conditions.key();
         [
             u64::from(s.model == Model::Reference),
             u64::from(s.derivative == DerivativeMode::Error),
@@ -282,6 +326,10 @@ impl Setup {
             s.tau_m.to_bits(),
             u64::from(s.reaction),
             u64::from(s.printed),
+            c0,
+            c1,
+            c2,
+            c3,
         ]
     }
 
@@ -322,7 +370,8 @@ impl Setup {
         })?;
         c.duration = cfg.duration;
         c.dt = cfg.dt;
-        c.speed = cfg.speed;
+        c.speed = self.conditions.speed_m_s.unwrap_or(cfg.speed);
+        c.step_deg = self.conditions.step_deg.unwrap_or(c.step_deg);
         Ok(c)
     }
 }
@@ -423,6 +472,7 @@ impl NamedConfig {
                 tau_m: 0.0,
                 reaction: false,
                 printed: false,
+                conditions: Conditions::default(),
             },
             NamedConfig::AsPrinted => Setup {
                 printed: true,
@@ -439,6 +489,7 @@ impl NamedConfig {
                 tau_m: PHYSICAL_MOTOR_LAG_S,
                 reaction: true,
                 printed: false,
+                conditions: Conditions::default(),
             },
         }
     }

@@ -25,6 +25,16 @@ struct Evidence {
     simulated_w: [f64; 2],
     /// 4 K_h Ω_h³ at the hover trim, W.
     analytic_w: f64,
+    /// The hover rotor speed Ω_h of the trim, rad/s.
+    omega_h: f64,
+    /// The largest rotor speed of the simulated hover, plus and cross, rad/s.
+    max_rotor_speed: [f64; 2],
+}
+
+/// The two frames draw the same hover power.
+fn same(e: &Evidence) -> bool {
+    let [p, c] = e.simulated_w;
+    super::c03_same_energy::relative_difference(p, c) <= ENERGY_EQUAL_RELATIVE
 }
 
 fn close(w: f64) -> bool {
@@ -33,8 +43,7 @@ fn close(w: f64) -> bool {
 
 fn decide(e: &Evidence) -> Verdict {
     let [p, c] = e.simulated_w;
-    let same = super::c03_same_energy::relative_difference(p, c) <= ENERGY_EQUAL_RELATIVE;
-    Verdict::of_parts(close(p) && close(c) && same, false)
+    Verdict::of_parts(close(p) && close(c) && same(e), false)
 }
 
 fn outcome(e: &Evidence) -> Outcome {
@@ -69,9 +78,39 @@ fn outcome(e: &Evidence) -> Outcome {
         100.0 * (e.simulated_w[0] - PAPER_HOVER_POWER_W) / PAPER_HOVER_POWER_W,
         Unit::Pct,
     );
-    let m = format!(
-        "Both frames hover at the same rotor speed (Ω_h² = m g / 4 K_f), so they draw the same power: {p} (plus) and {c} (cross) in the simulated hover, {a} from Eq 47 at the trim: {over} above the paper's {paper}. Table 1's K_h, K_f and m fix the hover power: the model's options and the controller cannot change a trimmed hover."
+    let wh = n.add(
+        "hover_rotor_speed",
+        "Ω_h at the hover trim (Ω_h² = m g / 4 K_f)",
+        e.omega_h,
+        Unit::RadPerS,
     );
+    let wp = n.add(
+        "plus_hover_max_rotor_speed",
+        "plus: largest rotor speed of the simulated hover",
+        e.max_rotor_speed[0],
+        Unit::RadPerS,
+    );
+    let wc = n.add(
+        "cross_hover_max_rotor_speed",
+        "cross: largest rotor speed of the simulated hover",
+        e.max_rotor_speed[1],
+        Unit::RadPerS,
+    );
+    let m = if same(e) {
+        format!(
+            "Both frames hover with every rotor at Ω_h = {wh} (largest rotor speed {wp} plus, {wc} cross), so they draw the same power: {p} (plus) and {c} (cross) in the simulated hover, {a} from Eq 47 at the trim: {over} above the paper's {paper}. Table 1's K_h, K_f and m fix the hover power: the model's options and the controller cannot change a trimmed hover."
+        )
+    } else {
+        let d = n.add(
+            "hover_power_difference_pct",
+            "|P_plus − P_cross| / P, simulated hover",
+            100.0 * super::c03_same_energy::relative_difference(e.simulated_w[0], e.simulated_w[1]),
+            Unit::Pct,
+        );
+        format!(
+            "The frames do not hover alike: they draw {p} (plus) and {c} (cross) in the simulated hover, {d} apart, with rotors up to {wp} (plus) and {wc} (cross) against the trim's Ω_h = {wh} for every rotor and {a} from Eq 47 at the trim; the paper gives {paper}. Rotor speeds that differ from Ω_h carry the hover collective unequally, and the power, cubic in the speed, differs with them."
+        )
+    };
     Outcome {
         verdict: decide(e),
         numbers: n.into_vec(),
@@ -112,6 +151,8 @@ impl Claim for HoverPower {
         Ok(outcome(&Evidence {
             simulated_w: [p.mean_power_w, c.mean_power_w],
             analytic_w: 4.0 * kh * facts.omega_h.powi(3),
+            omega_h: facts.omega_h,
+            max_rotor_speed: [p.max_rotor_speed, c.max_rotor_speed],
         }))
     }
 }
@@ -125,9 +166,18 @@ mod tests {
         let e = |p: f64, c: f64| Evidence {
             simulated_w: [p, c],
             analytic_w: p,
+            omega_h: 400.0,
+            max_rotor_speed: [400.0, 400.0],
         };
         assert_eq!(decide(&e(182.0, 181.0)), Verdict::Holds);
         assert_eq!(decide(&e(337.5, 337.5)), Verdict::DoesNotHold);
         assert_eq!(decide(&e(180.0, 300.0)), Verdict::DoesNotHold);
+        // Two different powers are not attributed to one rotor speed.
+        let m = outcome(&e(750.27, 337.46)).mechanism;
+        assert!(
+            m.contains("do not hover alike") && !m.contains("same power"),
+            "{m}"
+        );
+        assert!(outcome(&e(337.5, 337.5)).mechanism.contains("same power"));
     }
 }

@@ -1,12 +1,12 @@
 //! C6: the same PID serves both frames, since only the mixer differs.
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::RESPONSE_ALIKE_FRACTION;
 use crate::error::Result;
 use crate::paper::Quote;
-use crate::response::StepMetrics;
+use crate::response::{Event, StepMetrics};
 use crate::scenario::ScenarioKind;
 
 /// C6.
@@ -44,38 +44,44 @@ struct Evidence {
     differing: Vec<(&'static str, f64, f64, Unit)>,
 }
 
-/// The largest difference of two responses, as (rise, settling, overshoot, final
-/// error): seconds and percentage points. A rise that only one of them makes counts as
-/// the whole duration.
-fn differences(a: &StepMetrics, b: &StepMetrics, duration: f64) -> [f64; 4] {
-    let rise = match (a.rise_time_s, b.rise_time_s) {
-        (Some(x), Some(y)) => (x - y).abs(),
-        (None, None) => 0.0,
-        _ => duration,
-    };
+/// The differences of two responses that both measured, as (rise, settling,
+/// overshoot, final error): seconds and percentage points; `None` for a time that
+/// either response did not reach within the run.
+fn differences(a: &StepMetrics, b: &StepMetrics) -> [Option<f64>; 4] {
+    let both = |x: Event, y: Event| Some((x.measured()? - y.measured()?).abs());
     [
-        rise,
-        (a.settling_time_s - b.settling_time_s).abs(),
-        (a.overshoot_pct - b.overshoot_pct).abs(),
-        (a.final_error_pct - b.final_error_pct).abs(),
+        both(a.rise(), b.rise()),
+        both(a.settling(), b.settling()),
+        Some((a.overshoot_pct - b.overshoot_pct).abs()),
+        Some((a.final_error_pct - b.final_error_pct).abs()),
     ]
 }
 
-fn alike(e: &Evidence, k: usize) -> bool {
+/// Whether the two frames respond alike in step `k`: every metric within its
+/// tolerance, a censored time compared by its bound ([`Event::alike`]: two censored
+/// times are never alike).
+fn alike(e: &Evidence, k: usize) -> Decided {
     match &e.metrics[k] {
         [Some(a), Some(b)] => {
-            let d = differences(a, b, e.duration_s);
             let t = RESPONSE_ALIKE_FRACTION * e.duration_s;
             let pp = 100.0 * RESPONSE_ALIKE_FRACTION;
-            d[0] <= t && d[1] <= t && d[2] <= pp && d[3] <= pp
+            Decided::all([
+                Decided::censored(a.rise().alike(b.rise(), t)),
+                Decided::censored(a.settling().alike(b.settling(), t)),
+                Decided::from((a.overshoot_pct - b.overshoot_pct).abs() <= pp),
+                Decided::from((a.final_error_pct - b.final_error_pct).abs() <= pp),
+            ])
         }
-        _ => false,
+        _ => Decided::Open(NotEvaluable::Diverged),
     }
 }
 
 fn decide(e: &Evidence) -> Verdict {
     let n = e.metrics.len();
-    Verdict::of_parts((0..n).all(|k| alike(e, k)), (0..n).any(|k| alike(e, k)))
+    Verdict::of_decided(
+        Decided::all((0..n).map(|k| alike(e, k))),
+        Decided::any((0..n).map(|k| alike(e, k))),
+    )
 }
 
 fn outcome(e: &Evidence) -> Outcome {
@@ -92,53 +98,68 @@ fn outcome(e: &Evidence) -> Outcome {
         100.0 * RESPONSE_ALIKE_FRACTION,
         Unit::Pct,
     );
-    let score = |d: &[f64; 4]| {
+    let score = |d: &[Option<f64>; 4]| {
         let (t, pp) = (
             RESPONSE_ALIKE_FRACTION * e.duration_s,
             100.0 * RESPONSE_ALIKE_FRACTION,
         );
-        (d[0] / t).max(d[1] / t).max(d[2] / pp).max(d[3] / pp)
+        let r = |x: Option<f64>, s: f64| x.map_or(0.0, |x| x / s);
+        r(d[0], t).max(r(d[1], t)).max(r(d[2], pp)).max(r(d[3], pp))
     };
-    let mut worst: Option<(usize, [f64; 4])> = None;
+    let mut worst: Option<(usize, [Option<f64>; 4])> = None;
+    let mut censored = Vec::new();
+    let mut bound = 0.0f64;
     for (k, s) in STEPS.iter().enumerate() {
         if let [Some(a), Some(b)] = &e.metrics[k] {
-            let d = differences(a, b, e.duration_s);
+            let d = differences(a, b);
             let s = s.name();
-            n.add(
-                format!("{s}_rise_time_difference_s"),
-                format!("|Δ rise time| in {s}"),
-                d[0],
-                Unit::S,
-            );
-            n.add(
-                format!("{s}_settling_time_difference_s"),
-                format!("|Δ settling time| in {s}"),
-                d[1],
-                Unit::S,
-            );
-            n.add(
-                format!("{s}_overshoot_difference_pct"),
-                format!("|Δ overshoot| in {s} (percentage points)"),
-                d[2],
-                Unit::Pct,
-            );
-            n.add(
-                format!("{s}_final_error_difference_pct"),
-                format!("|Δ final error| in {s} (percentage points)"),
-                d[3],
-                Unit::Pct,
-            );
+            let parts = [
+                ("rise_time", "rise time", Unit::S, ""),
+                ("settling_time", "settling time", Unit::S, ""),
+                ("overshoot", "overshoot", Unit::Pct, " (percentage points)"),
+                (
+                    "final_error",
+                    "final error",
+                    Unit::Pct,
+                    " (percentage points)",
+                ),
+            ];
+            for (x, (key, label, unit, pp)) in d.iter().zip(parts) {
+                if let Some(x) = x {
+                    let suffix = if unit == Unit::S { "s" } else { "pct" };
+                    n.add(
+                        format!("{s}_{key}_difference_{suffix}"),
+                        format!("|Δ {label}| in {s}{pp}"),
+                        *x,
+                        unit,
+                    );
+                }
+            }
+            for (m, frame) in [(a, "plus"), (b, "cross")] {
+                if let Event::Censored { beyond } = m.settling() {
+                    bound = bound.max(beyond);
+                    censored.push(format!("{frame} {s}"));
+                    n.add(
+                        format!("{frame}_{s}_settling_beyond_s"),
+                        format!("{frame}: settling time in {s} censored, beyond"),
+                        beyond,
+                        Unit::S,
+                    );
+                }
+            }
             if worst.is_none_or(|(_, w)| score(&d) > score(&w)) {
                 worst = Some((k, d));
             }
         }
     }
-    n.add(
-        "max_settling_time_difference_s",
-        "largest |Δ settling time| over the steps",
-        worst.map_or(0.0, |(_, d)| d[1]),
-        Unit::S,
-    );
+    if let Some(d) = worst.and_then(|(_, d)| d[1]) {
+        n.add(
+            "max_settling_time_difference_s",
+            "largest |Δ settling time| over the steps (both settled)",
+            d,
+            Unit::S,
+        );
+    }
     let mut premise = Vec::new();
     for &(name, p, c, unit) in &e.differing {
         let p = n.add(
@@ -155,36 +176,49 @@ fn outcome(e: &Evidence) -> Outcome {
         );
         premise.push(format!("{name} {p} against {c}"));
     }
-    let same: Vec<&str> = STEPS
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| alike(e, *k))
-        .map(|(_, s)| s.name())
-        .collect();
-    let differ: Vec<&str> = STEPS
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| !alike(e, *k))
-        .map(|(_, s)| s.name())
-        .collect();
+    let pick = |want: fn(Decided) -> bool| -> Vec<&str> {
+        STEPS
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| want(alike(e, *k)))
+            .map(|(_, s)| s.name())
+            .collect()
+    };
+    let same = pick(|d| d == Decided::Yes);
+    let differ = pick(|d| d == Decided::No);
+    let open = pick(|d| matches!(d, Decided::Open(_)));
     let mut m = format!(
         "The premise \"no difference in the dynamic models\" does not hold for the paper's own parameters: the frames differ in {} (plus against cross). ",
         premise.join(", ")
     );
+    let shown = |x: Option<f64>, unit: Unit| {
+        x.map_or("not comparable (censored)".to_string(), |x| {
+            format!("{} apart", super::fmt_value(x, unit))
+        })
+    };
     if let Some((k, d)) = worst {
         m += &format!(
-            "The largest difference of the responses is in {}: rise time {}, settling time {}, overshoot {} and final error {} apart (alike within {t} and {pp}). ",
+            "The largest difference of the responses is in {}: rise time {}, settling time {}, overshoot {} and final error {} (alike within {t} and {pp}). ",
             STEPS[k].name(),
-            super::fmt_value(d[0], Unit::S),
-            super::fmt_value(d[1], Unit::S),
-            super::fmt_value(d[2], Unit::Pct),
-            super::fmt_value(d[3], Unit::Pct)
+            shown(d[0], Unit::S),
+            shown(d[1], Unit::S),
+            shown(d[2], Unit::Pct),
+            shown(d[3], Unit::Pct)
+        );
+    }
+    if !censored.is_empty() {
+        let c: Vec<&str> = censored.iter().map(String::as_str).collect();
+        m += &format!(
+            "The responses of {} do not settle within the run (their settling times lie beyond {}): two censored settling times are not alike, and a censored one is compared with a measured one only where its bound already decides. ",
+            words(&c),
+            super::fmt_value(bound, Unit::S)
         );
     }
     m += &format!(
-        "Alike in {}; different in {}.",
+        "Alike in {}; different in {}; undecided in {}.",
         words(&same),
-        words(&differ)
+        words(&differ),
+        words(&open)
     );
     Outcome {
         verdict: decide(e),
@@ -261,6 +295,17 @@ mod tests {
             settling_time_s: 2.0 * rise,
             settled: true,
             final_error_pct: 0.1,
+            rise_from_s: Some(0.0),
+            end_s: 10.0,
+        })
+    }
+
+    /// A response still outside the band at the end of a 10-s run.
+    fn unsettled(rise: f64) -> Option<StepMetrics> {
+        Some(StepMetrics {
+            settling_time_s: 10.0,
+            settled: false,
+            ..m(rise, 0.0).expect("some")
         })
     }
 
@@ -287,7 +332,31 @@ mod tests {
         );
         assert_eq!(
             decide(&evidence(vec![[m(1.0, 5.0), None]; 4])),
-            Verdict::DoesNotHold
+            Verdict::NotEvaluable(NotEvaluable::Diverged)
         );
+    }
+
+    /// Two responses that never settle are not alike by their equal "settling times":
+    /// the verdict is open; a measured settling far before the other's bound decides.
+    #[test]
+    fn censored_settling_times_are_never_alike() {
+        let e = evidence(vec![[unsettled(5.7), unsettled(5.8)]; 4]);
+        assert_eq!(decide(&e), Verdict::NotEvaluable(NotEvaluable::Censored));
+        let o = outcome(&e);
+        assert!(o.number("max_settling_time_difference_s").is_none());
+        assert!(o.number("plus_roll45_settling_beyond_s").is_some());
+        // Settled at 2 s against not settled by 10 s: they differ, whatever comes after.
+        let e = evidence(vec![[m(1.0, 0.0), unsettled(1.0)]; 4]);
+        assert_eq!(decide(&e), Verdict::DoesNotHold);
+        // One step decided alike, the others open: at least in part, maybe wholly.
+        let mut open = vec![[unsettled(5.7), unsettled(5.8)]; 4];
+        open[0] = [m(1.0, 5.0), m(1.0, 5.0)];
+        assert_eq!(
+            decide(&evidence(open.clone())),
+            Verdict::NotEvaluable(NotEvaluable::Censored)
+        );
+        // One alike, one different: in part, whatever the open ones.
+        open[1] = [m(1.0, 5.0), m(1.0, 9.0)];
+        assert_eq!(decide(&evidence(open)), Verdict::HoldsInPart);
     }
 }

@@ -1,6 +1,6 @@
 //! C8: the tuned PID gives "output signals that were identical to the input signals".
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::TRACKING_FRACTION;
@@ -22,20 +22,49 @@ const QUOTES: &[Quote] = &[Quote {
 /// The paper's three manoeuvres (Figs 11–16).
 const STEPS: [ScenarioKind; 3] = ScenarioKind::STEPS;
 
-#[derive(Debug, Clone, PartialEq)]
-struct Evidence {
-    /// Per step and frame (plus, cross): the metrics, `None` when the run diverged.
-    metrics: Vec<[Option<StepMetrics>; 2]>,
+/// One run as C8 reads it: the commanded axis and the others.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Run {
+    /// The commanded axis's metrics, `None` when the run diverged.
+    metrics: Option<StepMetrics>,
+    /// The largest cross-axis angle (the uncommanded axes), degrees.
+    cross_axis_deg: f64,
 }
 
-fn tracks(m: &Option<StepMetrics>) -> bool {
+#[derive(Debug, Clone, PartialEq)]
+struct Evidence {
+    /// The step, degrees.
+    step_deg: f64,
+    /// Per step and frame (plus, cross).
+    runs: Vec<[Run; 2]>,
+}
+
+/// The limit on the uncommanded axes, degrees: the visible fraction of the step.
+fn cross_limit(e: &Evidence) -> f64 {
+    TRACKING_FRACTION * e.step_deg
+}
+
+/// A run tracks when the commanded axis settles within the run with overshoot and
+/// final error within the limit, and the uncommanded axes stay within it.
+fn tracks(e: &Evidence, r: &Run) -> Decided {
     let limit = 100.0 * TRACKING_FRACTION;
-    m.is_some_and(|m| m.settled && m.overshoot_pct <= limit && m.final_error_pct <= limit)
+    let Some(m) = r.metrics else {
+        return Decided::Open(NotEvaluable::Diverged);
+    };
+    Decided::all([
+        // Settled by the end: a settling censored beyond the end fails it.
+        Decided::censored(m.settling().within(m.end_s)),
+        Decided::from(m.overshoot_pct <= limit && m.final_error_pct <= limit),
+        Decided::from(r.cross_axis_deg <= cross_limit(e)),
+    ])
 }
 
 fn decide(e: &Evidence) -> Verdict {
-    let all: Vec<bool> = e.metrics.iter().flatten().map(tracks).collect();
-    Verdict::of_parts(all.iter().all(|&b| b), all.iter().any(|&b| b))
+    let all: Vec<Decided> = e.runs.iter().flatten().map(|r| tracks(e, r)).collect();
+    Verdict::of_decided(
+        Decided::all(all.iter().copied()),
+        Decided::any(all.iter().copied()),
+    )
 }
 
 fn outcome(e: &Evidence) -> Outcome {
@@ -46,9 +75,17 @@ fn outcome(e: &Evidence) -> Outcome {
         100.0 * TRACKING_FRACTION,
         Unit::Pct,
     );
+    let cl = n.add(
+        "cross_axis_limit_deg",
+        "uncommanded axes within",
+        cross_limit(e),
+        Unit::Deg,
+    );
     let mut worst_final = 0.0f64;
     let mut worst_over = 0.0f64;
     let mut slowest = 0.0f64;
+    let mut worst_cross = 0.0f64;
+    let mut unsettled = Vec::new();
     let mut good = Vec::new();
     let mut bad = Vec::new();
     let names: Vec<String> = STEPS
@@ -58,13 +95,21 @@ fn outcome(e: &Evidence) -> Outcome {
     for (k, s) in STEPS.iter().enumerate() {
         for (j, f) in Frame::QUADS.iter().enumerate() {
             let label = &names[2 * k + j];
-            if tracks(&e.metrics[k][j]) {
+            let run = &e.runs[k][j];
+            if tracks(e, run).is_yes() {
                 good.push(label.as_str());
             } else {
                 bad.push(label.as_str());
             }
-            let Some(m) = e.metrics[k][j] else { continue };
             let key = format!("{}_{}", f.name(), s.name());
+            n.add(
+                format!("{key}_max_cross_axis_deg"),
+                format!("{}: largest cross-axis angle in {}", f.name(), s.name()),
+                run.cross_axis_deg,
+                Unit::Deg,
+            );
+            worst_cross = worst_cross.max(run.cross_axis_deg);
+            let Some(m) = run.metrics else { continue };
             if let Some(r) = m.rise_time_s {
                 n.add(
                     format!("{key}_rise_time_s"),
@@ -79,12 +124,26 @@ fn outcome(e: &Evidence) -> Outcome {
                 m.overshoot_pct,
                 Unit::Pct,
             );
-            n.add(
-                format!("{key}_settling_time_s"),
-                format!("{}: settling time in {}", f.name(), s.name()),
-                m.settling_time_s,
-                Unit::S,
-            );
+            match m.settling() {
+                crate::response::Event::Measured(t) => {
+                    n.add(
+                        format!("{key}_settling_time_s"),
+                        format!("{}: settling time in {}", f.name(), s.name()),
+                        t,
+                        Unit::S,
+                    );
+                    slowest = slowest.max(t);
+                }
+                crate::response::Event::Censored { beyond } => {
+                    n.add(
+                        format!("{key}_settling_beyond_s"),
+                        format!("{}: not settled in {}, settling beyond", f.name(), s.name()),
+                        beyond,
+                        Unit::S,
+                    );
+                    unsettled.push(label.as_str());
+                }
+            }
             n.add(
                 format!("{key}_final_error_pct"),
                 format!("{}: final error in {}", f.name(), s.name()),
@@ -93,7 +152,6 @@ fn outcome(e: &Evidence) -> Outcome {
             );
             worst_final = worst_final.max(m.final_error_pct);
             worst_over = worst_over.max(m.overshoot_pct);
-            slowest = slowest.max(m.settling_time_s);
         }
     }
     let wf = n.add(
@@ -110,7 +168,7 @@ fn outcome(e: &Evidence) -> Outcome {
     );
     let ws = n.add(
         "slowest_settling_time_s",
-        "longest settling time",
+        "longest measured settling time",
         slowest,
         Unit::S,
     );
@@ -120,8 +178,19 @@ fn outcome(e: &Evidence) -> Outcome {
         100.0 * SETTLING_BAND,
         Unit::Pct,
     );
+    let wc = n.add(
+        "worst_cross_axis_deg",
+        "largest cross-axis angle (uncommanded axes)",
+        worst_cross,
+        Unit::Deg,
+    );
     let m = format!(
-        "Over roll45, pitch45 and yaw45 in both frames the largest overshoot is {wo}, the largest final error {wf} and the longest settling time into the ±{band} band {ws} (\"identical\" read as overshoot and final error at most {lim}, settled). Tracks: {}; does not: {}.",
+        "Over roll45, pitch45 and yaw45 in both frames the largest overshoot is {wo}, the largest final error {wf}, the longest measured settling time into the ±{band} band {ws}{}, and the uncommanded axes swing by up to {wc} (\"identical\" read as overshoot and final error at most {lim}, settled, and every other axis within {cl}). Tracks: {}; does not: {}.",
+        if unsettled.is_empty() {
+            String::new()
+        } else {
+            format!(" ({} not settled by the end of the run)", words(&unsettled))
+        },
         words(&good),
         words(&bad)
     );
@@ -144,12 +213,13 @@ impl Claim for Tracking {
         QUOTES
     }
     fn reading(&self) -> &'static str {
-        "\"Identical to the input signals\" is read as: each attitude step of the paper (roll45, pitch45, yaw45) is followed with no visible error, in both frames: settled in the ±2 % band within the run, with overshoot and final error within the plot resolution."
+        "\"Identical to the input signals\" is read as: each attitude step of the paper (roll45, pitch45, yaw45) is followed with no visible error on any axis, in both frames: the commanded axis settled in the ±2 % band within the run, with overshoot and final error within the plot resolution, and the axes that were not commanded (whose input is zero) within the plot resolution of the step."
     }
     fn test(&self) -> String {
         format!(
-            "roll45, pitch45, yaw45, both frames: settled (±{:.0} % band) by the end of the run, overshoot and final error at most {:.0} % of the step.",
+            "roll45, pitch45, yaw45, both frames: the commanded axis settled (±{:.0} % band) by the end of the run, overshoot and final error at most {:.0} % of the step; the largest cross-axis angle (the swing about the uncommanded axes) at most {:.0} % of the step. A run that diverged leaves its part open.",
             100.0 * SETTLING_BAND,
+            100.0 * TRACKING_FRACTION,
             100.0 * TRACKING_FRACTION
         )
     }
@@ -160,12 +230,19 @@ impl Claim for Tracking {
         "worst_final_error_pct"
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, _facts: &Facts) -> Result<Outcome> {
-        let mut metrics = Vec::new();
+        let mut e = Evidence {
+            step_deg: 0.0,
+            runs: Vec::new(),
+        };
         for s in STEPS {
-            let [p, c] = runs.pair(s)?;
-            metrics.push([p.response, c.response]);
+            let pair = runs.pair(s)?;
+            e.step_deg = e.step_deg.max(pair[0].step_deg);
+            e.runs.push(pair.map(|r| Run {
+                metrics: r.response,
+                cross_axis_deg: r.max_cross_axis_deg,
+            }));
         }
-        Ok(outcome(&Evidence { metrics }))
+        Ok(outcome(&e))
     }
 }
 
@@ -173,35 +250,77 @@ impl Claim for Tracking {
 mod tests {
     use super::*;
 
-    fn m(final_error: f64) -> Option<StepMetrics> {
-        Some(StepMetrics {
-            rise_time_s: Some(0.03),
-            overshoot_pct: 0.0,
-            settling_time_s: 0.1,
-            settled: final_error < 2.0,
-            final_error_pct: final_error,
-        })
+    fn run(final_error: f64, cross_axis_deg: f64) -> Run {
+        Run {
+            metrics: Some(StepMetrics {
+                rise_time_s: Some(0.03),
+                overshoot_pct: 0.0,
+                settling_time_s: if final_error < 2.0 { 0.1 } else { 10.0 },
+                settled: final_error < 2.0,
+                final_error_pct: final_error,
+                rise_from_s: Some(0.0),
+                end_s: 10.0,
+            }),
+            cross_axis_deg,
+        }
+    }
+
+    fn evidence(runs: Vec<[Run; 2]>) -> Evidence {
+        Evidence {
+            step_deg: 45.0,
+            runs,
+        }
     }
 
     #[test]
     fn holds_only_when_every_step_is_followed_within_the_resolution() {
         assert_eq!(
-            decide(&Evidence {
-                metrics: vec![[m(0.1), m(0.2)]; 3]
-            }),
+            decide(&evidence(vec![[run(0.1, 0.0), run(0.2, 0.1)]; 3])),
             Verdict::Holds
         );
+        // Not settled by the end (censored beyond it): fails "settled within the run".
         assert_eq!(
-            decide(&Evidence {
-                metrics: vec![[m(0.1), m(20.0)]; 3]
-            }),
+            decide(&evidence(vec![[run(0.1, 0.0), run(20.0, 0.0)]; 3])),
             Verdict::HoldsInPart
         );
         assert_eq!(
-            decide(&Evidence {
-                metrics: vec![[m(30.0), None]; 3]
-            }),
+            decide(&evidence(vec![[run(30.0, 0.0), run(30.0, 0.0)]; 3])),
             Verdict::DoesNotHold
+        );
+    }
+
+    /// The commanded axis followed perfectly while another axis swings by 18.7° does
+    /// not track: the uncommanded axes' input is zero.
+    #[test]
+    fn a_swing_about_an_uncommanded_axis_is_a_tracking_error() {
+        let mut runs = vec![[run(0.1, 0.0), run(0.1, 0.0)]; 3];
+        runs[0][0] = run(0.1, 18.7);
+        assert_eq!(decide(&evidence(runs.clone())), Verdict::HoldsInPart);
+        let o = outcome(&evidence(runs));
+        assert!(o.mechanism.contains("18.700°"), "{}", o.mechanism);
+        assert_eq!(
+            decide(&evidence(vec![[run(0.1, 5.0), run(0.1, 5.0)]; 3])),
+            Verdict::DoesNotHold
+        );
+    }
+
+    #[test]
+    fn a_diverged_run_leaves_the_verdict_open_unless_others_decide_it() {
+        let gone = Run {
+            metrics: None,
+            cross_axis_deg: 0.0,
+        };
+        assert_eq!(
+            decide(&evidence(vec![[run(0.1, 0.0), gone]; 3])),
+            Verdict::NotEvaluable(NotEvaluable::Diverged)
+        );
+        assert_eq!(
+            decide(&evidence(vec![
+                [run(30.0, 0.0), gone],
+                [run(0.1, 0.0), run(0.1, 0.0)],
+                [run(0.1, 0.0), run(0.1, 0.0)]
+            ])),
+            Verdict::HoldsInPart
         );
     }
 }

@@ -1,12 +1,11 @@
 //! C11: the drag and its energy cost are "the reason behind the cross quadcopter's
 //! supremacy and popularity".
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict};
+use super::{Claim, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
 use crate::error::Result;
-use crate::frame::Frame;
 use crate::paper::Quote;
 
 /// C11.
@@ -27,30 +26,48 @@ const QUOTES: &[Quote] = &[
 
 #[derive(Debug, Clone, PartialEq)]
 struct Evidence {
-    /// The plus frame's extra energy from its larger drag, largest over the level
-    /// flights, as a fraction.
-    energy_penalty: f64,
-    /// The cross frame's roll authority over the plus frame's, same motors, minus one.
-    authority_advantage: f64,
+    /// The plus frame's extra energy from its larger drag, per level flight of
+    /// [`super::c05_drag::FLIGHTS`], as a fraction of the equal-drag run's.
+    energy_penalty: [f64; 2],
 }
 
+/// The claim's physical premise, "the plus quadcopter is exposed to a greater drag
+/// force …, which requires more energy to overcome it": a real energy penalty in every
+/// level flight (a flight without one refutes "requires"). Further physical premises a reader may attach to the claim join here
+/// as parts of their own, each decided from its own evidence.
+fn physical_premise(e: &Evidence) -> Decided {
+    Decided::all(
+        e.energy_penalty
+            .map(|x| Decided::from(x > ENERGY_EQUAL_RELATIVE)),
+    )
+}
+
+/// "This is the reason behind the cross quadcopter's supremacy and popularity": a
+/// statement about a market, which no simulation decides.
+const POPULARITY: Decided = Decided::Open(NotEvaluable::NotPhysical);
+
 fn decide(e: &Evidence) -> Verdict {
-    let exists = e.energy_penalty > ENERGY_EQUAL_RELATIVE;
-    Verdict::of_parts(exists && e.energy_penalty >= e.authority_advantage, exists)
+    let premise = physical_premise(e);
+    let claim = premise.and(POPULARITY);
+    Verdict::of_decided(claim, claim)
 }
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let pen = n.add(
+    let mut shown = Vec::new();
+    for (k, s) in super::c05_drag::FLIGHTS.iter().enumerate() {
+        let s = s.name();
+        shown.push(n.add(
+            format!("plus_{s}_drag_energy_penalty_pct"),
+            format!("plus: extra energy from its larger drag in {s}"),
+            100.0 * e.energy_penalty[k],
+            Unit::Pct,
+        ));
+    }
+    n.add(
         "plus_drag_energy_penalty_pct",
         "plus: extra energy from its larger drag (largest level flight)",
-        100.0 * e.energy_penalty,
-        Unit::Pct,
-    );
-    let adv = n.add(
-        "cross_roll_authority_advantage_pct",
-        "cross: roll and pitch authority above the plus frame's, same motors",
-        100.0 * e.authority_advantage,
+        100.0 * e.energy_penalty[0].max(e.energy_penalty[1]),
         Unit::Pct,
     );
     let tol = n.add(
@@ -59,8 +76,14 @@ fn outcome(e: &Evidence) -> Outcome {
         100.0 * ENERGY_EQUAL_RELATIVE,
         Unit::Pct,
     );
+    let premise = match physical_premise(e) {
+        Decided::Yes => "holds",
+        Decided::No => "does not hold",
+        Decided::Open(_) => "is open",
+    };
     let m = format!(
-        "The reason the paper names costs the plus frame {pen} more energy in level flight (Table 1's drag constants; equal within {tol}). With the same motors the cross frame has {adv} more roll and pitch moment, because each tilt axis uses all four rotors at a lever arm of L/√2 instead of two at L: the mixer gives this advantage to every cross frame, whatever its drag. (An unobstructed forward view, the other usual reason, is outside the model.)"
+        "Only the claim's physical premise is decided: the plus frame's larger drag (Table 1's constants) costs it {} more energy in forward flight and {} more along the diagonal than the same runs with the cross frame's constants (equal within {tol}), so the premise {premise}. That this is the reason for the cross frame's popularity is a statement about what builders chose, not about the physics, and no run can decide it.",
+        shown[0], shown[1]
     );
     Outcome {
         verdict: decide(e),
@@ -81,11 +104,11 @@ impl Claim for Popularity {
         QUOTES
     }
     fn reading(&self) -> &'static str {
-        "\"This\" refers to the sentence before: the plus frame's larger drag and the energy it costs. The usual explanation is control authority: with the same motors the cross frame has √2 times the roll and pitch moment. Popularity cannot be simulated; the audit compares the sizes of the two effects, each as the cross frame's relative advantage."
+        "\"This\" refers to the sentence before: the plus frame's larger drag and the energy it costs. The claim has a physical premise (the larger drag costs the plus frame energy) and a conclusion about popularity. The audit decides the premise only; the conclusion is not a physical statement. The claim does not hold when its premise fails, and is not evaluable when the premise holds."
     }
     fn test(&self) -> String {
         format!(
-            "the plus frame's extra level-flight energy from its larger drag (C5's number) against the cross frame's extra roll authority at the motor limits (from the mixers). Holds when the energy penalty is real (above {:.0} %) and at least as large as the authority advantage; in part when it is real but smaller; does not hold when it is not real.",
+            "forward and forward-diag: the plus frame's energy against the same run with the cross frame's drag constants (C5's runs). The premise holds when the extra energy exceeds {:.0} % in both flights; the claim then is not evaluable (its conclusion is not physical), and does not hold when the premise fails.",
             100.0 * ENERGY_EQUAL_RELATIVE
         )
     }
@@ -97,12 +120,8 @@ impl Claim for Popularity {
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let c5 = super::c05_drag::gather(runs, facts)?;
-        let [a, b] = c5.extra();
         Ok(outcome(&Evidence {
-            energy_penalty: a.max(b),
-            authority_advantage: facts.mixer(Frame::Cross).roll_authority_nm
-                / facts.mixer(Frame::Plus).roll_authority_nm
-                - 1.0,
+            energy_penalty: c5.extra(),
         }))
     }
 }
@@ -112,13 +131,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn holds_only_if_the_named_reason_is_real_and_the_larger() {
-        let e = |p: f64| Evidence {
-            energy_penalty: p,
-            authority_advantage: 0.414,
+    fn decides_only_the_physical_premise() {
+        let e = |a: f64, b: f64| Evidence {
+            energy_penalty: [a, b],
         };
-        assert_eq!(decide(&e(0.5)), Verdict::Holds);
-        assert_eq!(decide(&e(0.05)), Verdict::HoldsInPart);
-        assert_eq!(decide(&e(0.001)), Verdict::DoesNotHold);
+        // The premise holds: the rest is not physical.
+        assert_eq!(
+            decide(&e(0.1, 0.07)),
+            Verdict::NotEvaluable(NotEvaluable::NotPhysical)
+        );
+        // The premise fails in one flight: "requires more energy" is not so.
+        assert_eq!(decide(&e(0.1, 0.001)), Verdict::DoesNotHold);
+        // No energy penalty anywhere: the reason it names is not there.
+        assert_eq!(decide(&e(0.001, 0.0)), Verdict::DoesNotHold);
+        let o = outcome(&e(0.1, 0.07));
+        assert!(o.mechanism.contains("10.00 %") && o.mechanism.contains("premise holds"));
     }
 }

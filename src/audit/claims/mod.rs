@@ -79,6 +79,32 @@ pub enum Verdict {
     HoldsInPart,
     /// The claim does not hold.
     DoesNotHold,
+    /// The runs cannot decide the claim, for the reason given.
+    NotEvaluable(NotEvaluable),
+}
+
+/// Why a claim is not evaluable under a setup.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotEvaluable {
+    /// A run the claim needs diverged: its numbers cover only the time before.
+    Diverged,
+    /// A metric the decision needs did not reach its event within the run (a
+    /// response that never settles), and its bound leaves the decision open.
+    Censored,
+    /// The claim is not a statement about the physics a simulation can check.
+    NotPhysical,
+}
+
+impl NotEvaluable {
+    /// The reason in words.
+    pub fn text(self) -> &'static str {
+        match self {
+            NotEvaluable::Diverged => "the runs diverged",
+            NotEvaluable::Censored => "a metric is censored",
+            NotEvaluable::NotPhysical => "not a physical statement",
+        }
+    }
 }
 
 impl Verdict {
@@ -88,18 +114,92 @@ impl Verdict {
             Verdict::Holds => "holds",
             Verdict::HoldsInPart => "holds in part",
             Verdict::DoesNotHold => "does not hold",
+            Verdict::NotEvaluable(NotEvaluable::Diverged) => "not evaluable (diverged)",
+            Verdict::NotEvaluable(NotEvaluable::Censored) => "not evaluable (censored)",
+            Verdict::NotEvaluable(NotEvaluable::NotPhysical) => "not evaluable (not physical)",
         }
+    }
+
+    /// True for holds, holds in part and does not hold.
+    pub fn is_decided(self) -> bool {
+        !matches!(self, Verdict::NotEvaluable(_))
     }
 
     /// `Holds` when all parts hold, `HoldsInPart` when some do, else `DoesNotHold`.
     pub fn of_parts(all: bool, some: bool) -> Verdict {
-        if all {
-            Verdict::Holds
-        } else if some {
-            Verdict::HoldsInPart
-        } else {
-            Verdict::DoesNotHold
+        Verdict::of_decided(Decided::from(all), Decided::from(some))
+    }
+
+    /// The verdict of "all parts hold" and "some part holds", each possibly undecided:
+    /// a verdict is given only when every way the undecided parts could turn out gives
+    /// the same one (all true: holds; some false: does not hold; all false and some
+    /// true: in part); otherwise not evaluable, for the undecided part's reason.
+    pub fn of_decided(all: Decided, some: Decided) -> Verdict {
+        match (all, some) {
+            (Decided::Yes, _) => Verdict::Holds,
+            (_, Decided::No) => Verdict::DoesNotHold,
+            (Decided::No, Decided::Yes) => Verdict::HoldsInPart,
+            (Decided::Open(r), _) | (_, Decided::Open(r)) => Verdict::NotEvaluable(r),
         }
+    }
+}
+
+/// A part of a claim's test: true, false, or left open by a metric that cannot decide
+/// it (with the reason). The connectives are Kleene's: a conjunction with a false part
+/// is false and a disjunction with a true part is true whatever the open parts are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Decided {
+    /// The part holds.
+    Yes,
+    /// The part does not hold.
+    No,
+    /// The evidence cannot decide the part.
+    Open(NotEvaluable),
+}
+
+impl From<bool> for Decided {
+    fn from(b: bool) -> Self {
+        if b { Decided::Yes } else { Decided::No }
+    }
+}
+
+impl Decided {
+    /// `Some(b)` as b; `None` as open because a metric is censored.
+    pub fn censored(b: Option<bool>) -> Decided {
+        b.map_or(Decided::Open(NotEvaluable::Censored), Decided::from)
+    }
+
+    /// Both hold.
+    pub fn and(self, other: Decided) -> Decided {
+        match (self, other) {
+            (Decided::No, _) | (_, Decided::No) => Decided::No,
+            (Decided::Yes, Decided::Yes) => Decided::Yes,
+            (Decided::Open(r), _) | (_, Decided::Open(r)) => Decided::Open(r),
+        }
+    }
+
+    /// Either holds.
+    pub fn or(self, other: Decided) -> Decided {
+        match (self, other) {
+            (Decided::Yes, _) | (_, Decided::Yes) => Decided::Yes,
+            (Decided::No, Decided::No) => Decided::No,
+            (Decided::Open(r), _) | (_, Decided::Open(r)) => Decided::Open(r),
+        }
+    }
+
+    /// Every part holds (true for none).
+    pub fn all(parts: impl IntoIterator<Item = Decided>) -> Decided {
+        parts.into_iter().fold(Decided::Yes, Decided::and)
+    }
+
+    /// Some part holds (false for none).
+    pub fn any(parts: impl IntoIterator<Item = Decided>) -> Decided {
+        parts.into_iter().fold(Decided::No, Decided::or)
+    }
+
+    /// True only when decided true.
+    pub fn is_yes(self) -> bool {
+        self == Decided::Yes
     }
 }
 
@@ -333,6 +433,67 @@ mod tests {
             assert!(!c.reading().is_empty() && !c.test().is_empty() && !c.title().is_empty());
             assert!(!c.needs().is_empty(), "{}", c.id());
         }
+    }
+
+    /// The verdict of every combination of the two parts, open ones included, is the
+    /// one every completion of the open parts agrees on.
+    #[test]
+    fn a_verdict_is_given_only_when_every_completion_agrees() {
+        let c = Decided::Open(NotEvaluable::Censored);
+        let states = [Decided::Yes, Decided::No, c];
+        let completions = |d: Decided| match d {
+            Decided::Open(_) => vec![true, false],
+            Decided::Yes => vec![true],
+            Decided::No => vec![false],
+        };
+        for all in states {
+            for some in states {
+                // "all" implies "some": only consistent completions count.
+                let mut verdicts: Vec<Verdict> = Vec::new();
+                for a in completions(all) {
+                    for s in completions(some) {
+                        if a && !s {
+                            continue;
+                        }
+                        let v = Verdict::of_parts(a, s);
+                        if !verdicts.contains(&v) {
+                            verdicts.push(v);
+                        }
+                    }
+                }
+                let got = Verdict::of_decided(all, some);
+                if verdicts.is_empty() {
+                    // "All hold" and "none holds" at once: no evidence gives this.
+                    continue;
+                }
+                if let [only] = verdicts[..] {
+                    assert_eq!(got, only, "{all:?} {some:?}");
+                } else {
+                    assert_eq!(got, Verdict::NotEvaluable(NotEvaluable::Censored));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn kleene_connectives_decide_what_the_open_part_cannot_change() {
+        let c = Decided::Open(NotEvaluable::Censored);
+        assert_eq!(Decided::No.and(c), Decided::No);
+        assert_eq!(c.and(Decided::Yes), c);
+        assert_eq!(Decided::Yes.or(c), Decided::Yes);
+        assert_eq!(c.or(Decided::No), c);
+        assert_eq!(Decided::all([]), Decided::Yes);
+        assert_eq!(Decided::any([]), Decided::No);
+        assert_eq!(Decided::censored(None), c);
+        assert_eq!(Decided::censored(Some(true)), Decided::Yes);
+        assert_eq!(
+            serde_json::to_string(&Verdict::NotEvaluable(NotEvaluable::Diverged)).unwrap(),
+            r#"{"not_evaluable":"diverged"}"#
+        );
+        assert_eq!(
+            serde_json::to_string(&Verdict::HoldsInPart).unwrap(),
+            r#""holds_in_part""#
+        );
     }
 
     #[test]
