@@ -238,14 +238,27 @@ impl AxisymmetricSpin {
 
 /// Hover rotor speed of `rotors` equal rotors, Ω_h = √(m g / (n K_f)), rad/s.
 pub fn hover_speed(params: &Params, rotors: usize) -> f64 {
-    (params.weight() / (rotors as f64 * params.kf)).sqrt()
+    hover_speed_of(params.weight(), rotors, params.kf)
+}
+
+/// [`hover_speed`] from the weight m g (N) and K_f (N·s²) alone.
+pub fn hover_speed_of(weight: f64, rotors: usize, kf: f64) -> f64 {
+    (weight / (rotors as f64 * kf)).sqrt()
 }
 
 /// Hover power of `rotors` equal rotors, P_h = n K_h Ω_h³ = n K_h (m g / (n K_f))^{3/2}
 /// (Eq 47), W. For the quad, 4 K_h (m g / 4 K_f)^{3/2}.
+///
+/// This is the crate's one closed form of the hover power. The audit checks it
+/// independently twice: through the mixer and the plant's power (the hover-power
+/// section of the audit) and through a simulated hover (claim C4).
 pub fn hover_power(params: &Params, rotors: usize) -> f64 {
-    let n = rotors as f64;
-    n * params.kh * (params.weight() / (n * params.kf)).powf(1.5)
+    hover_power_of(params.weight(), rotors, params.kf, params.kh)
+}
+
+/// [`hover_power`] from the weight m g (N), K_f (N·s²) and K_h (N·m·s²) alone.
+pub fn hover_power_of(weight: f64, rotors: usize, kf: f64, kh: f64) -> f64 {
+    rotors as f64 * kh * hover_speed_of(weight, rotors, kf).powi(3)
 }
 
 /// The two quads of the paper.

@@ -23,6 +23,7 @@
 //! (the paper's values for the chosen frame); an unknown key is an error.
 
 use crate::error::{Error, Result, ensure_finite, ensure_non_negative, ensure_positive, num};
+use crate::paper::tables::{self, Printed};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -247,6 +248,22 @@ pub struct PidGains {
     pub kd: f64,
 }
 
+impl PidGains {
+    /// A row of Table 3: (K_P, K_I, K_D) as printed.
+    pub const fn printed(row: &[Printed; 3]) -> PidGains {
+        PidGains {
+            kp: row[0].si(),
+            ki: row[1].si(),
+            kd: row[2].si(),
+        }
+    }
+}
+
+/// The SI values of three printed numbers (a row of Table 2).
+const fn si3(row: &[Printed; 3]) -> [f64; 3] {
+    [row[0].si(), row[1].si(), row[2].si()]
+}
+
 /// Gains of the three attitude axes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -262,21 +279,9 @@ pub struct Gains {
 impl Gains {
     /// Table 3: identical for both frames.
     pub const PAPER: Gains = Gains {
-        roll: PidGains {
-            kp: 0.2082,
-            ki: 0.01214,
-            kd: 0.7931,
-        },
-        pitch: PidGains {
-            kp: 0.2082,
-            ki: 0.01214,
-            kd: 0.7931,
-        },
-        yaw: PidGains {
-            kp: 0.0507,
-            ki: 0.00296,
-            kd: 0.1933,
-        },
+        roll: PidGains::printed(&tables::GAINS_ROLL),
+        pitch: PidGains::printed(&tables::GAINS_PITCH),
+        yaw: PidGains::printed(&tables::GAINS_YAW),
     };
 
     /// The gains of axis 0 (roll), 1 (pitch) or 2 (yaw).
@@ -473,32 +478,32 @@ macro_rules! params {
 
 params! {
     /// m: the vehicle's mass.
-    mass: f64 = 0.841;
+    mass: f64 = tables::MASS.si();
         unit "kg"; source "Table 1"; rule Sizeable,
     /// g: the acceleration of gravity.
     gravity: f64 = 9.81;
         unit "m/s²"; source "assumed: the paper gives none"; rule Positive,
     /// L: the distance from the centre to a rotor axis (not used by a user-defined
     /// layout).
-    arm_length: f64 = 0.30;
+    arm_length: f64 = tables::ARM_LENGTH.si();
         unit "m"; source "Table 1, \"30 Cm\""; rule Sizeable,
     /// K_f: the thrust factor, F_i = K_f Ω_i².
-    kf: f64 = 1.3328e-5;
+    kf: f64 = tables::KF.si();
         unit "N·s²"; source "Table 1, Eq 16"; rule Sizeable,
     /// K_h: the hub-torque factor, M_i = K_h Ω_i².
-    kh: f64 = 1.3858e-6;
+    kh: f64 = tables::KH.si();
         unit "N·m·s²"; source "Table 1, Eq 17"; rule Sizeable,
     /// J_r: the rotor inertia about its axis.
-    jr: f64 = 0.0045;
+    jr: f64 = tables::JR.si();
         unit "kg·m²"; source "Table 1, Eq 9"; rule NonNegative,
-    /// (I_x, I_y, I_z): the principal inertias (plus frame; the cross frame's are
-    /// (0.01121, 0.01114, 0.02179)).
-    inertia: [f64; 3] = [0.01105, 0.01111, 0.02179];
+    /// (I_x, I_y, I_z): the principal inertias (plus frame; the cross frame's are in
+    /// [`ParamsSpec::PAPER_CROSS`]).
+    inertia: [f64; 3] = si3(&tables::INERTIA_PLUS);
         unit "kg·m²"; source "Table 2"; rule Sizeable; labels ["Ix", "Iy", "Iz"],
-    /// (K_dx, K_dy, K_dz): the drag coefficients (plus frame; the cross frame's are
-    /// (0.1040, 0.1040, 0.4044)), printed in kg/m for Eq 36's quadratic law; Eq 42 uses
-    /// them in a linear law, in kg/s.
-    drag: [f64; 3] = [0.1465, 0.1465, 0.4044];
+    /// (K_dx, K_dy, K_dz): the drag coefficients (plus frame; the cross frame's are in
+    /// [`ParamsSpec::PAPER_CROSS`]), printed in kg/m for Eq 36's quadratic law; Eq 42
+    /// uses them in a linear law, in kg/s.
+    drag: [f64; 3] = [tables::KD_XY_PLUS.si(), tables::KD_XY_PLUS.si(), tables::KD_Z.si()];
         unit "kg/m (quadratic law) or kg/s (linear law)"; source "Table 1"; rule NonNegative;
         labels ["Kdx", "Kdy", "Kdz"],
     /// τ_m: the motor time constant; 0 = instantaneous, as in the paper.
@@ -520,8 +525,12 @@ impl ParamsSpec {
     /// The paper's cross-frame values: as plus but for inertia (Table 2) and horizontal
     /// drag (Table 1).
     pub const PAPER_CROSS: ParamsSpec = ParamsSpec {
-        inertia: [0.01121, 0.01114, 0.02179],
-        drag: [0.1040, 0.1040, 0.4044],
+        inertia: si3(&tables::INERTIA_CROSS),
+        drag: [
+            tables::KD_XY_CROSS.si(),
+            tables::KD_XY_CROSS.si(),
+            tables::KD_Z.si(),
+        ],
         ..ParamsSpec::PAPER_PLUS
     };
 

@@ -2,7 +2,6 @@
 //! and the misprint checks take from the paper is in the paper's text, and the typed
 //! evidence serialises with the fields the report reads.
 
-use quadspec::conventions;
 use quadspec::misprints::{self, PaperInputs};
 use quadspec::paper::{self, Quote, check_quote};
 use std::path::Path;
@@ -10,8 +9,7 @@ use std::path::Path;
 /// Every quote the evidence carries: the modules' lists and the records' own.
 fn all_quotes() -> Vec<Quote> {
     let e = misprints::evidence(&PaperInputs::paper().expect("inputs")).expect("evidence");
-    let mut out = misprints::quotes();
-    out.extend(conventions::quotes());
+    let mut out = paper::quotes::all();
     out.extend(e.misprints.iter().flat_map(|m| m.quotes.iter().copied()));
     out.extend(e.residual_speed_wording.quotes.iter().copied());
     out.extend(e.figures.citations.iter().map(|c| c.citation.quote));
@@ -19,6 +17,19 @@ fn all_quotes() -> Vec<Quote> {
     out.sort_by_key(|q| (q.line, q.text));
     out.dedup();
     out
+}
+
+/// The checks hold no passage of their own: every quote the evidence carries is one of
+/// the paper module's.
+#[test]
+fn every_quote_of_the_evidence_is_defined_in_the_paper_module() {
+    let defined = paper::quotes::all();
+    let stray: Vec<&str> = all_quotes()
+        .into_iter()
+        .filter(|q| !defined.contains(q))
+        .map(|q| q.text)
+        .collect();
+    assert!(stray.is_empty(), "quotes outside paper::quotes: {stray:?}");
 }
 
 #[test]

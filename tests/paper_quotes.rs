@@ -40,3 +40,70 @@ fn every_quote_is_in_the_paper_on_its_line() {
         bad.join("\n")
     );
 }
+
+/// Each passage of the paper module is defined once: no two quotes have the same text,
+/// and none is contained in another (a passage quoted within a longer one is the same
+/// passage twice: the longer quote serves both).
+#[test]
+fn no_passage_is_defined_twice() {
+    let all = paper::quotes::all();
+    let norm: Vec<String> = all.iter().map(|q| paper::normalise(q.text)).collect();
+    let mut twice = Vec::new();
+    for (i, a) in norm.iter().enumerate() {
+        for (j, b) in norm.iter().enumerate() {
+            if i != j && (a == b && i < j || a != b && b.contains(a.as_str())) {
+                twice.push(format!("{a:?} (line {}) in {b:?}", all[i].line));
+            }
+        }
+    }
+    assert!(twice.is_empty(), "defined twice:\n{}", twice.join("\n"));
+}
+
+/// What the paper prints lives in `src/paper/` only: outside it (tests aside) no source
+/// file builds a quote from a literal, types a printed equation's LaTeX or defines a
+/// function of a printed equation.
+#[test]
+fn no_passage_or_printed_equation_is_typed_outside_the_paper_module() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    let mut dirs = vec![root.clone()];
+    while let Some(d) = dirs.pop() {
+        for e in std::fs::read_dir(&d).expect("src is readable") {
+            let p = e.expect("a directory entry").path();
+            if p.is_dir() {
+                if p != root.join("paper") {
+                    dirs.push(p);
+                }
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                files.push(p);
+            }
+        }
+    }
+    assert!(files.len() > 50, "{} source files", files.len());
+    let markers = ["\\tag{", "\\begin{bmatrix}", "\\frac{"];
+    let mut found = Vec::new();
+    for f in &files {
+        // The claim files still hold their own quotes: they move last.
+        if f.starts_with(root.join("audit").join("claims")) {
+            continue;
+        }
+        let text = std::fs::read_to_string(f).expect("readable");
+        let code = text.split("#[cfg(test)]").next().unwrap_or("");
+        let lines: Vec<&str> = code.lines().collect();
+        for (n, line) in lines.iter().enumerate() {
+            let next = lines.get(n + 1).map_or("", |l| l.trim_start());
+            let quote_literal = line.trim_end().ends_with("Quote {") && next.starts_with("text:");
+            let latex = markers.iter().any(|m| line.contains(m));
+            let printed_fn =
+                line.trim_start().starts_with("pub fn eq") && line.contains("_printed");
+            if quote_literal || latex || printed_fn {
+                found.push(format!("{}:{}: {}", f.display(), n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "typed outside src/paper/:\n{}",
+        found.join("\n")
+    );
+}

@@ -1,5 +1,9 @@
 //! Hover power (Eq 47 at the hover trim) against the paper's 180 W, with the single
 //! parameter changes that would give the paper's value and the momentum-theory check.
+//!
+//! The power here is an independent check of the closed form
+//! [`crate::closed_form::hover_power`]: it is read off the mixer's hover command and the
+//! plant's power, not computed from the formula (the test below compares the two).
 
 use crate::dynamics::{ModelOptions, Plant};
 use crate::error::Result;
@@ -132,6 +136,17 @@ mod tests {
         );
         for f in &h.fixes {
             assert_relative_eq!(f.check_w, h.paper_w, max_relative = 1e-9);
+        }
+    }
+
+    /// The mixer-and-plant power agrees with the closed form, which it checks
+    /// independently (round-off of a square root and a cube: 1e-12 relative).
+    #[test]
+    fn the_independent_check_agrees_with_the_closed_form() {
+        let h = hover_power().expect("hover power");
+        for f in &h.frames {
+            let closed = crate::closed_form::hover_power(&f.frame.paper_params(), 4);
+            assert_relative_eq!(f.power_w, closed, max_relative = 1e-12);
         }
     }
 }

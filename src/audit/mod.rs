@@ -46,9 +46,9 @@ use crate::frame::Frame;
 use crate::misprints::{self, PaperInputs};
 
 use crate::paper::Quote;
+use crate::paper::quotes;
 use crate::params::Params;
 use crate::scenario::{DEFAULT_SPEED, ScenarioKind, SimConfig};
-use crate::units;
 use serde::Serialize;
 
 pub use crate::run::Engine;
@@ -214,16 +214,15 @@ impl AuditConfig {
     }
 }
 
-/// Every quote the audit takes from the paper (the claims' and the descriptions of
-/// results the configurations are checked against).
+/// Every quote the audit takes from the paper: the claims', the descriptions of results
+/// the configurations are checked against, and every passage of [`quotes::all`].
 pub fn quotes() -> Vec<Quote> {
     let mut out: Vec<Quote> = registry()
         .iter()
         .flat_map(|c| c.quotes().iter().copied())
         .collect();
     out.extend(DESCRIPTIONS.iter().map(|d| d.quote));
-    out.extend(misprints::quotes());
-    out.extend(crate::conventions::quotes());
+    out.extend(quotes::all());
     out
 }
 
@@ -304,7 +303,7 @@ fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcom
 }
 
 fn unit_reports() -> Vec<UnitReport> {
-    units::printed_equation_units()
+    crate::paper::printed::printed_equation_units()
         .into_iter()
         .map(|c| UnitReport {
             equation: c.id.clone(),
@@ -333,22 +332,14 @@ struct Description {
 
 const DESCRIPTIONS: [Description; 6] = [
     Description {
-        quote: Quote {
-            text: "to produce output signals that were identical to the input signals.",
-            section: "PID Control system",
-            line: 314,
-        },
+        quote: quotes::claims::TRACKING,
         check: "C8's tracking test holds: every step settled, overshoot and final error within 1 %",
         claim: "C8",
         key: "worst_final_error_pct",
         test: |o| o.verdict == Verdict::Holds,
     },
     Description {
-        quote: Quote {
-            text: "The pitch transient signal is created when moving with the roll and vice versa.",
-            section: "4. Results",
-            line: 384,
-        },
+        quote: quotes::claims::CROSS_AXIS_TRANSIENT,
         check: "the plus frame's pitch is visible in roll45 and its roll in pitch45",
         claim: "C2",
         key: "plus_roll45_max_other_tilt_deg",
@@ -365,11 +356,7 @@ const DESCRIPTIONS: [Description; 6] = [
         },
     },
     Description {
-        quote: Quote {
-            text: "which is bigger in the plus quadcopter than in the cross one",
-            section: "4. Results",
-            line: 384,
-        },
+        quote: quotes::citations::OMEGA_R_COMPARISON,
         check: "the plus frame's Ω_r moves more than the cross frame's in roll45 and pitch45",
         claim: "C2",
         key: "plus_roll45_max_omega_r_change",
@@ -382,11 +369,7 @@ const DESCRIPTIONS: [Description; 6] = [
         },
     },
     Description {
-        quote: Quote {
-            text: "The plus-configuration creates a yaw moment when a pitch or roll control input is supplied",
-            section: "Abstract",
-            line: 3,
-        },
+        quote: quotes::claims::YAW_COUPLING,
         check: "the plus frame's yaw is visible in roll45 or pitch45",
         claim: "C1",
         key: "plus_max_abs_yaw_deg",
@@ -399,22 +382,14 @@ const DESCRIPTIONS: [Description; 6] = [
         },
     },
     Description {
-        quote: Quote {
-            text: "The obtained results showed that both quadcopters consume the same energy amount.",
-            section: "Abstract",
-            line: 3,
-        },
+        quote: quotes::claims::SAME_ENERGY,
         check: "C3's energy test holds in every scenario",
         claim: "C3",
         key: "max_energy_difference_equal_drag_pct",
         test: |o| o.verdict == Verdict::Holds,
     },
     Description {
-        quote: Quote {
-            text: "the power of the collective speed is equal to 180 Watts for the two types.",
-            section: "4. Results",
-            line: 386,
-        },
+        quote: quotes::HOVER_180_W,
         check: "C4's hover power is within 5 % of 180 W",
         claim: "C4",
         key: "plus_hover_mean_power_w",

@@ -21,29 +21,36 @@ use nalgebra::{Matrix4, SVector, Vector3, Vector4};
 
 use crate::closed_loop::{ClosedLoop, Outputs};
 use crate::controller::{CollectiveTrim, Controller};
-use crate::conventions::{EQ23_PRINTED, EQ30_PRINTED, Entry, RowUnits};
 use crate::dynamics::{State, quaternion_from_euler};
 use crate::error::Result;
 use crate::frame::Frame;
 use crate::integrate::System;
 use crate::mixer::{Mix, signed_sqrt};
+use crate::paper::printed::{
+    EQ22_ROWS, EQ23_PRINTED, EQ29_ROWS, EQ30_PRINTED, Entry, RowUnits, eq39_41_printed,
+    eq43_printed_thrust_direction, eq44_printed, eq45_printed, mixer_matrix, residual_rotor_speed,
+    wrench_matrix,
+};
 use crate::params::Params;
 use crate::run::Instrumented;
 
-/// Eq 10's residual speed coefficients (rotor 1..4).
-const RESIDUAL: [f64; 4] = [-1.0, 1.0, -1.0, 1.0];
-
-/// The printed mixer of `frame` (Ω² = M u), at its nearest evaluable reading.
-pub fn printed_mixer(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
+/// The paper's row units of `frame` (the lever L K_f of the plus frame, L K_f/√2 of the
+/// cross).
+fn row_units(frame: Frame, p: &Params) -> RowUnits {
     let lever = match frame {
         Frame::Plus => p.arm_length * p.kf,
         _ => p.arm_length * p.kf / std::f64::consts::SQRT_2,
     };
-    let units = RowUnits {
+    RowUnits {
         kf: p.kf,
         lever,
         kh: p.kh,
-    };
+    }
+}
+
+/// The printed mixer of `frame` (Ω² = M u), at its nearest evaluable reading.
+pub fn printed_mixer(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
+    let units = row_units(frame, p);
     let rows: [[Entry; 4]; 4] = match frame {
         Frame::Plus => EQ30_PRINTED,
         Frame::Cross => {
@@ -59,57 +66,24 @@ pub fn printed_mixer(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
             });
         }
     };
-    let mut m = Matrix4::zeros();
-    for (i, row) in rows.iter().enumerate() {
-        for (j, e) in row.iter().enumerate() {
-            m[(i, j)] = 0.25
-                * e.value(&units).ok_or_else(|| {
-                    super::internal(format!(
-                        "an entry of the printed mixer is missing (row {i})"
-                    ))
-                })?;
-        }
-    }
-    Ok(m)
+    mixer_matrix(&rows, &units)
+        .ok_or_else(|| super::internal("an entry of the printed mixer is missing".to_string()))
 }
 
 /// The printed wrench rows of `frame` (u = B Ω²): Eq 29 (plus) and Eq 22 (cross).
 pub fn printed_wrench(frame: Frame, p: &Params) -> Result<Matrix4<f64>> {
-    let (kf, kh, l) = (p.kf, p.kh, p.arm_length);
-    match frame {
-        Frame::Plus => Ok(Matrix4::new(
-            kf,
-            kf,
-            kf,
-            kf, //
-            0.0,
-            -l * kf,
-            0.0,
-            l * kf, //
-            l * kf,
-            0.0,
-            -l * kf,
-            0.0, //
-            kh,
-            -kh,
-            kh,
-            -kh,
-        )),
-        Frame::Cross => {
-            let a = l * kf / std::f64::consts::SQRT_2;
-            Ok(Matrix4::new(
-                kf, kf, kf, kf, //
-                -a, a, a, -a, // u2 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2
-                -a, -a, a, a, // u3 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2
-                kh, -kh, kh, -kh,
-            ))
+    let rows = match frame {
+        Frame::Plus => &EQ29_ROWS,
+        Frame::Cross => &EQ22_ROWS,
+        other => {
+            return Err(crate::error::Error::UnknownName {
+                kind: "frame with printed wrench rows",
+                value: other.name().into(),
+                expected: "plus, cross".into(),
+            });
         }
-        other => Err(crate::error::Error::UnknownName {
-            kind: "frame with printed wrench rows",
-            value: other.name().into(),
-            expected: "plus, cross".into(),
-        }),
-    }
+    };
+    Ok(wrench_matrix(rows, &row_units(frame, p)))
 }
 
 /// The closed loop of the paper's printed equations.
@@ -188,7 +162,7 @@ impl PrintedLoop {
         let mix = self.mix(&command);
         let speeds: SVector<f64, 4> = mix.applied.map(signed_sqrt);
         let w = mix.applied;
-        let omega_r = (0..4).map(|i| RESIDUAL[i] * speeds[i]).sum();
+        let omega_r = residual_rotor_speed(&speeds);
         let power = self.params.kh * speeds.iter().map(|s| s.abs().powi(3)).sum::<f64>();
         let out = Outputs {
             euler: x.euler,
@@ -210,27 +184,28 @@ impl System for PrintedLoop {
         let p = &self.params;
         let (out, d_integral, d_filter) = self.signals(x);
         let u = out.wrench;
-        let [ix, iy, iz] = p.inertia;
         let jr = if self.gyroscopic { p.jr } else { 0.0 };
-        let l = p.arm_length;
-        let (dphi, dtheta, dpsi) = (x.body_rates.x, x.body_rates.y, x.body_rates.z);
-        let wr = out.omega_r;
-        let (e, m) = (x.euler, p.mass);
-        let (sf, cf) = e.x.sin_cos();
-        let (st, ct) = e.y.sin_cos();
-        let (sp, cp) = e.z.sin_cos();
+        let angles = (x.euler.x, x.euler.y, x.euler.z);
+        let (m, v) = (p.mass, x.velocity);
         let mut d = State::zeros();
-        d.position = x.velocity;
+        d.position = v;
+        // Eq 44 (x), Eq 45 (y); Eq 46 repeats Eq 45, so z from Eq 43's third row.
+        let z_row = eq43_printed_thrust_direction(angles.0, angles.1, angles.2)[2];
         d.velocity = Vector3::new(
-            u[0] / m * (sf * sp + cf * st * cp) - p.drag[0] / m * x.velocity.x,
-            u[0] / m * (cf * sp * st + sf * cp) - p.drag[1] / m * x.velocity.y,
-            u[0] / m * cf * ct - p.gravity - p.drag[2] / m * x.velocity.z,
+            eq44_printed(angles, u[0], m, p.drag[0], v.x),
+            eq45_printed(angles, u[0], m, p.drag[1], v.y),
+            u[0] / m * z_row - p.gravity - p.drag[2] / m * v.z,
         );
+        // η̇ = ω, as the paper's Eqs 39–41 read the Euler rates.
         d.euler = x.body_rates;
-        d.body_rates = Vector3::new(
-            dpsi * dtheta * (iy - iz) / ix - jr / ix * dtheta * wr + l / ix * u[1],
-            dpsi * dphi * (iy - ix) / iz + jr / ix * dtheta * wr + l / iy * u[2],
-            dphi * dtheta * (iy - iz) / ix + l / iz * u[3],
+        let moments = Vector3::new(u[1], u[2], u[3]);
+        d.body_rates = eq39_41_printed(
+            &x.body_rates,
+            out.omega_r,
+            &moments,
+            p.inertia,
+            jr,
+            p.arm_length,
         );
         d.energy = out.power;
         d.integral = d_integral;

@@ -244,29 +244,7 @@ pub struct LabellingView {
     pub summary: String,
 }
 
-/// The paper's units of the four wrench rows: K_f (thrust), ℓ = L K_f (plus) or
-/// L K_f/√2 (cross) for roll and pitch, K_h (yaw).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RowUnits {
-    /// K_f, N·s².
-    pub kf: f64,
-    /// ℓ, N·m·s²: K_f times the largest rotor offset from the body x axis (the paper's
-    /// "half dimension between the two forces' action lines").
-    pub lever: f64,
-    /// K_h, N·m·s².
-    pub kh: f64,
-}
-
-impl RowUnits {
-    /// The unit of wrench row `k` (0 thrust, 1 roll, 2 pitch, 3 yaw).
-    pub fn of_row(&self, k: usize) -> f64 {
-        match k {
-            0 => self.kf,
-            1 | 2 => self.lever,
-            _ => self.kh,
-        }
-    }
-}
+pub use crate::paper::printed::RowUnits;
 
 /// What a labelling implies, in the paper's units.
 #[derive(Debug, Clone, Copy, PartialEq)]

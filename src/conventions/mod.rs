@@ -61,10 +61,7 @@ pub use labelling::{
     LabellingSet, LabellingView, NUMBERINGS, RotorView, RowUnits, SINGULAR_DETERMINANT,
     SPIN_ASSIGNMENTS, YAxis, ZAxis, place_name,
 };
-pub use printed::{
-    EQ23_COMPLETIONS, EQ23_PRINTED, EQ23_PRINTED_ROW_LENGTHS, EQ30_PRINTED, EQ30_PRINTED_LHS,
-    Entry, EquationId, Origin, PrintedEquation, Reading, printed_equations, quotes, scaled_mixer,
-};
+pub use printed::{EquationId, Origin, PrintedEquation, Reading, printed_equations, scaled_mixer};
 pub use statement::{Component, Direction, Holds, PrintedRow, ROUND_OFF, Sense, Statement};
 
 use crate::error::Result;

@@ -7,10 +7,16 @@
 //! [`Origin::Artefact`]. A reading that changes what is printed is an
 //! [`Origin::Repair`]: reported, never counted for the equation.
 
-use super::labelling::RowUnits;
 use super::statement::{Component, Direction, PrintedRow, Sense, Statement};
 use crate::frame::{Frame, Spin};
 use crate::paper::Quote;
+use crate::paper::printed::{
+    EQ10_COEFFICIENTS, EQ18_ROW, EQ19_ROW, EQ20_ROW, EQ21_ROWS, EQ22_ROWS, EQ23_COMPLETIONS,
+    EQ23_PRINTED, EQ24_ROW, EQ25_ROW, EQ26_ROW, EQ27_ROWS, EQ29_ROWS, EQ30_PRINTED,
+    EQ30_PRINTED_LHS, Entry, RowUnits,
+};
+use crate::paper::quotes::conventions as quotes;
+use Entry::{InvKf as F, InvKh as H, InvLever as A};
 use serde::Serialize;
 
 /// The printed equations and sentences the search checks.
@@ -130,68 +136,6 @@ pub struct PrintedEquation {
 fn frame_name<S: serde::Serializer>(f: &Frame, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(f.name())
 }
-
-/// An entry of a printed mixer, symbolically: ± 1/K_f, ± 1/ℓ (printed √2/(L K_f) for
-/// the cross frame, 1/(L k_f) for the plus), ± 1/K_h, the misprinted ± k_H, 0, or lost.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Entry {
-    /// 0.
-    Zero,
-    /// ±1/K_f.
-    InvKf(i8),
-    /// ±1/ℓ.
-    InvLever(i8),
-    /// ±1/K_h.
-    InvKh(i8),
-    /// ±K_h (printed in Eq 30 where 1/K_h belongs).
-    Kh(i8),
-    /// No entry printed.
-    Missing,
-}
-
-impl Entry {
-    /// The printed value (without the factor ¼), `None` when missing.
-    pub fn value(self, u: &RowUnits) -> Option<f64> {
-        match self {
-            Entry::Zero => Some(0.0),
-            Entry::InvKf(s) => Some(f64::from(s) / u.kf),
-            Entry::InvLever(s) => Some(f64::from(s) / u.lever),
-            Entry::InvKh(s) => Some(f64::from(s) / u.kh),
-            Entry::Kh(s) => Some(f64::from(s) * u.kh),
-            Entry::Missing => None,
-        }
-    }
-}
-
-use Entry::{InvKf as F, InvKh as H, InvLever as A, Kh, Missing, Zero as O};
-
-/// Eq 23 as printed (the cross "motor mix algorithm", without the factor ¼): five rows,
-/// the first with three entries (its lost one marked where the search assumes it).
-pub const EQ23_PRINTED: [[Entry; 4]; 5] = [
-    [F(1), A(-1), Missing, H(1)],
-    [F(1), A(-1), A(1), H(-1)],
-    [F(1), A(1), A(1), H(1)],
-    [F(1), A(1), A(-1), H(1)],
-    [F(1), A(1), A(-1), H(-1)],
-];
-
-/// Number of entries printed in each row of Eq 23.
-pub const EQ23_PRINTED_ROW_LENGTHS: [usize; 5] = [3, 4, 4, 4, 4];
-
-/// Eq 30 as printed (the plus mixer, without the factor ¼).
-pub const EQ30_PRINTED: [[Entry; 4]; 4] = [
-    [F(1), O, A(1), H(1)],
-    [O, A(-1), O, H(-1)],
-    [F(1), O, A(-1), H(1)],
-    [F(1), A(1), O, Kh(-1)],
-];
-
-/// The rotors on the left side of Eq 30 as printed.
-pub const EQ30_PRINTED_LHS: [u8; 3] = [1, 2, 4];
-
-/// The completions of Eq 23's first row: the lost entry is one of its two moment
-/// entries, of either sign, next to the printed −√2/(L K_f).
-pub const EQ23_COMPLETIONS: [(Entry, Entry); 3] = [(A(-1), A(-1)), (A(-1), A(1)), (A(1), A(-1))];
 
 /// M D with the factor ¼: row i, column j is ¼ × entry × (the unit of u_j).
 pub fn scaled_mixer(rows: &[[Entry; 4]], u: &RowUnits) -> Vec<[Option<f64>; 4]> {
@@ -321,19 +265,6 @@ fn eq30_readings(u: &RowUnits) -> Vec<Reading> {
     ]
 }
 
-const SECTION_21: &str = "2.1 Kinematic model";
-const SECTION_CROSS: &str = "3. Cross-quadcopter configuration";
-const SECTION_PLUS: &str = "Plus-quadcopter configuration";
-const SECTION_RESULTS: &str = "4. Results";
-
-fn quote(text: &'static str, section: &'static str, line: u32) -> Quote {
-    Quote {
-        text,
-        section,
-        line,
-    }
-}
-
 fn common(frame: Frame) -> Vec<PrintedEquation> {
     let cw = Spin::Clockwise;
     let ccw = Spin::CounterClockwise;
@@ -341,23 +272,15 @@ fn common(frame: Frame) -> Vec<PrintedEquation> {
         PrintedEquation {
             id: EquationId::Eq10,
             frame,
-            quote: quote(
-                r"$$\Omega_r = -\Omega_1 + \Omega_2 - \Omega_3 + \Omega_4 \tag{10}$$",
-                "2.3 Rotational motions",
-                105,
-            ),
+            quote: quotes::EQ10,
             readings: as_printed(Statement::ResidualSpeed {
-                coefficients: [-1, 1, -1, 1],
+                coefficients: EQ10_COEFFICIENTS,
             }),
         },
         PrintedEquation {
             id: EquationId::SpinSentence,
             frame,
-            quote: quote(
-                r"Blades 2 and 4 rotate with angular velocities of $\Omega_2$ and $\Omega_4$ in the counter-clockwise direction, while blades 1 and 3 rotate with angular velocities of $\Omega_1$ and $\Omega_3$ in the clockwise direction",
-                SECTION_21,
-                40,
-            ),
+            quote: quotes::SPIN_SENTENCE,
             readings: vec![Reading {
                 name: "seen from above".into(),
                 origin: Origin::Interpretation(
@@ -374,82 +297,50 @@ fn common(frame: Frame) -> Vec<PrintedEquation> {
 fn cross(u: &RowUnits) -> Vec<PrintedEquation> {
     use Component::{Pitch, Roll, Thrust, Yaw};
     let frame = Frame::Cross;
-    let roll_18 = (Roll, [-1, -1, 1, 1]);
-    let yaw = (Yaw, [1, -1, 1, -1]);
+    const WRENCH: [Component; 4] = [Thrust, Roll, Pitch, Yaw];
+    let moments = |r: &[[i8; 4]; 3]| rows(&[(Roll, r[0]), (Pitch, r[1]), (Yaw, r[2])]);
+    let wrench = |r: &[[i8; 4]; 4]| rows(&std::array::from_fn::<_, 4, _>(|k| (WRENCH[k], r[k])));
     vec![
         PrintedEquation {
             id: EquationId::Eq18,
             frame,
-            quote: quote(
-                r"$$M_{\phi} = (F_4 + F_3 - F_1 - F_2)L / \sqrt{2} = = (\Omega_4^2 + \Omega_3^2 - \Omega_1^2 - \Omega_2^2)LK_f / \sqrt{2}$$",
-                SECTION_CROSS,
-                160,
-            ),
-            readings: as_printed(rows(&[roll_18])),
+            quote: quotes::EQ18,
+            readings: as_printed(rows(&[(Roll, EQ18_ROW)])),
         },
         PrintedEquation {
             id: EquationId::Eq19,
             frame,
-            quote: quote(
-                r"$$M_{\theta} = (F_4 + F_3 - F_1 - F_2)L / \sqrt{2} = = (\Omega_4^2 + \Omega_3^2 - \Omega_1^2 - \Omega_2^2)LK_f / \sqrt{2}$$",
-                SECTION_CROSS,
-                170,
-            ),
-            readings: as_printed(rows(&[(Pitch, [-1, -1, 1, 1])])),
+            quote: quotes::EQ19,
+            readings: as_printed(rows(&[(Pitch, EQ19_ROW)])),
         },
         PrintedEquation {
             id: EquationId::Eq20,
             frame,
-            quote: quote(
-                r"$$M_{\varphi} = M_1 - M_2 + M_3 - M_4 =$$ = $K_H \left( \Omega_1^2 - \Omega_2^2 + \Omega_3^2 - \Omega_4^2 \right)$ (20)",
-                SECTION_CROSS,
-                175,
-            ),
-            readings: as_printed(rows(&[yaw])),
+            quote: quotes::EQ20,
+            readings: as_printed(rows(&[(Yaw, EQ20_ROW)])),
         },
         PrintedEquation {
             id: EquationId::Eq21,
             frame,
-            quote: quote(
-                r"\left(\Omega_{4}^{2} + \Omega_{3}^{2} - \Omega_{1}^{2} - \Omega_{2}^{2}\right) LK_{f} / \sqrt{2} \\ \left(\Omega_{3}^{2} + \Omega_{2}^{2} - \Omega_{1}^{2} - \Omega_{4}^{2}\right) LK_{f} / \sqrt{2} \\ \left(\Omega_{1}^{2} - \Omega_{2}^{2} + \Omega_{3}^{2} - \Omega_{4}^{2}\right) K_{H}",
-                SECTION_CROSS,
-                181,
-            ),
-            readings: as_printed(rows(&[roll_18, (Pitch, [-1, 1, 1, -1]), yaw])),
+            quote: quotes::EQ21,
+            readings: as_printed(moments(&EQ21_ROWS)),
         },
         PrintedEquation {
             id: EquationId::Eq22,
             frame,
-            quote: quote(
-                r"$$u_{1} = \left(\Omega_{1}^{2} + \Omega_{2}^{2} + \Omega_{3}^{2} + \Omega_{4}^{2}\right)K_{f} \text{ throttle control}$$ $$u_{2} = \left(\Omega_{3}^{2} + \Omega_{2}^{2} - \Omega_{1}^{2} - \Omega_{4}^{2}\right)LK_{f} / \sqrt{2} \text{ roll control}$$ $$u_{3} = \left(\Omega_{4}^{2} + \Omega_{3}^{2} - \Omega_{1}^{2} - \Omega_{2}^{2}\right)LK_{f} / \sqrt{2} \text{ pitch control}$$ $$u_{4} = \left(\Omega_{1}^{2} - \Omega_{2}^{2} + \Omega_{3}^{2} - \Omega_{4}^{2}\right)K_{H} \text{ yaw control}$$",
-                SECTION_CROSS,
-                186,
-            ),
-            readings: as_printed(rows(&[
-                (Thrust, [1, 1, 1, 1]),
-                (Roll, [-1, 1, 1, -1]),
-                (Pitch, [-1, -1, 1, 1]),
-                yaw,
-            ])),
+            quote: quotes::EQ22,
+            readings: as_printed(wrench(&EQ22_ROWS)),
         },
         PrintedEquation {
             id: EquationId::Eq23,
             frame,
-            quote: quote(
-                r"= \frac{1}{4} \begin{bmatrix} \frac{1}{K_{f}} & -\frac{\sqrt{2}}{LK_{f}} & \frac{1}{K_{H}} \\ \frac{1}{K_{f}} & -\frac{\sqrt{2}}{LK_{f}} & \frac{\sqrt{2}}{LK_{f}} & -\frac{1}{K_{H}} \\ \frac{1}{K_{f}} & \frac{\sqrt{2}}{LK_{f}} & \frac{\sqrt{2}}{LK_{f}} & \frac{1}{K_{H}} \\ \frac{1}{K_{f}} & \frac{\sqrt{2}}{LK_{f}} & -\frac{\sqrt{2}}{LK_{f}} & \frac{1}{K_{H}} \\ \frac{1}{K_{f}} & \frac{\sqrt{2}}{LK_{f}} & -\frac{\sqrt{2}}{LK_{f}} & -\frac{1}{K_{H}} \end{bmatrix}",
-                SECTION_CROSS,
-                199,
-            ),
+            quote: quotes::EQ23,
             readings: eq23_readings(u),
         },
         PrintedEquation {
             id: EquationId::RollRecipe,
             frame,
-            quote: quote(
-                r"if we want the quadcopter to roll to the right, we will raise the speeds of motors#3 and #4 while decreasing the speeds of motors#1 and #2 and vice versa.",
-                SECTION_RESULTS,
-                382,
-            ),
+            quote: quotes::CROSS_ROLL_RECIPE,
             readings: as_printed(Statement::Recipe {
                 raise: vec![3, 4],
                 lower: vec![1, 2],
@@ -460,11 +351,7 @@ fn cross(u: &RowUnits) -> Vec<PrintedEquation> {
         PrintedEquation {
             id: EquationId::PitchRecipe,
             frame,
-            quote: quote(
-                "The same idea applies to forward and backward movement (pitching).",
-                SECTION_RESULTS,
-                382,
-            ),
+            quote: quotes::CROSS_PITCH_RECIPE,
             readings: vec![Reading {
                 name: "motors 2 and 3 against 1 and 4".into(),
                 origin: Origin::Interpretation(
@@ -481,11 +368,7 @@ fn cross(u: &RowUnits) -> Vec<PrintedEquation> {
         PrintedEquation {
             id: EquationId::YawRecipe,
             frame,
-            quote: quote(
-                "The (yawing) is the same as in the plus quadcopter.",
-                SECTION_RESULTS,
-                382,
-            ),
+            quote: quotes::CROSS_YAW_RECIPE,
             readings: vec![Reading {
                 name: "motors 4 and 2 against 1 and 3".into(),
                 origin: Origin::Interpretation(
@@ -509,9 +392,9 @@ fn yaw_recipe() -> Statement {
 fn plus(u: &RowUnits) -> Vec<PrintedEquation> {
     use Component::{Pitch, Roll, Thrust, Yaw};
     let frame = Frame::Plus;
-    let roll = (Roll, [0, -1, 0, 1]);
-    let pitch = (Pitch, [-1, 0, 1, 0]);
-    let yaw = (Yaw, [1, -1, 1, -1]);
+    const WRENCH: [Component; 4] = [Thrust, Roll, Pitch, Yaw];
+    let moments = |r: &[[i8; 4]; 3]| rows(&[(Roll, r[0]), (Pitch, r[1]), (Yaw, r[2])]);
+    let wrench = |r: &[[i8; 4]; 4]| rows(&std::array::from_fn::<_, 4, _>(|k| (WRENCH[k], r[k])));
     let movement = |name: &str, explanation: &str, places| Reading {
         name: name.into(),
         origin: Origin::Interpretation(explanation.into()),
@@ -522,71 +405,43 @@ fn plus(u: &RowUnits) -> Vec<PrintedEquation> {
         PrintedEquation {
             id: EquationId::Eq24,
             frame,
-            quote: quote(
-                r"$$M_{\phi} = (F_4 - F_2)L = (\Omega_4^2 - \Omega_2^2)LK_f$$",
-                SECTION_PLUS,
-                208,
-            ),
-            readings: as_printed(rows(&[roll])),
+            quote: quotes::EQ24,
+            readings: as_printed(rows(&[(Roll, EQ24_ROW)])),
         },
         PrintedEquation {
             id: EquationId::Eq25,
             frame,
-            quote: quote(
-                r"$$M_{\theta} = \left(F_3 - F_1\right)L = \left(\Omega_3^2 - \Omega_1^2\right)LK_f \tag{25}$$",
-                SECTION_PLUS,
-                218,
-            ),
-            readings: as_printed(rows(&[pitch])),
+            quote: quotes::EQ25,
+            readings: as_printed(rows(&[(Pitch, EQ25_ROW)])),
         },
         PrintedEquation {
             id: EquationId::Eq26,
             frame,
-            quote: quote(
-                r"$$M_{\varphi} = M_1 - M_2 + M_3 - M_4 = K_H \left(\Omega_1^2 - \Omega_2^2 + \Omega_3^2 - \Omega_4^2\right)$$",
-                SECTION_PLUS,
-                222,
-            ),
-            readings: as_printed(rows(&[yaw])),
+            quote: quotes::EQ26,
+            readings: as_printed(rows(&[(Yaw, EQ26_ROW)])),
         },
         PrintedEquation {
             id: EquationId::Eq27,
             frame,
-            quote: quote(
-                r"\left(\Omega_{4}^{2} - \Omega_{2}^{2}\right) L K_{f} \\ \left(\Omega_{3}^{2} - \Omega_{1}^{2}\right) L K_{f} \\ K_{H} \left(\Omega_{1}^{2} - \Omega_{2}^{2} + \Omega_{3}^{2} - \Omega_{4}^{2}\right)",
-                SECTION_PLUS,
-                227,
-            ),
-            readings: as_printed(rows(&[roll, pitch, yaw])),
+            quote: quotes::EQ27,
+            readings: as_printed(moments(&EQ27_ROWS)),
         },
         PrintedEquation {
             id: EquationId::Eq29,
             frame,
-            quote: quote(
-                r"u_{1} &= K_{f} \left( \Omega_{1}^{2} + \Omega_{2}^{2} + \Omega_{3}^{2} + \Omega_{4}^{2} \right) altitude \\ u_{2} &= LK_{f} \left( \Omega_{4}^{2} - \Omega_{2}^{2} \right) roll attitude \\ u_{3} &= LK_{f} \left( \Omega_{1}^{2} - \Omega_{3}^{2} \right) pitch attitude \\ u_{4} &= K_{H} \left( \Omega_{1}^{2} - \Omega_{2}^{2} + \Omega_{3}^{2} - \Omega_{4}^{2} \right) yaw attitude",
-                SECTION_PLUS,
-                232,
-            ),
-            readings: as_printed(rows(&[(Thrust, [1, 1, 1, 1]), roll, (Pitch, [1, 0, -1, 0]), yaw])),
+            quote: quotes::EQ29,
+            readings: as_printed(wrench(&EQ29_ROWS)),
         },
         PrintedEquation {
             id: EquationId::Eq30,
             frame,
-            quote: quote(
-                r"\begin{bmatrix} \Omega_{1}^{2} \\ \Omega_{2}^{2} \\ \Omega_{4}^{2} \end{bmatrix} = \frac{1}{4} \begin{bmatrix} \frac{1}{k_{f}} & 0 & \frac{1}{Lk_{f}} & \frac{1}{k_{H}} \\ 0 & -\frac{1}{Lk_{f}} & 0 & -\frac{1}{k_{H}} \\ \frac{1}{k_{f}} & 0 & -\frac{1}{Lk_{f}} & \frac{1}{k_{H}} \\ \frac{1}{k_{f}} & \frac{1}{Lk_{f}} & 0 & -k_{H} \end{bmatrix}",
-                SECTION_PLUS,
-                232,
-            ),
+            quote: quotes::EQ30,
             readings: eq30_readings(u),
         },
         PrintedEquation {
             id: EquationId::RollRecipe,
             frame,
-            quote: quote(
-                "to turn the plus-quadcopter to the right (rolling), the speed of motor #3 is increased while the speed of motor #1 is decreased (Figure 2A), and vice versa if it is turned to the left.",
-                SECTION_RESULTS,
-                382,
-            ),
+            quote: quotes::PLUS_ROLL_RECIPE,
             readings: as_printed(Statement::Recipe {
                 raise: vec![3],
                 lower: vec![1],
@@ -597,11 +452,7 @@ fn plus(u: &RowUnits) -> Vec<PrintedEquation> {
         PrintedEquation {
             id: EquationId::PitchRecipe,
             frame,
-            quote: quote(
-                "The same concept can be applied to forward and backward move-ment (pitching).",
-                SECTION_RESULTS,
-                382,
-            ),
+            quote: quotes::PLUS_PITCH_RECIPE,
             readings: vec![Reading {
                 name: "motor 2 against motor 4".into(),
                 origin: Origin::Interpretation(
@@ -618,21 +469,13 @@ fn plus(u: &RowUnits) -> Vec<PrintedEquation> {
         PrintedEquation {
             id: EquationId::YawRecipe,
             frame,
-            quote: quote(
-                "Rotating the quadcopter around itself (yawing) is produced by increasing the speeds of motors #4 and #2 and reducing the speeds of motors #1 and #3 or vice versa.",
-                SECTION_RESULTS,
-                382,
-            ),
+            quote: quotes::PLUS_YAW_RECIPE,
             readings: as_printed(yaw_recipe()),
         },
         PrintedEquation {
             id: EquationId::OrderSentence,
             frame,
-            quote: quote(
-                "Notice that the linear movement of the quadcopter as the actuators from 1 to 4 are forward, backward, left and right, and level.",
-                SECTION_21,
-                40,
-            ),
+            quote: quotes::ORDER_SENTENCE,
             readings: vec![
                 movement(
                     "places: 1 front, 2 back, 3 left, 4 right",
@@ -661,27 +504,11 @@ pub fn printed_equations(frame: Frame, units: &RowUnits) -> Vec<PrintedEquation>
     out
 }
 
-/// Every quote of this module (both frames).
-pub fn quotes() -> Vec<Quote> {
-    let u = RowUnits {
-        kf: 1.0,
-        lever: 1.0,
-        kh: 1.0,
-    };
-    let mut out: Vec<Quote> = Vec::new();
-    for frame in Frame::QUADS {
-        for e in printed_equations(frame, &u) {
-            if !out.contains(&e.quote) {
-                out.push(e.quote);
-            }
-        }
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::paper::printed::EQ23_PRINTED_ROW_LENGTHS;
+    use Entry::Missing;
 
     /// Signs and rotor numbers of the Ω terms in `text`, grouped by parentheses:
     /// "(\Omega_4^2 - \Omega_2^2)" gives [0, −1, 0, 1].

@@ -6,13 +6,13 @@
 //! Each is a pure function of its data (so that a hand-built counter-example can make
 //! it fail) plus the paper's data, quoted.
 
-use super::quotes::{self, captions, citations};
 use super::{
     AIR_DENSITY, BLUFF_BODY_CD_RANGE, BLUFF_BODY_CD_SOURCE, PaperInputs, TABLE2_ROUNDING,
     residual_rotor_speed,
 };
 use crate::frame::Frame;
 use crate::paper::Quote;
+use crate::paper::quotes::{self, captions, citations};
 use crate::params::Gains;
 use nalgebra::Vector4;
 use serde::Serialize;
@@ -383,7 +383,12 @@ pub fn results_citations() -> Vec<Citation> {
     };
     vec![
         cite(citations::FLOW, &[7], &[Need::FlowTrajectories], &[]),
-        cite(citations::PLUS_LAYOUT, &[2], &[Need::Layouts], &[]),
+        cite(
+            crate::paper::quotes::conventions::PLUS_ROLL_RECIPE,
+            &[2],
+            &[Need::Layouts],
+            &[],
+        ),
         cite(citations::CROSS_LAYOUT, &[2], &[Need::Layouts], &[]),
         cite(
             citations::PLUS_PITCHING,
@@ -628,8 +633,8 @@ pub fn residual_speed_wording(inputs: &PaperInputs) -> ResidualSpeedWording {
     };
     ResidualSpeedWording {
         quotes: vec![
-            quotes::ABSTRACT_OMEGA_R_SMALL,
-            quotes::RESULTS_OMEGA_R_BIGGER,
+            quotes::claims::PLUS_INSTABILITY,
+            citations::OMEGA_R_COMPARISON,
             quotes::CONCLUSION_OMEGA_R_ABSENT,
         ],
         cross_largest: largest(&|c| c.frame == Frame::Cross),

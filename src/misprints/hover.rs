@@ -22,8 +22,9 @@
 
 use super::{
     AIR_DENSITY, CP_RANGE, CT_RANGE, FIGURE_OF_MERIT_RANGE, PAPER_HOVER_POWER_W, PROP_DIAMETER_M,
-    PaperInputs, hover_power, hover_rotor_speed, ideal_hover_power,
+    PaperInputs, ideal_hover_power,
 };
+use crate::closed_form::{hover_power_of, hover_speed_of};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -129,7 +130,7 @@ fn inside(x: f64, r: [f64; 2]) -> bool {
 pub fn hover_power_evidence(inputs: &PaperInputs) -> HoverPowerEvidence {
     let (kf, kh, rho, d) = (inputs.kf, inputs.kh, AIR_DENSITY, PROP_DIAMETER_M);
     let weight = inputs.mass * inputs.gravity;
-    let omega_h = hover_rotor_speed(inputs.mass, inputs.gravity, kf);
+    let omega_h = hover_speed_of(weight, 4, kf);
     let n = omega_h / (2.0 * PI);
     let ct_of = |kf: f64, d: f64| 4.0 * PI * PI * kf / (rho * d.powi(4));
     let cp_of = |kh: f64, d: f64| 8.0 * PI.powi(3) * kh / (rho * d.powi(5));
@@ -149,7 +150,7 @@ pub fn hover_power_evidence(inputs: &PaperInputs) -> HoverPowerEvidence {
         (false, true) => LikelyError::Kf,
         _ => LikelyError::Undecided,
     };
-    let p_table = hover_power(inputs.mass, inputs.gravity, kf, kh);
+    let p_table = hover_power_of(weight, 4, kf, kh);
     let paper = PAPER_HOVER_POWER_W;
     let ideal = ideal_hover_power(weight, 4.0, d, rho);
     let ideal_best = ideal_hover_power(weight, 4.0, d_min, rho);
@@ -250,8 +251,8 @@ mod tests {
         // K_h/K_f = C_P D/(2π C_T) with the computed coefficients.
         assert!((h.cp * d / (2.0 * PI * h.ct) - h.kh_over_kf_m).abs() < 1e-12);
         // The fixes give 180 W.
-        assert!((hover_power(p.mass, p.gravity, p.kf, h.kh_for_paper_power) - 180.0).abs() < 1e-9);
-        assert!((hover_power(p.mass, p.gravity, h.kf_for_paper_power, p.kh) - 180.0).abs() < 1e-9);
+        assert!((hover_power_of(p.weight(), 4, p.kf, h.kh_for_paper_power) - 180.0).abs() < 1e-9);
+        assert!((hover_power_of(p.weight(), 4, h.kf_for_paper_power, p.kh) - 180.0).abs() < 1e-9);
     }
 
     #[test]

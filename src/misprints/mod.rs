@@ -38,9 +38,8 @@
 mod checks;
 mod evidence;
 mod hover;
-mod printed;
-mod quotes;
 
+pub use crate::paper::printed::*;
 pub use evidence::{
     AxisNames, AxisNaming, BodyAxis, Caption, Citation, CitationCheck, DragCoefficients,
     FigureReferences, ImpliedDrag, InertiaInvariance, Motion, Need, ResidualSpeedCase,
@@ -49,8 +48,6 @@ pub use evidence::{
     results_citations, substituted_terms_missing,
 };
 pub use hover::{HoverPowerEvidence, LikelyError, hover_power_evidence};
-pub use printed::*;
-pub use quotes::quotes;
 
 use crate::conventions::{Constants, ConventionSearch};
 use crate::error::{Error, Result};
@@ -83,7 +80,7 @@ pub const TEST_VELOCITY: [f64; 3] = [-3.0, 2.0, -1.0];
 pub const CONSISTENCY_TOLERANCE: f64 = 1e-9;
 
 /// The paper's claim (results, Fig. 17): hover power of both frames, W.
-pub const PAPER_HOVER_POWER_W: f64 = 180.0;
+pub const PAPER_HOVER_POWER_W: f64 = crate::paper::tables::HOVER_POWER.si();
 
 /// Relative difference above which a power claim counts as contradicted.
 pub const POWER_RELATIVE_TOLERANCE: f64 = 0.05;
@@ -121,10 +118,10 @@ pub const BLUFF_BODY_CD_RANGE: [f64; 2] = [0.47, 2.0];
 pub const BLUFF_BODY_CD_SOURCE: &str = "S. F. Hoerner, Fluid-Dynamic Drag (1965), ch. 3: sphere (subcritical) 0.47, cube 1.05, disc 1.17, long flat plate broadside about 2.0";
 
 /// The Results text's effective area of the cross frame in x or y travel, m².
-pub const EFFECTIVE_AREA_CROSS_M2: f64 = 0.0091;
+pub const EFFECTIVE_AREA_CROSS_M2: f64 = crate::paper::tables::EFFECTIVE_AREA_CROSS.si();
 
 /// The Results text's effective area of the plus frame in x or y travel, m².
-pub const EFFECTIVE_AREA_PLUS_M2: f64 = 0.01356;
+pub const EFFECTIVE_AREA_PLUS_M2: f64 = crate::paper::tables::EFFECTIVE_AREA_PLUS.si();
 
 /// Half the last printed digit of Table 2 (five decimals): each inertia is known to
 /// ±0.5e-5 kg·m².
@@ -338,6 +335,11 @@ impl PaperInputs {
         })
     }
 
+    /// The weight m g, N.
+    pub fn weight(&self) -> f64 {
+        self.mass * self.gravity
+    }
+
     fn constants(&self) -> Constants {
         Constants {
             arm_length: self.arm_length,
@@ -377,7 +379,7 @@ pub struct Context<'a> {
 impl<'a> Context<'a> {
     /// Computes everything the checks share.
     pub fn new(inputs: &'a PaperInputs) -> Self {
-        let omega_h = hover_rotor_speed(inputs.mass, inputs.gravity, inputs.kf);
+        let omega_h = crate::closed_form::hover_speed_of(inputs.weight(), 4, inputs.kf);
         let rotor_speeds = Vector4::from(TEST_ROTOR_FACTORS) * omega_h;
         let a = TEST_ANGLES_DEG[0];
         Context {

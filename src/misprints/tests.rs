@@ -137,7 +137,12 @@ fn residual_type_values_are_far_from_the_tolerance() {
     assert_eq!(get("E10").value, 2.0);
     assert_eq!(get("E6").value, 5.0);
     let p = PaperInputs::paper().unwrap();
-    assert!((get("E14").value - (hover_power(p.mass, p.gravity, p.kf, p.kh) - 180.0)).abs() < 1e-9);
+    assert!(
+        (get("E14").value
+            - (crate::closed_form::hover_power_of(p.weight(), 4, p.kf, p.kh) - 180.0))
+            .abs()
+            < 1e-9
+    );
     assert!((get("E23").value - p.kh / p.kf).abs() < 1e-15);
 }
 
@@ -226,5 +231,5 @@ fn quoted_numbers_are_the_ones_used() {
 
 /// The quote constants, for the test above.
 mod quotes_for_test {
-    pub use super::super::quotes::*;
+    pub use crate::paper::quotes::*;
 }

@@ -281,7 +281,7 @@ pub(super) fn eq23_shape(ctx: &Context) -> Finding {
         "(Ω1², ..., Ω4²) = B_cross⁻¹ (u1, ..., u4), a 4×4 matrix",
         "shape of the printed mixer, and the convention search over its artefact readings",
     ];
-    let rows = crate::conventions::EQ23_PRINTED.len();
+    let rows = crate::paper::printed::EQ23_PRINTED.len();
     with_frame(ctx, Frame::Cross, texts, |v| {
         let artefacts = v.f.equation(Eq23).map_or(0, |e| {
             e.readings
@@ -301,7 +301,7 @@ pub(super) fn eq23_shape(ctx: &Context) -> Finding {
                 .unwrap_or_default();
         let detail = format!(
             "The printed mixer has {rows} rows for 4 rotors (row lengths {:?}), so B·M cannot be formed. Labellings per reading: {}.",
-            crate::conventions::EQ23_PRINTED_ROW_LENGTHS,
+            crate::paper::printed::EQ23_PRINTED_ROW_LENGTHS,
             readings_text(v, Eq23)
         );
         let reason = format!(

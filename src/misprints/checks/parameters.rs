@@ -2,13 +2,14 @@
 
 use super::paper_drag;
 use crate::frame::Frame;
-use crate::misprints::quotes;
 use crate::misprints::{
     AIR_DENSITY, BLUFF_BODY_CD_RANGE, BLUFF_BODY_CD_SOURCE, CP_RANGE, CT_RANGE, Context,
     FIGURE_OF_MERIT_RANGE, Finding, JR_IMPLAUSIBLE_RATIO, PAPER_HOVER_POWER_W,
     POWER_RELATIVE_TOLERANCE, PROP_DIAMETER_M, PROP_MASS_KG, inertia_invariance, misprint_if,
     thin_rod_inertia,
 };
+use crate::paper::quotes;
+use crate::paper::tables;
 
 /// E14: the hover power of Table 1's values against the paper's 180 W.
 pub(super) fn hover_power_gap(ctx: &Context) -> Finding {
@@ -16,7 +17,7 @@ pub(super) fn hover_power_gap(ctx: &Context) -> Finding {
     let gap = h.power_table_w - PAPER_HOVER_POWER_W;
     Finding::new(
         [
-            "hover power of the collective = 180 W",
+            &format!("hover power of the collective = {PAPER_HOVER_POWER_W} W"),
             "P_h = 4 K_h Ω_h³ = 4 K_h (m g/4 K_f)^{3/2}",
             "P_h(Table 1) − 180 W",
         ],
@@ -48,7 +49,7 @@ pub(super) fn rotor_inertia(ctx: &Context) -> Finding {
     let ratio = i.jr / estimate;
     Finding::new(
         [
-            "J_r = 0.0045 kg·m²",
+            &format!("J_r = {} kg·m²", i.jr),
             "a propeller-and-rotor inertia of order 1e-5 to 1e-4 kg·m²",
             "J_r / (1/12) m d² of a thin-rod propeller estimate",
         ],
@@ -73,7 +74,7 @@ pub(super) fn kh_over_kf(ctx: &Context) -> Finding {
     let [lo, hi] = h.kh_over_kf_typical_m;
     Finding::new(
         [
-            "K_h/K_f = 1.3858e-6/1.3328e-5 m",
+            &format!("K_h/K_f = {:e}/{:e} m", ctx.inputs.kh, ctx.inputs.kf),
             "K_h/K_f = C_P D/(2π C_T), about 0.01–0.03 m for 8–12-inch propellers",
             "K_h/K_f in metres against the typical range",
         ],
@@ -101,7 +102,10 @@ pub(super) fn figure_of_merit(ctx: &Context) -> Finding {
     let fm = h.figure_of_merit_table;
     Finding::new(
         [
-            "shaft power K_h Ω³ per rotor with K_h = 1.3858e-6 N·m·s²",
+            &format!(
+                "shaft power K_h Ω³ per rotor with K_h = {:e} N·m·s²",
+                ctx.inputs.kh
+            ),
             "hover figure of merit P_ideal/P_shaft of about 0.5–0.75",
             "figure of merit P_ideal/P_h at hover (momentum theory, assumed diameter)",
         ],
@@ -144,7 +148,13 @@ pub(super) fn drag_coefficient(_: &Context) -> Finding {
     let area_z = 2.0 * kdz / (d.air_density * BLUFF_BODY_CD_RANGE[1]);
     Finding::new(
         [
-            "K_d = ½ ρ C_D A (Eq 37), K_d = 0.1465 / 0.1040 kg/m (Table 1), A = 0.01356 / 0.0091 m² (Results)",
+            &format!(
+                "K_d = ½ ρ C_D A (Eq 37), K_d = {} / {} kg/m (Table 1), A = {} / {} m² (Results)",
+                tables::KD_XY_PLUS.mantissa,
+                tables::KD_XY_CROSS.mantissa,
+                tables::EFFECTIVE_AREA_PLUS.mantissa,
+                tables::EFFECTIVE_AREA_CROSS.mantissa
+            ),
             "a bluff body's C_D between 0.47 (sphere) and 2.0 (flat plate broadside)",
             "the smaller implied C_D = 2 K_d/(ρ A) of the two frames",
         ],
@@ -175,7 +185,10 @@ pub(super) fn inertia_turn(ctx: &Context) -> Finding {
     let v = inertia_invariance(i.inertia_plus, i.inertia_cross);
     Finding::new(
         [
-            "plus (0.01105, 0.01111, 0.02179), cross (0.01121, 0.01114, 0.02179) kg·m² (Table 2)",
+            &format!(
+                "plus {:?}, cross {:?} kg·m² (Table 2)",
+                i.inertia_plus, i.inertia_cross
+            ),
             "a turn about z keeps I_x + I_y and I_z; a frame with 4-fold symmetry has I_x = I_y",
             "plus minus cross I_x + I_y, kg·m²",
         ],

@@ -2,17 +2,17 @@
 //! angular accelerations against the rigid body.
 
 use crate::misprints::evidence::{EQ4_TERMS, EQ38_TERMS, substituted_terms_missing};
-use crate::misprints::quotes;
 use crate::misprints::{
     Context, EQ38_PRINTED_ACCELERATION, EQ38_PRINTED_RHS, Finding, TEST_ROTOR_FACTORS, Verdict,
     eq9_printed_gyro, eq39_41_printed, eq39_41_printed_without_l, fmt_vec, gyroscopic_moment,
     misprint_if, residual_verdict, rigid_body_angular_acceleration,
 };
+use crate::paper::quotes;
 use crate::units::{self, Dim};
 use nalgebra::Vector3;
 
 fn unit_check(id: &str) -> Option<units::UnitCheck> {
-    units::printed_equation_units()
+    crate::paper::printed::printed_equation_units()
         .into_iter()
         .find(|c| c.id == id)
 }

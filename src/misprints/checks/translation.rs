@@ -61,7 +61,7 @@ fn eq45_row(f: f64, t: f64, p: f64) -> f64 {
 
 /// E10: Table 1's K_d in kg/m in Eq 42's linear law.
 pub(super) fn drag_units(_: &Context) -> Finding {
-    let found = units::printed_equation_units()
+    let found = crate::paper::printed::printed_equation_units()
         .into_iter()
         .find(|c| c.id == "Eq 42")
         .and_then(|c| c.term("K_d ṙ").map(|d| (d, c.lhs)));

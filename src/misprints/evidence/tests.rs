@@ -1,5 +1,5 @@
 use super::*;
-use crate::misprints::hover_rotor_speed;
+use crate::closed_form::hover_speed_of;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 #[test]
@@ -131,7 +131,7 @@ fn residual_speeds_follow_the_mixer() {
     assert!(of(Frame::Cross, Motion::Roll).abs() < 1e-10);
     // Plus, roll: the closed form −u2²/(16 L² K_f² Ω_0³) to leading order (the next
     // term is smaller by (u2/(2 L K_f Ω_0²))² ≈ 5e-3).
-    let omega0 = hover_rotor_speed(p.mass, p.gravity, p.kf);
+    let omega0 = hover_speed_of(p.weight(), 4, p.kf);
     let u2 = Gains::PAPER.roll.kp * std::f64::consts::FRAC_PI_4;
     let lk = p.arm_length * p.kf;
     let lead = -u2 * u2 / (16.0 * lk * lk * omega0.powi(3));

@@ -1,5 +1,11 @@
-//! The paper's own words, as data: quotes with their place in the text, and the check
-//! that each quote really is in the paper.
+//! What the paper prints, as data, each item once: its words ([`quotes`], with section
+//! and line), its printed equations ([`printed`], as terms with units and, where they can
+//! be evaluated, as functions, typos included) and its tables ([`tables`], Tables 1–3 as
+//! printed); and the check that each quote really is in the paper.
+//!
+//! Every check of the crate that reads the paper (the misprint list, the convention
+//! search, the unit check, the as-printed configuration, the claims) reads these; none
+//! types a passage, an equation or a table value of its own.
 //!
 //! The audit quotes the paper (K.K. Ali, A.A. Jaber, "Comparing Dynamic Model and
 //! Flight Control of Plus and Cross Quadcopter Configurations", FME Transactions)
@@ -14,6 +20,10 @@
 //!
 //! The extraction keeps the paper's LaTeX for symbols (`$\Omega_r$`); quotes keep it
 //! too, verbatim, and [`plain`] turns the common symbols into Unicode for display.
+
+pub mod printed;
+pub mod quotes;
+pub mod tables;
 
 use std::path::{Path, PathBuf};
 
