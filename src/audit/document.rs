@@ -1072,14 +1072,14 @@ fn class_tone(c: crate::misprints::Class) -> Tone {
     match c {
         Class::Misprint => Tone::Bad,
         Class::ExtractionArtefact | Class::AmbiguousNotation => Tone::Mixed,
-        Class::ParameterPlausibility => Tone::Mixed,
+        Class::ParameterPlausibility | Class::Omission | Class::ClaimWording => Tone::Mixed,
         Class::Consistent => Tone::Good,
     }
 }
 
 fn misprints(r: &AuditReport) -> Block {
     let mut blocks = vec![para(format!(
-        "{}. A misprint is an equation wrong under every convention the paper could have meant (the convention search above decides the convention-dependent ones); an extraction artefact is a shape that a lost symbol or row break of the text explains; a parameter-plausibility finding is about a value, not an equation; ambiguous notation admits a consistent reading; a consistent entry is a control check. Merged entries keep their old ids as aliases.",
+        "{}. A misprint is an equation wrong under every convention the paper could have meant (the convention search above decides the convention-dependent ones); an extraction artefact is a shape that a lost symbol or row break of the text explains; a parameter-plausibility finding is about a value, not an equation; ambiguous notation admits a consistent reading; an omission is something introduced and never modelled; a claim-wording entry is about the paper's words on a result, not an equation; a consistent entry is a control check. Merged entries keep their old ids as aliases.",
         r.misprint_classes.line()
     ))];
     for m in &r.misprints {

@@ -21,6 +21,10 @@
 //! - `parameter-plausibility`: a value, not an equation (Table 1 and 2, the 180 W).
 //! - `ambiguous-notation`: a notation or sentence with more than one reading; the
 //!   record evaluates them.
+//! - `omission`: something the paper introduces and never uses or models (a term of
+//!   an equation dropped when it is substituted); not a misprint of what is printed.
+//! - `claim-wording`: the paper's words about its own result disagree with each other
+//!   or with what the model computes for them; it concerns a claim, not an equation.
 //! - `consistent`: a control check that passes.
 //!
 //! # What each check computes
@@ -29,11 +33,9 @@
 //! parameters, text). Test states: [`TEST_ANGLES_DEG`], [`TEST_BODY_RATES`],
 //! [`TEST_ROTOR_FACTORS`], [`TEST_VELOCITY`].
 //!
-//! Textual slips that are not encoded: Eq 31 prints the drag law where the text
-//! introduces Newton's second law; wrong cross-references ("Substituting Equation 7"
-//! for Eq 16 above Eq 34, "Equation 13 will be" above Eq 35, "Equation 23" for Eq 35's
-//! force vector, "Going back to Equation 2" for Eq 4, "equation of translation motion
-//! (23)" for Eq 35); the legend of Eq 3 calls Φ, Θ, Ψ "pitch, roll, and yaw".
+//! The text's slips are checks too: the angle names of Eq 3's legend against the
+//! Nomenclature, the handedness of the Earth frame, the equation cross-references, and
+//! Eq 31 printed under "Newton's second law".
 
 mod checks;
 mod evidence;
@@ -151,17 +153,23 @@ pub enum Class {
     ParameterPlausibility,
     /// A notation or sentence with more than one reading.
     AmbiguousNotation,
+    /// Something introduced and never used or modelled.
+    Omission,
+    /// The paper's words about a result disagree with each other or with the model.
+    ClaimWording,
     /// A control check that passes.
     Consistent,
 }
 
 impl Class {
     /// Every class, in report order.
-    pub const ALL: [Class; 5] = [
+    pub const ALL: [Class; 7] = [
         Class::Misprint,
         Class::ExtractionArtefact,
         Class::ParameterPlausibility,
         Class::AmbiguousNotation,
+        Class::Omission,
+        Class::ClaimWording,
         Class::Consistent,
     ];
 
@@ -172,6 +180,8 @@ impl Class {
             Class::ExtractionArtefact => "extraction-artefact",
             Class::ParameterPlausibility => "parameter-plausibility",
             Class::AmbiguousNotation => "ambiguous-notation",
+            Class::Omission => "omission",
+            Class::ClaimWording => "claim-wording",
             Class::Consistent => "consistent",
         }
     }

@@ -25,7 +25,7 @@ fn the_table_keeps_every_old_id_once() {
         .flat_map(|c| c.aliases.iter().copied())
         .collect();
     assert!(unique.is_disjoint(&aliases));
-    for k in 1..=33 {
+    for k in 1..=45 {
         let old = format!("E{k}");
         assert!(
             unique.contains(old.as_str()) || aliases.contains(old.as_str()),
@@ -35,6 +35,7 @@ fn the_table_keeps_every_old_id_once() {
     assert_eq!(get("E20").id, "E8");
     assert_eq!(get("E25").id, "E12");
     assert_eq!(get("E26").id, "E12");
+    assert_eq!(get("E33").id, "E23");
     let recs = &paper().misprints;
     assert_eq!(recs.len(), CHECKS.len());
     for (spec, m) in CHECKS.iter().zip(recs) {
@@ -58,7 +59,7 @@ fn the_table_keeps_every_old_id_once() {
 fn classes_and_verdicts() {
     use Class as C;
     use Verdict as V;
-    let expected: [(&str, C, V); 38] = [
+    let expected: [(&str, C, V); 41] = [
         ("E1", C::Misprint, V::Misprint),
         ("E2", C::Misprint, V::Misprint),
         ("E3", C::Misprint, V::Misprint),
@@ -88,15 +89,18 @@ fn classes_and_verdicts() {
         ("E30", C::Consistent, V::Consistent),
         ("E31", C::Consistent, V::Consistent),
         ("E32", C::AmbiguousNotation, V::Consistent),
-        ("E33", C::ParameterPlausibility, V::Misprint),
         ("E34", C::Misprint, V::Misprint),
         ("E35", C::ParameterPlausibility, V::Misprint),
         ("E36", C::ParameterPlausibility, V::Misprint),
         ("E37", C::Misprint, V::Misprint),
         ("E38", C::Misprint, V::Misprint),
         ("E39", C::Misprint, V::Misprint),
-        ("E40", C::Misprint, V::Misprint),
-        ("E41", C::Misprint, V::Misprint),
+        ("E40", C::Omission, V::Misprint),
+        ("E41", C::ClaimWording, V::Misprint),
+        ("E42", C::Misprint, V::Misprint),
+        ("E43", C::Misprint, V::Misprint),
+        ("E44", C::Misprint, V::Misprint),
+        ("E45", C::Misprint, V::Misprint),
     ];
     assert_eq!(paper().misprints.len(), expected.len());
     for (id, class, verdict) in expected {
@@ -104,12 +108,57 @@ fn classes_and_verdicts() {
         assert_eq!((m.class, m.verdict), (class, verdict), "{id}: {}", m.detail);
     }
     let c = &paper().classes;
-    assert_eq!(c.total, 38);
+    assert_eq!(c.total, 41);
     let counts: Vec<usize> = Class::ALL.iter().map(|&k| c.of(k)).collect();
-    assert_eq!(counts, [22, 2, 6, 2, 6]);
+    assert_eq!(counts, [24, 2, 5, 2, 1, 1, 6]);
     assert_eq!(
         c.line(),
-        "38 entries: 22 misprint, 2 extraction-artefact, 6 parameter-plausibility, 2 ambiguous-notation, 6 consistent"
+        "41 entries: 24 misprint, 2 extraction-artefact, 5 parameter-plausibility, 2 ambiguous-notation, 1 omission, 1 claim-wording, 6 consistent"
+    );
+}
+
+/// No two entries rest on the same printed entry and the same check: their places in
+/// the paper, their checks and (where they quote) their passages all differ.
+#[test]
+fn no_two_entries_rest_on_the_same_evidence() {
+    let recs = &paper().misprints;
+    for (i, a) in recs.iter().enumerate() {
+        for b in &recs[i + 1..] {
+            assert_ne!(a.equation, b.equation, "{} and {}", a.id, b.id);
+            assert_ne!(a.check, b.check, "{} and {}", a.id, b.id);
+            if !a.quotes.is_empty() {
+                assert_ne!(a.quotes, b.quotes, "{} and {}", a.id, b.id);
+            }
+        }
+    }
+}
+
+/// The checks that moved apart rest on different numbers: Eq 13's third row and
+/// Eq 14's (3,2) entry; Eqs 40–41's coefficients and the arm factor's units; Table 1
+/// against 180 W and K_h against K_f.
+#[test]
+fn split_entries_have_their_own_numbers() {
+    assert_ne!(get("E2").value, get("E16").value);
+    assert!(get("E2").value > 1e-2 && get("E16").value > 1e-2);
+    assert_eq!(get("E34").value, 6.0);
+    assert!(get("E12").value > 1e-2);
+    assert!(!get("E14").class_reason.contains("single out"));
+    assert!(get("E23").detail.contains("figure of merit"));
+}
+
+/// The new text entries on their own evidence: two angle symbols named differently,
+/// a left-handed Earth frame against a right-handed body frame, six wrong equation
+/// references, and Eq 31 the drag law.
+#[test]
+fn the_text_entries_count_what_they_say() {
+    assert_eq!(get("E42").value, 2.0);
+    assert_eq!(get("E43").value, -1.0);
+    assert_eq!(get("E44").value, 6.0);
+    assert_eq!(get("E45").value, 1.0);
+    assert!(
+        get("E44").detail.contains("Equation 7"),
+        "{}",
+        get("E44").detail
     );
 }
 

@@ -10,6 +10,8 @@
 //! 18–30), the unit check ([`crate::units`]) and the as-printed configuration
 //! ([`crate::audit::printed`]).
 
+use super::Quote;
+use super::quotes;
 use crate::units::*;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 
@@ -424,6 +426,190 @@ pub const EQ38_PRINTED_ACCELERATION: [&str; 4] = ["φ̈", "θ̈", "ψ̈", "ψ̈"
 pub const EQ38_PRINTED_RHS: [&str; 3] = ["l u2", "l u3", "u1"];
 
 // ---------------------------------------------------------------------------
+// What the text says about the equations (names, frames, cross-references)
+// ---------------------------------------------------------------------------
+
+/// An attitude angle by its meaning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AngleName {
+    /// Rotation about the body x axis.
+    Roll,
+    /// Rotation about the body y axis.
+    Pitch,
+    /// Rotation about the body z axis.
+    Yaw,
+}
+
+/// Eq 3's legend, "where Φ, Θ, Ψ the pitch, roll, and yaw angles": the names of
+/// (Φ, Θ, Ψ).
+pub const EQ3_LEGEND_NAMES: [AngleName; 3] = [AngleName::Pitch, AngleName::Roll, AngleName::Yaw];
+
+/// The Nomenclature, "Ø roll angle, Θ pitch angle, Ψ yaw angle": the names of
+/// (Φ, Θ, Ψ).
+pub const NOMENCLATURE_NAMES: [AngleName; 3] = [AngleName::Roll, AngleName::Pitch, AngleName::Yaw];
+
+/// A direction a frame's axis is said to point, in a local east-north-up basis (Earth)
+/// or a forward-left-up one (body).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AxisDirection {
+    /// North (Earth).
+    North,
+    /// East (Earth).
+    East,
+    /// Up, away from the Earth's centre or out of the top.
+    Up,
+    /// Out of the nose (body).
+    Forward,
+    /// Out of the left side (body).
+    Left,
+}
+
+impl AxisDirection {
+    /// The unit vector: Earth directions in (east, north, up), body ones in (forward,
+    /// left, up); both bases are right-handed.
+    pub fn vector(self) -> Vector3<f64> {
+        match self {
+            AxisDirection::East | AxisDirection::Forward => Vector3::x(),
+            AxisDirection::North | AxisDirection::Left => Vector3::y(),
+            AxisDirection::Up => Vector3::z(),
+        }
+    }
+}
+
+/// Section 2.1: the Earth frame's i, j, k "are directed north, east, and upward".
+pub const EARTH_AXES: [AxisDirection; 3] =
+    [AxisDirection::North, AxisDirection::East, AxisDirection::Up];
+
+/// Section 2.1: the body frame's x "out the nose", y "out the left side", z "to the top".
+pub const BODY_AXES: [AxisDirection; 3] = [
+    AxisDirection::Forward,
+    AxisDirection::Left,
+    AxisDirection::Up,
+];
+
+/// The sign of the triple product (x × y) · z of three named axes: +1 for a
+/// right-handed set, −1 for a left-handed one, 0 when two coincide.
+pub fn handedness(axes: &[AxisDirection; 3]) -> f64 {
+    let [x, y, z] = axes.map(AxisDirection::vector);
+    x.cross(&y).dot(&z).signum() * f64::from(u8::from(x.cross(&y).norm() > 0.5))
+}
+
+/// What a numbered equation of the paper is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EquationKind {
+    /// A rotation matrix (Eqs 2, 3).
+    Rotation,
+    /// The rotational balance J Ẇ + W × J W + M_G = M_B − M_d and its rows (Eqs 4,
+    /// 38–41).
+    RotationalBalance,
+    /// A vector of body rates or their derivatives, or the inertia (Eqs 5–7).
+    BodyVector,
+    /// The moment vector M_B (Eqs 1, 8, 21, 27).
+    MomentVector,
+    /// The gyroscopic moment (Eq 9).
+    GyroscopicMoment,
+    /// The residual rotor speed (Eq 10).
+    ResidualSpeed,
+    /// Euler rates and the matrix T (Eqs 11–14).
+    EulerRates,
+    /// The weight (Eq 15).
+    Weight,
+    /// A rotor's thrust F_i = K_f Ω_i² (Eq 16).
+    RotorThrust,
+    /// A rotor's hub torque M_i = K_h Ω_i² (Eq 17).
+    HubTorque,
+    /// One moment of the frame (Eqs 18–20, 24–26).
+    FrameMoment,
+    /// The control inputs u1..u4 (Eqs 22, 28–29).
+    ControlInputs,
+    /// A motor mix, u to Ω² (Eqs 23, 30).
+    MotorMix,
+    /// The drag law (Eqs 31, 36) or its constant (Eq 37).
+    Drag,
+    /// The translational balance m r̈ = ... (Eqs 35, 42–46).
+    TranslationalBalance,
+    /// Total thrust, power and the rest (Eqs 32–34, 47).
+    Other,
+}
+
+/// The kind of the paper's Eq `n` (1–47).
+pub fn equation_kind(n: u8) -> EquationKind {
+    use EquationKind::*;
+    match n {
+        2 | 3 => Rotation,
+        4 | 38..=41 => RotationalBalance,
+        5..=7 => BodyVector,
+        1 | 8 | 21 | 27 => MomentVector,
+        9 => GyroscopicMoment,
+        10 => ResidualSpeed,
+        11..=14 => EulerRates,
+        15 => Weight,
+        16 => RotorThrust,
+        17 => HubTorque,
+        18..=20 | 24..=26 => FrameMoment,
+        22 | 28 | 29 => ControlInputs,
+        23 | 30 => MotorMix,
+        31 | 36 | 37 => Drag,
+        35 | 42..=46 => TranslationalBalance,
+        _ => Other,
+    }
+}
+
+/// A sentence of the paper that points at an equation by number, and the kind of
+/// equation its sentence is about.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct EquationReference {
+    /// The sentence.
+    pub quote: Quote,
+    /// The equation number it cites.
+    pub cited: u8,
+    /// What the sentence needs the equation to be.
+    pub needs: EquationKind,
+}
+
+const fn reference(quote: Quote, cited: u8, needs: EquationKind) -> EquationReference {
+    EquationReference {
+        quote,
+        cited,
+        needs,
+    }
+}
+
+/// Every cross-reference of the text to a numbered equation (a sentence that cites
+/// several equations gives one entry each).
+pub const EQUATION_REFERENCES: [EquationReference; 17] = {
+    use EquationKind::*;
+    use quotes::text as t;
+    [
+        reference(t::REF_EQ16, 16, RotorThrust),
+        reference(t::REF_EQ17, 17, HubTorque),
+        reference(t::REF_CROSS_EQ8, 8, MomentVector),
+        reference(t::REF_EQ23_MIX, 23, MotorMix),
+        reference(t::REF_PLUS_EQ8, 8, MomentVector),
+        reference(t::REF_EQ7, 7, RotorThrust),
+        reference(t::REF_EQ13, 13, TranslationalBalance),
+        reference(t::REF_EQ23_FORCE, 23, TranslationalBalance),
+        reference(quotes::EQ38_INTRO, 2, RotationalBalance),
+        reference(t::REF_EQ23_TRANSLATION, 23, TranslationalBalance),
+        reference(quotes::claims::SAME_PID, 23, MotorMix),
+        reference(quotes::claims::SAME_PID_END, 30, MotorMix),
+        reference(t::REF_MIX_EQUATIONS, 10, MotorMix),
+        reference(t::REF_MIX_EQUATIONS, 23, MotorMix),
+        reference(t::REF_MIX_EQUATIONS, 30, MotorMix),
+        reference(t::REF_EQ17_POWER, 17, HubTorque),
+        reference(t::REF_EQ10, 10, ResidualSpeed),
+    ]
+};
+
+/// Newton's second law for the vehicle, which the sentence above Eq 31 announces and
+/// its legend describes ("F is the difference value between thrust force and gravity,
+/// where r̈ is the acceleration"): the term it needs, m r̈, with its unit.
+pub const NEWTON_TERM: (&str, Dim) = ("m r̈", KG.times(M_PER_S2));
+
+// ---------------------------------------------------------------------------
 // Units of the printed terms (the unit check's data)
 // ---------------------------------------------------------------------------
 
@@ -534,6 +720,12 @@ pub fn printed_equation_units() -> Vec<UnitCheck> {
                 ("u2 / (L k_f)", u_moment / (l * kf)),
                 ("k_H u4", kh * u_moment),
             ],
+        ),
+        unit_check(
+            "Eq 31",
+            "Under 'Newton's second law': F_d = K_d ṙ² with Table 1's K_d in kg/m (N)",
+            N,
+            &[("K_d ṙ²", kd * speed.pow(2))],
         ),
         unit_check(
             "Eq 35",
@@ -847,5 +1039,36 @@ mod tests {
         let mm = c.mismatches();
         assert_eq!(mm.len(), 1);
         assert_eq!(mm[0].0, "k_H u4");
+    }
+
+    /// A right-handed triad counts +1, the same with two axes swapped −1.
+    #[test]
+    fn handedness_tells_the_two_triads_apart() {
+        use AxisDirection::*;
+        assert_eq!(handedness(&[East, North, Up]), 1.0);
+        assert_eq!(handedness(&BODY_AXES), 1.0);
+        assert_eq!(handedness(&EARTH_AXES), -1.0);
+        assert_eq!(handedness(&[North, North, Up]), 0.0);
+    }
+
+    /// The references that are right pass the kind check (its must-pass twins), and the
+    /// six that point elsewhere fail it.
+    #[test]
+    fn equation_references_right_and_wrong() {
+        let wrong: Vec<u8> = EQUATION_REFERENCES
+            .iter()
+            .filter(|r| equation_kind(r.cited) != r.needs)
+            .map(|r| r.cited)
+            .collect();
+        assert_eq!(wrong, [7, 13, 23, 2, 23, 10]);
+        assert_eq!(EQUATION_REFERENCES.len() - wrong.len(), 11);
+        for r in &EQUATION_REFERENCES {
+            assert!(
+                r.quote.text.contains(&r.cited.to_string()),
+                "{} not in {:?}",
+                r.cited,
+                r.quote.text
+            );
+        }
     }
 }

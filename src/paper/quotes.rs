@@ -19,6 +19,7 @@ const ROTATIONAL: &str = "2.3 Rotational motions";
 const CROSS: &str = "3. Cross-quadcopter configuration";
 const PLUS: &str = "Plus-quadcopter configuration";
 const TRANSLATION: &str = "Translational motions";
+const TRANSLATION_FORCES: &str = "2.4 External forces, torques, and aerodynamic effects";
 const FRAME_PARAMETERS: &str = "Frame parameters";
 const POWER: &str = "Power consumption";
 const RESULTS: &str = "4. Results";
@@ -548,12 +549,124 @@ pub mod claims {
     );
 }
 
+/// The text about the equations: angle names, the Earth frame, the cross-references,
+/// the heading of Eq 31.
+pub mod text {
+    use super::*;
+
+    const NOMENCLATURE: &str = "Nomenclature";
+    const POWER_SECTION: &str = POWER;
+    const METHODOLOGY: &str = "Methodology";
+
+    /// Eq 3's legend: which angle each symbol names.
+    pub const EQ3_LEGEND: Quote = q(
+        r"where $\Phi$ , $\Theta$ , $\Psi$ the pitch, roll, and yaw angles, respecttively.",
+        KINEMATIC,
+        72,
+    );
+    /// The Nomenclature: Ø.
+    pub const NOMENCLATURE_ROLL: Quote = q("- Ø roll angle", NOMENCLATURE, 435);
+    /// The Nomenclature: Θ.
+    pub const NOMENCLATURE_PITCH: Quote = q(r"- $\Theta$ pitch angle", NOMENCLATURE, 436);
+    /// The Nomenclature: Ψ.
+    pub const NOMENCLATURE_YAW: Quote = q(r"- $\Psi$ yaw angle", NOMENCLATURE, 437);
+    /// The Earth frame's axes.
+    pub const EARTH_AXES: Quote = q(
+        r"the $E_{\text{frame}}$ vectors *i* (X-axis), *j* (Y-axis), and k (Z-axis) are directed north, east, and upward from the center of the earth.",
+        KINEMATIC,
+        55,
+    );
+    /// The vehicle frame aligned with the Earth frame, the body frame with the vehicle's.
+    pub const FRAMES_ALIGNED: Quote = q(
+        r"The axes of $V_{\mbox{\scriptsize frame}}$ are aligned with the axes of Eframe. The Fixed Body Frame (Bframe) location is also on the quadcopter's center of mass, as the $V_{\text{frame}}$ . Initially, it matches with V<sub>frame</sub>,",
+        KINEMATIC,
+        55,
+    );
+    /// Eq 16 applied to find K_f.
+    pub const REF_EQ16: Quote = q("then applying Equation 16 to find", TRANSLATION_FORCES, 137);
+    /// Eq 17 applied to find K_h.
+    pub const REF_EQ17: Quote = q("then applying Equation 17 to find", TRANSLATION_FORCES, 148);
+    /// Eqs 18–20 substituted in Eq 8.
+    pub const REF_CROSS_EQ8: Quote = q(
+        "By substituting Equations 18, 19, 20 in Equation 8",
+        CROSS,
+        179,
+    );
+    /// Eq 23 called the motor mix algorithm.
+    pub const REF_EQ23_MIX: Quote = q(
+        "Equation 23 below is called the motor mix algorithm",
+        CROSS,
+        197,
+    );
+    /// Eqs 24–26 substituted in Eq 8.
+    pub const REF_PLUS_EQ8: Quote = q(
+        "By substituting Equations 24,25,26 in Equation 8",
+        PLUS,
+        225,
+    );
+    /// "Equation 7" for the thrust law above Eq 34.
+    pub const REF_EQ7: Quote = q(
+        "Substituting Equation 7 in the above equation gives:",
+        TRANSLATION,
+        250,
+    );
+    /// "Equation 13" for the translational balance above Eq 35.
+    pub const REF_EQ13: Quote = q("Equation 13 will be [14,15]:", TRANSLATION, 255);
+    /// "Equation 23" for Eq 35's force vector.
+    pub const REF_EQ23_FORCE: Quote = q(
+        "As shown in Equation 23, the zero values in the force vector imply that there is no force in the X and Y directions",
+        TRANSLATION,
+        262,
+    );
+    /// "equation of translation motion (23)" above Eq 42.
+    pub const REF_EQ23_TRANSLATION: Quote = q(
+        "Applied and represent the equation of translation motion (23)",
+        TRANSLATION,
+        292,
+    );
+    /// Eqs 10, 23 and 30 as the motor mix algorithm equations.
+    pub const REF_MIX_EQUATIONS: Quote = q(
+        "the difference between the cross and plus quadcopter as motor mix algorithm equations (10, 23, and 30).",
+        METHODOLOGY,
+        356,
+    );
+    /// Eq 17 for the hub torque in the power section.
+    pub const REF_EQ17_POWER: Quote = q(
+        "the Hub torque of the rotor part with the propeller (Equation 17)",
+        POWER_SECTION,
+        365,
+    );
+    /// Eq 10 applied in the Results text.
+    pub const REF_EQ10: Quote = q(
+        "when Equation 10 is applied to each quadcopter",
+        RESULTS,
+        384,
+    );
+    /// Eq 31's heading: Newton's second law.
+    pub const NEWTON: Quote = q(
+        "Newton's second law [11] can be used to define the translational motion of a body:",
+        TRANSLATION,
+        237,
+    );
+    /// Eq 31.
+    pub const EQ31: Quote = q(r"$$F_d = K_d \dot{r}^2 \tag{31}$$", TRANSLATION, 239);
+    /// Eq 31's legend: F and r̈.
+    pub const EQ31_LEGEND: Quote = q(
+        r"*F* is the difference value between thrust force and gravity, where $\ddot{r}$ is the acceleration of the quadcopter from the earth frame",
+        TRANSLATION,
+        241,
+    );
+    /// Eq 36.
+    pub const EQ36: Quote = q(r"$$F_d = K_d \dot{r}^2 \tag{36}$$", TRANSLATION, 264);
+}
+
 /// Every quote of this module.
 pub fn all() -> Vec<Quote> {
     use captions::*;
     use citations::*;
     use claims::*;
     use conventions::*;
+    use text::*;
     vec![
         BODY_AXES,
         EQ4,
@@ -641,5 +754,27 @@ pub fn all() -> Vec<Quote> {
         ZERO_RESIDUAL,
         POPULARITY_REASON,
         POPULARITY_QUESTION,
+        EQ3_LEGEND,
+        NOMENCLATURE_ROLL,
+        NOMENCLATURE_PITCH,
+        NOMENCLATURE_YAW,
+        EARTH_AXES,
+        FRAMES_ALIGNED,
+        REF_EQ16,
+        REF_EQ17,
+        REF_CROSS_EQ8,
+        REF_EQ23_MIX,
+        REF_PLUS_EQ8,
+        REF_EQ7,
+        REF_EQ13,
+        REF_EQ23_FORCE,
+        REF_EQ23_TRANSLATION,
+        REF_MIX_EQUATIONS,
+        REF_EQ17_POWER,
+        REF_EQ10,
+        NEWTON,
+        EQ31,
+        EQ31_LEGEND,
+        EQ36,
     ]
 }

@@ -9,18 +9,62 @@ use crate::misprints::{
 };
 use nalgebra::Matrix3;
 
+/// The six namings of Eq 3's symbols (φ, θ, ψ) as (roll, pitch, yaw) indices: entry k
+/// is the angle symbol k stands for (0 roll, 1 pitch, 2 yaw).
+const NAMINGS: [[usize; 3]; 6] = [
+    [0, 1, 2],
+    [0, 2, 1],
+    [1, 0, 2],
+    [1, 2, 0],
+    [2, 0, 1],
+    [2, 1, 0],
+];
+
+/// The entries (row, column, 1-based) where Eq 3 read under `naming` differs from
+/// R = Rz(yaw) Ry(pitch) Rx(roll) at some test attitude.
+pub(super) fn eq3_wrong_entries(naming: [usize; 3]) -> Vec<(usize, usize)> {
+    let mut wrong = Vec::new();
+    for i in 0..3 {
+        for j in 0..3 {
+            let off = max_over_angles(|roll, pitch, yaw| {
+                let a = [roll, pitch, yaw];
+                let printed = eq3_printed(a[naming[0]], a[naming[1]], a[naming[2]]);
+                (printed[(i, j)] - rotation_body_to_world(roll, pitch, yaw)[(i, j)]).abs()
+            });
+            if off > CONSISTENCY_TOLERANCE {
+                wrong.push((i + 1, j + 1));
+            }
+        }
+    }
+    wrong
+}
+
+fn naming_text(naming: [usize; 3]) -> String {
+    const ANGLE: [&str; 3] = ["roll", "pitch", "yaw"];
+    format!(
+        "φ {}, θ {}, ψ {}",
+        ANGLE[naming[0]], ANGLE[naming[1]], ANGLE[naming[2]]
+    )
+}
+
 /// E1: Eq 3 is not orthogonal; no convention (Euler sequence, angle signs, transposition,
-/// which symbol names which angle) makes a non-orthogonal matrix a rotation.
-pub(super) fn eq3_orthogonality(ctx: &Context) -> Finding {
-    let (phi0, theta0, psi0) = ctx.state.angles;
+/// which symbol names which angle) makes a non-orthogonal matrix a rotation. Which of its
+/// entries are wrong depends on the naming: each is listed.
+pub(super) fn eq3_orthogonality(_: &Context) -> Finding {
     let printed = max_over_angles(|f, t, p| orthogonality_residual(&eq3_printed(f, t, p)));
     let consistent =
         max_over_angles(|f, t, p| orthogonality_residual(&rotation_body_to_world(f, t, p)));
-    let d = eq3_printed(phi0, theta0, psi0) - rotation_body_to_world(phi0, theta0, psi0);
-    let entries: Vec<String> = (0..3)
-        .flat_map(|i| (0..3).map(move |j| (i, j)))
-        .filter(|&(i, j)| d[(i, j)].abs() > CONSISTENCY_TOLERANCE)
-        .map(|(i, j)| format!("({},{})", i + 1, j + 1))
+    let per_naming: Vec<(String, Vec<(usize, usize)>)> = NAMINGS
+        .iter()
+        .map(|&n| (naming_text(n), eq3_wrong_entries(n)))
+        .collect();
+    let fewest = per_naming.iter().map(|(_, w)| w.len()).min().unwrap_or(0);
+    let listed: Vec<String> = per_naming
+        .iter()
+        .map(|(name, w)| {
+            let e: Vec<String> = w.iter().map(|(i, j)| format!("({i},{j})")).collect();
+            format!("{name}: {} wrong, {}", w.len(), e.join(" "))
+        })
         .collect();
     Finding::new(
         [
@@ -31,63 +75,74 @@ pub(super) fn eq3_orthogonality(ctx: &Context) -> Finding {
         printed,
         residual_verdict(printed),
         format!(
-            "The printed matrix has max|RᵀR − I| = {printed:.4} over {} test attitudes (consistent R: {consistent:.1e}); at (φ,θ,ψ) = {:?}° it differs from R in entries {}.",
+            "The printed matrix has max|RᵀR − I| = {printed:.4} over {} test attitudes (consistent R: {consistent:.1e}), whatever the symbols name. Which entries differ from Rz(yaw) Ry(pitch) Rx(roll) depends on the naming of φ, θ, ψ: {}.",
             TEST_ANGLES_DEG.len(),
-            TEST_ANGLES_DEG[0],
-            entries.join(", ")
+            listed.join("; ")
         ),
         format!(
-            "not orthogonal (residual {printed:.3}): no Euler sequence, sign convention or renaming of the angles makes it a rotation"
+            "not orthogonal (residual {printed:.3}): no Euler sequence, sign convention or naming of the angles makes it a rotation; under every naming at least {fewest} of its 9 entries are wrong (which ones depends on the naming)"
         ),
     )
 }
 
-/// E2: Eq 13's T against Eq 14's T⁻¹ (printed as each other's inverse).
+/// The largest difference of row 3 of `printed` from row 3 of `consistent` over the
+/// test angles (φ, θ).
+fn third_row_gap(
+    printed: impl Fn(f64, f64) -> Matrix3<f64>,
+    consistent: impl Fn(f64, f64) -> Matrix3<f64>,
+) -> f64 {
+    max_over_angles(|f, t, _| (printed(f, t).row(2) - consistent(f, t).row(2)).amax())
+}
+
+/// E2: Eq 13's third row against the one its first two rows fix.
 pub(super) fn eq13_t(_: &Context) -> Finding {
+    let rows12 = max_over_angles(|f, t, _| {
+        (eq13_printed_t(f, t).rows(0, 2) - euler_rate_matrix(f, t).rows(0, 2)).amax()
+    });
+    let row3 = third_row_gap(eq13_printed_t, euler_rate_matrix);
     let pair = max_over_angles(|f, t, _| {
         (eq13_printed_t(f, t) * eq14_printed_tinv(f, t) - Matrix3::identity()).amax()
     });
-    let with_consistent = max_over_angles(|f, t, _| {
-        (eq13_printed_t(f, t) * euler_rate_matrix_inv(f, t) - Matrix3::identity()).amax()
-    });
-    let consistent = max_over_angles(|f, t, _| {
-        (euler_rate_matrix(f, t) * euler_rate_matrix_inv(f, t) - Matrix3::identity()).amax()
-    });
     Finding::new(
         [
-            "T = [[1, sφ tθ, cφ tθ], [0, cφ, −sφ], [0, sφ, cφ cθ]] (Eq 13) with T⁻¹ of Eq 14",
-            "T = [[1, sφ tθ, cφ tθ], [0, cφ, −sφ], [0, sφ/cθ, cφ/cθ]]",
-            "max|T_13 · T⁻¹_14 − I| over the test angles (both as printed)",
+            "T row 3 = (0, sφ, cφ cθ) (Eq 13)",
+            "T row 3 = (0, sφ/cθ, cφ/cθ), fixed by rows 1–2, (1, sφ tθ, cφ tθ) and (0, cφ, −sφ)",
+            "max|row 3 of the printed T − row 3 of the Z-Y-X T| over the test angles",
         ],
-        pair,
-        residual_verdict(pair),
+        row3,
+        residual_verdict(row3),
         format!(
-            "The printed T and T⁻¹ are not inverses: max|T T⁻¹ − I| = {pair:.4}; the printed T with the consistent T⁻¹ gives {with_consistent:.4} (both consistent: {consistent:.1e}). Their first two rows are the Z-Y-X ones, which fix the third."
+            "Rows 1–2 of the printed T are the Z-Y-X ones (difference {rows12:.1e}), which fix row 3; the printed row 3 differs from it by up to {row3:.4} (it is Eq 14's row 3 again). With Eq 14 the two printed matrices are not inverses either: max|T T⁻¹ − I| = {pair:.4}."
         ),
         format!(
-            "Eqs 13 and 14 are printed as each other's inverse and are not (residual {pair:.3}), whatever the convention"
+            "Eq 13's first two rows fix the Z-Y-X sequence and its signs, and its third row then breaks it (gap {row3:.3}), whatever the convention"
         ),
     )
 }
 
-/// E16: Eq 14's T⁻¹ against the consistent T.
+/// E16: Eq 14's (3,2) entry against the one its first two rows fix.
 pub(super) fn eq14_tinv(_: &Context) -> Finding {
-    let v = max_over_angles(|f, t, _| {
-        (euler_rate_matrix(f, t) * eq14_printed_tinv(f, t) - Matrix3::identity()).amax()
+    let rows12 = max_over_angles(|f, t, _| {
+        (eq14_printed_tinv(f, t).rows(0, 2) - euler_rate_matrix_inv(f, t).rows(0, 2)).amax()
+    });
+    let row3 = third_row_gap(eq14_printed_tinv, euler_rate_matrix_inv);
+    let other = max_over_angles(|f, t, _| {
+        let d = eq14_printed_tinv(f, t) - euler_rate_matrix_inv(f, t);
+        d[(2, 0)].abs().max(d[(2, 2)].abs())
     });
     Finding::new(
         [
-            "T⁻¹ = [[1, 0, −sθ], [0, cφ, sφ cθ], [0, sφ, cφ cθ]]",
-            "T⁻¹ = [[1, 0, −sθ], [0, cφ, sφ cθ], [0, −sφ, cφ cθ]]",
-            "max|T · T⁻¹_printed − I| over the test angles",
+            "T⁻¹ row 3 = (0, sφ, cφ cθ) (Eq 14)",
+            "T⁻¹ row 3 = (0, −sφ, cφ cθ), fixed by rows 1–2, (1, 0, −sθ) and (0, cφ, sφ cθ)",
+            "max|row 3 of the printed T⁻¹ − row 3 of the Z-Y-X T⁻¹| over the test angles",
         ],
-        v,
-        residual_verdict(v),
+        row3,
+        residual_verdict(row3),
         format!(
-            "With the consistent T, the printed T⁻¹ gives max|T T⁻¹ − I| = {v:.4}: the (3,2) entry has the wrong sign."
+            "Rows 1–2 of the printed T⁻¹ are the Z-Y-X ones (difference {rows12:.1e}); in row 3 the entries (3,1) and (3,3) agree ({other:.1e}) and (3,2) has the wrong sign: a gap of up to {row3:.4}."
         ),
         format!(
-            "its first two rows fix the Z-Y-X sequence and its signs, and its third row then breaks it (residual {v:.3})"
+            "Eq 14's first two rows fix the Z-Y-X sequence, and its (3,2) entry then has the wrong sign (gap {row3:.3}), whatever the convention"
         ),
     )
 }
@@ -151,6 +206,32 @@ pub(super) fn rotation_labels(_: &Context) -> Finding {
 mod tests {
     use super::*;
     use crate::misprints::Verdict;
+
+    /// Under the crate's naming (φ roll, θ pitch, ψ yaw) the first two columns' top
+    /// entries are wrong; under the paper's use of φ for yaw (M_φ of Eqs 20 and 26,
+    /// with ψ roll) the first column is right and five others are wrong.
+    #[test]
+    fn eq3_wrong_entries_depend_on_the_naming() {
+        assert_eq!(
+            eq3_wrong_entries([0, 1, 2]),
+            [(1, 1), (1, 2), (2, 1), (2, 2)]
+        );
+        assert_eq!(
+            eq3_wrong_entries([2, 1, 0]),
+            [(1, 2), (2, 2), (2, 3), (3, 2), (3, 3)]
+        );
+        // Every naming leaves at least four entries wrong.
+        assert!(NAMINGS.iter().all(|&n| eq3_wrong_entries(n).len() >= 4));
+    }
+
+    /// The third-row checks pass on the consistent matrices (the must-pass twins of
+    /// E2 and E16) and fail on the printed ones.
+    #[test]
+    fn the_third_row_gaps_vanish_for_the_consistent_matrices() {
+        assert_eq!(third_row_gap(euler_rate_matrix, euler_rate_matrix), 0.0);
+        assert!(third_row_gap(eq13_printed_t, euler_rate_matrix) > 1e-2);
+        assert!(third_row_gap(eq14_printed_tinv, euler_rate_matrix_inv) > 1e-2);
+    }
 
     #[test]
     fn an_orthogonal_pair_passes_the_inverse_check() {

@@ -136,7 +136,7 @@ pub(super) fn eq19_against_eq18(ctx: &Context) -> Finding {
     let mut f = pair(ctx, Frame::Cross, Eq18, Eq19, texts);
     if let Some(fs) = frame_search(ctx, Frame::Cross) {
         f.detail.push_str(&format!(
-            " Eq 19 also contradicts Eq 21 ({} common labellings) and agrees with Eq 22's u3 ({}). The extraction prints Eq 19 exactly as Eq 18, the doubled '=' included, so a repetition by the extraction cannot be excluded; Eq 21's row 2 is the consistent pitch row.",
+            " Eq 19 also contradicts Eq 21 ({} common labellings) and agrees with Eq 22's u3 ({}). The extraction prints Eq 19 exactly as Eq 18, the doubled '=' included, so a repetition by the extraction cannot be excluded; Eq 21's row 2 is the consistent pitch row. The sentence above Eq 19 names Eq 18's axis too, a separate printed slip checked on its own (E38).",
             fs.joint(Eq19, Eq21).unwrap_or(0),
             fs.joint(Eq19, Eq22).unwrap_or(0)
         ));
@@ -304,8 +304,11 @@ pub(super) fn eq23_shape(ctx: &Context) -> Finding {
             crate::paper::printed::EQ23_PRINTED_ROW_LENGTHS,
             readings_text(v, Eq23)
         );
+        let sign =
+            v.f.equation(Eq23)
+                .map_or_else(String::new, |e| e.sign_structure.text());
         let reason = format!(
-            "five rows, the first with three entries: a lost entry and a repeated row (printed rows 4 and 5 differ only in the last sign) explain the shape; of its {artefacts} artefact readings, {} {} the exact inverse of a labelled B",
+            "five rows, the first with three entries: a lost entry and a repeated row (printed rows 4 and 5 differ only in the last sign) explain the shape; its sign structure holds under {sign} labellings; of its {artefacts} artefact readings, {} {} the exact inverse of a labelled B",
             good.len(),
             if good.is_empty() {
                 "is".to_string()
@@ -405,8 +408,11 @@ pub(super) fn eq30_inverse(ctx: &Context) -> Finding {
             readings_text(v, Eq30),
             against_29.join("; ")
         );
+        let sign =
+            v.f.equation(Eq30)
+                .map_or_else(String::new, |e| e.sign_structure.text());
         let reason = format!(
-            "no reading of Eq 30 (as printed, its artefacts undone, or repaired) is the inverse of B under any of the {LABELLINGS} labellings: {n}"
+            "no reading of Eq 30 (as printed, its artefacts undone, or repaired) is the inverse of B under any of the {LABELLINGS} labellings ({n}): an entry no labelling explains is wrong; its sign structure holds under {sign} labellings"
         );
         Finding::new(texts, n as f64, misprint_if_zero(n), detail, reason).quoting(&v.quote(Eq30))
     })

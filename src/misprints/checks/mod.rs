@@ -30,6 +30,8 @@ use ClassRule::{Fixed, FromVerdict};
 const ARTEFACT: ClassRule = Fixed(Class::ExtractionArtefact);
 const PARAMETER: ClassRule = Fixed(Class::ParameterPlausibility);
 const NOTATION: ClassRule = Fixed(Class::AmbiguousNotation);
+const OMISSION: ClassRule = Fixed(Class::Omission);
+const CLAIM_WORDING: ClassRule = Fixed(Class::ClaimWording);
 
 /// Every check: id, merged ids, equation, class rule, function.
 pub(super) const TABLE: &[CheckSpec] = &[
@@ -40,7 +42,7 @@ pub(super) const TABLE: &[CheckSpec] = &[
         FromVerdict,
         kinematics::eq3_orthogonality,
     ),
-    row("E2", &[], "Eqs 13–14", FromVerdict, kinematics::eq13_t),
+    row("E2", &[], "Eq 13 (row 3)", FromVerdict, kinematics::eq13_t),
     row("E3", &[], "Eq 9", FromVerdict, rotation::eq9_units),
     row("E4", &[], "Eq 19", FromVerdict, mixers::eq19_against_eq18),
     row("E5", &[], "Eq 22", FromVerdict, mixers::eq22_against_eq21),
@@ -57,7 +59,7 @@ pub(super) const TABLE: &[CheckSpec] = &[
     row(
         "E10",
         &[],
-        "Eq 36 / Eq 42",
+        "Eq 42 (K_d ṙ with Table 1's unit)",
         FromVerdict,
         translation::drag_units,
     ),
@@ -65,7 +67,7 @@ pub(super) const TABLE: &[CheckSpec] = &[
     row(
         "E12",
         &["E25", "E26"],
-        "Eqs 39–41",
+        "Eqs 40–41 (coefficients)",
         FromVerdict,
         rotation::eqs39_41,
     ),
@@ -84,7 +86,13 @@ pub(super) const TABLE: &[CheckSpec] = &[
         PARAMETER,
         parameters::rotor_inertia,
     ),
-    row("E16", &[], "Eq 14", FromVerdict, kinematics::eq14_tinv),
+    row(
+        "E16",
+        &[],
+        "Eq 14 (entry 3,2)",
+        FromVerdict,
+        kinematics::eq14_tinv,
+    ),
     row(
         "E17",
         &[],
@@ -110,8 +118,8 @@ pub(super) const TABLE: &[CheckSpec] = &[
     row("E22", &[], "Eq 46", FromVerdict, translation::eq46),
     row(
         "E23",
-        &[],
-        "Table 1 (K_h/K_f)",
+        &["E33"],
+        "Table 1 (K_h against K_f)",
         PARAMETER,
         parameters::kh_over_kf,
     ),
@@ -165,16 +173,9 @@ pub(super) const TABLE: &[CheckSpec] = &[
         translation::drag_square_notation,
     ),
     row(
-        "E33",
-        &[],
-        "Table 1 (K_h) / Eq 47",
-        PARAMETER,
-        parameters::figure_of_merit,
-    ),
-    row(
         "E34",
         &[],
-        "Eq 38 (right side)",
+        "Eqs 38–41 (input terms)",
         FromVerdict,
         rotation::eq38_right_side,
     ),
@@ -199,15 +200,43 @@ pub(super) const TABLE: &[CheckSpec] = &[
         "E40",
         &[],
         "Eq 4 / Eq 38 (M_d)",
-        FromVerdict,
+        OMISSION,
         rotation::drag_moment_dropped,
     ),
     row(
         "E41",
         &[],
         "Abstract / Conclusion (Ω_r)",
-        FromVerdict,
+        CLAIM_WORDING,
         text::residual_speed_words,
+    ),
+    row(
+        "E42",
+        &[],
+        "Eq 3 legend / Nomenclature",
+        FromVerdict,
+        text::angle_names,
+    ),
+    row(
+        "E43",
+        &[],
+        "Section 2.1 (Earth frame)",
+        FromVerdict,
+        text::earth_frame_handedness,
+    ),
+    row(
+        "E44",
+        &[],
+        "Equation references",
+        FromVerdict,
+        text::equation_references,
+    ),
+    row(
+        "E45",
+        &[],
+        "Eq 31 (heading)",
+        FromVerdict,
+        text::eq31_heading,
     ),
 ];
 

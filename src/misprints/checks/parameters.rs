@@ -24,19 +24,17 @@ pub(super) fn hover_power_gap(ctx: &Context) -> Finding {
         gap,
         misprint_if((gap / PAPER_HOVER_POWER_W).abs() > POWER_RELATIVE_TOLERANCE),
         format!(
-            "Ω_h = {:.2} rad/s ({:.1} rev/s) gives P_h = {:.1} W with Table 1's values, {gap:.1} W ({:.0} %) above the paper's {PAPER_HOVER_POWER_W} W. {}",
+            "Ω_h = {:.2} rad/s ({:.1} rev/s) gives P_h = {:.1} W with Table 1's values, {gap:.1} W ({:.0} %) above the paper's {PAPER_HOVER_POWER_W} W; K_h = {:.4e} N·m·s² alone, or K_f = {:.4e} N·s² alone, would give {PAPER_HOVER_POWER_W} W.",
             h.omega_h_rad_s,
             h.n_rev_s,
             h.power_table_w,
             100.0 * gap / PAPER_HOVER_POWER_W,
-            h.summary
+            h.kh_for_paper_power,
+            h.kf_for_paper_power
         ),
         format!(
-            "Table 1 and the {PAPER_HOVER_POWER_W} W disagree by {:.0} %: a value is wrong (the propeller coefficients single out {}), and {PAPER_HOVER_POWER_W} W is {}plausible as shaft power (best figure of merit {:.2})",
-            100.0 * gap / PAPER_HOVER_POWER_W,
-            h.likely_error.name(),
-            if h.paper_power_plausible { "" } else { "not " },
-            h.figure_of_merit_paper_best
+            "Table 1's K_h, K_f and m and the {PAPER_HOVER_POWER_W} W disagree by {:.0} %: one of the printed values is wrong (which one, E23 weighs)",
+            100.0 * gap / PAPER_HOVER_POWER_W
         ),
     )
     .quoting(&[quotes::HOVER_180_W, quotes::TABLE1_KH, quotes::TABLE1_KF, quotes::EQ47])
@@ -68,65 +66,49 @@ pub(super) fn rotor_inertia(ctx: &Context) -> Finding {
     .quoting(&[quotes::TABLE1_JR])
 }
 
-/// E23: K_h/K_f against typical propellers.
+/// E23 (with E33): Table 1's K_h against its K_f, by the propeller coefficients: the
+/// ratio K_h/K_f = C_P D/(2π C_T) and the hover figure of merit they imply.
 pub(super) fn kh_over_kf(ctx: &Context) -> Finding {
     let h = &ctx.hover;
     let [lo, hi] = h.kh_over_kf_typical_m;
+    let fm = h.figure_of_merit_table;
+    let ct_typical = (CT_RANGE[0]..=CT_RANGE[1]).contains(&h.ct);
+    let cp_typical = (CP_RANGE[0]..=CP_RANGE[1]).contains(&h.cp);
     Finding::new(
         [
             &format!("K_h/K_f = {:e}/{:e} m", ctx.inputs.kh, ctx.inputs.kf),
-            "K_h/K_f = C_P D/(2π C_T), about 0.01–0.03 m for 8–12-inch propellers",
+            "K_h/K_f = C_P D/(2π C_T), about 0.01–0.03 m for 8–12-inch propellers; a hover figure of merit of 0.5–0.75",
             "K_h/K_f in metres against the typical range",
         ],
         h.kh_over_kf_m,
         misprint_if(!(lo..=hi).contains(&h.kh_over_kf_m)),
         format!(
-            "K_h/K_f = {:.4} m, {:.1} times the upper end of the range {lo:.4}–{hi:.4} m from C_T ∈ {CT_RANGE:?}, C_P ∈ {CP_RANGE:?} at D = {:.3} m (an assumption). Independently of D: the ratio would be typical only for D = {:.2}–{:.2} m, while the frame allows {:.3} m.",
+            "K_h/K_f = {:.4} m, {:.1} times the upper end of the range {lo:.4}–{hi:.4} m from C_T ∈ {CT_RANGE:?}, C_P ∈ {CP_RANGE:?} at D = {:.3} m (an assumption): C_T = {:.3} is {}, C_P = {:.3} is {}. Independently of D: the ratio would be typical only for D = {:.2}–{:.2} m, while the frame allows {:.3} m. The same pair implies a hover figure of merit of {fm:.3} (ideal {:.1} W against P_h = {:.1} W at ρ = {AIR_DENSITY} kg/m³; typical {:.2}–{:.2}).",
             h.kh_over_kf_m,
             h.kh_over_kf_m / hi,
             h.diameter_m,
+            h.ct,
+            if ct_typical { "typical" } else { "outside the range" },
+            h.cp,
+            if cp_typical { "typical" } else { "outside the range" },
             h.diameter_for_typical_ratio_m[0],
             h.diameter_for_typical_ratio_m[1],
-            h.max_diameter_m
-        ),
-        format!(
-            "K_h/K_f = {:.3} m would need a {:.2} m propeller or more to be typical, larger than the frame allows ({:.2} m)",
-            h.kh_over_kf_m, h.diameter_for_typical_ratio_m[0], h.max_diameter_m
-        ),
-    )
-}
-
-/// E33: the figure of merit K_h implies at hover.
-pub(super) fn figure_of_merit(ctx: &Context) -> Finding {
-    let h = &ctx.hover;
-    let fm = h.figure_of_merit_table;
-    Finding::new(
-        [
-            &format!(
-                "shaft power K_h Ω³ per rotor with K_h = {:e} N·m·s²",
-                ctx.inputs.kh
-            ),
-            "hover figure of merit P_ideal/P_shaft of about 0.5–0.75",
-            "figure of merit P_ideal/P_h at hover (momentum theory, assumed diameter)",
-        ],
-        fm,
-        misprint_if(!(FIGURE_OF_MERIT_RANGE[0]..=FIGURE_OF_MERIT_RANGE[1]).contains(&fm)),
-        format!(
-            "Momentum theory gives an ideal hover power of {:.1} W for {:.3} m propellers at ρ = {AIR_DENSITY} kg/m³, so K_h implies a figure of merit {fm:.3} against P_h = {:.1} W; the paper's {PAPER_HOVER_POWER_W} W would have {:.3}, and at most {:.3} with any diameter for which Table 1's K_f has a typical C_T (D ≥ {:.3} m). A typical figure of merit would need {:.0}–{:.0} W.",
+            h.max_diameter_m,
             h.ideal_power_w,
-            h.diameter_m,
             h.power_table_w,
-            h.figure_of_merit_paper,
-            h.figure_of_merit_paper_best,
-            h.min_diameter_for_kf_m,
-            h.power_at_typical_fm_w[0],
-            h.power_at_typical_fm_w[1]
+            FIGURE_OF_MERIT_RANGE[0],
+            FIGURE_OF_MERIT_RANGE[1]
         ),
         format!(
-            "K_h implies a hover figure of merit of {fm:.2} (typical {:.2}–{:.2})",
-            FIGURE_OF_MERIT_RANGE[0], FIGURE_OF_MERIT_RANGE[1]
+            "K_h/K_f = {:.3} m would need a {:.2} m propeller or more to be typical, larger than the frame allows ({:.2} m); with K_f's C_T {} the coefficients single out {}",
+            h.kh_over_kf_m,
+            h.diameter_for_typical_ratio_m[0],
+            h.max_diameter_m,
+            if ct_typical { "typical" } else { "atypical too" },
+            h.likely_error.name()
         ),
     )
+    .quoting(&[quotes::TABLE1_KH, quotes::TABLE1_KF])
 }
 
 /// E35: Eq 37 with Table 1's K_d and the text's areas gives impossible drag

@@ -4,8 +4,8 @@
 use crate::misprints::evidence::{EQ4_TERMS, EQ38_TERMS, substituted_terms_missing};
 use crate::misprints::{
     Context, EQ38_PRINTED_ACCELERATION, EQ38_PRINTED_RHS, Finding, TEST_ROTOR_FACTORS, Verdict,
-    eq9_printed_gyro, eq39_41_printed, eq39_41_printed_without_l, fmt_vec, gyroscopic_moment,
-    misprint_if, residual_verdict, rigid_body_angular_acceleration,
+    eq9_printed_gyro, eq39_41_printed_without_l, fmt_vec, gyroscopic_moment, misprint_if,
+    residual_verdict, rigid_body_angular_acceleration,
 };
 use crate::paper::quotes;
 use crate::units::{self, Dim};
@@ -92,33 +92,50 @@ pub(super) fn eq38_shape(_: &Context) -> Finding {
     .quoting(&[quotes::EQ38_ACCELERATION, quotes::EQ38_TAIL])
 }
 
-/// E34: Eq 38's right side (l u2, l u3, u1).
+/// E34: the arm factor l on moments that are moments already, in Eq 38's right side
+/// (l u2, l u3, and u1 where u4 belongs) and in Eqs 39–41's (l/I) u terms.
 pub(super) fn eq38_right_side(_: &Context) -> Finding {
-    let bad: Vec<(String, Dim)> = unit_check("Eq 38")
-        .map(|c| {
-            c.mismatches()
+    let wrong_terms = |id: &str, keep: &dyn Fn(&str) -> bool| -> Vec<(String, Dim)> {
+        unit_check(id)
+            .map(|c| {
+                c.mismatches()
+                    .into_iter()
+                    .filter(|(t, _)| keep(t))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let mut bad: Vec<(String, String, Dim)> =
+        wrong_terms("Eq 38", &|t| EQ38_PRINTED_RHS.contains(&t))
+            .into_iter()
+            .map(|(t, d)| ("Eq 38".to_string(), t, d))
+            .collect();
+    for id in ["Eq 39", "Eq 40", "Eq 41"] {
+        bad.extend(
+            wrong_terms(id, &|t| t.starts_with("(l/"))
                 .into_iter()
-                .filter(|(t, _)| EQ38_PRINTED_RHS.contains(&t.as_str()))
-                .collect()
-        })
-        .unwrap_or_default();
-    let shown: Vec<String> = bad.iter().map(|(t, d)| format!("{t} [{d}]")).collect();
+                .map(|(t, d)| (id.to_string(), t, d)),
+        );
+    }
+    let shown: Vec<String> = bad
+        .iter()
+        .map(|(e, t, d)| format!("{e}: {t} [{d}]"))
+        .collect();
     Finding::new(
         [
-            "right side (l u2, l u3, u1)",
-            "(u2, u3, u4): u2..u4 are moments already (Eqs 22, 29)",
-            "right-side terms whose unit is not a moment",
+            "right side of Eq 38 (l u2, l u3, u1); (l/I_x) u2, (l/I_y) u3, (l/I_z) u4 in Eqs 39–41",
+            "(u2, u3, u4) and u_k/I: u2..u4 are moments already (Eqs 22, 29)",
+            "terms of Eq 38's right side and of Eqs 39–41's input terms whose unit is wrong",
         ],
         bad.len() as f64,
         misprint_if(!bad.is_empty()),
         format!(
-            "Of the right side ({}), {} terms are not moments (N·m): {}. The factor l counts the arm twice and u1, the thrust, stands where the yaw moment u4 belongs.",
-            EQ38_PRINTED_RHS.join(", "),
+            "{} terms have the wrong unit: {}. The factor l counts the arm a second time in both equations, and Eq 38's third row has u1, the thrust, where the yaw moment u4 belongs.",
             bad.len(),
             shown.join(", ")
         ),
         format!(
-            "{} of its three right-side terms have the wrong unit: wrong under every convention",
+            "{} input terms of Eqs 38–41 have the wrong unit (the arm counted twice, u1 for u4): wrong under every convention",
             bad.len()
         ),
     )
@@ -128,12 +145,11 @@ pub(super) fn eq38_right_side(_: &Context) -> Finding {
 /// One frame's angular accelerations at the test state, rad/s².
 struct Accelerations {
     frame: &'static str,
-    printed: Vector3<f64>,
     without_l: Vector3<f64>,
     rigid_body: Vector3<f64>,
 }
 
-/// Per frame: the printed (φ̈, θ̈, ψ̈) with and without l, and the rigid body's.
+/// Per frame: the printed (φ̈, θ̈, ψ̈) without l, and the rigid body's.
 fn accelerations(ctx: &Context) -> Vec<Accelerations> {
     let i = ctx.inputs;
     let st = &ctx.state;
@@ -148,7 +164,6 @@ fn accelerations(ctx: &Context) -> Vec<Accelerations> {
         let m = Vector3::new(u[1], u[2], u[3]);
         Accelerations {
             frame,
-            printed: eq39_41_printed(&st.rates, st.omega_r, &m, *inertia, i.jr, i.arm_length),
             without_l: eq39_41_printed_without_l(&st.rates, st.omega_r, &m, *inertia, i.jr),
             rigid_body: rigid_body_angular_acceleration(&st.rates, st.omega_r, &m, *inertia, i.jr),
         }
@@ -167,42 +182,39 @@ fn coefficient_gaps(inertia: [f64; 3]) -> [(f64, f64, f64); 2] {
     ]
 }
 
-/// E12 (with E25, E26): Eqs 39–41 as printed against the rigid body.
+/// E12 (with E25, E26): the inertia coefficients of Eqs 40–41 against the rigid body,
+/// with the arm factor l (E34's) dropped so that only the coefficients are checked.
 pub(super) fn eqs39_41(ctx: &Context) -> Finding {
     let acc = accelerations(ctx);
-    let e = acc
-        .iter()
-        .map(|a| (a.printed - a.rigid_body).amax())
-        .fold(0.0, f64::max);
     let mut no_l = [0.0_f64; 3];
     for a in &acc {
         for (k, slot) in no_l.iter_mut().enumerate() {
             *slot = slot.max((a.without_l[k] - a.rigid_body[k]).abs());
         }
     }
+    let e = no_l[1].max(no_l[2]);
     let gaps = coefficient_gaps(ctx.inputs.inertia_plus);
     let parts: Vec<String> = acc
         .iter()
         .map(|a| {
             format!(
-                "{}: printed {} vs rigid body {} rad/s²",
+                "{}: printed without l {} vs rigid body {} rad/s²",
                 a.frame,
-                fmt_vec(&a.printed),
+                fmt_vec(&a.without_l),
                 fmt_vec(&a.rigid_body)
             )
         })
         .collect();
-    let (l_dist, _) = unit_distance("Eq 39");
     Finding::new(
         [
-            "φ̈ = ψ̇θ̇ (I_y − I_z)/I_x − (J_r/I_x) θ̇ Ω_r + (l/I_x) u2; θ̈ = ψ̇φ̇ (I_y − I_x)/I_z + (J_r/I_x) θ̇ Ω_r + (l/I_y) u3; ψ̈ = φ̇θ̇ (I_y − I_z)/I_x + (l/I_z) u4",
-            "ṗ = [q r (I_y − I_z) − J_r q Ω_r + u2]/I_x; q̇ = [p r (I_z − I_x) + J_r p Ω_r + u3]/I_y; ṙ = [p q (I_x − I_y) + u4]/I_z",
-            "max difference of the angular accelerations at the test state (both frames), rad/s²",
+            "θ̈ = ψ̇φ̇ (I_y − I_x)/I_z + (J_r/I_x) θ̇ Ω_r + u3/I_y; ψ̈ = φ̇θ̇ (I_y − I_z)/I_x + u4/I_z (l dropped)",
+            "q̇ = [p r (I_z − I_x) + J_r p Ω_r + u3]/I_y; ṙ = [p q (I_x − I_y) + u4]/I_z",
+            "max difference of θ̈ and ψ̈ at the test state with l dropped (both frames), rad/s²",
         ],
         e,
         residual_verdict(e),
         format!(
-            "At ω = {} rad/s, rotor speeds {:?} × Ω_h (Ω_r = {:.2} rad/s): {}; max difference {e:.3} rad/s². With l dropped the differences are {:.1e}, {:.3e}, {:.3e} rad/s² for Eqs 39, 40, 41: Eq 40 prints (I_y − I_x)/I_z = {:.5} for (I_z − I_x)/I_y = {:.5} and (J_r/I_x) θ̇ for (J_r/I_y) φ̇; Eq 41 prints (I_y − I_z)/I_x = {:.5} for (I_x − I_y)/I_z = {:.5} (plus frame).",
+            "At ω = {} rad/s, rotor speeds {:?} × Ω_h (Ω_r = {:.2} rad/s): {}. With l dropped the differences are {:.1e}, {:.3e}, {:.3e} rad/s² for Eqs 39, 40, 41: Eq 40 prints (I_y − I_x)/I_z = {:.5} for (I_z − I_x)/I_y = {:.5} and (J_r/I_x) θ̇ for (J_r/I_y) φ̇; Eq 41 prints (I_y − I_z)/I_x = {:.5} for (I_x − I_y)/I_z = {:.5} (plus frame).",
             fmt_vec(&ctx.state.rates),
             TEST_ROTOR_FACTORS,
             ctx.state.omega_r,
@@ -216,7 +228,7 @@ pub(super) fn eqs39_41(ctx: &Context) -> Finding {
             gaps[1].1
         ),
         format!(
-            "the factor l gives (l/I) u the wrong unit (exponent distance {l_dist}), and Eqs 40–41 divide by the wrong inertia: their coefficients differ from the rigid body's by {:.3} and {:.3} even up to sign, so no sign convention repairs them",
+            "Eqs 40–41 divide by the wrong inertia: their coefficients differ from the rigid body's by {:.3} and {:.3} even up to sign, so no sign convention repairs them (the factor l is E34's)",
             gaps[0].2, gaps[1].2
         ),
     )

@@ -1,4 +1,5 @@
-//! The text: figure references, axis names, and the words for the residual speed.
+//! The text: figure and equation references, axis and angle names, the Earth frame's
+//! handedness, Eq 31's heading, and the words for the residual speed.
 
 use crate::frame::Frame;
 use crate::misprints::{
@@ -6,6 +7,11 @@ use crate::misprints::{
     misprint_if, paper_axis_namings, paper_captions, residual_speed_wording, results_citations,
 };
 use crate::paper::Quote;
+use crate::paper::printed::{
+    BODY_AXES, EARTH_AXES, EQ3_LEGEND_NAMES, EQUATION_REFERENCES, EquationKind, EquationReference,
+    NEWTON_TERM, NOMENCLATURE_NAMES, equation_kind, handedness, printed_equation_units,
+};
+use crate::paper::quotes::{self, text};
 
 /// E37: the Results text's citations that point at the wrong figure.
 pub(super) fn figure_references(_: &Context) -> Finding {
@@ -155,4 +161,151 @@ pub(super) fn residual_speed_words(ctx: &Context) -> Finding {
         ),
     )
     .quoting(&w.quotes)
+}
+
+/// E42: Eq 3's legend names Φ and Θ the other way round from the Nomenclature.
+pub(super) fn angle_names(_: &Context) -> Finding {
+    let (legend, nomenclature) = (EQ3_LEGEND_NAMES, NOMENCLATURE_NAMES);
+    const SYMBOLS: [&str; 3] = ["Φ", "Θ", "Ψ"];
+    let differ: Vec<String> = (0..3)
+        .filter(|&k| legend[k] != nomenclature[k])
+        .map(|k| {
+            format!(
+                "{} is {:?} in the legend, {:?} in the Nomenclature",
+                SYMBOLS[k], legend[k], nomenclature[k]
+            )
+        })
+        .collect();
+    Finding::new(
+        [
+            "\"where Φ, Θ, Ψ the pitch, roll, and yaw angles\" (Eq 3's legend)",
+            "Φ roll, Θ pitch, Ψ yaw (the Nomenclature)",
+            "angle symbols the legend and the Nomenclature name differently",
+        ],
+        differ.len() as f64,
+        misprint_if(!differ.is_empty()),
+        format!(
+            "{} of the 3 symbols are named differently: {}.",
+            differ.len(),
+            differ.join("; ")
+        ),
+        format!(
+            "Eq 3's legend swaps roll and pitch against the Nomenclature ({} symbols): one of the two is wrong",
+            differ.len()
+        ),
+    )
+    .quoting(&[
+        text::EQ3_LEGEND,
+        text::NOMENCLATURE_ROLL,
+        text::NOMENCLATURE_PITCH,
+        text::NOMENCLATURE_YAW,
+    ])
+}
+
+/// E43: the Earth frame "north, east, and upward" is left-handed, while the body frame
+/// that starts on it is right-handed.
+pub(super) fn earth_frame_handedness(_: &Context) -> Finding {
+    let earth = handedness(&EARTH_AXES);
+    let body = handedness(&BODY_AXES);
+    Finding::new(
+        [
+            "i, j, k of the Earth frame directed north, east, and upward; the body frame x nose, y left, z top, initially matching it",
+            "a right-handed Earth frame (north, west, up; east, north, up; or north, east, down) that a rotation takes to the body frame",
+            "(i × j) · k of the Earth frame times (x × y) · z of the body frame",
+        ],
+        earth * body,
+        misprint_if(earth * body < 0.0),
+        format!(
+            "(north × east) · up = {earth} (left-handed), (nose × left) · top = {body} (right-handed). The text aligns the vehicle frame with the Earth frame and starts the body frame on the vehicle frame; no rotation takes a triad to one of the other handedness."
+        ),
+        format!(
+            "the Earth frame as named is left-handed ({earth}) and the body frame right-handed ({body}), yet the one is said to start on the other"
+        ),
+    )
+    .quoting(&[text::EARTH_AXES, text::FRAMES_ALIGNED, quotes::BODY_AXES])
+}
+
+/// E44: the text's references to numbered equations that point at the wrong equation.
+pub(super) fn equation_references(_: &Context) -> Finding {
+    let wrong: Vec<&EquationReference> = EQUATION_REFERENCES
+        .iter()
+        .filter(|r| equation_kind(r.cited) != r.needs)
+        .collect();
+    let fitting = |kind: EquationKind| -> Vec<String> {
+        (1..=47u8)
+            .filter(|&n| equation_kind(n) == kind)
+            .map(|n| n.to_string())
+            .collect()
+    };
+    let listed: Vec<String> = wrong
+        .iter()
+        .map(|r| {
+            format!(
+                "\"{}\" cites Eq {} ({:?}) where the sentence needs {:?} (Eqs {})",
+                r.quote.display(),
+                r.cited,
+                equation_kind(r.cited),
+                r.needs,
+                fitting(r.needs).join(", ")
+            )
+        })
+        .collect();
+    let mut quotes: Vec<Quote> = Vec::new();
+    for r in &wrong {
+        if !quotes.contains(&r.quote) {
+            quotes.push(r.quote);
+        }
+    }
+    Finding::new(
+        [
+            "equation numbers cited in the text",
+            "each cited equation is of the kind its sentence speaks of",
+            "references to a numbered equation of another kind than the sentence needs",
+        ],
+        wrong.len() as f64,
+        misprint_if(!wrong.is_empty()),
+        format!(
+            "{} of {} references point at an equation of another kind: {}.",
+            wrong.len(),
+            EQUATION_REFERENCES.len(),
+            listed.join("; ")
+        ),
+        format!(
+            "{} of the text's {} equation references point at the wrong equation",
+            wrong.len(),
+            EQUATION_REFERENCES.len()
+        ),
+    )
+    .quoting(&quotes)
+}
+
+/// E45: Eq 31, printed under "Newton's second law", is the drag law of Eq 36.
+pub(super) fn eq31_heading(_: &Context) -> Finding {
+    let table = printed_equation_units();
+    let find = |id: &str| table.iter().find(|c| c.id == id);
+    let (same, newton) = match (find("Eq 31"), find("Eq 36")) {
+        (Some(a), Some(b)) => (
+            a.lhs == b.lhs && a.rhs_terms == b.rhs_terms,
+            a.rhs_terms
+                .iter()
+                .any(|(t, d)| t == NEWTON_TERM.0 && *d == NEWTON_TERM.1),
+        ),
+        _ => (false, false),
+    };
+    let wrong = same && !newton;
+    Finding::new(
+        [
+            "Newton's second law ... : F_d = K_d ṙ² (Eq 31)",
+            "F = m r̈, whose F and r̈ the legend below Eq 31 describes",
+            "Eq 31 has the terms of Eq 36 and no m r̈ term",
+        ],
+        f64::from(u8::from(wrong)),
+        misprint_if(wrong),
+        format!(
+            "Eq 31's terms are Eq 36's ({same}) and it has no term {} [{}] ({newton}): the drag law stands where the text announces Newton's second law, whose F and r̈ its legend then describes.",
+            NEWTON_TERM.0, NEWTON_TERM.1
+        ),
+        "Eq 31 repeats the drag law of Eq 36 under the heading of Newton's second law, F = m r̈, which is never printed".into(),
+    )
+    .quoting(&[text::NEWTON, text::EQ31, text::EQ31_LEGEND, text::EQ36])
 }
