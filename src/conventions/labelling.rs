@@ -185,6 +185,12 @@ impl Labelling {
         (((permutation_rank(&self.seats) * SPIN_ASSIGNMENTS + mask) * 2 + y) * 2 + z) * 2 + hub
     }
 
+    /// Whether the body axes (x forward, y, z) are right-handed: y left with z up, or y
+    /// right with z down.
+    pub fn right_handed(&self) -> bool {
+        (self.y == YAxis::Left) == (self.z == ZAxis::Up)
+    }
+
     /// Every labelling, in index order.
     pub fn all() -> impl Iterator<Item = Labelling> {
         (0..LABELLINGS).filter_map(Labelling::from_index)

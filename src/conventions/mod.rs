@@ -62,6 +62,8 @@ pub use labelling::{
     SPIN_ASSIGNMENTS, YAxis, ZAxis, place_name,
 };
 pub use printed::{EquationId, Origin, PrintedEquation, Reading, printed_equations, scaled_mixer};
+
+use crate::paper::printed::Entry;
 pub use statement::{Component, Direction, Holds, PrintedRow, ROUND_OFF, Sense, Statement};
 
 use crate::error::Result;
@@ -170,16 +172,104 @@ pub struct EquationResult {
     pub proven_misprint: bool,
     /// Whether it holds under the crate's convention.
     pub crate_convention: bool,
+    /// (a) Labellings under which it holds exactly as printed; `None` when the printed
+    /// shape cannot be evaluated.
+    pub as_printed: Option<usize>,
+    /// (b) Labellings under which its sign structure holds: a row or sentence exactly,
+    /// a mixer in any reading (repairs included) up to a positive gain per command.
+    pub sign_structure: HandedCount,
+    /// For a mixer: the repairs of the reading rule, each tried on it.
+    pub repairs: Vec<RepairTried>,
     /// One line for a person.
     pub summary: String,
     #[serde(skip)]
     set: LabellingSet,
+    #[serde(skip)]
+    sign_set: LabellingSet,
+}
+
+/// A count of labellings, with the right- and left-handed ones apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct HandedCount {
+    /// All of them.
+    pub total: usize,
+    /// Those with right-handed body axes.
+    pub right_handed: usize,
+    /// Those with left-handed body axes.
+    pub left_handed: usize,
+}
+
+impl HandedCount {
+    fn of(set: &LabellingSet) -> Self {
+        let right = set
+            .indices()
+            .filter_map(Labelling::from_index)
+            .filter(Labelling::right_handed)
+            .count();
+        HandedCount {
+            total: set.len(),
+            right_handed: right,
+            left_handed: set.len() - right,
+        }
+    }
+
+    /// "8 (4 right-handed, 4 left-handed)".
+    pub fn text(&self) -> String {
+        format!(
+            "{} ({} right-handed, {} left-handed)",
+            self.total, self.right_handed, self.left_handed
+        )
+    }
+}
+
+/// One repair of the reading rule for printed mixers, tried on one mixer.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct RepairTried {
+    /// The repair.
+    pub repair: &'static str,
+    /// How many places of the printed mixer it applies to (0: not applicable).
+    pub places: usize,
+}
+
+/// The repairs every printed mixer is tried with, and where each applies: a lost entry
+/// restored, a spurious row dropped, a ±k_H read as ±1/k_H, a zero collective entry
+/// read as 1/K_f.
+pub fn repairs_of(rows: &[[Entry; 4]], lhs_rotors: usize) -> Vec<RepairTried> {
+    let count = |f: &dyn Fn(usize, &Entry) -> bool| {
+        rows.iter()
+            .flat_map(|r| r.iter().enumerate())
+            .filter(|(j, e)| f(*j, e))
+            .count()
+    };
+    vec![
+        RepairTried {
+            repair: "a lost entry restored (matrix or left side)",
+            places: count(&|_, e| *e == Entry::Missing) + 4usize.saturating_sub(lhs_rotors),
+        },
+        RepairTried {
+            repair: "a spurious row dropped",
+            places: rows.len().saturating_sub(4),
+        },
+        RepairTried {
+            repair: "±k_H read as ±1/k_H (a lost fraction)",
+            places: count(&|_, e| matches!(e, Entry::Kh(_))),
+        },
+        RepairTried {
+            repair: "a zero collective entry read as 1/K_f",
+            places: count(&|j, e| j == 0 && *e == Entry::Zero),
+        },
+    ]
 }
 
 impl EquationResult {
     /// The labellings under which it holds.
     pub fn set(&self) -> &LabellingSet {
         &self.set
+    }
+
+    /// The labellings under which its sign structure holds.
+    pub fn sign_set(&self) -> &LabellingSet {
+        &self.sign_set
     }
 }
 
@@ -190,9 +280,9 @@ pub struct DisjointPair {
     pub a: &'static str,
     /// The second.
     pub b: &'static str,
-    /// Labellings of the first.
+    /// Labellings of the first's sign structure.
     pub a_consistent: usize,
-    /// Labellings of the second.
+    /// Labellings of the second's sign structure.
     pub b_consistent: usize,
 }
 
@@ -216,7 +306,8 @@ pub struct FrameSearch {
     pub labellings: usize,
     /// Per equation.
     pub equations: Vec<EquationResult>,
-    /// Every pair of satisfiable equations with no common labelling.
+    /// (c) Every pair of equations whose sign structures hold under no common labelling
+    /// (each under some).
     pub disjoint_pairs: Vec<DisjointPair>,
     /// The largest number of evaluable equations one labelling satisfies.
     pub best_satisfied: usize,
@@ -359,17 +450,49 @@ fn check_equation(e: &PrintedEquation, derived: &[Derived]) -> EquationResult {
     let set = counted().fold(LabellingSet::empty(), |acc, r| acc.union(&r.set));
     let evaluable = counted().any(|r| r.shape_problem.is_none());
     let crate_convention = set.contains(Labelling::CRATE.index());
+    let as_printed = readings
+        .iter()
+        .find(|r| r.origin == Origin::AsPrinted && r.shape_problem.is_none())
+        .map(|r| r.consistent);
+    let sign_set = e
+        .readings
+        .iter()
+        .filter(|r| matches!(r.statement, Statement::Mixer { .. }))
+        .fold(set.clone(), |acc, r| {
+            let mut gains = LabellingSet::empty();
+            for (i, d) in derived.iter().enumerate() {
+                if r.statement
+                    .holds(d)
+                    .is_some_and(|h| h.up_to_column_gains == Some(true))
+                {
+                    gains.insert(i);
+                }
+            }
+            acc.union(&gains)
+        });
+    let sign_structure = HandedCount::of(&sign_set);
+    let repairs = match e.readings.first().map(|r| &r.statement) {
+        Some(Statement::Mixer { .. }) => e
+            .mixer_entries()
+            .map_or_else(Vec::new, |(rows, lhs)| repairs_of(rows, lhs)),
+        _ => Vec::new(),
+    };
+    let printed = match as_printed {
+        Some(n) => format!("as printed {n}"),
+        None => "as printed not evaluable".to_string(),
+    };
+    let sign = format!("sign structure {}", sign_structure.text());
     let summary = if !evaluable {
         format!("{}: cannot be evaluated in any reading", e.id.label())
     } else if set.is_empty() {
         format!(
-            "{} ({}): consistent under none of the {LABELLINGS} labellings: a misprint under every convention",
+            "{} ({}): {printed}; consistent under none of the {LABELLINGS} labellings in any reading, so an entry no labelling explains is a misprint; {sign}",
             e.id.label(),
             e.frame.name()
         )
     } else {
         format!(
-            "{} ({}): consistent under {} of {LABELLINGS} labellings{}",
+            "{} ({}): {printed}; consistent under {} of {LABELLINGS} labellings{}; {sign}",
             e.id.label(),
             e.frame.name(),
             set.len(),
@@ -389,9 +512,13 @@ fn check_equation(e: &PrintedEquation, derived: &[Derived]) -> EquationResult {
         total: LABELLINGS,
         proven_misprint: evaluable && set.is_empty(),
         crate_convention,
+        as_printed,
+        sign_structure,
+        repairs,
         summary,
         readings,
         set,
+        sign_set,
     }
 }
 
@@ -423,12 +550,13 @@ pub fn search_frame(
     let mut disjoint_pairs = Vec::new();
     for (i, a) in results.iter().enumerate() {
         for b in &results[i + 1..] {
-            if !a.set.is_empty() && !b.set.is_empty() && a.set.intersection(&b.set).is_empty() {
+            let (sa, sb) = (&a.sign_set, &b.sign_set);
+            if !sa.is_empty() && !sb.is_empty() && sa.intersection(sb).is_empty() {
                 disjoint_pairs.push(DisjointPair {
                     a: a.label,
                     b: b.label,
-                    a_consistent: a.consistent,
-                    b_consistent: b.consistent,
+                    a_consistent: sa.len(),
+                    b_consistent: sb.len(),
                 });
             }
         }

@@ -133,6 +133,18 @@ pub struct PrintedEquation {
     pub readings: Vec<Reading>,
 }
 
+impl PrintedEquation {
+    /// For a printed mixer: its entries as printed and the number of rotors on its left
+    /// side; `None` for the other equations.
+    pub fn mixer_entries(&self) -> Option<(&'static [[Entry; 4]], usize)> {
+        match self.id {
+            EquationId::Eq23 => Some((&EQ23_PRINTED, 4)),
+            EquationId::Eq30 => Some((&EQ30_PRINTED, EQ30_PRINTED_LHS.len())),
+            _ => None,
+        }
+    }
+}
+
 fn frame_name<S: serde::Serializer>(f: &Frame, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(f.name())
 }

@@ -167,3 +167,55 @@ fn summary_lines_carry_the_numbers() {
     assert!(lines[0].contains("consistent under no labelling: Eq 30"));
     assert!(lines[1].contains("Eq 18 / Eq 19"), "{}", lines[1]);
 }
+
+/// The reading rule, alike for both printed mixers: neither can be evaluated as
+/// printed; Eq 23 holds exactly under 8 labellings once its artefacts are undone,
+/// Eq 30 under none (an entry no labelling explains), and the sign structures of both
+/// hold under 8, half of them right-handed; the same four repairs are tried on both.
+#[test]
+fn the_reading_rule_treats_both_mixers_alike() {
+    let s = paper();
+    let eq23 = s
+        .frame(Frame::Cross)
+        .and_then(|f| f.equation(EquationId::Eq23))
+        .unwrap();
+    let eq30 = s
+        .frame(Frame::Plus)
+        .and_then(|f| f.equation(EquationId::Eq30))
+        .unwrap();
+    assert_eq!((eq23.as_printed, eq30.as_printed), (None, None));
+    assert_eq!((eq23.consistent, eq30.consistent), (8, 0));
+    let counts = |e: &EquationResult| {
+        let h = e.sign_structure;
+        (h.total, h.right_handed, h.left_handed)
+    };
+    assert_eq!(counts(eq23), (8, 4, 4));
+    assert_eq!(counts(eq30), (8, 4, 4));
+    let places = |e: &EquationResult| e.repairs.iter().map(|r| r.places).collect::<Vec<_>>();
+    assert_eq!(places(eq23), [1, 1, 0, 0]);
+    assert_eq!(places(eq30), [1, 0, 1, 1]);
+    let names = |e: &EquationResult| e.repairs.iter().map(|r| r.repair).collect::<Vec<_>>();
+    assert_eq!(names(eq23), names(eq30));
+}
+
+/// The contradicting pairs come from the same rule, Eq 30 included: its sign
+/// structure holds with Eq 29's rows and, like them, contradicts Eq 25's and Eq 27's.
+#[test]
+fn contradicting_pairs_include_the_plus_mixer() {
+    let plus = paper().frame(Frame::Plus).unwrap();
+    let pairs: Vec<String> = plus
+        .disjoint_pairs
+        .iter()
+        .map(|p| format!("{} / {}", p.a, p.b))
+        .collect();
+    assert!(pairs.contains(&"Eq 25 / Eq 29".to_string()), "{pairs:?}");
+    for pair in ["Eq 25 / Eq 30", "Eq 27 / Eq 30", "Eq 27 / Eq 29"] {
+        assert!(pairs.contains(&pair.to_string()), "{pair}: {pairs:?}");
+    }
+    assert!(!pairs.contains(&"Eq 29 / Eq 30".to_string()), "{pairs:?}");
+    for e in &plus.equations {
+        let h = e.sign_structure;
+        assert_eq!(h.right_handed + h.left_handed, h.total, "{}", e.label);
+        assert!(e.sign_set().len() >= e.set().len(), "{}", e.label);
+    }
+}
