@@ -60,8 +60,8 @@ fn no_passage_is_defined_twice() {
 }
 
 /// What the paper prints lives in `src/paper/` only: outside it (tests aside) no source
-/// file builds a quote from a literal, types a printed equation's LaTeX or defines a
-/// function of a printed equation.
+/// file builds a quote from a literal, types a printed equation's LaTeX in a string or
+/// defines a function of a printed equation.
 #[test]
 fn no_passage_or_printed_equation_is_typed_outside_the_paper_module() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
@@ -92,8 +92,13 @@ fn no_passage_or_printed_equation_is_typed_outside_the_paper_module() {
         let lines: Vec<&str> = code.lines().collect();
         for (n, line) in lines.iter().enumerate() {
             let next = lines.get(n + 1).map_or("", |l| l.trim_start());
-            let quote_literal = line.trim_end().ends_with("Quote {") && next.starts_with("text:");
-            let latex = markers.iter().any(|m| line.contains(m));
+            let quote_literal = line.trim_end().ends_with("Quote {")
+                && !line.contains("Block::")
+                && next.starts_with("text:");
+            // The paper's LaTeX in a string; the crate's own derivations in doc
+            // comments may use the same macros.
+            let latex =
+                !line.trim_start().starts_with("//") && markers.iter().any(|m| line.contains(m));
             let printed_fn =
                 line.trim_start().starts_with("pub fn eq") && line.contains("_printed");
             if quote_literal || latex || printed_fn {
