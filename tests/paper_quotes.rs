@@ -83,10 +83,6 @@ fn no_passage_or_printed_equation_is_typed_outside_the_paper_module() {
     let markers = ["\\tag{", "\\begin{bmatrix}", "\\frac{"];
     let mut found = Vec::new();
     for f in &files {
-        // The claim files still hold their own quotes: they move last.
-        if f.starts_with(root.join("audit").join("claims")) {
-            continue;
-        }
         let text = std::fs::read_to_string(f).expect("readable");
         let code = text.split("#[cfg(test)]").next().unwrap_or("");
         let lines: Vec<&str> = code.lines().collect();
@@ -111,4 +107,17 @@ fn no_passage_or_printed_equation_is_typed_outside_the_paper_module() {
         "typed outside src/paper/:\n{}",
         found.join("\n")
     );
+}
+
+/// Every passage the audit quotes (claims, descriptions of results, evidence) is one of
+/// the paper module's: no part of the crate defines a passage of its own.
+#[test]
+fn every_quote_of_the_audit_is_defined_in_the_paper_module() {
+    let defined = paper::quotes::all();
+    let stray: Vec<&str> = quadspec::audit::quotes()
+        .into_iter()
+        .filter(|q| !defined.contains(q))
+        .map(|q| q.text)
+        .collect();
+    assert!(stray.is_empty(), "quotes outside paper::quotes: {stray:?}");
 }

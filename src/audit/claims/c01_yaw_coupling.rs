@@ -11,11 +11,7 @@ use crate::scenario::ScenarioKind;
 /// C1.
 pub struct YawCoupling;
 
-const QUOTES: &[Quote] = &[Quote {
-    text: "The plus-configuration creates a yaw moment when a pitch or roll control input is supplied using multi-rotor controls; however, the cross-configuration decouples pitch and roll control from yaw.",
-    section: "Abstract",
-    line: 3,
-}];
+const QUOTES: &[Quote] = &[crate::paper::quotes::claims::YAW_COUPLING];
 
 const MANOEUVRES: [ScenarioKind; 2] = [ScenarioKind::Roll45, ScenarioKind::Pitch45];
 

@@ -14,16 +14,10 @@ use crate::scenario::ScenarioKind;
 pub struct Instability;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "However, the plus-quad showed considerable instability while rotating with a pitch and rolling due to the self-generated residual rotation of the four rotors, which is small in the cross quadcopter, making it more maneuverability stable.",
-        section: "Abstract",
-        line: 3,
-    },
-    Quote {
-        text: "As shown in the above mentioned figures, a minor unstable signal is formed. The pitch transient signal is created when moving with the roll and vice versa. This signal is caused by the formation of  $\\Omega_r$ , which is bigger in the plus quadcopter than in the cross one",
-        section: "4. Results",
-        line: 384,
-    },
+    crate::paper::quotes::claims::PLUS_INSTABILITY,
+    crate::paper::quotes::claims::MINOR_UNSTABLE_SIGNAL,
+    crate::paper::quotes::claims::CROSS_AXIS_TRANSIENT,
+    crate::paper::quotes::citations::OMEGA_R_COMPARISON,
 ];
 
 const MANOEUVRES: [ScenarioKind; 2] = [ScenarioKind::Roll45, ScenarioKind::Pitch45];

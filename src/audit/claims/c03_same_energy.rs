@@ -14,21 +14,9 @@ use crate::scenario::ScenarioKind;
 pub struct SameEnergy;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "The obtained results showed that both quadcopters consume the same energy amount.",
-        section: "Abstract",
-        line: 3,
-    },
-    Quote {
-        text: "Regardless of the pitch, roll, and yaw trim settings, the necessary power at all speeds is the same, as illustrated in Figures 14-16.",
-        section: "4. Results",
-        line: 386,
-    },
-    Quote {
-        text: "In terms of energy consumption, as a theoretical ideal, both quadcopters consume the same amount of energy during all types of movement.",
-        section: "5. Conclusion",
-        line: 431,
-    },
+    crate::paper::quotes::claims::SAME_ENERGY,
+    crate::paper::quotes::citations::POWER_SAME,
+    crate::paper::quotes::claims::SAME_ENERGY_EVERY_MOVEMENT,
 ];
 
 /// The relative difference |a − b| / min(a, b) of two energies (0 for two zeros).

@@ -13,11 +13,7 @@ use crate::scenario::ScenarioKind;
 /// C4.
 pub struct HoverPower;
 
-const QUOTES: &[Quote] = &[Quote {
-    text: "Also, Figure 17 shows that when quads over are stable, the power of the collective speed is equal to 180 Watts for the two types.",
-    section: "4. Results",
-    line: 386,
-}];
+const QUOTES: &[Quote] = &[crate::paper::quotes::HOVER_180_W];
 
 #[derive(Debug, Clone, PartialEq)]
 struct Evidence {

@@ -14,16 +14,8 @@ use crate::scenario::ScenarioKind;
 pub struct Drag;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "The aerodynamic analysis of the two frames showed that the drag force when rising up and down for both frames is equal. But it in both directions (pure X or Y) for the plus shape is greater than the cross frame",
-        section: "5. Conclusion",
-        line: 431,
-    },
-    Quote {
-        text: "However, the plus quadcopter is exposed to a greater drag force than the cross quadcopter, which requires more energy to overcome it.",
-        section: "5. Conclusion",
-        line: 431,
-    },
+    crate::paper::quotes::claims::DRAG_EQUAL_AND_GREATER,
+    crate::paper::quotes::claims::DRAG_COSTS_ENERGY,
 ];
 
 /// The level-flight scenarios of the energy part.

@@ -13,16 +13,8 @@ use crate::scenario::ScenarioKind;
 pub struct SamePid;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "In the Simulink software, the same continuous-time PID controller was used for each quadcopter configuration, the reason is that there is no difference in the dynamic models and equations of motion, but only the difference between them lies in the mix of speeds logarithms (23",
-        section: "PID Control system",
-        line: 314,
-    },
-    Quote {
-        text: "and 30), which can be found from the PID outputs so that PID will be the same in both configurations.",
-        section: "PID Control system",
-        line: 318,
-    },
+    crate::paper::quotes::claims::SAME_PID,
+    crate::paper::quotes::claims::SAME_PID_END,
 ];
 
 /// The attitude steps compared.

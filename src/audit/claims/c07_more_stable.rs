@@ -13,16 +13,8 @@ use crate::scenario::ScenarioKind;
 pub struct MoreStable;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "As a result, it can be stated that the cross quadcopter is more stable in terms of motions and maneuvering than the plus quadcopter.",
-        section: "4. Results",
-        line: 384,
-    },
-    Quote {
-        text: "the cross quadcopter has been proven to be more stable in maneuvering due to the absence of residual rotational velocity.",
-        section: "5. Conclusion",
-        line: 431,
-    },
+    crate::paper::quotes::claims::MORE_STABLE,
+    crate::paper::quotes::CONCLUSION_OMEGA_R_ABSENT,
 ];
 
 /// Every attitude manoeuvre: the pure tilts, the diagonal tilt and the yaw step.

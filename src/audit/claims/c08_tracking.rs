@@ -13,11 +13,7 @@ use crate::scenario::ScenarioKind;
 /// C8.
 pub struct Tracking;
 
-const QUOTES: &[Quote] = &[Quote {
-    text: "A series of simulations was carried out until the best feasible combination of parameters was discovered to produce output signals that were identical to the input signals.",
-    section: "PID Control system",
-    line: 314,
-}];
+const QUOTES: &[Quote] = &[crate::paper::quotes::claims::TRACKING];
 
 /// The paper's three manoeuvres (Figs 11–16).
 const STEPS: [ScenarioKind; 3] = ScenarioKind::STEPS;

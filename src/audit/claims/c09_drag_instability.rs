@@ -13,16 +13,8 @@ use crate::paper::Quote;
 pub struct DragInstability;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "and the larger effective area caused confusion and instability as a result of the air impedance of the larger area.",
-        section: "4. Results",
-        line: 380,
-    },
-    Quote {
-        text: "for the plus shape is greater than the cross frame, which causes aerobic swing.",
-        section: "5. Conclusion",
-        line: 431,
-    },
+    crate::paper::quotes::claims::DRAG_INSTABILITY,
+    crate::paper::quotes::claims::AEROBIC_SWING,
 ];
 
 #[derive(Debug, Clone, PartialEq)]

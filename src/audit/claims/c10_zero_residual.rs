@@ -12,11 +12,7 @@ use crate::scenario::ScenarioKind;
 /// C10.
 pub struct ZeroResidual;
 
-const QUOTES: &[Quote] = &[Quote {
-    text: "$\\Omega_r$  is the problem in the plus quadcopters when they pitch or roll because it is known that the most stable quadcopter has to have zero or very small residual speed.",
-    section: "2.3 Rotational motions",
-    line: 109,
-}];
+const QUOTES: &[Quote] = &[crate::paper::quotes::claims::ZERO_RESIDUAL];
 
 /// The paper's three manoeuvres.
 const STEPS: [ScenarioKind; 3] = ScenarioKind::STEPS;

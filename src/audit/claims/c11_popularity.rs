@@ -12,16 +12,9 @@ use crate::paper::Quote;
 pub struct Popularity;
 
 const QUOTES: &[Quote] = &[
-    Quote {
-        text: "However, the plus quadcopter is exposed to a greater drag force than the cross quadcopter, which requires more energy to overcome it. This is the reason behind the cross quadcopter's supremacy and popularity over the plus one and the latter's demise from interest.",
-        section: "5. Conclusion",
-        line: 431,
-    },
-    Quote {
-        text: "why the cross-type quadcopter has become the most popular and widely produced.",
-        section: "1. Introduction",
-        line: 26,
-    },
+    crate::paper::quotes::claims::DRAG_COSTS_ENERGY,
+    crate::paper::quotes::claims::POPULARITY_REASON,
+    crate::paper::quotes::claims::POPULARITY_QUESTION,
 ];
 
 #[derive(Debug, Clone, PartialEq)]
