@@ -34,11 +34,13 @@ pub enum Budgeted {
     C1,
     /// The plus frame's pitch in a roll step.
     C2,
-    /// The cross frame's pitch in a roll step (the frame the claim calls calmer).
+    /// The cross frame's yaw in a diagonal step (the frame the claim calls calmer, in
+    /// the step that is its counterpart of the plus frame's roll step).
     C7,
     /// The plus frame's roll in a pitch step (an uncommanded axis of a tracked step).
     C8,
-    /// The plus frame's roll in a yaw step, where Ω_r moves most.
+    /// The plus frame's yaw in a roll step (the excursion the claim counts as
+    /// evidence of Ω_r).
     C10,
 }
 
@@ -115,9 +117,9 @@ impl Budgeted {
         let (frame, scenario, angle) = match self {
             Budgeted::C1 => (Frame::Plus, ScenarioKind::Roll45, Angle::Yaw),
             Budgeted::C2 => (Frame::Plus, ScenarioKind::Roll45, Angle::Pitch),
-            Budgeted::C7 => (Frame::Cross, ScenarioKind::Roll45, Angle::Pitch),
+            Budgeted::C7 => (Frame::Cross, ScenarioKind::Diag45, Angle::Yaw),
             Budgeted::C8 => (Frame::Plus, ScenarioKind::Pitch45, Angle::Roll),
-            Budgeted::C10 => (Frame::Plus, ScenarioKind::Yaw45, Angle::Roll),
+            Budgeted::C10 => (Frame::Plus, ScenarioKind::Roll45, Angle::Yaw),
         };
         Target {
             frame,
@@ -136,6 +138,11 @@ pub const CONFIGURATIONS: [NamedConfig; 2] = [NamedConfig::PaperFaithful, NamedC
 /// size Σ|a_j| about the excursion's axis: a fifth, so that at most five parts
 /// qualify and a part the others nearly cancel still does when it is large.
 pub const DOMINANT_SHARE: f64 = 0.2;
+
+/// A budget whose gross size Σ|parts| is below this, degrees, has no excursion to
+/// explain: far below the paper's plot resolution (tenths of a degree) and far above
+/// the round-off a decoupled axis shows (about 1e-14°).
+pub const NEGLIGIBLE_DEG: f64 = 1e-9;
 
 /// A run that removes a part.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -364,7 +371,7 @@ fn budget_of(claim: Budgeted, config: NamedConfig, samples: &[BudgetSample]) -> 
     let mut dominant: Vec<Dominant> = own
         .parts
         .iter()
-        .filter(|l| gross > 0.0 && l.angle_deg.abs() >= DOMINANT_SHARE * gross)
+        .filter(|l| gross > NEGLIGIBLE_DEG && l.angle_deg.abs() >= DOMINANT_SHARE * gross)
         .map(|l| Dominant {
             part: l.part,
             angle_deg: l.angle_deg,
@@ -396,6 +403,16 @@ fn mechanism(b: &ClaimBudget) -> String {
     let Some(own) = b.own_axis() else {
         return String::new();
     };
+    if own.gross_deg <= NEGLIGIBLE_DEG {
+        return format!(
+            "The {} frame's {} does not move beyond round-off in {} (largest change {}, Σ|parts| {}): there is no excursion to budget.",
+            b.frame,
+            b.angle.symbol(),
+            b.scenario,
+            deg(b.excursion_deg),
+            deg(own.gross_deg)
+        );
+    }
     let parts = b
         .dominant
         .iter()
