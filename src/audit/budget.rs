@@ -426,10 +426,10 @@ fn mechanism(b: &ClaimBudget) -> String {
                 None => "; no run removes it".into(),
             };
             format!(
-                "{} {} ({} % of Σ|parts| = {}{cf})",
+                "{} {} ({} of Σ|parts| = {}{cf})",
                 d.part.label(),
                 deg(d.angle_deg),
-                fmt_value(d.share_pct, Unit::One),
+                fmt_value(d.share_pct, Unit::Pct),
                 deg(own.gross_deg)
             )
         })
@@ -579,6 +579,16 @@ pub fn figures(r: &BudgetReport) -> Result<Vec<ReportFigure>> {
         .filter(|c| r.budgets.iter().any(|b| b.claim == **c))
         .map(|&c| {
             let t = c.target();
+            let bars = bars_of(r, c);
+            // Parts push both ways: the axis spans both signs (a linear bar axis
+            // without a range starts at 0 and would hide the negative bars).
+            let (lo, hi) = bars
+                .iter()
+                .flat_map(|(_, _, v)| v.iter().copied().filter(|x| x.is_finite()))
+                .fold((0.0f64, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+            let pad = 0.08 * (hi - lo).max(f64::MIN_POSITIVE);
+            let axis = Axis::linear(format!("contribution to {}", t.angle.symbol()), "deg")
+                .with_range(lo - pad, hi + pad);
             let mut f = super::figures::bars(
                 &figure_id(c),
                 c.id(),
@@ -595,9 +605,9 @@ pub fn figures(r: &BudgetReport) -> Result<Vec<ReportFigure>> {
                     t.angle.symbol(),
                     t.angle.rate()
                 ),
-                Axis::linear(format!("contribution to {}", t.angle.symbol()), "deg"),
+                axis,
                 categories(),
-                bars_of(r, c),
+                bars,
             )?;
             f.claim = None;
             Ok(f)
@@ -610,8 +620,8 @@ pub fn figures(r: &BudgetReport) -> Result<Vec<ReportFigure>> {
 pub fn section(r: &BudgetReport, figures: &[ReportFigure]) -> Block {
     let deg = |x: f64| fmt_value(x, Unit::Deg);
     let mut blocks = vec![Block::Paragraph(Text::plain(format!(
-        "For the nominal run each mechanism is argued on, the moment about every body axis is split into the controller's command as the mixer received it, what the motor limits clipped of it, what the motor lag changed of what the rotors deliver, the rotor reaction J_r Ω̇_r, the gyroscopic moment J_r Ω_r ω, the inertial coupling −ω × (J ω) and Eq 9's c9 term; each part is integrated twice up to the excursion's peak, so that the parts add to ∫ω dt about that axis (the closure says how nearly). A part is dominant at {} % or more of Σ|parts|; each dominant part is paired with the run that removes it, since under feedback a budget attributes and the counterfactual shows cause.",
-        fmt_value(r.dominant_share_pct, Unit::One)
+        "For the nominal run each mechanism is argued on, the moment about every body axis is split into the controller's command as the mixer received it, what the motor limits clipped of it, what the motor lag changed of what the rotors deliver, the rotor reaction J_r Ω̇_r, the gyroscopic moment J_r Ω_r ω, the inertial coupling −ω × (J ω) and Eq 9's c9 term; each part is integrated twice up to the excursion's peak, so that the parts add to ∫ω dt about that axis (the closure says how nearly). A part is dominant at {} or more of Σ|parts|; each dominant part is paired with the run that removes it, since under feedback a budget attributes and the counterfactual shows cause.",
+        fmt_value(r.dominant_share_pct, Unit::Pct)
     )))];
     for c in Budgeted::ALL {
         let mine: Vec<&ClaimBudget> = r.budgets.iter().filter(|b| b.claim == c).collect();
