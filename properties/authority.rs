@@ -446,9 +446,9 @@ fn volume_equals_a_monte_carlo_estimate() {
         // 6 % to 10 % of the volume.
         let samples = if frame.rotor_count() == 4 { 4000 } else { 1500 };
         check_volume(&set, poly.volume, samples).unwrap();
-        // The facets' own volume (divergence theorem) agrees with the hull's to
+        // The facets' volume (divergence theorem) agrees with the hull crate's to
         // round-off of sums of products of three coordinates.
-        let v = poly.volume_from_facets();
+        let v = poly.hull_volume;
         assert!(
             (v - poly.volume).abs() < EXACT * poly.volume,
             "{frame}: {v} vs {}",

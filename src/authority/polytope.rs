@@ -38,8 +38,13 @@ pub struct Polytope {
     pub vertices: Vec<Vector3<f64>>,
     /// Its facets (none for a set shrunk to a point).
     pub facets: Vec<Facet>,
-    /// Its volume, N³·m³ (the hull crate's, from its triangles).
+    /// Its volume, N³·m³, from the facets in their canonical order (so that it is the
+    /// same number on every run).
     pub volume: f64,
+    /// The hull crate's volume from its triangles, N³·m³: equal to `volume` to
+    /// round-off, but summed in the crate's order, which varies between runs in its
+    /// last digits.
+    pub hull_volume: f64,
     /// True when the zero moment is inside.
     pub zero_inside: bool,
 }
@@ -65,6 +70,7 @@ impl Polytope {
                 vertices: vec![first],
                 facets: Vec::new(),
                 volume: 0.0,
+                hull_volume: 0.0,
                 zero_inside: set.zero_inside(),
             });
         }
@@ -81,7 +87,7 @@ impl Polytope {
                 set.frame()
             ))
         })?;
-        let volume = hull.volume().abs() * size.powi(3);
+        let hull_volume = hull.volume().abs() * size.powi(3);
         let (hull_points, triangles) = hull.vertices_indices();
         let hull_points: Vec<Vector3<f64>> = hull_points
             .iter()
@@ -146,28 +152,43 @@ impl Polytope {
                 vertices.push(*p);
             }
         }
-        let facets = planes
-            .into_iter()
-            .map(|(normal, offset, on)| {
-                let mut ids: Vec<usize> = on
-                    .into_iter()
-                    .filter(|&i| index[i] != usize::MAX)
-                    .map(|i| index[i])
-                    .collect();
-                order_around(&mut ids, &vertices, &normal);
-                Facet {
-                    normal,
-                    offset,
-                    vertices: ids,
-                }
-            })
-            .collect();
-        Ok(Polytope {
+        // Canonical facets: vertices from the smallest index, counter-clockwise; the
+        // normal by Newell's formula over them and the offset from the support function,
+        // so that nothing depends on the order of the crate's triangles.
+        let mut facets = Vec::new();
+        for (candidate, _, on) in planes {
+            let mut ids: Vec<usize> = on
+                .into_iter()
+                .filter(|&i| index[i] != usize::MAX)
+                .map(|i| index[i])
+                .collect();
+            ids.sort_unstable();
+            order_around(&mut ids, &vertices, &candidate);
+            let newell: Vector3<f64> = (0..ids.len())
+                .map(|k| vertices[ids[k]].cross(&vertices[ids[(k + 1) % ids.len()]]))
+                .sum();
+            let normal = if newell.norm() > 0.0 {
+                newell.normalize()
+            } else {
+                candidate
+            };
+            let offset = set.support(&normal)?.value;
+            facets.push(Facet {
+                normal,
+                offset,
+                vertices: ids,
+            });
+        }
+        facets.sort_by(|a, b| a.vertices.cmp(&b.vertices));
+        let mut poly = Polytope {
             vertices,
             facets,
-            volume,
+            volume: 0.0,
+            hull_volume,
             zero_inside: set.zero_inside(),
-        })
+        };
+        poly.volume = poly.volume_from_facets();
+        Ok(poly)
     }
 
     /// The radius of the largest ball about the zero moment inside the set (the
@@ -190,9 +211,8 @@ impl Polytope {
         )
     }
 
-    /// The volume again, from the facets: V = (1/3) Σ offset · area (the divergence
-    /// theorem with the origin as apex), N³·m³. Equal to [`Polytope::volume`] to
-    /// round-off; a check on the facets.
+    /// The volume from the facets: V = (1/3) Σ offset · area (the divergence theorem
+    /// with the origin as apex), N³·m³: [`Polytope::volume`].
     pub fn volume_from_facets(&self) -> f64 {
         self.facets
             .iter()
