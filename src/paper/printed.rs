@@ -625,10 +625,10 @@ fn unit_check(id: &str, description: &str, lhs: Dim, terms: &[(&str, Dim)]) -> U
 /// The paper's equations as printed, term by term with their units (Table 1's units
 /// for the constants): the data of the unit check ([`crate::units::UnitCheck`]).
 ///
-/// Symbols: K_f [`N_S2`](crate::units::N_S2), K_h [`N_M_S2`](crate::units::N_M_S2), J_r and I_x, I_y, I_z [`KG_M2`](crate::units::KG_M2),
-/// K_d [`KG_PER_M`](crate::units::KG_PER_M), L (l) [`M`](crate::units::M), m [`KG`](crate::units::KG), g [`M_PER_S2`](crate::units::M_PER_S2), ρ [`KG_PER_M3`](crate::units::KG_PER_M3),
-/// A [`M2`](crate::units::M2), angular speeds Ω_i, Ω_r, p, q, r, φ̇, θ̇, ψ̇ [`RAD_PER_S`](crate::units::RAD_PER_S), u1 [`N`](crate::units::N),
-/// u2..u4 [`N_M`](crate::units::N_M) (Eqs 22 and 29 define them as moments).
+/// Symbols: K_f [`N_S2`], K_h [`N_M_S2`], J_r and I_x, I_y, I_z [`KG_M2`],
+/// K_d [`KG_PER_M`], L (l) [`M`], m [`KG`], g [`M_PER_S2`], ρ [`KG_PER_M3`],
+/// A [`M2`], angular speeds Ω_i, Ω_r, p, q, r, φ̇, θ̇, ψ̇ [`RAD_PER_S`], u1 [`N`],
+/// u2..u4 [`N_M`] (Eqs 22 and 29 define them as moments).
 pub fn printed_equation_units() -> Vec<UnitCheck> {
     let kf = N_S2;
     let kh = N_M_S2;
