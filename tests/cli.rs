@@ -115,9 +115,11 @@ fn simulate_json_has_the_documented_fields() {
     assert_eq!(
         step,
         [
+            "end_s",
             "final_error_pct",
             "max_cross_axis_deg",
             "overshoot_pct",
+            "rise_from_s",
             "rise_time_s",
             "settled",
             "settling_time_s",
