@@ -210,6 +210,66 @@ pub enum Target {
     Anchor(String),
     /// A relative or absolute URL.
     Url(String),
+    /// An anchor of another page of the same report.
+    Page {
+        /// The page.
+        page: Page,
+        /// The anchor there.
+        anchor: String,
+    },
+}
+
+/// A page of a report of several pages: its file name in each rendering.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Page {
+    /// The markdown file ("details.md").
+    pub markdown: &'static str,
+    /// The HTML file ("details.html").
+    pub html: &'static str,
+}
+
+/// Checks the links between the pages of one report: every [`Target::Page`] of every
+/// page names a page of the set and an anchor that page has.
+pub fn check_pages(pages: &[(Page, &Document)]) -> Result<(), AnchorError> {
+    for (_, doc) in pages {
+        let mut out = Vec::new();
+        page_links(&doc.blocks, &mut out);
+        for (page, anchor) in out {
+            let Some((_, there)) = pages.iter().find(|(p, _)| *p == page) else {
+                return Err(AnchorError::Dangling(format!("{}#{anchor}", page.html)));
+            };
+            let mut there_ids = Vec::new();
+            collect(&there.blocks, &mut there_ids, &mut Vec::new());
+            if !there_ids.contains(&anchor.as_str()) {
+                return Err(AnchorError::Dangling(format!("{}#{anchor}", page.html)));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn page_links(blocks: &[Block], out: &mut Vec<(Page, String)>) {
+    let spans = |t: &Text, out: &mut Vec<(Page, String)>| {
+        for s in &t.0 {
+            if let Span::Link {
+                target: Target::Page { page, anchor },
+                ..
+            } = s
+            {
+                out.push((*page, anchor.clone()));
+            }
+        }
+    };
+    for b in blocks {
+        match b {
+            Block::Section(s) => page_links(&s.blocks, out),
+            Block::Paragraph(t) => spans(t, out),
+            Block::List(items) => items.iter().for_each(|t| spans(t, out)),
+            Block::Table(t) => t.rows.iter().flatten().for_each(|c| spans(c, out)),
+            Block::Details { blocks, .. } => page_links(blocks, out),
+            Block::Figure(_) | Block::Quote { .. } | Block::Code(_) => {}
+        }
+    }
 }
 
 /// The tone of a [`Span::Badge`].
@@ -245,9 +305,65 @@ pub struct Figure {
     pub id: String,
     /// The file name under the report's `figures/` folder (the markdown links it).
     pub file: String,
+    /// The title, a few words (the markdown image's alternative text).
+    pub title: String,
     /// The SVG document (the HTML page inlines it).
     #[serde(skip)]
     pub svg: String,
     /// The caption: what the figure shows, in a sentence.
     pub caption: String,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const A: Page = Page {
+        markdown: "a.md",
+        html: "a.html",
+    };
+    const B: Page = Page {
+        markdown: "b.md",
+        html: "b.html",
+    };
+
+    fn doc(id: &str, to: Page, anchor: &str) -> Document {
+        Document {
+            title: "t".into(),
+            blocks: vec![Block::Section(Section {
+                id: id.into(),
+                title: "s".into(),
+                blocks: vec![Block::Paragraph(Text(vec![Span::Link {
+                    text: "there".into(),
+                    target: Target::Page {
+                        page: to,
+                        anchor: anchor.into(),
+                    },
+                }]))],
+            })],
+        }
+    }
+
+    #[test]
+    fn links_between_pages_resolve_or_are_named() {
+        let (a, b) = (doc("x", B, "y"), doc("y", A, "x"));
+        assert_eq!(check_pages(&[(A, &a), (B, &b)]), Ok(()));
+        // An anchor the other page lacks, and a page outside the set.
+        let lost = doc("x", B, "z");
+        assert_eq!(
+            check_pages(&[(A, &lost), (B, &b)]),
+            Err(AnchorError::Dangling("b.html#z".into()))
+        );
+        assert_eq!(
+            check_pages(&[(A, &a)]),
+            Err(AnchorError::Dangling("b.html#y".into()))
+        );
+    }
+
+    #[test]
+    fn a_page_link_renders_as_the_other_pages_file() {
+        let a = doc("x", B, "y");
+        assert!(a.to_markdown().contains("](b.md#y)"), "{}", a.to_markdown());
+        assert!(a.to_html().contains("href=\"b.html#y\""));
+    }
 }

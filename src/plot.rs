@@ -327,6 +327,7 @@ impl Figure {
         Ok(crate::document::Figure {
             id: id.into(),
             file: self.file_name.clone(),
+            title: self.title.clone(),
             svg: render_svg(self)?,
             caption: self.caption.clone(),
         })

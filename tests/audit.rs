@@ -34,7 +34,13 @@ fn writes_json_markdown_html_and_one_svg_per_figure() {
     let r = quick();
     let dir = scratch("outputs");
     let written = write_outputs(r, &dir).expect("outputs written");
-    for name in ["audit.json", "audit.md", "index.html"] {
+    for name in [
+        "audit.json",
+        "audit.md",
+        "index.html",
+        "details.md",
+        "details.html",
+    ] {
         assert!(dir.join(name).is_file(), "{name} missing");
     }
     let svgs = written
@@ -52,6 +58,42 @@ fn writes_json_markdown_html_and_one_svg_per_figure() {
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The first page answers on one screen and stays short: its markdown, folded text
+/// included, at most 60 000 characters (the real report's bound is checked again in
+/// CI on the release run, by the browser test).
+#[test]
+fn the_first_page_is_at_most_60_000_characters() {
+    let (main, _) = quadspec::audit::documents(quick()).expect("documents");
+    let n = main.to_markdown().chars().count();
+    assert!(n <= 60_000, "audit.md has {n} characters");
+}
+
+/// The first page opens with the verdict table: the summary section is the first
+/// section, and its table has a column per named configuration and the sentence.
+#[test]
+fn the_first_page_opens_with_the_verdict_table() {
+    use quadspec::document::Block;
+    let (main, _) = quadspec::audit::documents(quick()).expect("documents");
+    let Some(Block::Section(first)) = main.blocks.iter().find(|b| matches!(b, Block::Section(_)))
+    else {
+        panic!("no section");
+    };
+    assert_eq!(first.id, "summary");
+    let table = first
+        .blocks
+        .iter()
+        .find_map(|b| match b {
+            Block::Table(t) => Some(t),
+            _ => None,
+        })
+        .expect("a table in the summary");
+    assert_eq!(table.rows.len(), quick().claims.len());
+    assert!(table.header.iter().any(|h| h.starts_with("in one sentence")));
+    for n in quadspec::audit::setup::NamedConfig::ALL {
+        assert!(table.header.iter().any(|h| h == n.name()), "{}", n.name());
+    }
 }
 
 /// The JSON a referee's tools read: per claim the quote with its place, the reading,
@@ -140,11 +182,12 @@ fn report_does_not_depend_on_thread_count() {
 /// of audit.json at the printed precision.
 #[test]
 fn every_number_in_the_prose_is_in_the_json() {
-    let doc = document::build(quick()).expect("document");
+    let (main, details) = quadspec::audit::documents(quick()).expect("documents");
     let mut values = Vec::new();
     collect_numbers(json(), &mut values);
     let mut prose = Vec::new();
-    collect_prose(&doc.blocks, &mut prose);
+    collect_prose(&main.blocks, &mut prose);
+    collect_prose(&details.blocks, &mut prose);
     for c in &quick().claims {
         for v in &c.verdicts {
             prose.push(v.mechanism.clone());
@@ -392,7 +435,7 @@ fn the_kernel_engine_equals_the_readable_engine() {
         b,
         "",
         1e-6,
-        &["mechanism", "engine", "uncertainty"],
+        &["mechanism", "summary", "engine", "uncertainty"],
         &mut out,
     );
     assert!(out.is_empty(), "the engines differ:\n{}", out.join("\n"));

@@ -23,7 +23,7 @@ use crate::scenario::{ScenarioKind, SimConfig, build, simulate};
 
 use super::AuditConfig;
 use super::claims::{Unit, fmt_value};
-use super::figures::ReportFigure;
+use super::report::ReportFigure;
 use super::runs::Counterfactual;
 use super::setup::{NamedConfig, Setup, Vehicle};
 

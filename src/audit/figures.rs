@@ -11,22 +11,10 @@ use crate::plot::{
 use crate::response::SETTLING_BAND;
 use crate::scenario::ScenarioKind;
 
-use super::report::AuditReport;
+use super::claims::{BarChart, ClaimFigure};
+use super::report::{AuditReport, ClaimReport, ReportFigure};
 use super::runs::{Counterfactual, RunMetrics, RunRequest, RunStore, TRANSIENT_S, Trace};
 use super::setup::NamedConfig;
-
-/// A figure of the report.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReportFigure {
-    /// Anchor id.
-    pub id: String,
-    /// The claim it belongs to, if any.
-    pub claim: Option<&'static str>,
-    /// The figure.
-    pub figure: Figure,
-    /// Its SVG.
-    pub svg: String,
-}
 
 fn role(frame: Frame) -> Role {
     match frame {
@@ -153,7 +141,7 @@ fn attitude(
 }
 
 /// Yaw angle in roll45 and pitch45, both frames (C1).
-fn yaw(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
+fn yaw(store: &RunStore, n: NamedConfig, claim: &'static str) -> Result<ReportFigure> {
     let runs = store.of(&n.setup());
     let mut panels = Vec::new();
     for s in [ScenarioKind::Roll45, ScenarioKind::Pitch45] {
@@ -175,11 +163,14 @@ fn yaw(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
         ));
     }
     fig(
-        &format!("c1-yaw-{}", n.name()),
-        Some("C1"),
-        format!("Yaw during the roll and pitch steps, {} configuration", n.name()),
+        &format!("{}-yaw-{}", claim.to_lowercase(), n.name()),
+        Some(claim),
+        format!(
+            "Yaw during the roll and pitch steps, {} configuration",
+            n.name()
+        ),
         n.setup().label(),
-        "C1's deciding number: the yaw angle ψ of both frames while they roll (top) and pitch (bottom) by 45°.".into(),
+        "The yaw angle ψ of both frames while they roll (top) and pitch (bottom) by 45°.".into(),
         Chart::Lines(Lines {
             x: time(),
             view: SPLIT,
@@ -190,7 +181,7 @@ fn yaw(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
 
 /// The plus frame's cross-axis angle in roll45 with and without Ω_r, against the
 /// cross frame's, and |Ω_r − trim| on a log axis (C2).
-fn instability(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
+fn instability(store: &RunStore, n: NamedConfig, claim: &'static str) -> Result<ReportFigure> {
     let runs = store.of(&n.setup());
     let [p, c] = runs.pair(ScenarioKind::Roll45)?;
     let d = runs.get(RunRequest {
@@ -216,11 +207,11 @@ fn instability(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
         )
     };
     fig(
-        &format!("c2-roll45-{}", n.name()),
-        Some("C2"),
+        &format!("{}-roll45-{}", claim.to_lowercase(), n.name()),
+        Some(claim),
         format!("roll45: the cross-axis transient and Ω_r, {} configuration", n.name()),
         n.setup().label(),
-        "C2's deciding numbers: top, the cross-axis angle of the plus frame (solid), of the plus frame with J_r = 0 so that Ω_r is decoupled (dashed) and of the cross frame; bottom, how far Ω_r moves from its trim value (log axis; the cross frame's stays at round-off).".into(),
+        "Top, the cross-axis angle of the plus frame (solid), of the plus frame with J_r = 0 so that Ω_r is decoupled (dashed) and of the cross frame; bottom, how far Ω_r moves from its trim value (log axis; the cross frame's stays at round-off).".into(),
         Chart::Lines(Lines {
             x: time(),
             view: SPLIT,
@@ -278,26 +269,8 @@ pub(super) fn bars(
     )
 }
 
-/// `key` of claim `id` under every named configuration, for bar charts.
-fn per_config(r: &AuditReport, id: &str, keys: &[String]) -> Vec<(String, Role, Vec<f64>)> {
-    NamedConfig::ALL
-        .iter()
-        .map(|n| {
-            let v = r.claim(id).and_then(|c| c.under(*n));
-            let values = keys
-                .iter()
-                .map(|k| {
-                    v.and_then(|v| v.numbers.iter().find(|x| &x.key == k))
-                        .map_or(f64::NAN, |x| x.value)
-                })
-                .collect();
-            (n.name().to_string(), config_role(*n), values)
-        })
-        .collect()
-}
-
 /// Power over time in forward flight: plus, plus with the cross frame's drag, cross (C5).
-fn drag_power(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
+fn drag_power(store: &RunStore, n: NamedConfig, claim: &'static str) -> Result<ReportFigure> {
     let runs = store.of(&n.setup());
     let [p, c] = runs.pair(ScenarioKind::Forward)?;
     let eq = runs.get(RunRequest {
@@ -314,11 +287,11 @@ fn drag_power(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
         )
     };
     fig(
-        &format!("c5-forward-power-{}", n.name()),
-        Some("C5"),
+        &format!("{}-forward-power-{}", claim.to_lowercase(), n.name()),
+        Some(claim),
         format!("Level flight along x: shaft power, {} configuration", n.name()),
         n.setup().label(),
-        "C5's deciding numbers: the shaft power of level flight for the plus frame with its own drag constants (solid) and with the cross frame's (dashed), and of the cross frame.".into(),
+        "The shaft power of level flight for the plus frame with its own drag constants (solid) and with the cross frame's (dashed), and of the cross frame.".into(),
         Chart::Lines(Lines {
             x: time(),
             view: TimeView::Full,
@@ -331,7 +304,7 @@ fn drag_power(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
 }
 
 /// Ω_r and the cross-axis angle in the yaw step (C10).
-fn yaw_step(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
+fn yaw_step(store: &RunStore, n: NamedConfig, claim: &'static str) -> Result<ReportFigure> {
     let runs = store.of(&n.setup());
     let pair = runs.pair(ScenarioKind::Yaw45)?;
     let wr = pair
@@ -357,11 +330,11 @@ fn yaw_step(store: &RunStore, n: NamedConfig) -> Result<ReportFigure> {
         })
         .collect();
     fig(
-        &format!("c10-yaw45-{}", n.name()),
-        Some("C10"),
+        &format!("{}-yaw45-{}", claim.to_lowercase(), n.name()),
+        Some(claim),
         format!("yaw45: a large Ω_r and no cross-axis transient, {} configuration", n.name()),
         n.setup().label(),
-        "C10's deciding numbers: in the yaw step Ω_r (top) is the yaw actuator of both frames and moves far from zero, while the cross-axis angle (bottom) stays small.".into(),
+        "In the yaw step Ω_r (top) is the yaw actuator of both frames and moves far from zero, while the cross-axis angle (bottom) stays small.".into(),
         Chart::Lines(Lines {
             x: time(),
             view: SPLIT,
@@ -459,73 +432,77 @@ fn uncertainty_figures(u: &super::uncertainty::UncertaintyReport) -> Result<Vec<
     Ok(out)
 }
 
-/// Every figure of the report.
+/// A claim's bar chart: its charted values under every named configuration.
+fn claim_bars(c: &ClaimReport, spec: &BarChart) -> Result<ReportFigure> {
+    let series = c
+        .verdicts
+        .iter()
+        .filter_map(|v| {
+            let n = NamedConfig::ALL
+                .into_iter()
+                .find(|n| n.name() == v.configuration)?;
+            Some((n.name().to_string(), config_role(n), v.charted.clone()))
+        })
+        .collect();
+    bars(
+        &format!("{}-{}", c.id.to_lowercase(), spec.stem),
+        c.id,
+        spec.title,
+        spec.caption,
+        Axis::linear(spec.axis.0, spec.axis.1),
+        spec.categories.clone(),
+        series,
+    )
+}
+
+/// A claim's figure under one named configuration (a bar chart spans them all and is
+/// drawn once, by [`claim_bars`]).
+fn claim_figure(store: &RunStore, c: &ClaimReport, n: NamedConfig) -> Result<Option<ReportFigure>> {
+    let id = c.id;
+    Ok(Some(match c.figure {
+        ClaimFigure::Attitude(s) => attitude(store, n, s, Some(id))?,
+        ClaimFigure::YawInTiltSteps => yaw(store, n, id)?,
+        ClaimFigure::RotorInertiaTransient => instability(store, n, id)?,
+        ClaimFigure::ForwardPower => drag_power(store, n, id)?,
+        ClaimFigure::YawStep => yaw_step(store, n, id)?,
+        ClaimFigure::Bars(_) => return Ok(None),
+    }))
+}
+
+/// Every figure of the report: each claim's, under every named configuration where it
+/// is a time series, the manoeuvres no claim shows, the Monte Carlo figures and the
+/// J_r sweeps.
 pub fn figures(store: &RunStore, r: &AuditReport) -> Result<Vec<ReportFigure>> {
     let mut out = Vec::new();
-    for n in NamedConfig::ALL {
-        for (s, claim) in [
-            (ScenarioKind::Roll45, Some("C8")),
-            (ScenarioKind::Pitch45, Some("C6")),
-            (ScenarioKind::Yaw45, None),
-            (ScenarioKind::Diag45, Some("C7")),
-        ] {
-            out.push(attitude(store, n, s, claim)?);
+    for c in &r.claims {
+        if let ClaimFigure::Bars(spec) = &c.figure {
+            out.push(claim_bars(c, spec)?);
         }
-        out.push(yaw(store, n)?);
-        out.push(instability(store, n)?);
-        out.push(drag_power(store, n)?);
-        out.push(yaw_step(store, n)?);
+        for n in NamedConfig::ALL {
+            out.extend(claim_figure(store, c, n)?);
+        }
     }
-    let scenarios: Vec<String> = ScenarioKind::ALL
+    let shown: Vec<ScenarioKind> = r
+        .claims
         .iter()
-        .map(|s| s.name().to_string())
+        .filter_map(|c| match c.figure {
+            ClaimFigure::Attitude(s) => Some(s),
+            _ => None,
+        })
         .collect();
-    out.push(bars(
-        "c3-energy",
-        "C3",
-        "Energy difference of the frames per manoeuvre, equal drag constants",
-        "C3's deciding numbers: |E_plus − E_cross| / E per scenario with the plus frame given the cross frame's drag constants, per configuration.",
-        Axis::linear("|E_plus − E_cross| / E", "%"),
-        scenarios.clone(),
-        per_config(r, "C3", &ScenarioKind::ALL.iter().map(|s| format!("{}_energy_difference_equal_drag_pct", s.name())).collect::<Vec<_>>()),
-    )?);
-    out.push(bars(
-        "c4-hover-power",
-        "C4",
-        "Hover power of both frames against the paper's 180 W",
-        "C4's deciding numbers: the mean shaft power of the simulated hover, plus and cross, per configuration, and the paper's value.",
-        Axis::linear("shaft power", "W"),
-        vec!["plus".into(), "cross".into(), "paper (Fig. 17)".into()],
-        per_config(r, "C4", &["plus_hover_mean_power_w".into(), "cross_hover_mean_power_w".into(), "paper_hover_power_w".into()]),
-    )?);
-    let manoeuvres = ["roll45", "pitch45", "diag45", "yaw45"];
-    out.push(bars(
-        "c7-margins",
-        "C7",
-        "Plus minus cross: largest cross-axis angle per manoeuvre",
-        "C7's deciding numbers: above zero the cross frame is the calmer, below zero the plus frame; the ranking reverses with the command axis.",
-        Axis::linear("plus − cross cross-axis angle", "deg"),
-        manoeuvres.iter().map(|s| s.to_string()).collect(),
-        per_config(r, "C7", &manoeuvres.iter().map(|s| format!("{s}_cross_axis_margin_deg")).collect::<Vec<_>>()),
-    )?);
-    out.push(bars(
-        "c9-damping",
-        "C9",
-        "Slowest translational pole of each frame",
-        "C9's deciding numbers: the slowest eigenvalue of (1/m) ∂F_drag/∂v at the level-flight trim; further below zero is more damped.",
-        Axis::linear("slowest translational pole", "1/s"),
-        vec!["plus".into(), "cross".into()],
-        per_config(r, "C9", &["plus_slowest_translational_pole".into(), "cross_slowest_translational_pole".into()]),
-    )?);
-    out.push(bars(
-        "c11-reasons",
-        "C11",
-        "The paper's reason against the usual one",
-        "C11's deciding numbers: the plus frame's extra level-flight energy from its larger drag, against the cross frame's extra roll and pitch authority with the same motors.",
-        Axis::linear("advantage of the cross frame", "%"),
-        vec!["drag energy penalty of plus".into(), "roll authority of cross".into()],
-        per_config(r, "C11", &["plus_drag_energy_penalty_pct".into(), "cross_roll_authority_advantage_pct".into()]),
-    )?);
+    for s in [
+        ScenarioKind::Roll45,
+        ScenarioKind::Pitch45,
+        ScenarioKind::Yaw45,
+        ScenarioKind::Diag45,
+    ] {
+        if shown.contains(&s) {
+            continue;
+        }
+        for n in NamedConfig::ALL {
+            out.push(attitude(store, n, s, None)?);
+        }
+    }
     if let Some(u) = &r.uncertainty {
         out.extend(uncertainty_figures(u)?);
     }
@@ -540,7 +517,7 @@ pub fn figures(store: &RunStore, r: &AuditReport) -> Result<Vec<ReportFigure>> {
             .collect();
         out.push(fig(
             &format!("sweep-jr-{}", s.base.name()),
-            Some("C2"),
+            None,
             format!("The plus frame's roll45 cross-axis angle against J_r, from {}", s.base.name()),
             String::new(),
             "How the plus frame's cross-axis transient in roll45 scales with the rotor inertia J_r (log axes); Table 1's J_r and a propeller's are among the points.".into(),

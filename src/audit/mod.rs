@@ -221,7 +221,6 @@ pub fn quotes() -> Vec<Quote> {
         .iter()
         .flat_map(|c| c.quotes().iter().copied())
         .collect();
-    out.extend(DESCRIPTIONS.iter().map(|d| d.quote));
     out.extend(quotes::all());
     out
 }
@@ -282,6 +281,9 @@ fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcom
                 let mut numbers = claims::Numbers::new();
                 let shown_n = numbers.add("diverged_runs", "runs of the claim that diverged", n as f64, Unit::Count);
                 let shown_t = numbers.add("first_divergence_s", "time of the first divergence", t, Unit::S);
+                o.summary = format!(
+                    "Not evaluable: {shown_n} of its runs diverge, the first after {shown_t}."
+                );
                 o.mechanism = format!(
                     "Not evaluable: {shown_n} of the claim's runs diverged, the first after {shown_t} (|body rate| or an integral beyond the envelope, or a non-finite state: value {v:.3e}); the numbers below cover the time before, and would give \"{}\". {}",
                     o.verdict.text(),
@@ -318,84 +320,6 @@ fn unit_reports() -> Vec<UnitReport> {
         })
         .collect()
 }
-
-/// One of the paper's descriptions of its results, and how to read it off a claim's
-/// numbers.
-struct Description {
-    quote: Quote,
-    check: &'static str,
-    /// (claim, number key, reproduced when the value is at least / below the threshold).
-    claim: &'static str,
-    key: &'static str,
-    test: fn(&Outcome) -> bool,
-}
-
-const DESCRIPTIONS: [Description; 6] = [
-    Description {
-        quote: quotes::claims::TRACKING,
-        check: "C8's tracking test holds: every step settled, overshoot and final error within 1 %",
-        claim: "C8",
-        key: "worst_final_error_pct",
-        test: |o| o.verdict == Verdict::Holds,
-    },
-    Description {
-        quote: quotes::claims::CROSS_AXIS_TRANSIENT,
-        check: "the plus frame's pitch is visible in roll45 and its roll in pitch45",
-        claim: "C2",
-        key: "plus_roll45_max_other_tilt_deg",
-        test: |o| {
-            let v = o
-                .number("visible_angle_deg")
-                .map_or(f64::INFINITY, |n| n.value);
-            [
-                "plus_roll45_max_other_tilt_deg",
-                "plus_pitch45_max_other_tilt_deg",
-            ]
-            .iter()
-            .all(|k| o.number(k).is_some_and(|n| n.value >= v))
-        },
-    },
-    Description {
-        quote: quotes::citations::OMEGA_R_COMPARISON,
-        check: "the plus frame's Ω_r moves more than the cross frame's in roll45 and pitch45",
-        claim: "C2",
-        key: "plus_roll45_max_omega_r_change",
-        test: |o| {
-            ["roll45", "pitch45"].iter().all(|s| {
-                let p = o.number(&format!("plus_{s}_max_omega_r_change"));
-                let c = o.number(&format!("cross_{s}_max_omega_r_change"));
-                matches!((p, c), (Some(p), Some(c)) if p.value > c.value)
-            })
-        },
-    },
-    Description {
-        quote: quotes::claims::YAW_COUPLING,
-        check: "the plus frame's yaw is visible in roll45 or pitch45",
-        claim: "C1",
-        key: "plus_max_abs_yaw_deg",
-        test: |o| {
-            let v = o
-                .number("visible_angle_deg")
-                .map_or(f64::INFINITY, |n| n.value);
-            o.number("plus_max_abs_yaw_deg")
-                .is_some_and(|n| n.value >= v)
-        },
-    },
-    Description {
-        quote: quotes::claims::SAME_ENERGY,
-        check: "C3's energy test holds in every scenario",
-        claim: "C3",
-        key: "max_energy_difference_equal_drag_pct",
-        test: |o| o.verdict == Verdict::Holds,
-    },
-    Description {
-        quote: quotes::HOVER_180_W,
-        check: "C4's hover power is within 5 % of 180 W",
-        claim: "C4",
-        key: "plus_hover_mean_power_w",
-        test: |o| o.verdict == Verdict::Holds,
-    },
-];
 
 /// Runs the whole audit; `progress(done, total)` after each simulation (any thread).
 pub fn run_audit(
@@ -595,6 +519,8 @@ fn claim_reports(
                     configuration: n.name(),
                     verdict: o.verdict,
                     mechanism: o.mechanism.clone(),
+                    summary: o.summary.clone(),
+                    charted: o.charted.clone(),
                     numbers: o.numbers.clone(),
                     flips: toggled
                         .iter()
@@ -617,6 +543,7 @@ fn claim_reports(
             quotes: claim.quotes().to_vec(),
             reading: claim.reading(),
             test: claim.test(),
+            figure: claim.figure(),
             verdicts,
             factorial: factorial_summary(*claim, i, rows, factorial_outcomes),
         });
@@ -807,31 +734,34 @@ fn factorial_summary(
 type NamedOutcomes = Vec<(NamedConfig, Evaluated, Vec<(Choice, String, Evaluated)>)>;
 
 fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<ReproductionScore>)> {
-    let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
     let mut rows = Vec::new();
-    for d in &DESCRIPTIONS {
-        let i = ids
-            .iter()
-            .position(|id| *id == d.claim)
-            .ok_or_else(|| internal(format!("no claim {}", d.claim)))?;
-        let mut cells = Vec::new();
-        for (n, base, _) in named {
-            let o = &base.outcomes[i];
-            let evidence = o
-                .number(d.key)
-                .cloned()
-                .ok_or_else(|| internal(format!("{} has no number {}", d.claim, d.key)))?;
-            cells.push(ReproductionCell {
-                configuration: n.name(),
-                reproduced: o.diverged.is_empty() && (d.test)(o),
-                evidence,
+    for i in 0..registry().len() {
+        let Some((_, first, _)) = named.first() else {
+            break;
+        };
+        for (k, d) in first.outcomes[i].descriptions.iter().enumerate() {
+            let mut cells = Vec::new();
+            for (n, base, _) in named {
+                let o = &base.outcomes[i];
+                let here = o.descriptions.get(k).ok_or_else(|| {
+                    internal(format!(
+                        "{} checks a different set of descriptions under {}",
+                        registry()[i].id(),
+                        n.name()
+                    ))
+                })?;
+                cells.push(ReproductionCell {
+                    configuration: n.name(),
+                    reproduced: o.diverged.is_empty() && here.reproduced,
+                    evidence: here.evidence.clone(),
+                });
+            }
+            rows.push(ReproductionRow {
+                quote: d.quote,
+                check: d.check,
+                cells,
             });
         }
-        rows.push(ReproductionRow {
-            quote: d.quote,
-            check: d.check,
-            cells,
-        });
     }
     let scores = named
         .iter()
@@ -851,7 +781,8 @@ fn reproduction(named: &NamedOutcomes) -> Result<(Vec<ReproductionRow>, Vec<Repr
     Ok((rows, scores))
 }
 
-/// Writes `out/audit.json`, `out/audit.md`, `out/index.html` and `out/figures/*.svg`;
+/// Writes `out/audit.json`, the first page (`out/audit.md`, `out/index.html`), the second
+/// (`out/details.md`, `out/details.html`) and `out/figures/*.svg`;
 /// returns the paths written.
 pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::path::PathBuf>> {
     let io = |path: &std::path::Path, e: std::io::Error| Error::Io {
@@ -861,13 +792,13 @@ pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::
     let figs = out.join("figures");
     std::fs::create_dir_all(&figs).map_err(|e| io(&figs, e))?;
     let mut written = Vec::new();
-    let doc = document::build(r)?;
-    doc.check_anchors()
-        .map_err(|e| internal(format!("the report's anchors: {e}")))?;
+    let (main, details) = documents(r)?;
     for (name, text) in [
         ("audit.json", render_json(r)?),
-        ("audit.md", doc.to_markdown()),
-        ("index.html", doc.to_html()),
+        (document::MAIN.markdown, main.to_markdown()),
+        (document::MAIN.html, main.to_html()),
+        (document::DETAILS.markdown, details.to_markdown()),
+        (document::DETAILS.html, details.to_html()),
     ] {
         let path = out.join(name);
         std::fs::write(&path, text).map_err(|e| io(&path, e))?;
@@ -879,6 +810,22 @@ pub fn write_outputs(r: &AuditReport, out: &std::path::Path) -> Result<Vec<std::
         written.push(path);
     }
     Ok(written)
+}
+
+/// The report's two pages, the first and the second, their anchors and the links
+/// between them checked.
+pub fn documents(
+    r: &AuditReport,
+) -> Result<(crate::document::Document, crate::document::Document)> {
+    let main = document::build(r)?;
+    let details = document::build_details(r)?;
+    for (page, doc) in [("first", &main), ("second", &details)] {
+        doc.check_anchors()
+            .map_err(|e| internal(format!("the report's {page} page's anchors: {e}")))?;
+    }
+    crate::document::check_pages(&[(document::MAIN, &main), (document::DETAILS, &details)])
+        .map_err(|e| internal(format!("the links between the report's pages: {e}")))?;
+    Ok((main, details))
 }
 
 /// The report as pretty JSON.

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::AuditConfig;
-use super::claims::{Number, Verdict};
+use super::claims::{ClaimFigure, Number, Verdict};
 use super::facts::Facts;
 use super::hover::HoverPower;
 use super::linearisation::LinearisationSection;
@@ -66,6 +66,11 @@ pub struct VerdictReport {
     pub verdict: Verdict,
     /// The mechanism, with the numbers behind it.
     pub mechanism: String,
+    /// The answer in one plain sentence.
+    pub summary: String,
+    /// The values of the claim's bar chart (they are deciding numbers as well).
+    #[serde(skip)]
+    pub charted: Vec<f64>,
     /// The deciding numbers.
     pub numbers: Vec<Number>,
     /// The single changes of the configuration's choices that flip the verdict.
@@ -122,6 +127,9 @@ pub struct ClaimReport {
     pub reading: &'static str,
     /// The operational test.
     pub test: String,
+    /// What the claim's figure shows.
+    #[serde(skip)]
+    pub figure: ClaimFigure,
     /// One verdict per named configuration.
     pub verdicts: Vec<VerdictReport>,
     /// Over the factorial.
@@ -419,7 +427,7 @@ pub struct AuditReport {
     pub runs: usize,
     /// The figures, rendered.
     #[serde(skip)]
-    pub figures: Vec<super::figures::ReportFigure>,
+    pub figures: Vec<ReportFigure>,
 }
 
 impl AuditReport {
@@ -436,4 +444,17 @@ impl ClaimReport {
             .iter()
             .find(|v| v.configuration == named.name())
     }
+}
+
+/// A figure of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportFigure {
+    /// Anchor id.
+    pub id: String,
+    /// The claim it belongs to, if any.
+    pub claim: Option<&'static str>,
+    /// The figure.
+    pub figure: crate::plot::Figure,
+    /// Its SVG.
+    pub svg: String,
 }

@@ -91,6 +91,7 @@ fn inline(t: &Text) -> Markup {
                 Span::Code(s) => code { (s) },
                 Span::Link { text, target: Target::Anchor(id) } => a href={ "#" (id) } { (text) },
                 Span::Link { text, target: Target::Url(u) } => a href=(u) { (text) },
+                Span::Link { text, target: Target::Page { page, anchor } } => a href={ (page.html) "#" (anchor) } { (text) },
                 Span::Badge { tone, text } => span class={ "badge " (tone.class()) } {
                     span.sym aria-hidden="true" { (tone.symbol()) } " " (text)
                 },
@@ -314,6 +315,7 @@ mod tests {
             blocks: vec![Block::Figure(Figure {
                 id: "f".into(),
                 file: "a b.svg".into(),
+                title: "t".into(),
                 svg: String::new(),
                 caption: "c".into(),
             })],

@@ -3,7 +3,8 @@
 //! - A section is a heading (`##` for the top level, one `#` more per level, at most
 //!   six) carrying an explicit anchor, `## <a id="C2"></a>C2: …`, so that
 //!   `audit.md#C2` lands on it whatever the heading's words.
-//! - A figure is an image link to `figures/<file>` with its caption in italics under
+//! - A figure is an image link to `figures/<file>` (its title the alternative text)
+//!   with its caption in italics under
 //!   it; a table gets its caption in bold above it; both carry their anchor.
 //! - A quotation is a blockquote ending with "— cite".
 //! - Folded details are a bold summary line followed by the content.
@@ -113,6 +114,7 @@ pub fn inline(t: &Text) -> String {
                 let to = match target {
                     Target::Anchor(id) => format!("#{id}"),
                     Target::Url(u) => url(u),
+                    Target::Page { page, anchor } => format!("{}#{anchor}", page.markdown),
                 };
                 let _ = write!(out, "[{}]({to})", escape(text));
             }
@@ -150,7 +152,7 @@ fn table(md: &mut String, t: &Table) {
 }
 
 fn figure(md: &mut String, f: &Figure) {
-    let alt = escape(&f.caption.replace('\n', " "));
+    let alt = escape(&f.title.replace('\n', " "));
     let _ = writeln!(
         md,
         "<a id=\"{}\"></a>\n\n![{}]({})\n\n*{}*\n",
@@ -272,7 +274,7 @@ mod document_tests {
     #[test]
     fn figures_quotes_details_and_badges() {
         let md = sample().to_markdown();
-        assert!(md.contains("<a id=\"fig-roll\"></a>\n\n![Roll of both frames \\[deg\\].](figures/roll45_plus.svg)\n\n*Roll of both frames \\[deg\\].*"));
+        assert!(md.contains("<a id=\"fig-roll\"></a>\n\n![Roll of both frames](figures/roll45_plus.svg)\n\n*Roll of both frames \\[deg\\].*"));
         assert!(md.contains(
             "> the plus quadcopter is exposed to a greater drag force\n>\n> — Section 5, line 12\n"
         ));

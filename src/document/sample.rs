@@ -98,6 +98,7 @@ pub fn sample() -> Document {
                         Block::Figure(Figure {
                             id: "fig-roll".into(),
                             file: "roll45_plus.svg".into(),
+                            title: "Roll of both frames".into(),
                             svg: svg.into(),
                             caption: "Roll of both frames [deg].".into(),
                         }),

@@ -387,6 +387,20 @@ fn real_report_page_passes() {
     assert!(f.problems().is_empty(), "{:#?}", f.problems());
     assert!(f.figures > 0 && f.links > 0, "{f:?}");
     assert_png(&f.screenshot);
+    let d = check_page(
+        &exe,
+        &dir.join("details.html"),
+        &dir.join("screenshot-details.png"),
+    );
+    assert!(d.problems().is_empty(), "{:#?}", d.problems());
+    assert!(d.figures > 0 && d.links > 0, "{d:?}");
+    // The first page's markdown, folded text included, stays within 60 000 characters.
+    let md = std::fs::read_to_string(dir.join("audit.md")).expect("audit.md readable");
+    assert!(
+        md.chars().count() <= 60_000,
+        "audit.md has {} characters",
+        md.chars().count()
+    );
 }
 
 #[test]

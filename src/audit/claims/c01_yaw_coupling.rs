@@ -1,6 +1,6 @@
 //! C1: the plus frame turns roll and pitch commands into yaw; the cross frame does not.
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::VISIBLE_FRACTION;
@@ -44,10 +44,16 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    n.add(
+    let plus_max = n.number(
         "plus_max_abs_yaw_deg",
         "plus: largest |ψ| in roll45 and pitch45",
         e.plus_yaw_deg[0].max(e.plus_yaw_deg[1]),
+        Unit::Deg,
+    );
+    let cross_max = n.add(
+        "cross_max_abs_yaw_deg",
+        "cross: largest |ψ| in roll45 and pitch45",
+        e.cross_yaw_deg[0].max(e.cross_yaw_deg[1]),
         Unit::Deg,
     );
     let vis = n.add(
@@ -112,15 +118,9 @@ fn outcome(e: &Evidence) -> Outcome {
         "The plus frame yaws by {} (roll45) and {} (pitch45), the cross frame by {} and {}; a plot shows {vis}. ",
         yaw[0], yaw[2], yaw[1], yaw[3]
     );
-    if e.plus_saturated_s > 0.0 && e.plus_yaw_moment_nm > e.cross_yaw_moment_nm {
-        m += &format!(
-            "The plus frame's motors saturate for {sat}, and clipping the pair that carries the roll or pitch moment leaves a yaw moment of up to {pm} (cross: {cm}, since its clipped rotors come in pairs of opposite spin). "
-        );
-    } else {
-        m += &format!(
-            "The rotors deliver a yaw moment of up to {pm} in the plus frame and {cm} in the cross frame. "
-        );
-    }
+    m += &format!(
+        "The rotors deliver a yaw moment of up to {pm} in the plus frame and {cm} in the cross frame, with a motor limit active for up to {sat} in the plus frame; the moment budget splits that yaw into its causes. "
+    );
     if e.c9 {
         m += "Eq 9's term (c9, dimensionally a momentum) turns the plus frame's change of Ω_r into a yaw acceleration. ";
     }
@@ -129,12 +129,18 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&plus_yaws),
         words(&cross_yaws)
     );
-    Outcome {
-        verdict,
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "Neither mixer turns a roll or pitch command into yaw ({mix} N·m per N·m), yet in the 45° roll and pitch steps the plus frame yaws by up to {} and the cross frame by up to {cross_max}, against a visible {vis}.",
+        plus_max.show()
+    );
+    let mut o = Outcome::new(verdict, n, m, summary);
+    o.descriptions.push(Description {
+        quote: crate::paper::quotes::claims::YAW_COUPLING,
+        check: "the plus frame's yaw is visible in roll45 or pitch45",
+        reproduced: plus_max.value >= visible,
+        evidence: plus_max,
+    });
+    o
 }
 
 fn gather(runs: &SetupRuns<'_>, facts: &Facts) -> Result<Evidence> {
@@ -194,6 +200,9 @@ impl Claim for YawCoupling {
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         Ok(outcome(&gather(runs, facts)?))
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::YawInTiltSteps
     }
 }
 

@@ -1,7 +1,7 @@
 //! C2: the plus frame shows a cross-axis transient ("instability") in roll and pitch,
 //! caused by Ω_r, which is small in the cross frame.
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::{CAUSE_FRACTION, OMEGA_R_SMALL_RATIO, VISIBLE_FRACTION};
@@ -79,8 +79,14 @@ fn outcome(e: &Evidence) -> Outcome {
         Unit::Deg,
     );
     let mut cells = Vec::new();
+    let mut other_tilt = Vec::new();
+    let mut omega_r = Vec::new();
+    let mut tilt_numbers = Vec::new();
+    let mut omega_numbers = Vec::new();
     for (k, s) in MANOEUVRES.iter().enumerate() {
         let s = s.name();
+        other_tilt.push(e.plus_other_tilt_deg[k] >= VISIBLE_FRACTION * e.step_deg);
+        omega_r.push(e.plus_omega_r[k] > e.cross_omega_r[k]);
         cells.push([
             n.add(
                 format!("plus_{s}_max_cross_axis_deg"),
@@ -100,12 +106,17 @@ fn outcome(e: &Evidence) -> Outcome {
                 e.cross_cross_deg[k],
                 Unit::Deg,
             ),
-            n.add(
-                format!("plus_{s}_max_omega_r_change"),
-                format!("plus: largest |Ω_r − Ω_r,trim| in {s}"),
-                e.plus_omega_r[k],
-                Unit::RadPerS,
-            ),
+            {
+                let x = n.number(
+                    format!("plus_{s}_max_omega_r_change"),
+                    format!("plus: largest |Ω_r − Ω_r,trim| in {s}"),
+                    e.plus_omega_r[k],
+                    Unit::RadPerS,
+                );
+                let shown = x.show();
+                omega_numbers.push(x);
+                shown
+            },
             n.add(
                 format!("cross_{s}_max_omega_r_change"),
                 format!("cross: largest |Ω_r − Ω_r,trim| in {s}"),
@@ -118,12 +129,17 @@ fn outcome(e: &Evidence) -> Outcome {
                 e.plus_final_deg[k],
                 Unit::Deg,
             ),
-            n.add(
-                format!("plus_{s}_max_other_tilt_deg"),
-                format!("plus: largest |{}| in {s}", if k == 0 { "θ" } else { "φ" }),
-                e.plus_other_tilt_deg[k],
-                Unit::Deg,
-            ),
+            {
+                let x = n.number(
+                    format!("plus_{s}_max_other_tilt_deg"),
+                    format!("plus: largest |{}| in {s}", if k == 0 { "θ" } else { "φ" }),
+                    e.plus_other_tilt_deg[k],
+                    Unit::Deg,
+                );
+                let shown = x.show();
+                tilt_numbers.push(x);
+                shown
+            },
             n.add(
                 format!("plus_{s}_max_abs_yaw_deg"),
                 format!("plus: largest |ψ| in {s}"),
@@ -182,12 +198,38 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&held[0]),
         words(&held[1])
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let caused = |k: usize| parts(e, k)[1];
+    let summary = format!(
+        "In the roll step the plus frame swings {} about the axes it was not commanded on, {} with J_r = 0, so Ω_r {} it; the cross frame swings {}.",
+        r[0],
+        r[1],
+        if caused(0) {
+            "causes most of"
+        } else {
+            "does not cause"
+        },
+        r[2]
+    );
+    let (Some(tilt_evidence), Some(omega_evidence)) = (
+        tilt_numbers.into_iter().next(),
+        omega_numbers.into_iter().next(),
+    ) else {
+        unreachable!("the loop over the two manoeuvres adds both numbers")
+    };
+    let mut o = Outcome::new(decide(e), n, m, summary);
+    o.descriptions.push(Description {
+        quote: crate::paper::quotes::claims::CROSS_AXIS_TRANSIENT,
+        check: "the plus frame's pitch is visible in roll45 and its roll in pitch45",
+        reproduced: other_tilt.iter().all(|&b| b),
+        evidence: tilt_evidence,
+    });
+    o.descriptions.push(Description {
+        quote: crate::paper::quotes::citations::OMEGA_R_COMPARISON,
+        check: "the plus frame's Ω_r moves more than the cross frame's in roll45 and pitch45",
+        reproduced: omega_r.iter().all(|&b| b),
+        evidence: omega_evidence,
+    });
+    o
 }
 
 fn gather(runs: &SetupRuns<'_>) -> Result<Evidence> {
@@ -261,6 +303,9 @@ impl Claim for Instability {
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, _facts: &Facts) -> Result<Outcome> {
         Ok(outcome(&gather(runs)?))
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::RotorInertiaTransient
     }
 }
 

@@ -1,7 +1,7 @@
 //! C3: both frames consume the same energy, in every kind of movement ("as a
 //! theoretical ideal").
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{BarChart, Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
@@ -94,7 +94,7 @@ fn outcome(e: &Evidence) -> Outcome {
             Unit::J,
         );
     }
-    n.add(
+    let worst_number = n.number(
         "max_energy_difference_equal_drag_pct",
         "largest |E_plus − E_cross| / E over the scenarios, equal drag constants",
         100.0 * worst.1,
@@ -122,12 +122,25 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&same),
         words(&differ)
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "With equal drag constants the frames' energies differ by at most {} over the {} manoeuvres ({}), and by up to {} with Table 1's drag constants.",
+        worst_number.show(),
+        ScenarioKind::ALL.len(),
+        ScenarioKind::ALL[worst.0].name(),
+        shown(worst_table.1)
+    );
+    let verdict = decide(e);
+    let mut o = Outcome::new(verdict, n, m, summary);
+    o.charted = (0..ScenarioKind::ALL.len())
+        .map(|k| 100.0 * relative_difference(e.equal_drag_plus_j[k], e.cross_j[k]))
+        .collect();
+    o.descriptions.push(Description {
+        quote: crate::paper::quotes::claims::SAME_ENERGY,
+        check: "C3's energy test holds in every scenario",
+        reproduced: verdict == Verdict::Holds,
+        evidence: worst_number,
+    });
+    o
 }
 
 fn gather(runs: &SetupRuns<'_>) -> Result<Evidence> {
@@ -188,6 +201,18 @@ impl Claim for SameEnergy {
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, _facts: &Facts) -> Result<Outcome> {
         Ok(outcome(&gather(runs)?))
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Bars(BarChart {
+            stem: "energy",
+            title: "Energy difference of the frames per manoeuvre, equal drag constants",
+            caption: "|E_plus − E_cross| / E per scenario with the plus frame given the cross frame's drag constants, per configuration.",
+            axis: ("|E_plus − E_cross| / E", "%"),
+            categories: ScenarioKind::ALL
+                .iter()
+                .map(|s| s.name().to_string())
+                .collect(),
+        })
     }
 }
 

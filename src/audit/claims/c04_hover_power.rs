@@ -1,6 +1,6 @@
 //! C4: at hover both frames draw 180 W.
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict};
+use super::{BarChart, Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::{ENERGY_EQUAL_RELATIVE, ROUND_FIGURE_RELATIVE};
@@ -44,12 +44,13 @@ fn decide(e: &Evidence) -> Verdict {
 
 fn outcome(e: &Evidence) -> Outcome {
     let mut n = Numbers::new();
-    let p = n.add(
+    let plus_power = n.number(
         "plus_hover_mean_power_w",
         "plus: mean power of the simulated hover",
         e.simulated_w[0],
         Unit::W,
     );
+    let p = plus_power.show();
     let c = n.add(
         "cross_hover_mean_power_w",
         "cross: mean power of the simulated hover",
@@ -107,12 +108,19 @@ fn outcome(e: &Evidence) -> Outcome {
             "The frames do not hover alike: they draw {p} (plus) and {c} (cross) in the simulated hover, {d} apart, with rotors up to {wp} (plus) and {wc} (cross) against the trim's Ω_h = {wh} for every rotor and {a} from Eq 47 at the trim; the paper gives {paper}. Rotor speeds that differ from Ω_h carry the hover collective unequally, and the power, cubic in the speed, differs with them."
         )
     };
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "The simulated hover draws {p} (plus) and {c} (cross) against the paper's {paper}; Eq 47 at the hover trim gives {a}."
+    );
+    let verdict = decide(e);
+    let mut o = Outcome::new(verdict, n, m, summary);
+    o.charted = vec![e.simulated_w[0], e.simulated_w[1], PAPER_HOVER_POWER_W];
+    o.descriptions.push(Description {
+        quote: crate::paper::quotes::HOVER_180_W,
+        check: "C4's hover power is within 5 % of 180 W",
+        reproduced: verdict == Verdict::Holds,
+        evidence: plus_power,
+    });
+    o
 }
 
 impl Claim for HoverPower {
@@ -141,12 +149,20 @@ impl Claim for HoverPower {
     fn headline(&self) -> &'static str {
         "plus_hover_mean_power_w"
     }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Bars(BarChart {
+            stem: "hover-power",
+            title: "Hover power of both frames against the paper's 180 W",
+            caption: "The mean shaft power of the simulated hover, plus and cross, per configuration, and the paper's value.",
+            axis: ("shaft power", "W"),
+            categories: vec!["plus".into(), "cross".into(), "paper (Fig. 17)".into()],
+        })
+    }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let [p, c] = runs.pair(ScenarioKind::Hover)?;
-        let kh = Params::paper_plus().kh;
         Ok(outcome(&Evidence {
             simulated_w: [p.mean_power_w, c.mean_power_w],
-            analytic_w: 4.0 * kh * facts.omega_h.powi(3),
+            analytic_w: crate::closed_form::hover_power(&Params::paper_plus(), 4),
             omega_h: facts.omega_h,
             max_rotor_speed: [p.max_rotor_speed, c.max_rotor_speed],
         }))

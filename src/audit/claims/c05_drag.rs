@@ -1,7 +1,7 @@
 //! C5: vertical drag equal; horizontal drag larger for the plus frame, which then needs
 //! more energy to overcome it.
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict};
+use super::{Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
@@ -116,12 +116,11 @@ fn outcome(e: &Evidence) -> Outcome {
         "The drag constants are Table 1's inputs, not results: K_dz is {kzp} (plus) and {kzc} (cross), K_dx = K_dy is {kxp} and {kxc}. In level flight the collective must balance the drag as well as the weight, so the larger drag costs energy: the plus frame needs {} more in forward flight and {} more along the diagonal than with the cross frame's constants (equal within {tol}).",
         shown[0], shown[1]
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "Table 1 gives the plus frame the larger drag constants (K_dx = K_dy {kxp} against {kxc}, K_dz {kzp} against {kzc}); in forward flight they cost it {} more energy than the cross frame's constants would.",
+        shown[0]
+    );
+    Outcome::new(decide(e), n, m, summary)
 }
 
 /// The evidence of C5 (shared with C11).
@@ -186,6 +185,9 @@ impl Claim for Drag {
     }
     fn headline(&self) -> &'static str {
         "plus_forward_drag_extra_energy_pct"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::ForwardPower
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         Ok(outcome(&gather(runs, facts)?))

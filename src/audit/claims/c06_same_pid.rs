@@ -1,6 +1,6 @@
 //! C6: the same PID serves both frames, since only the mixer differs.
 
-use super::{Claim, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::RESPONSE_ALIKE_FRACTION;
@@ -212,12 +212,14 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&differ),
         words(&open)
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "The frames' models differ in {} (plus against cross); their step responses are alike in {}, different in {} and undecided in {}.",
+        premise.join(", "),
+        words(&same),
+        words(&differ),
+        words(&open)
+    );
+    Outcome::new(decide(e), n, m, summary)
 }
 
 impl Claim for SamePid {
@@ -245,6 +247,9 @@ impl Claim for SamePid {
     }
     fn headline(&self) -> &'static str {
         "max_settling_time_difference_s"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Attitude(ScenarioKind::Pitch45)
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let mut metrics = Vec::new();

@@ -1,7 +1,7 @@
 //! C7: the cross frame is more stable in manoeuvres, "due to the absence of residual
 //! rotational velocity".
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{BarChart, Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::{OMEGA_R_AT_TRIM_OF_HOVER, VISIBLE_FRACTION};
@@ -149,12 +149,16 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&pick(0)),
         words(&with_wr)
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "Plus minus cross, the largest cross-axis angle is {} in roll45 and {} in diag45: the cross frame is calmer in {}, the plus frame in {}.",
+        margins[0],
+        margins[2],
+        words(&pick(1)),
+        words(&pick(-1))
+    );
+    let mut o = Outcome::new(decide(e), n, m, summary);
+    o.charted = all;
+    o
 }
 
 impl Claim for MoreStable {
@@ -184,6 +188,15 @@ impl Claim for MoreStable {
     }
     fn headline(&self) -> &'static str {
         "min_cross_axis_margin_deg"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Bars(BarChart {
+            stem: "margins",
+            title: "Plus minus cross: largest cross-axis angle per manoeuvre",
+            caption: "Above zero the cross frame is the calmer, below zero the plus frame.",
+            axis: ("plus − cross cross-axis angle", "deg"),
+            categories: MANOEUVRES.iter().map(|s| s.name().to_string()).collect(),
+        })
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let mut e = Evidence {

@@ -1,6 +1,8 @@
 //! C8: the tuned PID gives "output signals that were identical to the input signals".
 
-use super::{Claim, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict, words};
+use super::{
+    Claim, ClaimFigure, Decided, Description, NotEvaluable, Numbers, Outcome, Unit, Verdict, words,
+};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::TRACKING_FRACTION;
@@ -80,6 +82,7 @@ fn outcome(e: &Evidence) -> Outcome {
     let mut worst_final = 0.0f64;
     let mut worst_over = 0.0f64;
     let mut slowest = 0.0f64;
+    let mut settled_runs = 0usize;
     let mut worst_cross = 0.0f64;
     let mut unsettled = Vec::new();
     let mut good = Vec::new();
@@ -129,6 +132,7 @@ fn outcome(e: &Evidence) -> Outcome {
                         Unit::S,
                     );
                     slowest = slowest.max(t);
+                    settled_runs += 1;
                 }
                 crate::response::Event::Censored { beyond } => {
                     n.add(
@@ -150,23 +154,18 @@ fn outcome(e: &Evidence) -> Outcome {
             worst_over = worst_over.max(m.overshoot_pct);
         }
     }
-    let wf = n.add(
+    let final_error = n.number(
         "worst_final_error_pct",
         "largest final error",
         worst_final,
         Unit::Pct,
     );
+    let wf = final_error.show();
     let wo = n.add(
         "worst_overshoot_pct",
         "largest overshoot",
         worst_over,
         Unit::Pct,
-    );
-    let ws = n.add(
-        "slowest_settling_time_s",
-        "longest measured settling time",
-        slowest,
-        Unit::S,
     );
     let band = n.add(
         "settling_band_pct",
@@ -174,6 +173,17 @@ fn outcome(e: &Evidence) -> Outcome {
         100.0 * SETTLING_BAND,
         Unit::Pct,
     );
+    let ws = if settled_runs > 0 {
+        let ws = n.add(
+            "slowest_settling_time_s",
+            "longest measured settling time",
+            slowest,
+            Unit::S,
+        );
+        format!("the longest measured settling time into the ±{band} band {ws}")
+    } else {
+        format!("no step settles into the ±{band} band within the run")
+    };
     let wc = n.add(
         "worst_cross_axis_deg",
         "largest cross-axis angle (uncommanded axes)",
@@ -181,7 +191,7 @@ fn outcome(e: &Evidence) -> Outcome {
         Unit::Deg,
     );
     let m = format!(
-        "Over roll45, pitch45 and yaw45 in both frames the largest overshoot is {wo}, the largest final error {wf}, the longest measured settling time into the ±{band} band {ws}{}, and the uncommanded axes swing by up to {wc} (\"identical\" read as overshoot and final error at most {lim}, settled, and every other axis within {cl}). Tracks: {}; does not: {}.",
+        "Over roll45, pitch45 and yaw45 in both frames the largest overshoot is {wo}, the largest final error {wf}, {ws}{}, and the uncommanded axes swing by up to {wc} (\"identical\" read as overshoot and final error at most {lim}, settled, and every other axis within {cl}). Tracks: {}; does not: {}.",
         if unsettled.is_empty() {
             String::new()
         } else {
@@ -190,12 +200,20 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&good),
         words(&bad)
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "Of the {} steps of both frames, {} track (overshoot and final error at most {lim}, settled, other axes within {cl}); the largest final error is {wf} and the uncommanded axes swing by up to {wc}.",
+        good.len() + bad.len(),
+        good.len()
+    );
+    let verdict = decide(e);
+    let mut o = Outcome::new(verdict, n, m, summary);
+    o.descriptions.push(Description {
+        quote: crate::paper::quotes::claims::TRACKING,
+        check: "C8's tracking test holds: every step settled, overshoot and final error within 1 %",
+        reproduced: verdict == Verdict::Holds,
+        evidence: final_error,
+    });
+    o
 }
 
 impl Claim for Tracking {
@@ -224,6 +242,9 @@ impl Claim for Tracking {
     }
     fn headline(&self) -> &'static str {
         "worst_final_error_pct"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Attitude(ScenarioKind::Roll45)
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, _facts: &Facts) -> Result<Outcome> {
         let mut e = Evidence {

@@ -1,7 +1,7 @@
 //! C9: the plus frame's larger effective area "caused confusion and instability" (the
 //! conclusion's "aerobic swing").
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict};
+use super::{BarChart, Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::VISIBLE_ANGLE_DEG;
@@ -92,12 +92,13 @@ fn outcome(e: &Evidence) -> Outcome {
             "no visible swing"
         }
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "The plus frame's larger drag damps it {}: at {v} its slowest translational pole is {pp} against the cross frame's {pc}, and level flight stays within {xp} (plus) and {xc} (cross) of its trim.",
+        if less { "less" } else { "more" }
+    );
+    let mut o = Outcome::new(decide(e), n, m, summary);
+    o.charted = e.slowest_pole.to_vec();
+    o
 }
 
 impl Claim for DragInstability {
@@ -126,6 +127,15 @@ impl Claim for DragInstability {
     }
     fn headline(&self) -> &'static str {
         "plus_slowest_translational_pole"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Bars(BarChart {
+            stem: "damping",
+            title: "Slowest translational pole of each frame",
+            caption: "The slowest eigenvalue of (1/m) ∂F_drag/∂v at the level-flight trim, per configuration; further below zero is more damped.",
+            axis: ("slowest translational pole", "1/s"),
+            categories: vec!["plus".into(), "cross".into()],
+        })
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let model = runs.setup().model;

@@ -1,6 +1,6 @@
 //! C10: "the most stable quadcopter has to have zero or very small residual speed".
 
-use super::{Claim, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::{CAUSE_FRACTION, OMEGA_R_SMALL_OF_HOVER, VISIBLE_FRACTION};
@@ -152,12 +152,15 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&against),
         words(&other.iter().map(String::as_str).collect::<Vec<_>>())
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "In the yaw step Ω_r moves by {} (plus) and {} (cross) while the cross-axis angle stays at {} and {}; runs in which Ω_r causes a visible excursion: {}.",
+        yaw.first().map(|y| y.0.as_str()).unwrap_or(""),
+        yaw.get(1).map(|y| y.0.as_str()).unwrap_or(""),
+        yaw.first().map(|y| y.1.as_str()).unwrap_or(""),
+        yaw.get(1).map(|y| y.1.as_str()).unwrap_or(""),
+        words(&for_)
+    );
+    Outcome::new(decide(e), n, m, summary)
 }
 
 impl Claim for ZeroResidual {
@@ -196,6 +199,9 @@ impl Claim for ZeroResidual {
     }
     fn headline(&self) -> &'static str {
         "plus_yaw45_max_omega_r_change"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::YawStep
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let mut e = Evidence {

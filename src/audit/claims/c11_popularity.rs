@@ -1,7 +1,7 @@
 //! C11: the drag and its energy cost are "the reason behind the cross quadcopter's
 //! supremacy and popularity".
 
-use super::{Claim, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict};
+use super::{BarChart, Claim, ClaimFigure, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
@@ -78,12 +78,13 @@ fn outcome(e: &Evidence) -> Outcome {
         "Only the claim's physical premise is decided: the plus frame's larger drag (Table 1's constants) costs it {} more energy in forward flight and {} more along the diagonal than the same runs with the cross frame's constants (equal within {tol}), so the premise {premise}. That this is the reason for the cross frame's popularity is a statement about what builders chose, not about the physics, and no run can decide it.",
         shown[0], shown[1]
     );
-    Outcome {
-        verdict: decide(e),
-        numbers: n.into_vec(),
-        mechanism: m,
-        diverged: Vec::new(),
-    }
+    let summary = format!(
+        "Only the physical premise is decided, and it {premise}: the plus frame's larger drag costs it {} more energy in forward flight; why builders prefer the cross frame no run can decide.",
+        shown[0]
+    );
+    let mut o = Outcome::new(decide(e), n, m, summary);
+    o.charted = e.energy_penalty.iter().map(|x| 100.0 * x).collect();
+    o
 }
 
 impl Claim for Popularity {
@@ -110,6 +111,18 @@ impl Claim for Popularity {
     }
     fn headline(&self) -> &'static str {
         "plus_drag_energy_penalty_pct"
+    }
+    fn figure(&self) -> ClaimFigure {
+        ClaimFigure::Bars(BarChart {
+            stem: "drag-penalty",
+            title: "The plus frame's extra level-flight energy from its larger drag",
+            caption: "The energy of level flight with the plus frame's own drag constants over the same run with the cross frame's, minus one, per configuration: the claim's physical premise.",
+            axis: ("extra energy of plus", "%"),
+            categories: super::c05_drag::FLIGHTS
+                .iter()
+                .map(|s| s.name().to_string())
+                .collect(),
+        })
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let c5 = super::c05_drag::gather(runs, facts)?;

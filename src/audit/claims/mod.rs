@@ -15,6 +15,7 @@
 
 use crate::error::Result;
 use crate::paper::Quote;
+use crate::scenario::ScenarioKind;
 use serde::Serialize;
 
 use super::facts::Facts;
@@ -67,6 +68,58 @@ pub trait Claim: Sync {
     fn headline(&self) -> &'static str;
     /// The verdict on the runs of one setup.
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome>;
+    /// The one figure of the claim's section: what it plots of the claim's runs, or a
+    /// bar chart of the values each outcome charts ([`Outcome::charted`]).
+    fn figure(&self) -> ClaimFigure;
+}
+
+/// The figure a claim's section shows.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClaimFigure {
+    /// The commanded-axis and cross-axis angles of both frames in one manoeuvre.
+    Attitude(ScenarioKind),
+    /// The yaw angle of both frames in the roll and pitch steps.
+    YawInTiltSteps,
+    /// The plus frame's cross-axis angle in the roll step with and without Ω_r (J_r =
+    /// 0), against the cross frame's, and how far Ω_r moves.
+    RotorInertiaTransient,
+    /// The shaft power of level flight: plus with its own and with the cross frame's
+    /// drag constants, and cross.
+    ForwardPower,
+    /// Ω_r and the cross-axis angle in the yaw step.
+    YawStep,
+    /// A grouped bar chart of [`Outcome::charted`], one group per category and one bar
+    /// per named configuration.
+    Bars(BarChart),
+}
+
+/// A claim's bar chart: what its categories are and how it reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarChart {
+    /// The file and anchor stem after the claim's id ("energy" gives `c3-energy`).
+    pub stem: &'static str,
+    /// The title.
+    pub title: &'static str,
+    /// The caption: what the bars are and how to read them.
+    pub caption: &'static str,
+    /// The value axis's label and unit.
+    pub axis: (&'static str, &'static str),
+    /// One label per value of [`Outcome::charted`].
+    pub categories: Vec<String>,
+}
+
+/// One of the paper's descriptions of what its simulations showed, checked on a
+/// claim's runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Description {
+    /// The paper's words.
+    pub quote: Quote,
+    /// What the audit checks.
+    pub check: &'static str,
+    /// Whether the runs show what the words describe.
+    pub reproduced: bool,
+    /// The number the check reads.
+    pub evidence: Number,
 }
 
 /// A claim's verdict under one setup.
@@ -368,6 +421,18 @@ impl Numbers {
         shown
     }
 
+    /// Adds a number and returns it, for a description's evidence.
+    pub fn number(
+        &mut self,
+        key: impl Into<String>,
+        label: impl Into<String>,
+        value: f64,
+        unit: Unit,
+    ) -> Number {
+        self.add(key, label, value, unit);
+        self.0[self.0.len() - 1].clone()
+    }
+
     /// The numbers.
     pub fn into_vec(self) -> Vec<Number> {
         self.0
@@ -384,12 +449,36 @@ pub struct Outcome {
     /// The mechanism, in one or two sentences; every number in it is one of
     /// `numbers`, printed at its unit's precision.
     pub mechanism: String,
+    /// The answer in one plain sentence, for the report's first screen; every number
+    /// in it is one of `numbers`.
+    pub summary: String,
+    /// The values of the claim's bar chart, one per category of its
+    /// [`ClaimFigure::Bars`]; empty for a claim with another figure.
+    #[serde(skip)]
+    pub charted: Vec<f64>,
+    /// The paper's descriptions of its results that the claim's runs check.
+    #[serde(skip)]
+    pub descriptions: Vec<Description>,
     /// The runs of the claim that diverged ("plus roll45 at t = 3.338 s: …"); their
     /// numbers cover the time before.
     pub diverged: Vec<String>,
 }
 
 impl Outcome {
+    /// An outcome with its verdict, numbers, mechanism and summary sentence, charting
+    /// nothing and checking no description.
+    pub fn new(verdict: Verdict, numbers: Numbers, mechanism: String, summary: String) -> Self {
+        Outcome {
+            verdict,
+            numbers: numbers.into_vec(),
+            mechanism,
+            summary,
+            charted: Vec::new(),
+            descriptions: Vec::new(),
+            diverged: Vec::new(),
+        }
+    }
+
     /// The number with key `key`.
     pub fn number(&self, key: &str) -> Option<&Number> {
         self.numbers.iter().find(|n| n.key == key)

@@ -1,356 +1,6 @@
-//! The audit report as a [`Document`]: the summary in words, the named
-//! configurations, one section per claim (the paper's words, the reading, the verdict
-//! per configuration with its mechanism, the numbers and the flips folded away), the
-//! step-response metrics, how well each configuration reproduces the paper's
-//! descriptions, the sensitivity (factorial and sweeps), hover power, linearisation,
-//! misprints, units and the figures. Every number in the prose is a field of
-//! `audit.json`.
+//! The second page: everything behind the first page's verdicts.
 
-use crate::document::{
-    Block, Document, Figure as DocFigure, Section, Span, Table, Target, Text, Tone,
-};
-use crate::error::Result;
-use crate::paper::Quote;
-
-use super::claims::{Unit, Verdict, fmt_value};
-use super::report::*;
-use super::setup::NamedConfig;
-
-fn tone(v: Verdict) -> Tone {
-    match v {
-        Verdict::Holds => Tone::Good,
-        Verdict::HoldsInPart => Tone::Mixed,
-        Verdict::DoesNotHold => Tone::Bad,
-        Verdict::NotEvaluable(_) => Tone::Neutral,
-    }
-}
-
-fn badge(v: Verdict) -> Span {
-    Span::Badge {
-        tone: tone(v),
-        text: v.text().into(),
-    }
-}
-
-fn para(s: impl Into<String>) -> Block {
-    Block::Paragraph(Text::plain(s))
-}
-
-fn cite(q: &Quote) -> String {
-    format!("{}, line {}", q.section, q.line)
-}
-
-fn quote(q: &Quote) -> Block {
-    Block::Quote {
-        text: q.display(),
-        cite: cite(q),
-    }
-}
-
-fn section(id: impl Into<String>, title: impl Into<String>, blocks: Vec<Block>) -> Block {
-    Block::Section(Section {
-        id: id.into(),
-        title: title.into(),
-        blocks,
-    })
-}
-
-fn table(
-    id: Option<&str>,
-    caption: Option<String>,
-    header: &[&str],
-    rows: Vec<Vec<Text>>,
-) -> Block {
-    Block::Table(Table {
-        id: id.map(str::to_string),
-        caption,
-        header: header.iter().map(|s| s.to_string()).collect(),
-        rows,
-    })
-}
-
-fn link(text: impl Into<String>, anchor: impl Into<String>) -> Span {
-    Span::Link {
-        text: text.into(),
-        target: Target::Anchor(anchor.into()),
-    }
-}
-
-fn opt(v: Option<f64>, unit: Unit) -> String {
-    v.map_or("–".into(), |x| fmt_value(x, unit))
-}
-
-/// The admissibility of runs in words, with its numbers.
-fn admissibility_words(a: &Admissibility) -> String {
-    if a.admissible {
-        return format!(
-            "admissible: {} runs, peak rotor speed {} × hover (motor limit {} ×), no rotor reversing, no divergence",
-            a.runs,
-            fmt_value(a.peak_rotor_speed_over_hover, Unit::One),
-            fmt_value(a.bound_over_hover, Unit::One)
-        );
-    }
-    let mut parts = Vec::new();
-    if a.reversed_runs > 0 {
-        parts.push(format!(
-            "a rotor spins backwards in {} of {} runs, for up to {}",
-            a.reversed_runs,
-            a.runs,
-            fmt_value(a.max_reversed_time_s, Unit::S)
-        ));
-    }
-    if a.overspeed_runs > 0 {
-        parts.push(format!(
-            "{} runs exceed the motor limit's speed, with a peak of {} × hover (limit {} ×)",
-            a.overspeed_runs,
-            fmt_value(a.peak_rotor_speed_over_hover, Unit::One),
-            fmt_value(a.bound_over_hover, Unit::One)
-        ));
-    }
-    if a.diverged_runs > 0 {
-        parts.push(format!("{} runs diverge", a.diverged_runs));
-    }
-    if a.reasons
-        .iter()
-        .any(|r| matches!(r, Inadmissible::DimensionallyWrongTerm))
-    {
-        parts.push("Eq 9's dimensionally wrong yaw term is on".into());
-    }
-    format!("inadmissible: {}", parts.join("; "))
-}
-
-/// A verdict with its admissibility mark, as a table cell's text.
-fn verdict_words(v: &VerdictReport) -> String {
-    if v.admissibility.admissible {
-        v.verdict.text().into()
-    } else {
-        format!("{}{}", v.verdict.text(), inadmissible_mark(v))
-    }
-}
-
-/// What a summary cell adds to an inadmissible verdict: the reasons and the verdicts
-/// of the admissible single changes.
-fn inadmissible_mark(v: &VerdictReport) -> String {
-    let alternatives = if v.admissible_alternatives.is_empty() {
-        "none admissible".to_string()
-    } else {
-        v.admissible_alternatives
-            .iter()
-            .map(|f| format!("{}: {}", f.value, f.verdict.text()))
-            .collect::<Vec<_>>()
-            .join("; ")
-    };
-    format!(
-        " (inadmissible: {}; single changes: {alternatives})",
-        v.admissibility.short()
-    )
-}
-
-/// The verdicts of the admissible single changes, in words.
-fn alternatives_words(v: &VerdictReport) -> String {
-    if v.admissibility.admissible {
-        return String::new();
-    }
-    if v.admissible_alternatives.is_empty() {
-        return "No single change of a choice makes the claim's runs admissible.".into();
-    }
-    format!(
-        "Admissible single changes: {}.",
-        v.admissible_alternatives
-            .iter()
-            .map(|f| format!("{} → {}", f.value, f.verdict.text()))
-            .collect::<Vec<_>>()
-            .join("; ")
-    )
-}
-
-/// The number `key` of claim `id` under `named`, printed; an internal error if absent.
-fn number(r: &AuditReport, id: &str, named: NamedConfig, key: &str) -> Result<String> {
-    r.claim(id)
-        .and_then(|c| c.under(named))
-        .and_then(|v| v.numbers.iter().find(|n| n.key == key))
-        .map(|n| n.show())
-        .ok_or_else(|| super::internal(format!("{id} has no number {key} under {}", named.name())))
-}
-
-/// The value of number `key` of claim `id` under `named`; an internal error if absent.
-fn value(r: &AuditReport, id: &str, named: NamedConfig, key: &str) -> Result<f64> {
-    r.claim(id)
-        .and_then(|c| c.under(named))
-        .and_then(|v| v.numbers.iter().find(|n| n.key == key))
-        .map(|n| n.value)
-        .ok_or_else(|| super::internal(format!("{id} has no number {key} under {}", named.name())))
-}
-
-/// The opening: what holds and what does not, and why, in five sentences.
-fn summary_words(r: &AuditReport) -> Result<Vec<Block>> {
-    let pf = NamedConfig::PaperFaithful;
-    let ph = NamedConfig::Physical;
-    let count = |n: NamedConfig, v: Verdict| {
-        r.claims
-            .iter()
-            .filter(|c| c.under(n).is_some_and(|x| x.verdict == v))
-            .count()
-    };
-    let tally = |n: NamedConfig| {
-        let (h, p, d) = (
-            count(n, Verdict::Holds),
-            count(n, Verdict::HoldsInPart),
-            count(n, Verdict::DoesNotHold),
-        );
-        let open = r
-            .claims
-            .iter()
-            .filter(|c| c.under(n).is_some_and(|x| !x.verdict.is_decided()))
-            .count();
-        let s = |k: usize| if k == 1 { "s" } else { "" };
-        format!(
-            "{h} hold{}, {p} hold{} in part, {d} do{} not and {open} {} not evaluable",
-            s(h),
-            s(p),
-            if d == 1 { "es" } else { "" },
-            if open == 1 { "is" } else { "are" }
-        )
-    };
-    let s1 = format!(
-        "Of the paper's {} checkable claims, {} under the paper-faithful configuration (the paper's model and Simulink's PID) and {} under the physical one (a real vehicle with the same controller).",
-        r.claims.len(),
-        tally(pf),
-        tally(ph)
-    );
-    let s2 = format!(
-        "The mixers turn no roll or pitch command into yaw in either frame ({} N·m per N·m); in roll45 the plus frame's largest cross-axis angle is {} paper-faithful and {} with J_r = 0 (Ω_r decoupled), and {} in the physical configuration with a propeller's J_r.",
-        number(r, "C1", pf, "mixer_yaw_per_tilt_command")?,
-        number(r, "C2", pf, "plus_roll45_max_cross_axis_deg")?,
-        number(r, "C2", pf, "plus_roll45_decoupled_max_cross_axis_deg")?,
-        number(r, "C2", ph, "plus_roll45_max_cross_axis_deg")?
-    );
-    let roll = value(r, "C7", pf, "roll45_cross_axis_margin_deg")?;
-    let diag = value(r, "C7", pf, "diag45_cross_axis_margin_deg")?;
-    let s3 = format!(
-        "Plus minus cross, the largest cross-axis angle is {} in roll45 and {} in diag45 (paper-faithful){}",
-        number(r, "C7", pf, "roll45_cross_axis_margin_deg")?,
-        number(r, "C7", pf, "diag45_cross_axis_margin_deg")?,
-        if roll > 0.0 && diag < 0.0 {
-            ": which frame is calmer depends on the command's direction relative to the rotors, not on the frame."
-        } else {
-            "."
-        }
-    );
-    let (p, c) = (
-        value(r, "C4", pf, "plus_hover_mean_power_w")?,
-        value(r, "C4", pf, "cross_hover_mean_power_w")?,
-    );
-    let s4 = format!(
-        "At hover the frames draw {} and {} against the paper's {}, and with equal drag constants their energies differ by at most {} over every manoeuvre.",
-        fmt_value(p, Unit::W),
-        fmt_value(c, Unit::W),
-        number(r, "C4", pf, "paper_hover_power_w")?,
-        number(r, "C3", pf, "max_energy_difference_equal_drag_pct")?
-    );
-    let (pp, pc) = (
-        value(r, "C9", pf, "plus_slowest_translational_pole")?,
-        value(r, "C9", pf, "cross_slowest_translational_pole")?,
-    );
-    let s5 = format!(
-        "The plus frame's larger drag is Table 1's input, not a result; it costs {} more energy in forward flight, and its slowest translational pole is {} against the cross frame's {}{}",
-        number(r, "C5", pf, "plus_forward_drag_extra_energy_pct")?,
-        fmt_value(pp, Unit::PerS),
-        fmt_value(pc, Unit::PerS),
-        if pp < pc {
-            ": the drag damps the plus frame more, it does not destabilise it."
-        } else {
-            "."
-        }
-    );
-    Ok(vec![
-        para(s1),
-        para(admissibility_summary(r)),
-        para(s2),
-        para(s3),
-        para(s4),
-        para(s5),
-    ])
-}
-
-/// One sentence per named configuration on whether its runs could be flown, and what
-/// that means for its verdicts.
-fn admissibility_summary(r: &AuditReport) -> String {
-    let mut out = Vec::new();
-    for c in &r.configurations {
-        let marked = r
-            .claims
-            .iter()
-            .filter(|cl| {
-                cl.verdicts
-                    .iter()
-                    .any(|v| v.configuration == c.name && !v.admissibility.admissible)
-            })
-            .count();
-        out.push(if c.admissibility.admissible {
-            format!("The {} configuration's runs are {}.", c.name, admissibility_words(&c.admissibility))
-        } else {
-            format!(
-                "The {} configuration's runs are {}: {} of its verdicts rest on such runs, marked so and shown beside the verdicts of the admissible single changes of the configuration.",
-                c.name,
-                admissibility_words(&c.admissibility),
-                marked
-            )
-        });
-    }
-    out.join(" ")
-}
-
-/// The summary table: claim × named configuration.
-pub fn summary_table(r: &AuditReport) -> Block {
-    let mut header = vec!["claim", "the paper says"];
-    let names: Vec<&str> = NamedConfig::ALL.iter().map(|n| n.name()).collect();
-    header.extend(names.iter());
-    let rows = r
-        .claims
-        .iter()
-        .map(|c| {
-            let mut row = vec![Text(vec![link(c.id, c.id)]), Text::plain(c.title)];
-            for n in NamedConfig::ALL {
-                row.push(match c.under(n) {
-                    Some(v) if v.admissibility.admissible => Text(vec![badge(v.verdict)]),
-                    Some(v) => Text(vec![badge(v.verdict), Span::Plain(inadmissible_mark(v))]),
-                    None => Text::plain("–"),
-                });
-            }
-            row
-        })
-        .collect();
-    table(Some("summary-table"), None, &header, rows)
-}
-
-/// Marker lines around the summary table in the README.
-pub const README_START: &str = "<!-- audit-summary:start -->";
-/// See [`README_START`].
-pub const README_END: &str = "<!-- audit-summary:end -->";
-
-/// The summary table as plain GitHub markdown (the README's copy and its snapshot):
-/// claim, the claim in a few words, and the verdict under every named configuration.
-pub fn summary_markdown(r: &AuditReport) -> String {
-    let mut out = String::from("| claim | the paper says | ");
-    out += &NamedConfig::ALL.map(|n| n.name()).join(" | ");
-    out += " |\n|---|---|";
-    out += &"---|".repeat(NamedConfig::ALL.len());
-    out.push('\n');
-    for c in &r.claims {
-        let cells: Vec<String> = NamedConfig::ALL
-            .iter()
-            .map(|n| c.under(*n).map_or("–".into(), verdict_words))
-            .collect();
-        out += &format!(
-            "| {} | {} | {} |\n",
-            c.id,
-            c.title.replace('|', "\\|"),
-            cells.join(" | ")
-        );
-    }
-    out
-}
+use super::*;
 
 fn configurations(r: &AuditReport) -> Block {
     let mut blocks = vec![para(
@@ -381,7 +31,7 @@ fn configurations(r: &AuditReport) -> Block {
         ));
     }
     blocks.push(misprints_needed(r));
-    section("configurations", "Named configurations", blocks)
+    section("configurations-full", "Named configurations", blocks)
 }
 
 /// Whether the paper's plus-versus-cross differences need its misprints.
@@ -435,97 +85,6 @@ fn misprints_needed(r: &AuditReport) -> Block {
         "; the claims' sections compare its verdicts with the corrected equations'."
     };
     para(s)
-}
-
-fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
-    let mut blocks: Vec<Block> = c.quotes.iter().map(quote).collect();
-    blocks.push(Block::Paragraph(
-        Text(vec![Span::Strong("Reading.".into())]).push(Span::Plain(format!(" {}", c.reading))),
-    ));
-    blocks.push(Block::Paragraph(
-        Text(vec![Span::Strong("Test.".into())]).push(Span::Plain(format!(" {}", c.test))),
-    ));
-    let rows = c
-        .verdicts
-        .iter()
-        .map(|v| {
-            vec![
-                Text::plain(v.configuration),
-                Text(vec![badge(v.verdict)]),
-                Text::plain(format!(
-                    "{} {}",
-                    admissibility_words(&v.admissibility),
-                    alternatives_words(v)
-                )),
-                Text::plain(v.mechanism.clone()),
-            ]
-        })
-        .collect();
-    blocks.push(table(
-        None,
-        None,
-        &["configuration", "verdict", "runs", "mechanism"],
-        rows,
-    ));
-    for f in r.figures.iter().filter(|f| f.claim == Some(c.id)) {
-        blocks.push(Block::Figure(doc_figure(f)));
-    }
-    let mut details = Vec::new();
-    for v in &c.verdicts {
-        let rows = v
-            .numbers
-            .iter()
-            .map(|n| {
-                vec![
-                    Text::plain(n.label.clone()),
-                    Text(vec![Span::Code(n.show())]),
-                    Text::plain(n.key.clone()),
-                ]
-            })
-            .collect();
-        details.push(table(
-            None,
-            Some(format!("Deciding numbers, {}", v.configuration)),
-            &["number", "value", "key in audit.json"],
-            rows,
-        ));
-        details.push(para(if v.flips.is_empty() {
-            format!(
-                "{}: no single change of a choice flips the verdict.",
-                v.configuration
-            )
-        } else {
-            format!(
-                "{}: single changes that flip the verdict: {}.",
-                v.configuration,
-                v.flips
-                    .iter()
-                    .map(|f| format!("{} → {}", f.value, f.verdict.text()))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            )
-        }));
-    }
-    let f = &c.factorial;
-    let mut fact = format!(
-        "Over the factorial: {} of {} combinations are admissible; of those, the claim holds in {}, holds in part in {}, does not hold in {} and is not evaluable in {}.",
-        f.admissible, f.combinations, f.holds, f.holds_in_part, f.does_not_hold, f.not_evaluable
-    );
-    if let Some(h) = &f.headline {
-        fact += &format!(
-            " {} ranges from {} to {} (largest in combination #{}).",
-            h.number.label,
-            fmt_value(h.min, h.number.unit),
-            h.number.show(),
-            h.combination
-        );
-    }
-    details.push(para(fact));
-    blocks.push(Block::Details {
-        summary: "Deciding numbers, flips and the factorial".into(),
-        blocks: details,
-    });
-    section(c.id, format!("{}: {}", c.id, c.title), blocks)
 }
 
 fn step_metrics(r: &AuditReport) -> Block {
@@ -731,9 +290,9 @@ fn sensitivity(r: &AuditReport) -> Block {
             "sweep-{}-{}",
             s.base.name(),
             match s.parameter {
-                super::sweeps::Swept::Jr => "jr",
-                super::sweeps::Swept::FilterN => "n",
-                super::sweeps::Swept::MotorLag => "tau-m",
+                crate::audit::sweeps::Swept::Jr => "jr",
+                crate::audit::sweeps::Swept::FilterN => "n",
+                crate::audit::sweeps::Swept::MotorLag => "tau-m",
             }
         );
         blocks.push(section(
@@ -752,7 +311,7 @@ fn sensitivity(r: &AuditReport) -> Block {
 }
 
 fn uncertainty(r: &AuditReport) -> Option<Block> {
-    use super::uncertainty::Distribution;
+    use crate::audit::uncertainty::Distribution;
     let u = r.uncertainty.as_ref()?;
     let pct = |x: f64| fmt_value(100.0 * x, Unit::Pct);
     let interval = |p: &crate::stats::Proportion| {
@@ -776,7 +335,7 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
                 .collect::<Vec<_>>()
                 .join(", ");
             Some(vec![
-                Text(vec![link(c.claim, c.claim)]),
+                Text(vec![link_to(c.claim, MAIN, c.claim)]),
                 Text::plain(c.configuration.name()),
                 Text::plain(interval(&last.holds)),
                 Text::plain(interval(&last.at_least_in_part)),
@@ -791,7 +350,8 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
             ])
         })
         .collect();
-    let kept = |b: &super::uncertainty::Bin| b.agreement.map_or("–".into(), |p| pct(p.estimate));
+    let kept =
+        |b: &crate::audit::uncertainty::Bin| b.agreement.map_or("–".into(), |p| pct(p.estimate));
     let range = |x: [f64; 2]| {
         format!(
             "{}–{}",
@@ -817,7 +377,7 @@ fn uncertainty(r: &AuditReport) -> Option<Block> {
                 .collect::<Vec<_>>()
                 .join(" | ");
             Some(vec![
-                Text(vec![link(c.claim, c.claim)]),
+                Text(vec![link_to(c.claim, MAIN, c.claim)]),
                 Text::plain(c.configuration.name()),
                 Text(vec![badge(e.nominal)]),
                 Text::plain(interval(&e.agreement)),
@@ -1067,7 +627,7 @@ fn linearisation(r: &AuditReport) -> Block {
     section("linearisation", "Linearisation at hover", blocks)
 }
 
-fn class_tone(c: crate::misprints::Class) -> Tone {
+pub(super) fn class_tone(c: crate::misprints::Class) -> Tone {
     use crate::misprints::Class;
     match c {
         Class::Misprint => Tone::Bad,
@@ -1231,79 +791,84 @@ fn units(r: &AuditReport) -> Block {
     )
 }
 
-pub(super) fn doc_figure(f: &super::figures::ReportFigure) -> DocFigure {
-    DocFigure {
-        id: f.id.clone(),
-        file: f.figure.file_name.clone(),
-        svg: f.svg.clone(),
-        caption: f.figure.caption.clone(),
-    }
-}
-
-/// Where a figure is shown: in its claim's section, in the uncertainty section, or in
-/// the gallery.
-fn shown_elsewhere(f: &super::figures::ReportFigure) -> Option<String> {
-    match f.claim {
-        Some(c) => Some(c.to_string()),
-        None if f.id.starts_with("mc-") => Some("uncertainty".to_string()),
-        None if f.id.starts_with("budget-") => Some("moment-budgets".to_string()),
-        None => None,
-    }
-}
-
-/// The figures: those shown in a claim's or the uncertainty section are linked here, the
-/// others shown here.
 fn gallery(r: &AuditReport) -> Block {
-    let mut blocks = vec![Block::List(
+    section(
+        "figures",
+        "Figures",
         r.figures
             .iter()
-            .filter_map(|f| {
-                shown_elsewhere(f).map(|home| {
-                    Text(vec![
-                        link(format!("{home}: {}", f.figure.title), f.id.clone()),
-                        Span::Plain(format!(" ({})", f.figure.file_name)),
-                    ])
-                })
-            })
+            .filter(|f| !f.id.starts_with("budget-chart-") && !f.id.starts_with("mc-"))
+            .map(|f| Block::Figure(doc_figure(f)))
             .collect(),
-    )];
-    blocks.extend(
-        r.figures
-            .iter()
-            .filter(|f| shown_elsewhere(f).is_none())
-            .map(|f| Block::Figure(doc_figure(f))),
-    );
-    section("figures", "Figures", blocks)
+    )
 }
 
-/// The whole report.
-pub fn build(r: &AuditReport) -> Result<Document> {
-    let c = &r.config;
+/// Every claim's deciding numbers under every named configuration, with its mechanism
+/// and the full admissibility of its runs.
+fn numbers(r: &AuditReport) -> Block {
+    let mut blocks = vec![para(
+        "Per claim and named configuration: the verdict, the mechanism, the admissibility of the claim's runs and every deciding number with its key in audit.json.",
+    )];
+    for c in &r.claims {
+        let mut sub = vec![Block::Paragraph(Text(vec![
+            Span::Plain("The claim's words, reading and test: ".into()),
+            link_to(c.id, MAIN, c.id),
+            Span::Plain(".".into()),
+        ]))];
+        for v in &c.verdicts {
+            sub.push(Block::Paragraph(
+                Text(vec![
+                    Span::Strong(format!("{}: ", v.configuration)),
+                    badge(v.verdict),
+                ])
+                .push(Span::Plain(format!(
+                    ". {} Its runs are {}. {}",
+                    v.mechanism,
+                    admissibility_words(&v.admissibility),
+                    alternatives_words(v)
+                ))),
+            ));
+            let rows = v
+                .numbers
+                .iter()
+                .map(|n| {
+                    vec![
+                        Text::plain(n.label.clone()),
+                        Text(vec![Span::Code(n.show())]),
+                        Text::plain(n.key.clone()),
+                    ]
+                })
+                .collect();
+            sub.push(table(
+                None,
+                Some(format!("Deciding numbers, {}", v.configuration)),
+                &["number", "value", "key in audit.json"],
+                rows,
+            ));
+        }
+        blocks.push(section(
+            super::claims::numbers_anchor(c.id),
+            format!("{}: {}", c.id, c.title),
+            sub,
+        ));
+    }
+    section("numbers", "Deciding numbers", blocks)
+}
+
+/// The second page.
+pub(super) fn page(r: &AuditReport) -> Result<Document> {
     let mut blocks = vec![Block::Paragraph(Text(vec![
-        Span::Plain("Generated by ".into()),
-        Span::Code("quadspec audit".into()),
-        Span::Plain(format!(
-            " ({} configuration: every scenario {} at dt = {} with RK4; {} simulations). Every number below was computed by this run; ",
-            c.name,
-            fmt_value(c.duration, Unit::S),
-            fmt_value(c.dt, Unit::S),
-            r.runs
-        )),
+        Span::Plain("The second page of the audit: everything behind ".into()),
+        link_to("the first page", MAIN, "summary"),
+        Span::Plain("'s verdicts. Every number was computed by the same run; ".into()),
         Span::Code("audit.json".into()),
-        Span::Plain(" holds them all. Equation, table and figure numbers are the paper's.".into()),
+        Span::Plain(" holds them all.".into()),
     ]))];
-    let mut summary = summary_words(r)?;
-    summary.push(summary_table(r));
-    blocks.push(section("summary", "Summary", summary));
+    blocks.push(numbers(r));
     blocks.push(configurations(r));
-    blocks.push(section(
-        "claims",
-        "Claims",
-        r.claims.iter().map(|c| claim_section(r, c)).collect(),
-    ));
     blocks.push(step_metrics(r));
     blocks.push(reproduction(r));
-    blocks.push(super::budget::section(&r.moment_budgets, &r.figures));
+    blocks.push(crate::audit::budget::section(&r.moment_budgets, &r.figures));
     blocks.extend(uncertainty(r));
     blocks.push(sensitivity(r));
     blocks.push(hover(r));
@@ -1313,7 +878,7 @@ pub fn build(r: &AuditReport) -> Result<Document> {
     blocks.push(units(r));
     blocks.push(gallery(r));
     Ok(Document {
-        title: "Audit of Ali & Jaber: plus versus cross quadcopters".into(),
+        title: "Audit of Ali & Jaber: the details".into(),
         blocks,
     })
 }

@@ -1,0 +1,486 @@
+//! The first page: the verdict table with one plain sentence per claim, then one
+//! section per claim.
+
+use super::*;
+
+/// The configuration whose sentence the verdict table shows and whose figure a claim's
+/// section shows: the first named configuration whose runs are all admissible (the
+/// first configuration when none is).
+pub(super) fn lead(r: &AuditReport) -> NamedConfig {
+    NamedConfig::ALL
+        .into_iter()
+        .find(|n| {
+            r.configurations
+                .iter()
+                .any(|c| c.name == n.name() && c.admissibility.admissible)
+        })
+        .unwrap_or(NamedConfig::ALL[0])
+}
+
+/// "3 hold, 2 hold in part, 5 do not and 1 is not evaluable".
+fn tally(r: &AuditReport, n: NamedConfig) -> String {
+    let count = |f: &dyn Fn(Verdict) -> bool| {
+        r.claims
+            .iter()
+            .filter(|c| c.under(n).is_some_and(|x| f(x.verdict)))
+            .count()
+    };
+    let h = count(&|v| v == Verdict::Holds);
+    let p = count(&|v| v == Verdict::HoldsInPart);
+    let d = count(&|v| v == Verdict::DoesNotHold);
+    let open = count(&|v| !v.is_decided());
+    let s = |k: usize| if k == 1 { "s" } else { "" };
+    format!(
+        "{h} hold{}, {p} hold{} in part, {d} do{} not and {open} {} not evaluable",
+        s(h),
+        s(p),
+        if d == 1 { "es" } else { "" },
+        if open == 1 { "is" } else { "are" }
+    )
+}
+
+/// One sentence per named configuration on whether its runs could be flown.
+fn admissibility_summary(r: &AuditReport) -> String {
+    r.configurations
+        .iter()
+        .map(|c| {
+            if c.admissibility.admissible {
+                format!("The {} configuration's runs are admissible.", c.name)
+            } else {
+                let marked = r
+                    .claims
+                    .iter()
+                    .filter(|cl| {
+                        cl.verdicts
+                            .iter()
+                            .any(|v| v.configuration == c.name && !v.admissibility.admissible)
+                    })
+                    .count();
+                format!(
+                    "The {} configuration's runs are not ({}, peak rotor speed {} × hover against the motor limit's {} ×): {} of its verdicts rest on them and are marked, beside the verdicts of the admissible single changes of the configuration.",
+                    c.name,
+                    c.admissibility.short(),
+                    fmt_value(c.admissibility.peak_rotor_speed_over_hover, Unit::One),
+                    fmt_value(c.admissibility.bound_over_hover, Unit::One),
+                    marked
+                )
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The summary table: claim, the paper's claim in a few words, the verdict under every
+/// named configuration with its admissibility mark, and the claim in one sentence
+/// under the lead configuration.
+pub fn summary_table(r: &AuditReport) -> Block {
+    let lead = lead(r);
+    let sentence = format!("in one sentence ({})", lead.name());
+    let mut header = vec!["claim", "the paper says"];
+    header.extend(NamedConfig::ALL.iter().map(|n| n.name()));
+    header.push(&sentence);
+    let rows = r
+        .claims
+        .iter()
+        .map(|c| {
+            let mut row = vec![Text(vec![link(c.id, c.id)]), Text::plain(c.title)];
+            for n in NamedConfig::ALL {
+                row.push(match c.under(n) {
+                    Some(v) if v.admissibility.admissible => Text(vec![badge(v.verdict)]),
+                    Some(v) => Text(vec![badge(v.verdict), Span::Plain(short_mark(v))]),
+                    None => Text::plain("–"),
+                });
+            }
+            row.push(Text::plain(
+                c.under(lead).map_or(String::new(), |v| v.summary.clone()),
+            ));
+            row
+        })
+        .collect();
+    table(Some("summary-table"), None, &header, rows)
+}
+
+/// The mark of an inadmissible verdict in the summary table (the reasons are in the
+/// sentence above it): the verdicts of the admissible single changes.
+fn short_mark(v: &VerdictReport) -> String {
+    if v.admissible_alternatives.is_empty() {
+        " (inadmissible; no admissible single change)".into()
+    } else {
+        format!(
+            " (inadmissible; admissible single changes: {})",
+            v.admissible_alternatives
+                .iter()
+                .map(|f| format!("{}: {}", f.value, f.verdict.text()))
+                .collect::<Vec<_>>()
+                .join("; ")
+        )
+    }
+}
+
+/// Marker lines around the summary table in the README.
+pub const README_START: &str = "<!-- audit-summary:start -->";
+/// See [`README_START`].
+pub const README_END: &str = "<!-- audit-summary:end -->";
+
+/// The summary table as plain GitHub markdown (the README's copy and its snapshot):
+/// claim, the claim in a few words, and the verdict under every named configuration.
+pub fn summary_markdown(r: &AuditReport) -> String {
+    let mut out = String::from("| claim | the paper says | ");
+    out += &NamedConfig::ALL.map(|n| n.name()).join(" | ");
+    out += " |\n|---|---|";
+    out += &"---|".repeat(NamedConfig::ALL.len());
+    out.push('\n');
+    for c in &r.claims {
+        let cells: Vec<String> = NamedConfig::ALL
+            .iter()
+            .map(|n| c.under(*n).map_or("–".into(), verdict_words))
+            .collect();
+        out += &format!(
+            "| {} | {} | {} |\n",
+            c.id,
+            c.title.replace('|', "\\|"),
+            cells.join(" | ")
+        );
+    }
+    out
+}
+
+/// The named configurations in one line each, their choices on the second page.
+fn configurations(r: &AuditReport) -> Block {
+    let items = r
+        .configurations
+        .iter()
+        .map(|c| {
+            Text(vec![
+                Span::Strong(c.name.into()),
+                Span::Plain(format!(": {} ", c.description)),
+                link_to("(its choices)", DETAILS, c.name),
+            ])
+        })
+        .collect();
+    section(
+        "configurations",
+        "Named configurations",
+        vec![Block::List(items)],
+    )
+}
+
+/// The runs of a verdict in a few words: admissible, or why not and the verdicts of
+/// the admissible single changes.
+fn runs_cell(v: &VerdictReport) -> String {
+    if v.admissibility.admissible {
+        format!(
+            "admissible (peak rotor speed {} × hover)",
+            fmt_value(v.admissibility.peak_rotor_speed_over_hover, Unit::One)
+        )
+    } else {
+        format!(
+            "inadmissible: {} (peak {} × hover). {}",
+            v.admissibility.short(),
+            fmt_value(v.admissibility.peak_rotor_speed_over_hover, Unit::One),
+            alternatives_words(v)
+        )
+    }
+}
+
+/// The claim's section: its words, reading and test; one table with the named
+/// configurations as columns; its moment budget and its figure; the rest folded.
+fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
+    let lead = lead(r);
+    let mut blocks: Vec<Block> = c.quotes.iter().map(quote).collect();
+    blocks.push(Block::Paragraph(
+        Text(vec![Span::Strong("Reading.".into())]).push(Span::Plain(format!(" {}", c.reading))),
+    ));
+    blocks.push(Block::Paragraph(
+        Text(vec![Span::Strong("Test.".into())]).push(Span::Plain(format!(" {}", c.test))),
+    ));
+    let mut header = vec![""];
+    header.extend(c.verdicts.iter().map(|v| v.configuration));
+    let row = |label: &str, cell: &dyn Fn(&VerdictReport) -> Text| {
+        let mut row = vec![Text(vec![Span::Strong(label.into())])];
+        row.extend(c.verdicts.iter().map(cell));
+        row
+    };
+    let rows = vec![
+        row("verdict", &|v| Text(vec![badge(v.verdict)])),
+        row("runs", &|v| Text::plain(runs_cell(v))),
+        row("mechanism", &|v| {
+            Text::plain(if v.verdict.is_decided() {
+                v.mechanism.clone()
+            } else {
+                v.summary.clone()
+            })
+        }),
+    ];
+    blocks.push(table(None, None, &header, rows));
+    let budget = format!("budget-chart-{}", c.id.to_lowercase());
+    if let Some(f) = r.figures.iter().find(|f| f.id == budget) {
+        blocks.push(Block::Figure(doc_figure(f)));
+    }
+    let mine: Vec<&ReportFigure> = r.figures.iter().filter(|f| f.claim == Some(c.id)).collect();
+    let shown = mine
+        .iter()
+        .find(|f| f.id.ends_with(lead.name()))
+        .or(mine.first());
+    if let Some(f) = shown {
+        blocks.push(Block::Figure(doc_figure(f)));
+    }
+    blocks.push(Block::Details {
+        summary: "Flips, the factorial, and where the rest is".into(),
+        blocks: folded(c),
+    });
+    section(c.id, format!("{}: {}", c.id, c.title), blocks)
+}
+
+/// What a claim's section folds away: the single changes that flip each verdict, the
+/// factorial in one sentence, and the links to the second page.
+fn folded(c: &ClaimReport) -> Vec<Block> {
+    let mut out = Vec::new();
+    let flips: Vec<String> = c
+        .verdicts
+        .iter()
+        .map(|v| {
+            if v.flips.is_empty() {
+                format!("{}: none", v.configuration)
+            } else {
+                format!(
+                    "{}: {}",
+                    v.configuration,
+                    v.flips
+                        .iter()
+                        .map(|f| format!("{} → {}", f.value, f.verdict.text()))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                )
+            }
+        })
+        .collect();
+    out.push(para(format!(
+        "Single changes of a choice that flip the verdict: {}.",
+        flips.join(". ")
+    )));
+    let f = &c.factorial;
+    let mut fact = format!(
+        "The factorial of the modelling choices: {} of {} combinations admissible; of those it holds in {}, in part in {}, not in {}, not evaluable in {}.",
+        f.admissible, f.combinations, f.holds, f.holds_in_part, f.does_not_hold, f.not_evaluable
+    );
+    if let Some(h) = &f.headline {
+        fact += &format!(
+            " {}: {} to {}.",
+            h.number.label,
+            fmt_value(h.min, h.number.unit),
+            h.number.show()
+        );
+    }
+    out.push(para(fact));
+    out.push(Block::Paragraph(Text(vec![
+        Span::Plain("Every number and figure: ".into()),
+        link_to("the second page", DETAILS, numbers_anchor(c.id)),
+        Span::Plain(".".into()),
+    ])));
+    out
+}
+
+/// The anchor of a claim's deciding numbers on the second page.
+pub(super) fn numbers_anchor(id: &str) -> String {
+    format!("{id}-numbers")
+}
+
+/// The Monte Carlo study in one table: per claim and configuration, the share of draws
+/// in which the claim holds, with its interval; the rest on the second page.
+fn uncertainty(r: &AuditReport) -> Option<Block> {
+    let u = r.uncertainty.as_ref()?;
+    let pct = |x: f64| fmt_value(100.0 * x, Unit::Pct);
+    let configs: Vec<NamedConfig> = NamedConfig::ALL
+        .into_iter()
+        .filter(|n| u.configurations.contains(n))
+        .collect();
+    let mut header = vec!["claim"];
+    header.extend(configs.iter().map(|n| n.name()));
+    let rows = r
+        .claims
+        .iter()
+        .map(|c| {
+            let mut row = vec![Text(vec![link(c.id, c.id)])];
+            for n in &configs {
+                row.push(Text::plain(
+                    u.claims
+                        .iter()
+                        .find(|x| x.claim == c.id && x.configuration == *n)
+                        .and_then(|x| x.convergence.last())
+                        .map_or("–".into(), |x| {
+                            format!(
+                                "{} [{}, {}]",
+                                pct(x.holds.estimate),
+                                pct(x.holds.lo),
+                                pct(x.holds.hi)
+                            )
+                        }),
+                ));
+            }
+            row
+        })
+        .collect();
+    Some(section(
+        "uncertainty-summary",
+        "Verdicts under uncertainty",
+        vec![
+            Block::Paragraph(Text(vec![
+                Span::Plain(format!(
+                    "The share of {} random draws of the paper's parameters (one airframe: both frames share each draw's errors) in which each claim holds, with its 95 % Wilson interval. What explains a share far from the nominal verdict: ",
+                    u.draws
+                )),
+                link_to("the study in full", DETAILS, "uncertainty"),
+                Span::Plain(".".into()),
+            ])),
+            table(None, None, &header, rows),
+        ],
+    ))
+}
+
+/// The misprints in one line per class, each entry linked to its section on the
+/// second page.
+fn misprints(r: &AuditReport) -> Block {
+    let mut classes: Vec<crate::misprints::Class> = Vec::new();
+    for m in &r.misprints {
+        if !classes.contains(&m.class) {
+            classes.push(m.class);
+        }
+    }
+    let items = classes
+        .iter()
+        .map(|class| {
+            let mut t = Text(vec![
+                Span::Badge {
+                    tone: details::class_tone(*class),
+                    text: class.name().into(),
+                },
+                Span::Plain(": ".into()),
+            ]);
+            let mine: Vec<&crate::misprints::Misprint> =
+                r.misprints.iter().filter(|m| m.class == *class).collect();
+            for (k, m) in mine.iter().enumerate() {
+                if k > 0 {
+                    t = t.push(Span::Plain(", ".into()));
+                }
+                t = t.push(link_to(
+                    format!("{} ({})", m.id, m.equation),
+                    DETAILS,
+                    m.id.clone(),
+                ));
+            }
+            t
+        })
+        .collect();
+    section(
+        "misprints-summary",
+        "Misprints",
+        vec![
+            para(format!(
+                "{}. Each entry on the second page quotes the paper, gives the consistent form and the check that found it.",
+                r.misprint_classes.line()
+            )),
+            Block::List(items),
+        ],
+    )
+}
+
+/// The second page's sections, linked.
+fn more(r: &AuditReport) -> Block {
+    let mut items = vec![
+        (
+            "configurations-full",
+            "The named configurations' choices, with their evidence",
+        ),
+        (
+            "numbers",
+            "Every claim's deciding numbers, per configuration",
+        ),
+        ("step-metrics", "Step-response metrics"),
+        (
+            "reproduction",
+            "Which configuration reproduces the paper's own descriptions",
+        ),
+        ("moment-budgets", "Moment budgets, in full"),
+    ];
+    if r.uncertainty.is_some() {
+        items.push(("uncertainty", "The Monte Carlo study"));
+    }
+    items.extend([
+        ("sensitivity", "Sensitivity: the factorial and the sweeps"),
+        ("hover-power", "Hover power"),
+        ("linearisation", "Linearisation at hover"),
+        (
+            "conventions",
+            "The paper's conventions, checked exhaustively",
+        ),
+        ("misprints", "Misprints, entry by entry"),
+        ("units", "Dimensional analysis"),
+        ("figures", "Every figure"),
+    ]);
+    section(
+        "more",
+        "On the second page",
+        vec![Block::List(
+            items
+                .into_iter()
+                .map(|(anchor, text)| Text(vec![link_to(text, DETAILS, anchor)]))
+                .collect(),
+        )],
+    )
+}
+
+/// The first page.
+pub(super) fn page(r: &AuditReport) -> Result<Document> {
+    let c = &r.config;
+    let mut blocks = vec![Block::Paragraph(Text(vec![
+        Span::Plain("Generated by ".into()),
+        Span::Code("quadspec audit".into()),
+        Span::Plain(format!(
+            " ({} configuration: every scenario {} at dt = {} with RK4; {} simulations). Every number below was computed by this run; ",
+            c.name,
+            fmt_value(c.duration, Unit::S),
+            fmt_value(c.dt, Unit::S),
+            r.runs
+        )),
+        Span::Code("audit.json".into()),
+        Span::Plain(" holds them all, and ".into()),
+        link_to("the second page", DETAILS, "numbers"),
+        Span::Plain(
+            " everything behind them. Equation, table and figure numbers are the paper's.".into(),
+        ),
+    ]))];
+    let lead = lead(r);
+    blocks.push(section(
+        "summary",
+        "Summary",
+        vec![
+            para(format!(
+                "Of the paper's {} checkable claims, {} under the paper-faithful configuration (the paper's model and Simulink's PID), {} under the physical one (a real vehicle with the same controller) and {} as printed. {}",
+                r.claims.len(),
+                tally(r, NamedConfig::PaperFaithful),
+                tally(r, NamedConfig::Physical),
+                tally(r, NamedConfig::AsPrinted),
+                admissibility_summary(r)
+            )),
+            summary_table(r),
+            para(format!(
+                "The last column is the {} configuration's answer; each claim's section gives every configuration's.",
+                lead.name()
+            )),
+        ],
+    ));
+    blocks.push(configurations(r));
+    blocks.push(section(
+        "claims",
+        "Claims",
+        r.claims.iter().map(|c| claim_section(r, c)).collect(),
+    ));
+    blocks.extend(uncertainty(r));
+    blocks.push(misprints(r));
+    blocks.push(more(r));
+    Ok(Document {
+        title: "Audit of Ali & Jaber: plus versus cross quadcopters".into(),
+        blocks,
+    })
+}
