@@ -34,6 +34,48 @@ pub struct MixerFacts {
     pub omega_r_per_yaw_moment: f64,
 }
 
+/// The attainable moment set of one frame at hover thrust within its motor limits
+/// ([`crate::authority`]): both measures along the roll axis and along the diagonal
+/// between roll and pitch, its volume and the largest moment ball it contains.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AuthorityFacts {
+    /// The frame.
+    pub frame: Frame,
+    /// The largest pure roll moment (pitch and yaw zero), N·m.
+    pub pure_roll_nm: f64,
+    /// The largest pure moment along (e_x + e_y)/√2, N·m.
+    pub pure_diagonal_nm: f64,
+    /// The support function along the roll axis (the other components free), N·m.
+    pub support_roll_nm: f64,
+    /// The support function along (e_x + e_y)/√2, N·m.
+    pub support_diagonal_nm: f64,
+    /// The set's volume, N³·m³.
+    pub volume_n3m3: f64,
+    /// The radius of the largest moment ball about 0 inside the set, N·m.
+    pub isotropic_radius_nm: f64,
+}
+
+/// The attainable moment set of `frame` with `params` at hover thrust.
+fn authority_facts(frame: Frame, params: &Params) -> Result<AuthorityFacts> {
+    let set = crate::authority::AttainableSet::preset(frame, params, None)?;
+    let roll = Vector3::new(1.0, 0.0, 0.0);
+    let diagonal = Vector3::new(1.0, 1.0, 0.0) / 2f64.sqrt();
+    let poly = set.polytope()?;
+    Ok(AuthorityFacts {
+        frame,
+        pure_roll_nm: set.pure(&roll)?,
+        pure_diagonal_nm: set.pure(&diagonal)?,
+        support_roll_nm: set.support(&roll)?.value,
+        support_diagonal_nm: set.support(&diagonal)?.value,
+        volume_n3m3: poly.volume_from_facets(),
+        isotropic_radius_nm: poly.inscribed_radius().ok_or_else(|| {
+            crate::error::Error::internal(format!(
+                "the {frame} frame's hover moment set does not contain the zero moment"
+            ))
+        })?,
+    })
+}
+
 /// The damping of the translational motion by the drag, one model and frame.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Damping {
@@ -71,6 +113,8 @@ pub struct Facts {
     pub inertia_cross: [f64; 3],
     /// The mixers, plus then cross.
     pub mixers: [MixerFacts; 2],
+    /// The attainable moment sets of plus and cross at hover.
+    pub authority: [AuthorityFacts; 2],
     /// Translational damping, per model (paper, reference) and frame (plus, cross).
     pub damping: Vec<Damping>,
 }
@@ -106,6 +150,10 @@ impl Facts {
             mixers: [
                 mixer_facts(Frame::Plus, &plus)?,
                 mixer_facts(Frame::Cross, &cross)?,
+            ],
+            authority: [
+                authority_facts(Frame::Plus, &plus)?,
+                authority_facts(Frame::Cross, &cross)?,
             ],
             damping,
         })

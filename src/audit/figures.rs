@@ -432,6 +432,35 @@ fn uncertainty_figures(u: &super::uncertainty::UncertaintyReport) -> Result<Vec<
     Ok(out)
 }
 
+/// The attainable moment sets of plus and cross at hover within the motor limits: the
+/// largest roll-pitch moment against direction, and the yaw left against tilt demand.
+fn authority_figures() -> Result<Vec<ReportFigure>> {
+    use crate::authority::{AttainableSet, figures as af};
+    let plus = AttainableSet::paper_preset(Frame::Plus, None, None)?;
+    let cross = AttainableSet::paper_preset(Frame::Cross, None, None)?;
+    let sets = [(&plus, Role::Plus), (&cross, Role::Cross)];
+    let subtitle = "the paper's parameters, hover thrust, thrust-to-weight 2";
+    let mut out = Vec::new();
+    for (id, figure) in [
+        (
+            "authority-polar",
+            af::directions(&sets, "authority-polar.svg", subtitle)?,
+        ),
+        (
+            "authority-yaw",
+            af::yaw_against_tilt(&sets, "authority-yaw.svg", subtitle)?,
+        ),
+    ] {
+        out.push(ReportFigure {
+            id: id.to_string(),
+            claim: None,
+            svg: render_svg(&figure)?,
+            figure,
+        });
+    }
+    Ok(out)
+}
+
 /// A claim's bar chart: its charted values under every named configuration.
 fn claim_bars(c: &ClaimReport, spec: &BarChart) -> Result<ReportFigure> {
     let series = c
@@ -503,6 +532,7 @@ pub fn figures(store: &RunStore, r: &AuditReport) -> Result<Vec<ReportFigure>> {
             out.push(attitude(store, n, s, None)?);
         }
     }
+    out.extend(authority_figures()?);
     if let Some(u) = &r.uncertainty {
         out.extend(uncertainty_figures(u)?);
     }

@@ -33,6 +33,10 @@ struct Evidence {
     cross_axis_deg: Vec<[f64; 2]>,
     /// Per manoeuvre: the plus and the cross frame's largest change of Ω_r, rad/s.
     omega_r_change: Vec<[f64; 2]>,
+    /// Under motor limits: the plus and the cross frame's largest pure moment along
+    /// the roll axis and along the roll-pitch diagonal at hover (the attainable moment
+    /// sets), N·m.
+    authority: Option<[[f64; 2]; 2]>,
 }
 
 /// Per manoeuvre: +1 when the cross frame is visibly calmer, −1 when the plus frame
@@ -149,6 +153,47 @@ fn outcome(e: &Evidence) -> Outcome {
         words(&pick(0)),
         words(&with_wr)
     );
+    let mut m = m;
+    if let Some([roll, diag]) = e.authority {
+        let r = n.add(
+            "roll_pure_moment_cross_over_plus",
+            "cross over plus: largest pure roll moment at hover",
+            roll[1] / roll[0],
+            Unit::One,
+        );
+        let d = n.add(
+            "diagonal_pure_moment_cross_over_plus",
+            "cross over plus: largest pure moment along the roll-pitch diagonal at hover",
+            diag[1] / diag[0],
+            Unit::One,
+        );
+        // The frame with the larger pure moment along a direction is the calmer one in
+        // the step along it: roll45 along roll, diag45 along the diagonal.
+        let stronger = |ratio: f64| {
+            if ratio > 1.0 {
+                1
+            } else if ratio < 1.0 {
+                -1
+            } else {
+                0
+            }
+        };
+        let at = |s: ScenarioKind| MANOEUVRES.iter().position(|x| *x == s);
+        let agrees = [
+            (ScenarioKind::Roll45, roll[1] / roll[0]),
+            (ScenarioKind::Diag45, diag[1] / diag[0]),
+        ]
+        .iter()
+        .all(|&(s, ratio)| at(s).is_some_and(|k| ranking(e, k) == stronger(ratio)));
+        m += &format!(
+            " Within the motor limits the cross frame's largest pure moment at hover is {r} × the plus frame's along roll and {d} × along the diagonal: {}.",
+            if agrees {
+                "in roll45 and diag45 the calmer frame is the one with the larger moment along the step"
+            } else {
+                "the calmer frame in roll45 and diag45 is not always the one with the larger moment along the step"
+            }
+        );
+    }
     let summary = format!(
         "Plus minus cross, the largest cross-axis angle is {} in roll45 and {} in diag45: the cross frame is calmer in {}, the plus frame in {}.",
         margins[0],
@@ -204,6 +249,13 @@ impl Claim for MoreStable {
             omega_h: facts.omega_h,
             cross_axis_deg: Vec::new(),
             omega_r_change: Vec::new(),
+            authority: runs.setup().limits.then(|| {
+                let [p, c] = &facts.authority;
+                [
+                    [p.pure_roll_nm, c.pure_roll_nm],
+                    [p.pure_diagonal_nm, c.pure_diagonal_nm],
+                ]
+            }),
         };
         for s in MANOEUVRES {
             let [p, c] = runs.pair(s)?;
@@ -227,6 +279,7 @@ mod tests {
             omega_h: 400.0,
             cross_axis_deg: cross_axis.to_vec(),
             omega_r_change: vec![[10.0, cross_wr]; 4],
+            authority: None,
         }
     }
 
@@ -242,5 +295,30 @@ mod tests {
             decide(&evidence([[0.1, 0.1]; 4], 0.0)),
             Verdict::DoesNotHold
         );
+    }
+
+    /// Under motor limits the mechanism sets the ranking beside the attainable moment
+    /// sets, and says whether the calmer frame is the stronger one along each step.
+    #[test]
+    fn the_authority_sentence_follows_the_ranking() {
+        let reversed = [[3.0, 0.0], [3.0, 0.0], [0.0, 3.0], [0.1, 0.1]];
+        let mut e = evidence(reversed, 0.0);
+        assert!(!outcome(&e).mechanism.contains("pure moment"));
+        e.authority = Some([[1.0, 1.5], [1.5, 1.0]]);
+        let o = outcome(&e);
+        assert!(
+            o.mechanism.contains("1.5000 × the plus frame's along roll"),
+            "{}",
+            o.mechanism
+        );
+        assert!(
+            o.mechanism
+                .contains("the calmer frame is the one with the larger moment")
+        );
+        assert!(o.number("roll_pure_moment_cross_over_plus").is_some());
+        // The cross frame calmer along the diagonal, where the plus frame is stronger.
+        let mut e = evidence([[3.0, 0.0], [3.0, 0.0], [3.0, 0.0], [0.1, 0.1]], 0.0);
+        e.authority = Some([[1.0, 1.5], [1.5, 1.0]]);
+        assert!(outcome(&e).mechanism.contains("is not always the one"));
     }
 }

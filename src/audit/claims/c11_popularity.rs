@@ -22,6 +22,10 @@ struct Evidence {
     /// The plus frame's extra energy from its larger drag, per level flight of
     /// [`super::c05_drag::FLIGHTS`], as a fraction of the equal-drag run's.
     energy_penalty: [f64; 2],
+    /// The plus and the cross frame's attainable moment sets at hover: volume
+    /// (N³·m³) and the radius of the largest moment ball inside (N·m). Context, not a
+    /// premise: energy and authority stay separate quantities.
+    authority: [[f64; 2]; 2],
 }
 
 /// The claim's physical premise, "the plus quadcopter is exposed to a greater drag
@@ -78,6 +82,41 @@ fn outcome(e: &Evidence) -> Outcome {
         "Only the claim's physical premise is decided: the plus frame's larger drag (Table 1's constants) costs it {} more energy in forward flight and {} more along the diagonal than the same runs with the cross frame's constants (equal within {tol}), so the premise {premise}. That this is the reason for the cross frame's popularity is a statement about what builders chose, not about the physics, and no run can decide it.",
         shown[0], shown[1]
     );
+    let [pa, ca] = e.authority;
+    let vp = n.add(
+        "plus_moment_set_volume",
+        "plus: volume of the attainable moment set at hover (N³·m³)",
+        pa[0],
+        Unit::One,
+    );
+    let vc = n.add(
+        "cross_moment_set_volume",
+        "cross: volume of the attainable moment set at hover (N³·m³)",
+        ca[0],
+        Unit::One,
+    );
+    let rp = n.add(
+        "plus_isotropic_moment_nm",
+        "plus: radius of the largest moment ball in the set at hover",
+        pa[1],
+        Unit::Nm,
+    );
+    let rc = n.add(
+        "cross_isotropic_moment_nm",
+        "cross: radius of the largest moment ball in the set at hover",
+        ca[1],
+        Unit::Nm,
+    );
+    // The same size to the hull's round-off (a relative 1e-9 of the larger value).
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs());
+    let m = format!(
+        "{m} Energy and authority stay apart: at hover the attainable moment sets have volumes {vp} (plus) and {vc} (cross) N³·m³ and isotropic radii {rp} and {rc}{}",
+        if same(pa[0], ca[0]) && same(pa[1], ca[1]) {
+            ": the same size."
+        } else {
+            "."
+        }
+    );
     let summary = format!(
         "Only the physical premise is decided, and it {premise}: the plus frame's larger drag costs it {} more energy in forward flight; why builders prefer the cross frame no run can decide.",
         shown[0]
@@ -126,8 +165,13 @@ impl Claim for Popularity {
     }
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome> {
         let c5 = super::c05_drag::gather(runs, facts)?;
+        let [p, c] = &facts.authority;
         Ok(outcome(&Evidence {
             energy_penalty: c5.extra(),
+            authority: [
+                [p.volume_n3m3, p.isotropic_radius_nm],
+                [c.volume_n3m3, c.isotropic_radius_nm],
+            ],
         }))
     }
 }
@@ -140,6 +184,7 @@ mod tests {
     fn decides_only_the_physical_premise() {
         let e = |a: f64, b: f64| Evidence {
             energy_penalty: [a, b],
+            authority: [[1.0, 1.0]; 2],
         };
         // The premise holds: the rest is not physical.
         assert_eq!(

@@ -385,6 +385,54 @@ fn misprints(r: &AuditReport) -> Block {
     )
 }
 
+/// The attainable moment sets of both frames at hover: one table and the polar figure.
+fn authority(r: &AuditReport) -> Block {
+    let nm = |x: f64| fmt_value(x, Unit::Nm);
+    let rows = r
+        .facts
+        .authority
+        .iter()
+        .map(|a| {
+            vec![
+                Text::plain(a.frame.name()),
+                Text::plain(nm(a.pure_roll_nm)),
+                Text::plain(nm(a.pure_diagonal_nm)),
+                Text::plain(nm(a.support_roll_nm)),
+                Text::plain(nm(a.support_diagonal_nm)),
+                Text::plain(nm(a.isotropic_radius_nm)),
+                Text::plain(fmt_value(a.volume_n3m3, Unit::One)),
+            ]
+        })
+        .collect();
+    let mut blocks = vec![
+        Block::Paragraph(Text(vec![
+            Span::Plain("What the rotors can deliver at hover thrust within the motor limits (Ω² between 0 and the thrust-to-weight-2 speed's): the largest pure moment along a direction (the other components zero) and the support function (the largest component along it, the others free), along the roll axis and the roll-pitch diagonal; the largest moment ball inside the set; its volume in N³·m³. ".into()),
+            Span::Code("quadspec authority --frame cross".into()),
+            Span::Plain(" prints the same for any preset; the yaw left against tilt demand is on ".into()),
+            link_to("the second page", DETAILS, "authority-yaw"),
+            Span::Plain(".".into()),
+        ])),
+        table(
+            Some("authority-table"),
+            None,
+            &[
+                "frame",
+                "pure, roll",
+                "pure, diagonal",
+                "support, roll",
+                "support, diagonal",
+                "isotropic radius",
+                "volume",
+            ],
+            rows,
+        ),
+    ];
+    if let Some(f) = r.figures.iter().find(|f| f.id == "authority-polar") {
+        blocks.push(Block::Figure(doc_figure(f)));
+    }
+    section("authority", "Control authority", blocks)
+}
+
 /// The second page's sections, linked.
 fn more(r: &AuditReport) -> Block {
     let mut items = vec![
@@ -476,6 +524,7 @@ pub(super) fn page(r: &AuditReport) -> Result<Document> {
         "Claims",
         r.claims.iter().map(|c| claim_section(r, c)).collect(),
     ));
+    blocks.push(authority(r));
     blocks.extend(uncertainty(r));
     blocks.push(misprints(r));
     blocks.push(more(r));
