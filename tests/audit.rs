@@ -71,7 +71,8 @@ fn the_first_page_is_at_most_60_000_characters() {
 }
 
 /// The first page opens with the verdict table: the summary section is the first
-/// section, and its table has a column per named configuration and the sentence.
+/// section, its table has a column per named configuration, and a list gives every
+/// claim in one sentence.
 #[test]
 fn the_first_page_opens_with_the_verdict_table() {
     use quadspec::document::Block;

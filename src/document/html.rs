@@ -48,7 +48,7 @@ table { border-collapse: collapse; font-size: 0.92rem; line-height: 1.4; width: 
 caption { caption-side: top; text-align: left; font-weight: 600; padding: 0.5rem 0.7rem; }
 th, td { padding: 0.4rem 0.7rem; border-top: 1px solid var(--line); vertical-align: top; text-align: left; }
 th { background: var(--head); font-weight: 600; }
-td { min-width: 6ch; overflow-wrap: anywhere; }
+td { min-width: 6ch; overflow-wrap: break-word; }
 td.num, th.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; overflow-wrap: normal; }
 .badge { display: inline-block; white-space: nowrap; padding: 0 0.45em; border: 1px solid; border-radius: 0.7em;
   font-weight: 600; font-size: 0.92em; line-height: 1.5; }
