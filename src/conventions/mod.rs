@@ -166,6 +166,8 @@ pub struct EquationResult {
     pub evaluable: bool,
     /// Labellings under which some counted reading holds.
     pub consistent: usize,
+    /// The same, the right- and left-handed labellings apart.
+    pub consistent_handed: HandedCount,
     /// Labellings enumerated ([`LABELLINGS`]).
     pub total: usize,
     /// Consistent under no labelling (and evaluable): a misprint under every convention.
@@ -509,6 +511,7 @@ fn check_equation(e: &PrintedEquation, derived: &[Derived]) -> EquationResult {
         quote: e.quote,
         evaluable,
         consistent: set.len(),
+        consistent_handed: HandedCount::of(&set),
         total: LABELLINGS,
         proven_misprint: evaluable && set.is_empty(),
         crate_convention,

@@ -219,3 +219,17 @@ fn contradicting_pairs_include_the_plus_mixer() {
         assert!(e.sign_set().len() >= e.set().len(), "{}", e.label);
     }
 }
+
+/// The handed counts split each count without loss.
+#[test]
+fn consistent_counts_split_into_right_and_left_handed() {
+    for f in &paper().frames {
+        for e in &f.equations {
+            let h = e.consistent_handed;
+            assert_eq!(h.total, e.consistent, "{}", e.label);
+            assert_eq!(h.right_handed + h.left_handed, h.total, "{}", e.label);
+            let s = e.sign_structure;
+            assert_eq!(s.right_handed + s.left_handed, s.total, "{}", e.label);
+        }
+    }
+}

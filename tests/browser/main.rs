@@ -355,14 +355,22 @@ fn quick_audit_page_passes() {
     );
     let f = check_page(&exe, &dir.join("index.html"), &dir.join("screenshot.png"));
     assert!(f.problems().is_empty(), "{:#?}", f.problems());
-    // Every SVG written beside the page is inlined in it.
+    let d = check_page(
+        &exe,
+        &dir.join("details.html"),
+        &dir.join("screenshot-details.png"),
+    );
+    assert!(d.problems().is_empty(), "{:#?}", d.problems());
+    // Every SVG written beside the pages is inlined in the second page, which shows
+    // every figure; the first shows a few of them.
     let svgs = std::fs::read_dir(dir.join("figures"))
         .expect("figures")
         .count();
     assert!(
-        svgs > 0 && f.figures == svgs,
-        "{} figures on the page, {svgs} files",
-        f.figures
+        svgs > 0 && d.figures == svgs && f.figures > 0 && f.figures < svgs,
+        "{} and {} figures on the pages, {svgs} files",
+        f.figures,
+        d.figures
     );
     assert!(f.links > 0, "no in-page link: {f:?}");
     assert_png(&f.screenshot);

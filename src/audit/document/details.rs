@@ -688,7 +688,7 @@ fn misprints(r: &AuditReport) -> Block {
 fn conventions(r: &AuditReport) -> Block {
     let c = &r.conventions;
     let mut blocks = vec![para(
-        "Are the misprints really misprints, or another convention? Every labelling the paper could have meant is enumerated: the rotor numberings, the spin of each rotor, the body y axis (left or right), the body z axis (up or down) and the sign of the hub torque. For each printed equation that fixes a convention, the labellings under which it is consistent with the physics are counted; an evaluable equation consistent under none is a misprint under every convention.",
+        "Are the misprints really misprints, or another convention? Every labelling the paper could have meant is enumerated: the rotor numberings, the spin of each rotor, the body y axis (left or right), the body z axis (up or down) and the sign of the hub torque; half of them give right-handed body axes. For each printed equation that fixes a convention, the labellings under which it is consistent with the physics are counted, the right- and left-handed apart; an evaluable equation consistent under none is a misprint under every convention. One equation can contain a misprint and still fix a convention: the table gives, by one rule for every equation, the labellings under which it holds exactly as printed, and those under which its sign structure holds (a mixer in any of its readings, up to a positive gain per command).",
     )];
     for f in &c.frames {
         let rows = f
@@ -697,7 +697,18 @@ fn conventions(r: &AuditReport) -> Block {
             .map(|e| {
                 vec![
                     Text::plain(e.label),
-                    Text::plain(format!("{} of {}", e.consistent, e.total)),
+                    Text::plain(format!(
+                        "{} of {}: {} right-handed, {} left-handed",
+                        e.consistent,
+                        e.total,
+                        e.consistent_handed.right_handed,
+                        e.consistent_handed.left_handed
+                    )),
+                    Text::plain(
+                        e.as_printed
+                            .map_or("not evaluable".into(), |n| n.to_string()),
+                    ),
+                    Text::plain(e.sign_structure.text()),
                     Text(vec![if e.proven_misprint {
                         Span::Badge {
                             tone: Tone::Bad,
@@ -732,7 +743,15 @@ fn conventions(r: &AuditReport) -> Block {
                 table(
                     None,
                     None,
-                    &["equation", "consistent labellings", "verdict", "under the crate's convention", "what it says"],
+                    &[
+                        "equation",
+                        "consistent labellings",
+                        "exactly as printed",
+                        "sign structure",
+                        "verdict",
+                        "under the crate's convention",
+                        "what it says",
+                    ],
                     rows,
                 ),
                 para(format!(
