@@ -92,10 +92,11 @@ fn the_first_page_opens_with_the_verdict_table() {
         .expect("a table in the summary");
     assert_eq!(table.rows.len(), quick().claims.len());
     assert!(
-        table
-            .header
+        first
+            .blocks
             .iter()
-            .any(|h| h.starts_with("in one sentence"))
+            .any(|b| matches!(b, Block::List(items) if items.len() == quick().claims.len())),
+        "one sentence per claim"
     );
     for n in quadspec::audit::setup::NamedConfig::ALL {
         assert!(table.header.iter().any(|h| h == n.name()), "{}", n.name());
