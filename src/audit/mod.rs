@@ -28,6 +28,7 @@
 pub mod admissibility;
 pub mod budget;
 pub mod claims;
+pub mod conditions;
 pub mod document;
 pub mod facts;
 pub mod figures;
@@ -251,57 +252,74 @@ fn evaluate(store: &RunStore, setup: &Setup, facts: &Facts) -> Result<Vec<Outcom
     let runs = store.of(setup);
     registry()
         .iter()
-        .map(|c| {
-            let mut o = c.evaluate(&runs, facts)?;
-            let mut first: Option<(f64, f64)> = None;
-            let mut seen = Vec::new();
-            for req in c.needs() {
-                if seen.contains(&req) {
-                    continue;
-                }
-                seen.push(req);
-                let r = runs.get(req)?;
-                if let Some(d) = &r.diverged {
-                    o.diverged.push(format!(
-                        "{} {}{} at t = {} s: {} = {:e}",
-                        r.frame.name(),
-                        r.scenario.name(),
-                        r.counterfactual.suffix(),
-                        d.time_s,
-                        d.component,
-                        d.value
-                    ));
-                    if first.is_none_or(|(t, _)| d.time_s < t) {
-                        first = Some((d.time_s, d.value));
-                    }
-                }
-            }
-            if let Some((t, v)) = first {
-                let n = o.diverged.len();
-                let mut numbers = claims::Numbers::new();
-                let shown_n = numbers.add("diverged_runs", "runs of the claim that diverged", n as f64, Unit::Count);
-                let shown_t = numbers.add("first_divergence_s", "time of the first divergence", t, Unit::S);
-                o.summary = format!(
-                    "Not evaluable: {shown_n} of its runs diverge, the first after {shown_t}."
-                );
-                o.mechanism = format!(
-                    "Not evaluable: {shown_n} of the claim's runs diverged, the first after {shown_t} (|body rate| or an integral beyond the envelope, or a non-finite state: value {v:.3e}); the numbers below cover the time before, and would give \"{}\". {}",
-                    o.verdict.text(),
-                    o.mechanism
-                );
-                o.verdict = Verdict::NotEvaluable(NotEvaluable::Diverged);
-                let mut all = numbers.into_vec();
-                all.push(claims::Number {
-                    key: "first_divergence_value".into(),
-                    label: "the diverging component's value".into(),
-                    value: v,
-                    unit: Unit::One,
-                });
-                o.numbers.extend(all);
-            }
-            Ok(o)
-        })
+        .map(|c| evaluate_claim(*c, &runs, facts))
         .collect()
+}
+
+/// The outcome of `c` on `runs`; a claim whose runs diverged says so before its
+/// mechanism.
+pub(crate) fn evaluate_claim(
+    c: &dyn Claim,
+    runs: &runs::SetupRuns<'_>,
+    facts: &Facts,
+) -> Result<Outcome> {
+    let mut o = c.evaluate(runs, facts)?;
+    let mut first: Option<(f64, f64)> = None;
+    let mut seen = Vec::new();
+    for req in c.needs() {
+        if seen.contains(&req) {
+            continue;
+        }
+        seen.push(req);
+        let r = runs.get(req)?;
+        if let Some(d) = &r.diverged {
+            o.diverged.push(format!(
+                "{} {}{} at t = {} s: {} = {:e}",
+                r.frame.name(),
+                r.scenario.name(),
+                r.counterfactual.suffix(),
+                d.time_s,
+                d.component,
+                d.value
+            ));
+            if first.is_none_or(|(t, _)| d.time_s < t) {
+                first = Some((d.time_s, d.value));
+            }
+        }
+    }
+    if let Some((t, v)) = first {
+        let n = o.diverged.len();
+        let mut numbers = claims::Numbers::new();
+        let shown_n = numbers.add(
+            "diverged_runs",
+            "runs of the claim that diverged",
+            n as f64,
+            Unit::Count,
+        );
+        let shown_t = numbers.add(
+            "first_divergence_s",
+            "time of the first divergence",
+            t,
+            Unit::S,
+        );
+        o.summary =
+            format!("Not evaluable: {shown_n} of its runs diverge, the first after {shown_t}.");
+        o.mechanism = format!(
+            "Not evaluable: {shown_n} of the claim's runs diverged, the first after {shown_t} (|body rate| or an integral beyond the envelope, or a non-finite state: value {v:.3e}); the numbers below cover the time before, and would give \"{}\". {}",
+            o.verdict.text(),
+            o.mechanism
+        );
+        o.verdict = Verdict::NotEvaluable(NotEvaluable::Diverged);
+        let mut all = numbers.into_vec();
+        all.push(claims::Number {
+            key: "first_divergence_value".into(),
+            label: "the diverging component's value".into(),
+            value: v,
+            unit: Unit::One,
+        });
+        o.numbers.extend(all);
+    }
+    Ok(o)
 }
 
 fn unit_reports() -> Vec<UnitReport> {
@@ -332,7 +350,9 @@ pub fn run_audit(
         NamedConfig::ALL.iter().map(|n| (*n, n.setup())).collect();
     let factorial = Setup::factorial(&NamedConfig::PaperFaithful.setup());
     let sweep_specs = cfg.sweeps();
-    let store = plan(&named, &factorial, &sweep_specs, &needs).run(cfg, progress)?;
+    let mut store = plan(&named, &factorial, &sweep_specs, &needs).run(cfg, progress)?;
+    let runs_flown = store.len();
+    let condition_sweeps = conditions::sweep(&mut store, cfg)?;
     let facts = Facts::new(cfg.speed, cfg.duration)?;
     let named_outcomes = named_outcomes(&store, &named, &facts)?;
     let (rows, factorial_outcomes) = factorial_rows(&store, &factorial, &needs, &facts)?;
@@ -378,7 +398,8 @@ pub fn run_audit(
         as_printed: as_printed_report(&store, &needs)?,
         uncertainty,
         moment_budgets: budget::budgets(cfg)?,
-        runs: store.len(),
+        runs: runs_flown,
+        condition_sweeps,
         figures: Vec::new(),
     };
     report.figures = figures::figures(&store, &report)?;

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::AuditConfig;
 use super::claims::{ClaimFigure, Number, Verdict};
+use super::conditions::ConditionSweeps;
 use super::facts::Facts;
 use super::hover::HoverPower;
 use super::linearisation::LinearisationSection;
@@ -423,8 +424,12 @@ pub struct AuditReport {
     pub uncertainty: Option<super::uncertainty::UncertaintyReport>,
     /// The moment budgets of the claims that argue a mechanism.
     pub moment_budgets: super::budget::BudgetReport,
-    /// Simulations run.
+    /// Simulations run, the condition sweeps' own not counted (they are in
+    /// [`ConditionSweeps::grid_runs`] and [`ConditionSweeps::bisection_runs`]).
     pub runs: usize,
+    /// The verdicts over the scenario conditions the paper does not state, with where
+    /// they flip.
+    pub condition_sweeps: ConditionSweeps,
     /// The figures, rendered.
     #[serde(skip)]
     pub figures: Vec<ReportFigure>,

@@ -586,6 +586,35 @@ impl RunStore {
         self.metrics.is_empty()
     }
 
+    /// Flies the runs of `plan` that the store does not hold yet and adds them (in
+    /// plan order, so the results do not depend on the thread count); returns how many
+    /// were flown. The runs already held (a condition a run cannot see leaves its key
+    /// that of the nominal run) are shared.
+    pub fn fly_missing(
+        &mut self,
+        plan: RunPlan,
+        cfg: &AuditConfig,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<usize> {
+        let mut keyed: Vec<(RunKey, usize)> = plan.index.into_iter().collect();
+        keyed.sort_by_key(|&(_, i)| i);
+        let mut fresh = RunPlan::default();
+        for (key, i) in keyed {
+            if !self.index.contains_key(&key) {
+                fresh.index.insert(key, fresh.jobs.len());
+                fresh.jobs.push(plan.jobs[i]);
+            }
+        }
+        let flown = fresh.len();
+        let more = fresh.run(cfg, progress)?;
+        let offset = self.metrics.len();
+        for (key, i) in more.index {
+            self.index.insert(key, offset + i);
+        }
+        self.metrics.extend(more.metrics);
+        Ok(flown)
+    }
+
     /// The runs of `setup`.
     pub fn of<'a>(&'a self, setup: &Setup) -> SetupRuns<'a> {
         self.of_vehicle(setup, 0)
