@@ -2,7 +2,7 @@
 //!
 //! One [`Settings`] type serves both run subcommands: `simulate` resolves it with
 //! [`Settings::resolve`], `replay` with [`crate::replay::ReplayConfig::from_settings`];
-//! a key of the other subcommand (`scenario`, `speed`, `[controller]` and `[[rotors]]`
+//! a key of the other subcommand (`scenario`, `speed`, `step_deg`, `[controller]` and `[[rotors]]`
 //! for `simulate`; `[input]` and `[initial]` for `replay`, documented in
 //! [`crate::replay`]) is an error. Every table is declared once
 //! (`settings_table!` in [`crate::params`]) with its keys and its merge.
@@ -17,6 +17,7 @@
 //! dt = 0.001                # s
 //! integrator = "rk4"        # euler, semi-implicit, rk4, dopri5
 //! speed = 5.0               # m/s, forward scenarios
+//! step_deg = 45.0           # degrees, the step scenarios' angle (their names keep 45)
 //!
 //! [options]                 # modelling switches (defaults depend on the model)
 //! drag = "linear"           # none, linear, quadratic, quadratic-per-axis
@@ -241,6 +242,8 @@ settings_table! {
         pub integrator: Option<String>,
         /// Forward speed, m/s.
         pub speed: Option<f64>,
+        /// Angle of the step scenarios, degrees.
+        pub step_deg: Option<f64>,
         /// Modelling switches.
         pub options: OptionsPatch,
         /// Controller options.
@@ -357,6 +360,7 @@ impl Settings {
             Command::Replay => [
                 ("scenario", self.scenario.is_some()),
                 ("speed", self.speed.is_some()),
+                ("step_deg", self.step_deg.is_some()),
                 ("controller", self.controller != ControllerPatch::default()),
                 ("rotors", self.rotors.is_some()),
             ]
@@ -427,6 +431,9 @@ impl Settings {
         }
         if let Some(v) = self.speed {
             cfg.speed = v;
+        }
+        if let Some(v) = self.step_deg {
+            cfg.step_deg = v;
         }
         let c = &self.controller;
         if let Some(v) = &c.derivative {

@@ -143,8 +143,9 @@ fn audit(args: &AuditArgs) -> Result<()> {
     eprintln!();
     let written = write_outputs(&report, std::path::Path::new(&args.out))?;
     eprintln!(
-        "audit: {} simulations and {} of the Monte Carlo study in {:.1} s; wrote {} files under {}/ (open index.html; audit.md, audit.json, figures/)",
+        "audit: {} simulations, {} of the condition sweeps and {} of the Monte Carlo study in {:.1} s; wrote {} files under {}/ (open index.html; audit.md, audit.json, figures/)",
         report.runs,
+        report.condition_sweeps.grid_runs + report.condition_sweeps.bisection_runs,
         report.uncertainty.as_ref().map_or(0, |u| u.runs),
         start.elapsed().as_secs_f64(),
         written.len(),
@@ -325,6 +326,15 @@ struct SimulateArgs {
     /// Speed of the forward scenarios, m/s [default: 5].
     #[arg(long, allow_negative_numbers = true, value_name = "M_S")]
     speed: Option<f64>,
+    /// Angle of the step scenarios, degrees (their names keep 45) [default: 45].
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
+    step_deg: Option<f64>,
+    /// A named configuration of the audit as the preset of every modelling and
+    /// controller choice: `paper-faithful` or `physical` (docs/configuration.md); the
+    /// `--config` file and every flag given override it. `as-printed` is refused: the
+    /// equations as printed are no option of simulate's models.
+    #[arg(long, value_name = "NAME")]
+    configuration: Option<String>,
     /// How the run is flown: `kernel` (the step kernel, where it flies the run: four
     /// rotors and rk4; the readable model otherwise) or `readable` (the readable model,
     /// the reference). They agree to round-off in a well-conditioned run; a run held on
@@ -342,6 +352,7 @@ impl SimulateArgs {
         Settings {
             scenario: self.scenario.clone(),
             speed: self.speed,
+            step_deg: self.step_deg,
             controller: ControllerPatch {
                 derivative: self.derivative.clone(),
                 filter_n: self.filter_n,
@@ -354,7 +365,15 @@ impl SimulateArgs {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
-    let cfg = args.run.layered(&args.settings())?.resolve()?;
+    let layered = args.run.layered(&args.settings())?;
+    let settings = match &args.configuration {
+        Some(name) => name
+            .parse::<quadspec::audit::setup::NamedConfig>()?
+            .settings()?
+            .overridden_by(&layered),
+        None => layered,
+    };
+    let cfg = settings.resolve()?;
     let engine = match &args.engine {
         Some(e) => e.parse()?,
         None => quadspec::run::Engine::Kernel,

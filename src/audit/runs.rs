@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::AuditConfig;
 use super::printed::PrintedLoop;
-use super::setup::{Setup, Vehicle};
+use super::setup::{Conditions, NamedConfig, Setup, Vehicle};
 
 /// Seconds at the start of a run whose every sample the trace keeps (the derivative
 /// kick and the first transient live here).
@@ -87,6 +87,78 @@ impl RunRequest {
             RunRequest::plain(Frame::Cross, scenario),
         ]
     }
+}
+
+/// The one-line command that flies the audit's run `req` of `named` under the scenario
+/// `conditions` with `cfg`'s duration, step and engine: `quadspec simulate
+/// --configuration <named> --frame <frame> --scenario <scenario> … --json`, whose
+/// summary carries the run's numbers to the bit. The speed of a level flight and the
+/// angle of a step are always given; duration, step and engine only where they are not
+/// `simulate`'s defaults; J_r = 0 as `--jr 0`. An error for a run `simulate` cannot
+/// fly: the equations as printed ([`Setup::settings`]), and the equal-drag
+/// counterfactual (`simulate` has no flag for the drag constants).
+pub fn reproduce_command(
+    named: NamedConfig,
+    req: &RunRequest,
+    conditions: Conditions,
+    cfg: &AuditConfig,
+) -> Result<String> {
+    let setup = Setup {
+        conditions,
+        ..named.setup()
+    };
+    setup.settings()?;
+    let sim = setup.sim_config(
+        req.frame,
+        req.scenario,
+        req.counterfactual,
+        &Vehicle::paper(),
+        cfg,
+    )?;
+    let mut words: Vec<String> = [
+        "quadspec",
+        "simulate",
+        "--configuration",
+        named.name(),
+        "--frame",
+        req.frame.name(),
+        "--scenario",
+        req.scenario.name(),
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut flag = |name: &str, value: String| {
+        words.push(format!("--{name}"));
+        words.push(value);
+    };
+    if req.scenario.flight_direction().is_some() {
+        flag("speed", sim.speed.to_string());
+    }
+    if req.scenario.step_setpoint().norm() > 0.0 {
+        flag("step-deg", sim.step_deg.to_string());
+    }
+    match req.counterfactual {
+        Counterfactual::None => {}
+        Counterfactual::NoRotorInertia => flag("jr", "0".into()),
+        Counterfactual::EqualDrag => {
+            return Err(Error::invalid(
+                "counterfactual",
+                "equal-drag",
+                "simulate has no flag for the drag constants; give them in a --config file's [params] drag",
+            ));
+        }
+    }
+    if sim.duration != crate::run::DEFAULT_DURATION {
+        flag("duration", sim.duration.to_string());
+    }
+    if sim.dt != crate::run::DEFAULT_DT {
+        flag("dt", sim.dt.to_string());
+    }
+    if cfg.engine != Engine::Kernel {
+        flag("engine", cfg.engine.name().to_string());
+    }
+    words.push("--json".into());
+    Ok(words.join(" "))
 }
 
 /// Where and how a run diverged.

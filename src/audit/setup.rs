@@ -2,12 +2,14 @@
 //! the named configurations that decide the verdicts ([`NamedConfig`]), and the
 //! factorial of the choices kept as sensitivity.
 
+use crate::config::{ControllerPatch, OptionsPatch, Settings};
 use crate::controller::{DEFAULT_FILTER_N, DerivativeMode};
 use crate::dynamics::{Model, ModelOptions};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::misprints;
 use crate::params::Params;
+use crate::params::ParamsPatch;
 use crate::scenario::{ScenarioKind, SimConfig};
 use serde::Serialize;
 
@@ -333,6 +335,43 @@ impl Setup {
         ]
     }
 
+    /// This setup as the settings of `quadspec simulate`: every choice explicit, the
+    /// conditions as the speed and the step where set (so that a run of these settings
+    /// is the audit's run of the setup). The equations as printed are not a switch of
+    /// `simulate`'s model: an error for them.
+    pub fn settings(&self) -> Result<Settings> {
+        if self.printed {
+            return Err(Error::invalid(
+                "configuration",
+                NamedConfig::AsPrinted.name(),
+                "the paper's equations as printed (its misprinted mixers, wrench rows and equations of motion) fly on a loop of their own in the audit and are no option of simulate's models; `quadspec audit` flies them and writes their runs to audit.json",
+            ));
+        }
+        Ok(Settings {
+            model: Some(self.model.name().into()),
+            speed: self.conditions.speed_m_s,
+            step_deg: self.conditions.step_deg,
+            options: OptionsPatch {
+                c9: Some(self.c9),
+                gyroscopic: Some(self.gyroscopic),
+                reaction: Some(self.reaction),
+                limits: Some(self.limits),
+                ..OptionsPatch::default()
+            },
+            controller: ControllerPatch {
+                derivative: Some(self.derivative.name().into()),
+                filter_n: Some(self.filter_n),
+                ..ControllerPatch::default()
+            },
+            params: ParamsPatch {
+                jr: Some(self.jr),
+                tau_m: Some(self.tau_m),
+                ..ParamsPatch::default()
+            },
+            ..Settings::default()
+        })
+    }
+
     /// The model's switches under this setup.
     pub fn model_options(&self) -> ModelOptions {
         ModelOptions {
@@ -413,6 +452,20 @@ impl Vehicle {
     }
 }
 
+impl std::str::FromStr for NamedConfig {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        NamedConfig::ALL
+            .into_iter()
+            .find(|n| n.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| Error::UnknownName {
+                kind: "configuration",
+                value: s.to_string(),
+                expected: NamedConfig::ALL.map(NamedConfig::name).join(", "),
+            })
+    }
+}
+
 /// A configuration that decides the verdicts: one reading of what was flown, with the
 /// evidence for every choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -441,6 +494,12 @@ impl NamedConfig {
             NamedConfig::Physical => "physical",
             NamedConfig::AsPrinted => "as-printed",
         }
+    }
+
+    /// The configuration as the preset of `quadspec simulate --configuration`
+    /// ([`Setup::settings`] of [`NamedConfig::setup`]).
+    pub fn settings(self) -> Result<Settings> {
+        self.setup().settings()
     }
 
     /// One sentence on what the configuration is.
