@@ -3,6 +3,7 @@
 mod audit;
 mod bad_input;
 mod cli;
+mod cli_configuration;
 mod determinism;
 mod divergence;
 mod evidence;
