@@ -11,7 +11,7 @@ use quadspec::error::Error;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-fn quick() -> &'static AuditReport {
+pub(crate) fn quick() -> &'static AuditReport {
     static REPORT: OnceLock<AuditReport> = OnceLock::new();
     REPORT.get_or_init(|| run_audit(&AuditConfig::quick(), &|_, _| {}).expect("quick audit runs"))
 }

@@ -4,6 +4,7 @@ mod audit;
 mod bad_input;
 mod cli;
 mod cli_configuration;
+mod conditions;
 mod determinism;
 mod divergence;
 mod evidence;

@@ -469,6 +469,27 @@ impl Job {
     }
 }
 
+/// The claim `id` under `named` at `value` of `c`, decided on runs flown for it alone
+/// (an independent check of a point of the sweep, which shares its runs with the
+/// audit's).
+pub fn decide(
+    named: NamedConfig,
+    c: Condition,
+    id: &str,
+    value: f64,
+    cfg: &AuditConfig,
+) -> Result<ConditionPoint> {
+    let job = Job {
+        claim: claim(id)?,
+        named,
+        condition: c,
+    };
+    let mut plan = RunPlan::default();
+    plan.add(&job.setup(value, cfg), &job.claim.needs(), false);
+    let store = plan.run(cfg, &|_, _| {})?;
+    job.decide(&store, value, cfg)
+}
+
 /// A bracket being narrowed, with the decided points at its ends and the grid point it
 /// must reach.
 struct Open {
