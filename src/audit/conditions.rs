@@ -204,7 +204,7 @@ impl<V: PartialEq + Copy> Bisection<V> {
 
     /// The next value to evaluate, or `None` once the bracket is narrow enough.
     pub fn next(&self) -> Option<f64> {
-        (self.upper.0 - self.lower.0 > self.tolerance).then(|| 0.5 * (self.lower.0 + self.upper.0))
+        (self.upper.0 - self.lower.0 > self.tolerance).then_some(self.at())
     }
 
     /// Records the value `v` at `x` (the last [`Bisection::next`]); returns the end it
