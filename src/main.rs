@@ -330,9 +330,10 @@ struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
     step_deg: Option<f64>,
     /// A named configuration of the audit as the preset of every modelling and
-    /// controller choice: `paper-faithful` or `physical` (docs/configuration.md); the
-    /// `--config` file and every flag given override it. `as-printed` is refused: the
-    /// equations as printed are no option of simulate's models.
+    /// controller choice: `paper-faithful`, `physical` or `as-printed` (the paper's
+    /// equations exactly as printed, on the readable engine; docs/configuration.md). The
+    /// `--config` file and every flag given override it; a choice the printed equations
+    /// have no place for (another model or drag law, c9, a motor lag) is an error.
     #[arg(long, value_name = "NAME")]
     configuration: Option<String>,
     /// How the run is flown: `kernel` (the step kernel, where it flies the run: four
@@ -366,11 +367,13 @@ impl SimulateArgs {
 
 fn simulate(args: &SimulateArgs) -> Result<()> {
     let layered = args.run.layered(&args.settings())?;
-    let settings = match &args.configuration {
-        Some(name) => name
-            .parse::<quadspec::audit::setup::NamedConfig>()?
-            .settings()?
-            .overridden_by(&layered),
+    let named = args
+        .configuration
+        .as_deref()
+        .map(str::parse::<quadspec::audit::setup::NamedConfig>)
+        .transpose()?;
+    let settings = match named {
+        Some(n) => n.settings().overridden_by(&layered),
         None => layered,
     };
     let cfg = settings.resolve()?;
@@ -378,9 +381,13 @@ fn simulate(args: &SimulateArgs) -> Result<()> {
         Some(e) => e.parse()?,
         None => quadspec::run::Engine::Kernel,
     };
-    let summary = args
-        .run
-        .with_csv(|csv| quadspec::kernel::simulate_any(&cfg, engine, csv))?;
+    let summary = if named.is_some_and(|n| n.printed()) {
+        args.run
+            .with_csv(|csv| quadspec::audit::printed::simulate_any(&cfg, csv))?
+    } else {
+        args.run
+            .with_csv(|csv| quadspec::kernel::simulate_any(&cfg, engine, csv))?
+    };
     if args.run.json {
         emit(&summary.to_json());
     } else {

@@ -1,7 +1,8 @@
 //! `quadspec simulate --configuration`: the audit's named configurations as presets.
 //! The command [`reproduce_command`] prints for an audit run parses, and its summary
 //! carries the audit's numbers of that run to the bit; a flag still overrides the
-//! preset; the as-printed configuration, which simulate cannot fly, is a typed error.
+//! preset; the as-printed configuration flies on the printed loop, and a choice it has
+//! no place for is a typed error.
 
 use quadspec::audit::AuditConfig;
 use quadspec::audit::runs::{Counterfactual, RunMetrics, RunPlan, RunRequest, reproduce_command};
@@ -168,21 +169,83 @@ fn a_flag_overrides_the_preset() {
     assert_eq!(over["options"]["jr"], preset["options"]["jr"]);
 }
 
+/// Every plain run of the as-printed configuration the claims need (quick grid): the
+/// command flies it on the printed loop, with the audit's numbers to the bit where it
+/// does not diverge and the audit's divergence (time, component, value) where it does.
 #[test]
-fn the_as_printed_configuration_and_an_unknown_name_exit_2() {
-    let out = quadspec(&["simulate", "--configuration", "as-printed"]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+fn the_as_printed_runs_are_reproduced_with_their_divergences() {
+    use quadspec::audit::claims::registry;
+    let cfg = AuditConfig::quick();
+    let mut reqs: Vec<RunRequest> = Vec::new();
+    for c in registry() {
+        for r in c.needs() {
+            if r.counterfactual != Counterfactual::EqualDrag && !reqs.contains(&r) {
+                reqs.push(r);
+            }
+        }
+    }
+    let (mut flown, mut diverged) = (0, 0);
+    for req in reqs {
+        let named = NamedConfig::AsPrinted;
+        let line = reproduce_command(named, &req, Conditions::default(), &cfg).expect("a command");
+        let m = audit_run(named, req, Conditions::default(), &cfg);
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let out = quadspec(&words[1..]);
+        match &m.diverged {
+            None => {
+                assert!(
+                    out.status.success(),
+                    "{line}: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                let text = String::from_utf8(out.stdout).expect("UTF-8");
+                assert_same(&line, &text, &m);
+                flown += 1;
+            }
+            Some(d) => {
+                assert_eq!(out.status.code(), Some(1), "{line}");
+                let expected = quadspec::error::Error::Diverged {
+                    time: d.time_s,
+                    component: d.component.clone(),
+                    value: d.value,
+                };
+                assert_eq!(
+                    String::from_utf8_lossy(&out.stderr).trim(),
+                    format!("error: {expected}"),
+                    "{line}"
+                );
+                diverged += 1;
+            }
+        }
+    }
     assert!(
-        err.trim()
-            .starts_with("error: invalid `configuration` = as-printed:")
-            && err.contains("quadspec audit")
-            && err.trim().lines().count() == 1,
-        "{err}"
+        flown > 0 && diverged > 0,
+        "{flown} flown, {diverged} diverged"
     );
+}
+
+#[test]
+fn a_choice_the_printed_equations_have_no_place_for_and_an_unknown_name_exit_2() {
+    for (flags, needle) in [
+        (&["--model", "reference"][..], "invalid `model` = reference"),
+        (&["--tau-m", "0.03"][..], "invalid `tau_m` = 0.03"),
+        (&["--c9", "on"][..], "invalid `c9` = on"),
+        (&["--frame", "hexa-x"][..], "invalid `frame` = hexa-x"),
+        (&["--drag", "quadratic"][..], "invalid `drag` = quadratic"),
+    ] {
+        let mut args = vec!["simulate", "--configuration", "as-printed"];
+        args.extend_from_slice(flags);
+        let out = quadspec(&args);
+        assert_eq!(out.status.code(), Some(2), "{flags:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.trim().starts_with(&format!(
+                "error: {needle}: the paper's equations as printed"
+            )) && err.trim().lines().count() == 1,
+            "{flags:?}: {err}"
+        );
+    }
     let cfg = AuditConfig::paper();
-    let req = RunRequest::plain(Frame::Plus, ScenarioKind::Roll45);
-    assert!(reproduce_command(NamedConfig::AsPrinted, &req, Conditions::default(), &cfg).is_err());
     let equal_drag = RunRequest {
         counterfactual: Counterfactual::EqualDrag,
         ..RunRequest::plain(Frame::Plus, ScenarioKind::Forward)

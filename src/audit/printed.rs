@@ -20,9 +20,9 @@
 use nalgebra::{Matrix4, SVector, Vector3, Vector4};
 
 use crate::closed_loop::{ClosedLoop, Outputs};
-use crate::controller::{CollectiveTrim, Controller};
-use crate::dynamics::{State, quaternion_from_euler};
-use crate::error::Result;
+use crate::controller::{CollectiveTrim, Controller, Timing};
+use crate::dynamics::{Model, ModelOptions, State, quaternion_from_euler};
+use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::integrate::System;
 use crate::mixer::{Mix, signed_sqrt};
@@ -32,7 +32,11 @@ use crate::paper::printed::{
     wrench_matrix,
 };
 use crate::params::Params;
+use crate::response::AttitudeStep;
 use crate::run::Instrumented;
+use crate::run::{Engine, Observer, execute};
+use crate::scenario::{SimConfig, Summary, attitude_step, build};
+use std::io::Write;
 
 /// The paper's row units of `frame` (the lever L K_f of the plus frame, L K_f/√2 of the
 /// cross).
@@ -222,6 +226,106 @@ impl System for PrintedLoop {
 impl Instrumented<4> for PrintedLoop {
     fn signals(&self, _t: f64, x: &State<4>) -> Outputs<4> {
         PrintedLoop::signals(self, x).0
+    }
+}
+
+/// The choices of `cfg` the printed equations have no place for, refused: only the
+/// plus and cross presets have printed mixers and wrench rows, and the printed loop is
+/// the paper model's (η̇ = ω, Eqs 44–45's linear drag, no Eq 9 term in Eq 41, rotor
+/// speeds straight from the mixer, a continuous controller). Everything else (the
+/// parameters, the controller's gains, derivative and collective, the limits, the
+/// gyroscopic term, the scenario, speed, step, grid and integrator) it flies as given.
+pub fn check(cfg: &SimConfig) -> Result<()> {
+    let refuse = |field: &str, value: &str, rule: &str| {
+        Err(Error::invalid(
+            field,
+            value,
+            format!("the paper's equations as printed (--configuration as-printed) {rule}"),
+        ))
+    };
+    let m = &cfg.model;
+    if cfg.rotors.is_some() || !Frame::QUADS.contains(&cfg.frame) {
+        return refuse(
+            "frame",
+            cfg.frame_name(),
+            "have mixers and wrench rows for the plus and cross frames only",
+        );
+    }
+    if m.model != Model::Paper {
+        return refuse("model", m.model.name(), "are the paper model's equations");
+    }
+    if m.drag != ModelOptions::PAPER.drag {
+        return refuse(
+            "drag",
+            m.drag.name(),
+            "carry their own linear drag (Eqs 44–45 and Eq 43's z row)",
+        );
+    }
+    if m.c9 {
+        return refuse("c9", "on", "have no J_r Ω_r term in Eq 41");
+    }
+    if m.exact_euler_rates {
+        return refuse(
+            "exact_euler_rates",
+            "on",
+            "read the Euler rates as η̇ = ω (Eqs 39–41)",
+        );
+    }
+    if cfg.params.tau_m > 0.0 {
+        return refuse(
+            "tau_m",
+            &cfg.params.tau_m.to_string(),
+            "set the rotor speeds from the mixer directly (no motor lag)",
+        );
+    }
+    if m.reaction {
+        return refuse("reaction", "on", "have no rotor reaction torque");
+    }
+    if cfg.controller.timing != Timing::Continuous {
+        return refuse("timing", "a sample rate", "fly the continuous controller");
+    }
+    Ok(())
+}
+
+/// Feeds every sample's attitude to the step response.
+struct StepOf<'a>(&'a mut AttitudeStep);
+
+impl Observer<4> for StepOf<'_> {
+    fn observe(&mut self, t: f64, x: &State<4>, _out: &Outputs<4>) -> Result<()> {
+        self.0.push(t, &x.quaternion);
+        Ok(())
+    }
+}
+
+/// `cfg` flown on the printed equations ([`check`]ed first) exactly as the audit flies
+/// its as-printed runs: the printed loop of the corrected loop `cfg` builds (its trim,
+/// set-point and controller), on the readable engine, every sample passed to
+/// `observer`; the summary names the model "paper (as printed)".
+pub fn simulate(cfg: &SimConfig, observer: &mut dyn Observer<4>) -> Result<Summary> {
+    check(cfg)?;
+    let grid = cfg.grid()?;
+    let (sys, x0) = build::<4>(cfg)?;
+    let mut printed = PrintedLoop::new(cfg.frame, &sys)?;
+    let mut attitude = attitude_step(&sys, &x0, cfg.scenario);
+    let end = execute(
+        &mut printed,
+        x0,
+        &grid,
+        cfg.integrator,
+        |_, _, _, _| {},
+        &mut (StepOf(&mut attitude), observer),
+    )?;
+    let mut summary = cfg.summary(&grid, &attitude, Engine::Readable, &end);
+    summary.model = format!("{} (as printed)", cfg.model.model.name());
+    Ok(summary)
+}
+
+/// [`simulate`] writing the CSV trajectory to `csv` when given (on a second thread,
+/// as [`crate::scenario::simulate_any`] does).
+pub fn simulate_any(cfg: &SimConfig, csv: Option<(&mut dyn Write, &str)>) -> Result<Summary> {
+    match csv {
+        None => simulate(cfg, &mut ()),
+        Some((out, path)) => crate::run::csv::record::<4, _>(out, path, |rows| simulate(cfg, rows)),
     }
 }
 

@@ -92,11 +92,12 @@ impl RunRequest {
 /// The one-line command that flies the audit's run `req` of `named` under the scenario
 /// `conditions` with `cfg`'s duration, step and engine: `quadspec simulate
 /// --configuration <named> --frame <frame> --scenario <scenario> … --json`, whose
-/// summary carries the run's numbers to the bit. The speed of a level flight and the
-/// angle of a step are always given; duration, step and engine only where they are not
-/// `simulate`'s defaults; J_r = 0 as `--jr 0`. An error for a run `simulate` cannot
-/// fly: the equations as printed ([`Setup::settings`]), and the equal-drag
-/// counterfactual (`simulate` has no flag for the drag constants).
+/// summary carries the run's numbers to the bit (a run that diverged stops there with
+/// the audit's time, component and value). The speed of a level flight and the angle
+/// of a step are always given; duration, step and engine only where they are not
+/// `simulate`'s defaults (the printed equations fly on the readable engine whatever
+/// the audit's); J_r = 0 as `--jr 0`. An error for the equal-drag counterfactual:
+/// `simulate` has no flag for the drag constants.
 pub fn reproduce_command(
     named: NamedConfig,
     req: &RunRequest,
@@ -107,7 +108,6 @@ pub fn reproduce_command(
         conditions,
         ..named.setup()
     };
-    setup.settings()?;
     let sim = setup.sim_config(
         req.frame,
         req.scenario,
@@ -154,7 +154,7 @@ pub fn reproduce_command(
     if sim.dt != crate::run::DEFAULT_DT {
         flag("dt", sim.dt.to_string());
     }
-    if cfg.engine != Engine::Kernel {
+    if cfg.engine != Engine::Kernel && !setup.printed {
         flag("engine", cfg.engine.name().to_string());
     }
     words.push("--json".into());

@@ -337,17 +337,11 @@ impl Setup {
 
     /// This setup as the settings of `quadspec simulate`: every choice explicit, the
     /// conditions as the speed and the step where set (so that a run of these settings
-    /// is the audit's run of the setup). The equations as printed are not a switch of
-    /// `simulate`'s model: an error for them.
-    pub fn settings(&self) -> Result<Settings> {
-        if self.printed {
-            return Err(Error::invalid(
-                "configuration",
-                NamedConfig::AsPrinted.name(),
-                "the paper's equations as printed (its misprinted mixers, wrench rows and equations of motion) fly on a loop of their own in the audit and are no option of simulate's models; `quadspec audit` flies them and writes their runs to audit.json",
-            ));
-        }
-        Ok(Settings {
+    /// is the audit's run of the setup). The equations as printed are not a setting: a
+    /// printed setup's settings are its other choices, to be flown on the printed loop
+    /// ([`super::printed::simulate`]), as `simulate --configuration as-printed` does.
+    pub fn settings(&self) -> Settings {
+        Settings {
             model: Some(self.model.name().into()),
             speed: self.conditions.speed_m_s,
             step_deg: self.conditions.step_deg,
@@ -369,7 +363,7 @@ impl Setup {
                 ..ParamsPatch::default()
             },
             ..Settings::default()
-        })
+        }
     }
 
     /// The model's switches under this setup.
@@ -497,9 +491,15 @@ impl NamedConfig {
     }
 
     /// The configuration as the preset of `quadspec simulate --configuration`
-    /// ([`Setup::settings`] of [`NamedConfig::setup`]).
-    pub fn settings(self) -> Result<Settings> {
+    /// ([`Setup::settings`] of [`NamedConfig::setup`]; as-printed's runs fly on the
+    /// printed loop, [`NamedConfig::printed`]).
+    pub fn settings(self) -> Settings {
         self.setup().settings()
+    }
+
+    /// True when the configuration flies the paper's equations as printed.
+    pub fn printed(self) -> bool {
+        self.setup().printed
     }
 
     /// One sentence on what the configuration is.
