@@ -218,7 +218,7 @@ fn frame_and_rotors() {
 /// A misspelt key.
 #[test]
 fn unknown_top_level_key() {
-    insta::assert_snapshot!(file("unknown_top_level_key", b"frame = \"plus\"\ndurration = 3.0\n", &[]), @"error: config `bad.toml`: unknown field `durration`, expected one of `frame`, `model`, `scenario`, `duration`, `dt`, `integrator`, `speed`, `options`, `controller`, `params`, `rotors`, `input`, `initial` (line 2, column 1)");
+    insta::assert_snapshot!(file("unknown_top_level_key", b"frame = \"plus\"\ndurration = 3.0\n", &[]), @"error: config `bad.toml`: unknown field `durration`, expected one of `frame`, `model`, `scenario`, `duration`, `dt`, `integrator`, `speed`, `step_deg`, `options`, `controller`, `params`, `rotors`, `input`, `initial` (line 2, column 1)");
 }
 
 /// A misspelt parameter.
@@ -236,7 +236,7 @@ fn unknown_gain_key() {
 /// A misspelt table.
 #[test]
 fn unknown_table() {
-    insta::assert_snapshot!(file("unknown_table", b"[paramz]\nmass = 1.0\n", &[]), @"error: config `bad.toml`: unknown field `paramz`, expected one of `frame`, `model`, `scenario`, `duration`, `dt`, `integrator`, `speed`, `options`, `controller`, `params`, `rotors`, `input`, `initial` (line 1, column 2)");
+    insta::assert_snapshot!(file("unknown_table", b"[paramz]\nmass = 1.0\n", &[]), @"error: config `bad.toml`: unknown field `paramz`, expected one of `frame`, `model`, `scenario`, `duration`, `dt`, `integrator`, `speed`, `step_deg`, `options`, `controller`, `params`, `rotors`, `input`, `initial` (line 1, column 2)");
 }
 
 /// A string where a number is expected.

@@ -315,6 +315,18 @@ fn a_setting_of_the_other_command_is_an_error() {
         ],
         "`scenario` does not apply to `replay`",
     );
+    let file = tmp("step-only.toml");
+    std::fs::write(&file, "step_deg = 15.0\n").expect("write");
+    assert_bad_input(
+        &[
+            "replay",
+            "--rotor-speeds",
+            "393,393,393,393",
+            "--config",
+            file.to_str().expect("path"),
+        ],
+        "`step_deg` does not apply to `replay`",
+    );
 }
 
 /// `quadspec authority` prints the support samples, the volume, the isotropic radius
