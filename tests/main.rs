@@ -3,6 +3,8 @@
 mod audit;
 mod bad_input;
 mod cli;
+mod cli_configuration;
+mod conditions;
 mod determinism;
 mod divergence;
 mod evidence;

@@ -26,7 +26,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use super::AuditConfig;
 use super::printed::PrintedLoop;
-use super::setup::{Setup, Vehicle};
+use super::setup::{Conditions, NamedConfig, Setup, Vehicle};
 
 /// Seconds at the start of a run whose every sample the trace keeps (the derivative
 /// kick and the first transient live here).
@@ -87,6 +87,78 @@ impl RunRequest {
             RunRequest::plain(Frame::Cross, scenario),
         ]
     }
+}
+
+/// The one-line command that flies the audit's run `req` of `named` under the scenario
+/// `conditions` with `cfg`'s duration, step and engine: `quadspec simulate
+/// --configuration <named> --frame <frame> --scenario <scenario> … --json`, whose
+/// summary carries the run's numbers to the bit (a run that diverged stops there with
+/// the audit's time, component and value). The speed of a level flight and the angle
+/// of a step are always given; duration, step and engine only where they are not
+/// `simulate`'s defaults (the printed equations fly on the readable engine whatever
+/// the audit's); J_r = 0 as `--jr 0`. An error for the equal-drag counterfactual:
+/// `simulate` has no flag for the drag constants.
+pub fn reproduce_command(
+    named: NamedConfig,
+    req: &RunRequest,
+    conditions: Conditions,
+    cfg: &AuditConfig,
+) -> Result<String> {
+    let setup = Setup {
+        conditions,
+        ..named.setup()
+    };
+    let sim = setup.sim_config(
+        req.frame,
+        req.scenario,
+        req.counterfactual,
+        &Vehicle::paper(),
+        cfg,
+    )?;
+    let mut words: Vec<String> = [
+        "quadspec",
+        "simulate",
+        "--configuration",
+        named.name(),
+        "--frame",
+        req.frame.name(),
+        "--scenario",
+        req.scenario.name(),
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut flag = |name: &str, value: String| {
+        words.push(format!("--{name}"));
+        words.push(value);
+    };
+    if req.scenario.flight_direction().is_some() {
+        flag("speed", sim.speed.to_string());
+    }
+    if req.scenario.step_setpoint().norm() > 0.0 {
+        flag("step-deg", sim.step_deg.to_string());
+    }
+    match req.counterfactual {
+        Counterfactual::None => {}
+        Counterfactual::NoRotorInertia => flag("jr", "0".into()),
+        Counterfactual::EqualDrag => {
+            return Err(Error::invalid(
+                "counterfactual",
+                "equal-drag",
+                "simulate has no flag for the drag constants; give them in a --config file's [params] drag",
+            ));
+        }
+    }
+    if sim.duration != crate::run::DEFAULT_DURATION {
+        flag("duration", sim.duration.to_string());
+    }
+    if sim.dt != crate::run::DEFAULT_DT {
+        flag("dt", sim.dt.to_string());
+    }
+    if cfg.engine != Engine::Kernel && !setup.printed {
+        flag("engine", cfg.engine.name().to_string());
+    }
+    words.push("--json".into());
+    Ok(words.join(" "))
 }
 
 /// Where and how a run diverged.
@@ -584,6 +656,35 @@ impl RunStore {
     /// True when there are none.
     pub fn is_empty(&self) -> bool {
         self.metrics.is_empty()
+    }
+
+    /// Flies the runs of `plan` that the store does not hold yet and adds them (in
+    /// plan order, so the results do not depend on the thread count); returns how many
+    /// were flown. The runs already held (a condition a run cannot see leaves its key
+    /// that of the nominal run) are shared.
+    pub fn fly_missing(
+        &mut self,
+        plan: RunPlan,
+        cfg: &AuditConfig,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Result<usize> {
+        let mut keyed: Vec<(RunKey, usize)> = plan.index.into_iter().collect();
+        keyed.sort_by_key(|&(_, i)| i);
+        let mut fresh = RunPlan::default();
+        for (key, i) in keyed {
+            if !self.index.contains_key(&key) {
+                fresh.index.insert(key, fresh.jobs.len());
+                fresh.jobs.push(plan.jobs[i]);
+            }
+        }
+        let flown = fresh.len();
+        let more = fresh.run(cfg, progress)?;
+        let offset = self.metrics.len();
+        for (key, i) in more.index {
+            self.index.insert(key, offset + i);
+        }
+        self.metrics.extend(more.metrics);
+        Ok(flown)
     }
 
     /// The runs of `setup`.

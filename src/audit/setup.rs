@@ -2,12 +2,14 @@
 //! the named configurations that decide the verdicts ([`NamedConfig`]), and the
 //! factorial of the choices kept as sensitivity.
 
+use crate::config::{ControllerPatch, OptionsPatch, Settings};
 use crate::controller::{DEFAULT_FILTER_N, DerivativeMode};
 use crate::dynamics::{Model, ModelOptions};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::misprints;
 use crate::params::Params;
+use crate::params::ParamsPatch;
 use crate::scenario::{ScenarioKind, SimConfig};
 use serde::Serialize;
 
@@ -333,6 +335,37 @@ impl Setup {
         ]
     }
 
+    /// This setup as the settings of `quadspec simulate`: every choice explicit, the
+    /// conditions as the speed and the step where set (so that a run of these settings
+    /// is the audit's run of the setup). The equations as printed are not a setting: a
+    /// printed setup's settings are its other choices, to be flown on the printed loop
+    /// ([`super::printed::simulate`]), as `simulate --configuration as-printed` does.
+    pub fn settings(&self) -> Settings {
+        Settings {
+            model: Some(self.model.name().into()),
+            speed: self.conditions.speed_m_s,
+            step_deg: self.conditions.step_deg,
+            options: OptionsPatch {
+                c9: Some(self.c9),
+                gyroscopic: Some(self.gyroscopic),
+                reaction: Some(self.reaction),
+                limits: Some(self.limits),
+                ..OptionsPatch::default()
+            },
+            controller: ControllerPatch {
+                derivative: Some(self.derivative.name().into()),
+                filter_n: Some(self.filter_n),
+                ..ControllerPatch::default()
+            },
+            params: ParamsPatch {
+                jr: Some(self.jr),
+                tau_m: Some(self.tau_m),
+                ..ParamsPatch::default()
+            },
+            ..Settings::default()
+        }
+    }
+
     /// The model's switches under this setup.
     pub fn model_options(&self) -> ModelOptions {
         ModelOptions {
@@ -413,6 +446,20 @@ impl Vehicle {
     }
 }
 
+impl std::str::FromStr for NamedConfig {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        NamedConfig::ALL
+            .into_iter()
+            .find(|n| n.name().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| Error::UnknownName {
+                kind: "configuration",
+                value: s.to_string(),
+                expected: NamedConfig::ALL.map(NamedConfig::name).join(", "),
+            })
+    }
+}
+
 /// A configuration that decides the verdicts: one reading of what was flown, with the
 /// evidence for every choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -441,6 +488,18 @@ impl NamedConfig {
             NamedConfig::Physical => "physical",
             NamedConfig::AsPrinted => "as-printed",
         }
+    }
+
+    /// The configuration as the preset of `quadspec simulate --configuration`
+    /// ([`Setup::settings`] of [`NamedConfig::setup`]; as-printed's runs fly on the
+    /// printed loop, [`NamedConfig::printed`]).
+    pub fn settings(self) -> Settings {
+        self.setup().settings()
+    }
+
+    /// True when the configuration flies the paper's equations as printed.
+    pub fn printed(self) -> bool {
+        self.setup().printed
     }
 
     /// One sentence on what the configuration is.
