@@ -600,10 +600,9 @@ pub fn figures(r: &BudgetReport) -> Result<Vec<ReportFigure>> {
                     t.scenario.name()
                 ),
                 &format!(
-                    "Each part of the moment about body axis {}, integrated twice up to the peak of the {} excursion, in degrees, and the kinematic difference between the Euler angle and ∫{} dt; per configuration.",
+                    "Each part of the moment about body axis {}, integrated twice to the {} excursion's peak, in degrees, per configuration.",
                     t.angle.rate(),
-                    t.angle.symbol(),
-                    t.angle.rate()
+                    t.angle.symbol()
                 ),
                 axis,
                 categories(),

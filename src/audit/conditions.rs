@@ -38,7 +38,7 @@ use super::facts::Facts;
 use super::runs::{RunPlan, RunStore};
 use super::setup::{Conditions, NamedConfig, Setup};
 use super::{AuditConfig, evaluate_claim, internal};
-use crate::document::{Block, Span, Table, Text, Tone};
+use crate::document::{Block, Span, Table, Text};
 use crate::error::Result;
 use crate::scenario::DEFAULT_STEP_DEG;
 
@@ -637,15 +637,6 @@ pub fn sweep(store: &mut RunStore, cfg: &AuditConfig) -> Result<ConditionSweeps>
     })
 }
 
-fn tone(v: Verdict) -> Tone {
-    match v {
-        Verdict::Holds => Tone::Good,
-        Verdict::HoldsInPart => Tone::Mixed,
-        Verdict::DoesNotHold => Tone::Bad,
-        Verdict::NotEvaluable(_) => Tone::Neutral,
-    }
-}
-
 /// The claim `id`'s verdict by condition value and configuration, with where it flips:
 /// a small table (one row per configuration, one column per grid value, † where the
 /// runs are inadmissible); `None` for a claim no condition is swept for.
@@ -669,7 +660,7 @@ pub fn block(sweeps: &ConditionSweeps, id: &str) -> Option<Block> {
             let mut cells = vec![Text::plain(r.configuration.name())];
             cells.extend(r.points.iter().map(|p| {
                 Text(vec![Span::Badge {
-                    tone: tone(p.verdict),
+                    tone: Verdict::tone(p.verdict),
                     text: p.shown(),
                 }])
             }));

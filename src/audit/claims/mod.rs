@@ -73,6 +73,38 @@ pub trait Claim: Sync {
     fn figure(&self) -> ClaimFigure;
 }
 
+impl ClaimFigure {
+    /// The runs a time-series figure shows (empty for a bar chart).
+    pub fn runs(&self) -> Vec<RunRequest> {
+        use super::runs::Counterfactual;
+        use crate::frame::Frame;
+        let plus = |scenario, counterfactual| RunRequest {
+            frame: Frame::Plus,
+            scenario,
+            counterfactual,
+        };
+        match self {
+            ClaimFigure::Attitude(s) => RunRequest::both(*s).to_vec(),
+            ClaimFigure::YawInTiltSteps => [ScenarioKind::Roll45, ScenarioKind::Pitch45]
+                .iter()
+                .flat_map(|&s| RunRequest::both(s))
+                .collect(),
+            ClaimFigure::RotorInertiaTransient => {
+                let mut v = RunRequest::both(ScenarioKind::Roll45).to_vec();
+                v.push(plus(ScenarioKind::Roll45, Counterfactual::NoRotorInertia));
+                v
+            }
+            ClaimFigure::ForwardPower => {
+                let mut v = RunRequest::both(ScenarioKind::Forward).to_vec();
+                v.push(plus(ScenarioKind::Forward, Counterfactual::EqualDrag));
+                v
+            }
+            ClaimFigure::YawStep => RunRequest::both(ScenarioKind::Yaw45).to_vec(),
+            ClaimFigure::Bars(_) => Vec::new(),
+        }
+    }
+}
+
 /// The figure a claim's section shows.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ClaimFigure {
@@ -161,6 +193,18 @@ impl NotEvaluable {
 }
 
 impl Verdict {
+    /// The verdict's tone in the report: good, mixed, bad, or neutral when not
+    /// evaluable.
+    pub fn tone(self) -> crate::document::Tone {
+        use crate::document::Tone;
+        match self {
+            Verdict::Holds => Tone::Good,
+            Verdict::HoldsInPart => Tone::Mixed,
+            Verdict::DoesNotHold => Tone::Bad,
+            Verdict::NotEvaluable(_) => Tone::Neutral,
+        }
+    }
+
     /// The words of the verdict.
     pub fn text(self) -> &'static str {
         match self {

@@ -177,8 +177,8 @@ fn configurations(r: &AuditReport) -> Block {
     )
 }
 
-/// The runs of a verdict in a few words: admissible, or why not and the verdicts of
-/// the admissible single changes.
+/// The runs of a verdict in a few words: admissible, or why not (the verdicts of the
+/// admissible single changes are beside it in the summary table).
 fn runs_cell(v: &VerdictReport) -> String {
     if v.admissibility.admissible {
         format!(
@@ -187,10 +187,9 @@ fn runs_cell(v: &VerdictReport) -> String {
         )
     } else {
         format!(
-            "inadmissible: {} (peak {} × hover). {}",
+            "inadmissible: {} (peak {} × hover)",
             v.admissibility.short(),
-            fmt_value(v.admissibility.peak_rotor_speed_over_hover, Unit::One),
-            alternatives_words(v)
+            fmt_value(v.admissibility.peak_rotor_speed_over_hover, Unit::One)
         )
     }
 }
@@ -213,7 +212,7 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
         row.extend(c.verdicts.iter().map(cell));
         row
     };
-    let rows = vec![
+    let mut rows = vec![
         row("verdict", &|v| Text(vec![badge(v.verdict)])),
         row("runs", &|v| Text::plain(runs_cell(v))),
         row("mechanism", &|v| {
@@ -224,6 +223,19 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
             })
         }),
     ];
+    let swept: Vec<&crate::audit::conditions::ConditionRow> =
+        r.condition_sweeps.rows_of(c.id).collect();
+    if let Some(first) = swept.first() {
+        let label = format!("{} swept", first.condition.name());
+        rows.push(row(&label, &|v| {
+            Text::plain(
+                swept
+                    .iter()
+                    .find(|x| x.configuration.name() == v.configuration)
+                    .map_or(String::new(), |x| x.sentence.clone()),
+            )
+        }));
+    }
     blocks.push(table(None, None, &header, rows));
     let budget = format!("budget-chart-{}", c.id.to_lowercase());
     if let Some(f) = r.figures.iter().find(|f| f.id == budget) {
@@ -236,12 +248,50 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
         .or(mine.first());
     if let Some(f) = shown {
         blocks.push(Block::Figure(doc_figure(f)));
+        if f.id.ends_with(lead.name()) {
+            blocks.extend(reproduce(r, c, lead));
+        }
     }
     blocks.push(Block::Details {
         summary: "Flips, the factorial, and where the rest is".into(),
         blocks: folded(c),
     });
     section(c.id, format!("{}: {}", c.id, c.title), blocks)
+}
+
+/// The commands that reproduce the runs of a claim's figure under `named`, one each
+/// (a run `simulate` has no flag for is left out, and the line says so).
+fn reproduce(r: &AuditReport, c: &ClaimReport, named: NamedConfig) -> Option<Block> {
+    let runs = c.figure.runs();
+    if runs.is_empty() {
+        return None;
+    }
+    let mut t = Text(vec![Span::Plain("The runs of this figure: ".into())]);
+    let mut missing = 0usize;
+    let mut first = true;
+    for req in &runs {
+        match crate::audit::runs::reproduce_command(
+            named,
+            req,
+            crate::audit::setup::Conditions::default(),
+            &r.config,
+        ) {
+            Ok(cmd) => {
+                if !first {
+                    t = t.push(Span::Plain("; ".into()));
+                }
+                first = false;
+                t = t.push(Span::Code(cmd));
+            }
+            Err(_) => missing += 1,
+        }
+    }
+    if missing > 0 {
+        t = t.push(Span::Plain(format!(
+            " ({missing} with the cross frame's drag constants on the plus frame, which simulate has no flag for)"
+        )));
+    }
+    Some(Block::Paragraph(t.push(Span::Plain(".".into()))))
 }
 
 /// What a claim's section folds away: the single changes that flip each verdict, the
@@ -286,8 +336,11 @@ fn folded(c: &ClaimReport) -> Vec<Block> {
     }
     out.push(para(fact));
     out.push(Block::Paragraph(Text(vec![
-        Span::Plain("Every number and figure: ".into()),
-        link_to("the second page", DETAILS, numbers_anchor(c.id)),
+        link_to(
+            "Every number, the sweep's grid, every figure",
+            DETAILS,
+            numbers_anchor(c.id),
+        ),
         Span::Plain(".".into()),
     ])));
     out
@@ -462,6 +515,10 @@ fn more(r: &AuditReport) -> Block {
             "Which configuration reproduces the paper's own descriptions",
         ),
         ("moment-budgets", "Moment budgets, in full"),
+        (
+            "condition-sweeps",
+            "The verdicts over the forward speed and the step size",
+        ),
     ];
     if r.uncertainty.is_some() {
         items.push(("uncertainty", "The Monte Carlo study"));

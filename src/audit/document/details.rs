@@ -865,6 +865,7 @@ fn numbers(r: &AuditReport) -> Block {
                 rows,
             ));
         }
+        sub.extend(crate::audit::conditions::block(&r.condition_sweeps, c.id));
         blocks.push(section(
             super::claims::numbers_anchor(c.id),
             format!("{}: {}", c.id, c.title),
@@ -888,6 +889,7 @@ pub(super) fn page(r: &AuditReport) -> Result<Document> {
     blocks.push(step_metrics(r));
     blocks.push(reproduction(r));
     blocks.push(crate::audit::budget::section(&r.moment_budgets, &r.figures));
+    blocks.push(condition_sweeps(r));
     blocks.extend(uncertainty(r));
     blocks.push(sensitivity(r));
     blocks.push(hover(r));
@@ -900,4 +902,52 @@ pub(super) fn page(r: &AuditReport) -> Result<Document> {
         title: "Audit of Ali & Jaber: the details".into(),
         blocks,
     })
+}
+
+/// The condition sweeps: what they are, what they cost, and each claim's grid linked.
+fn condition_sweeps(r: &AuditReport) -> Block {
+    let s = &r.condition_sweeps;
+    let grids = s
+        .grids
+        .iter()
+        .map(|g| {
+            Text(
+                [
+                    vec![Span::Plain(format!(
+                        "{} ({} values from {} to {}, nominal {}, flips located by bisection to {}): ",
+                        g.condition.name(),
+                        g.values.len(),
+                        g.condition.show(g.values.first().copied().unwrap_or(g.nominal)),
+                        g.condition.show(g.values.last().copied().unwrap_or(g.nominal)),
+                        g.condition.show(g.nominal),
+                        g.condition.show(g.tolerance)
+                    ))],
+                    g.claims
+                        .iter()
+                        .enumerate()
+                        .flat_map(|(k, id)| {
+                            let mut v = Vec::new();
+                            if k > 0 {
+                                v.push(Span::Plain(", ".into()));
+                            }
+                            v.push(link(*id, format!("{id}-conditions")));
+                            v
+                        })
+                        .collect(),
+                ]
+                .concat(),
+            )
+        })
+        .collect();
+    section(
+        "condition-sweeps",
+        "The verdicts over the forward speed and the step size",
+        vec![
+            para(format!(
+                "The paper states neither the forward flight's speed nor the size of its attitude steps; the claims that depend on them are decided again on a grid of each, under every named configuration, and where a verdict differs between neighbours the flip is located by bisection. {} runs for the grids and {} for the bisections ({} rounds).",
+                s.grid_runs, s.bisection_runs, s.bisection_rounds
+            )),
+            Block::List(grids),
+        ],
+    )
 }

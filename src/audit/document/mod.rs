@@ -36,18 +36,9 @@ pub const DETAILS: Page = Page {
     html: "details.html",
 };
 
-fn tone(v: Verdict) -> Tone {
-    match v {
-        Verdict::Holds => Tone::Good,
-        Verdict::HoldsInPart => Tone::Mixed,
-        Verdict::DoesNotHold => Tone::Bad,
-        Verdict::NotEvaluable(_) => Tone::Neutral,
-    }
-}
-
 fn badge(v: Verdict) -> Span {
     Span::Badge {
-        tone: tone(v),
+        tone: v.tone(),
         text: v.text().into(),
     }
 }
