@@ -588,7 +588,7 @@ impl NamedConfig {
             ],
             NamedConfig::AsPrinted => {
                 let mut e = NamedConfig::PaperFaithful.evidence();
-                e[0].1 = "the paper's equations as printed: the mixers of Eqs 23 and 30, the wrench rows of Eqs 22 and 29, Eqs 39–41 with the factor l on the moments, Eqs 44–45 and Eq 43's z row (the printed-model table says where a printed form could not be evaluated and which reading is used)".into();
+                e[0].1 = "the paper's equations as printed: the mixers of Eqs 23 and 30, the wrench rows of Eqs 22 and 29, Eqs 39–41 with the factor l on the moments, Eqs 44–45 and Eq 43's z row (the conventions section on the second page says which printed forms cannot be evaluated as printed)".into();
                 e[3].1 = "Eq 41 as printed has no J_r Ω_r term".into();
                 e
             }
