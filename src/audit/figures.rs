@@ -11,10 +11,12 @@ use crate::plot::{
 use crate::response::SETTLING_BAND;
 use crate::scenario::ScenarioKind;
 
+use super::budget::{BudgetReport, Budgeted};
 use super::claims::{BarChart, ClaimFigure};
 use super::report::{AuditReport, ClaimReport, ReportFigure};
 use super::runs::{Counterfactual, RunMetrics, RunRequest, RunStore, TRANSIENT_S, Trace};
 use super::setup::NamedConfig;
+use crate::budget::Part;
 
 fn role(frame: Frame) -> Role {
     match frame {
@@ -562,4 +564,78 @@ pub fn figures(store: &RunStore, r: &AuditReport) -> Result<Vec<ReportFigure>> {
         )?);
     }
     Ok(out)
+}
+
+/// The row labels of a budget's chart and table: every part, then the kinematic
+/// difference.
+fn budget_categories() -> Vec<String> {
+    let mut c: Vec<String> = Part::ALL.iter().map(|p| p.label().to_string()).collect();
+    c.push("kinematic difference".into());
+    c
+}
+
+/// A claim's bars: per configuration, each part's angle about the excursion's axis and
+/// the kinematic difference.
+fn bars_of(r: &BudgetReport, claim: Budgeted) -> Vec<(String, Role, Vec<f64>)> {
+    r.budgets
+        .iter()
+        .filter(|b| b.claim == claim)
+        .filter_map(|b| {
+            let own = b.own_axis()?;
+            let mut v: Vec<f64> = Part::ALL.iter().map(|&p| own.of(p)).collect();
+            v.push(b.kinematic_difference_deg);
+            Some((
+                b.configuration.name().to_string(),
+                config_role(b.configuration),
+                v,
+            ))
+        })
+        .collect()
+}
+
+/// The figure id of a claim's budget.
+pub fn budget_figure_id(claim: Budgeted) -> String {
+    format!("budget-chart-{}", claim.id().to_lowercase())
+}
+
+/// One bar chart per budgeted claim.
+pub fn budget_figures(r: &BudgetReport) -> Result<Vec<ReportFigure>> {
+    Budgeted::ALL
+        .iter()
+        .filter(|c| r.budgets.iter().any(|b| b.claim == **c))
+        .map(|&c| {
+            let t = c.target();
+            let series = bars_of(r, c);
+            // Parts push both ways: the axis spans both signs (a linear bar axis
+            // without a range starts at 0 and would hide the negative bars).
+            let (lo, hi) = series
+                .iter()
+                .flat_map(|(_, _, v)| v.iter().copied().filter(|x| x.is_finite()))
+                .fold((0.0f64, 0.0f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+            let pad = 0.08 * (hi - lo).max(f64::MIN_POSITIVE);
+            let axis = Axis::linear(format!("contribution to {}", t.angle.symbol()), "deg")
+                .with_range(lo - pad, hi + pad);
+            let mut f = bars(
+                &budget_figure_id(c),
+                c.id(),
+                &format!(
+                    "{}: the {} frame's {} in {}, by cause",
+                    c.id(),
+                    t.frame.name(),
+                    t.angle.symbol(),
+                    t.scenario.name()
+                ),
+                &format!(
+                    "Each part of the moment about body axis {}, integrated twice to the {} excursion's peak, in degrees, per configuration.",
+                    t.angle.rate(),
+                    t.angle.symbol()
+                ),
+                axis,
+                budget_categories(),
+                series,
+            )?;
+            f.claim = None;
+            Ok(f)
+        })
+        .collect()
 }

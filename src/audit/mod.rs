@@ -405,7 +405,7 @@ pub fn run_audit(
     report.figures = figures::figures(&store, &report)?;
     report
         .figures
-        .extend(budget::figures(&report.moment_budgets)?);
+        .extend(figures::budget_figures(&report.moment_budgets)?);
     Ok(report)
 }
 

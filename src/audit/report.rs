@@ -463,3 +463,16 @@ pub struct ReportFigure {
     /// Its SVG.
     pub svg: String,
 }
+
+impl ReportFigure {
+    /// The figure as a block of a report page: its SVG inlined, its file linked.
+    pub fn to_doc(&self) -> crate::document::Figure {
+        crate::document::Figure {
+            id: self.id.clone(),
+            file: self.figure.file_name.clone(),
+            title: self.figure.title.clone(),
+            svg: self.svg.clone(),
+            caption: self.figure.caption.clone(),
+        }
+    }
+}

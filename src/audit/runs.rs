@@ -35,29 +35,7 @@ pub const TRANSIENT_S: f64 = 0.25;
 /// Samples the trace keeps after [`TRANSIENT_S`] (evenly spaced).
 pub const TRACE_POINTS: usize = 1000;
 
-/// A change to one run that isolates a mechanism.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Counterfactual {
-    /// The setup as it is.
-    None,
-    /// J_r = 0: Ω_r decoupled from the dynamics (no gyroscopic, c9 or reaction term).
-    NoRotorInertia,
-    /// The cross frame's drag constants for this frame too (the frames differ then
-    /// only in the mixer and Table 2's inertias).
-    EqualDrag,
-}
-
-impl Counterfactual {
-    /// What a run's name adds for it ("", " with J_r = 0", " with equal drag").
-    pub fn suffix(self) -> &'static str {
-        match self {
-            Counterfactual::None => "",
-            Counterfactual::NoRotorInertia => " with J_r = 0",
-            Counterfactual::EqualDrag => " with equal drag",
-        }
-    }
-}
+pub use super::setup::Counterfactual;
 
 /// One run a claim needs, for a given setup.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -14,7 +14,6 @@ use crate::scenario::{ScenarioKind, SimConfig};
 use serde::Serialize;
 
 use super::AuditConfig;
-use super::runs::Counterfactual;
 
 /// Motor time constant of the `physical` configuration, s: small brushless motors
 /// with 10-inch propellers spin up with time constants of 20–50 ms (an assumption,
@@ -631,6 +630,30 @@ impl NamedConfig {
                     ),
                 ),
             ],
+        }
+    }
+}
+
+/// A change to one run that isolates a mechanism.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Counterfactual {
+    /// The setup as it is.
+    None,
+    /// J_r = 0: Ω_r decoupled from the dynamics (no gyroscopic, c9 or reaction term).
+    NoRotorInertia,
+    /// The cross frame's drag constants for this frame too (the frames differ then
+    /// only in the mixer and Table 2's inertias).
+    EqualDrag,
+}
+
+impl Counterfactual {
+    /// What a run's name adds for it ("", " with J_r = 0", " with equal drag").
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Counterfactual::None => "",
+            Counterfactual::NoRotorInertia => " with J_r = 0",
+            Counterfactual::EqualDrag => " with equal drag",
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The second page: everything behind the first page's verdicts.
 
 use super::*;
+use crate::audit::budget::{BudgetReport, Budgeted, ClaimBudget};
+use crate::budget::Part;
 
 fn configurations(r: &AuditReport) -> Block {
     let mut blocks = vec![para(
@@ -888,7 +890,7 @@ pub(super) fn page(r: &AuditReport) -> Result<Document> {
     blocks.push(configurations(r));
     blocks.push(step_metrics(r));
     blocks.push(reproduction(r));
-    blocks.push(crate::audit::budget::section(&r.moment_budgets, &r.figures));
+    blocks.push(budget_section(&r.moment_budgets, &r.figures));
     blocks.push(condition_sweeps(r));
     blocks.extend(uncertainty(r));
     blocks.push(sensitivity(r));
@@ -950,4 +952,117 @@ fn condition_sweeps(r: &AuditReport) -> Block {
             Block::List(grids),
         ],
     )
+}
+
+/// The report's section: per claim, the budget table (parts as rows, configurations
+/// as columns), the sentence per configuration and the chart.
+fn budget_section(r: &BudgetReport, figures: &[ReportFigure]) -> Block {
+    let deg = |x: f64| fmt_value(x, Unit::Deg);
+    let mut blocks = vec![Block::Paragraph(Text::plain(format!(
+        "For the nominal run each mechanism is argued on, the moment about every body axis is split into the controller's command as the mixer received it, what the motor limits clipped of it, what the motor lag changed of what the rotors deliver, the rotor reaction J_r Ω̇_r, the gyroscopic moment J_r Ω_r ω, the inertial coupling −ω × (J ω) and Eq 9's c9 term; each part is integrated twice up to the excursion's peak, so that the parts add to ∫ω dt about that axis (the closure says how nearly). A part is dominant at {} or more of Σ|parts|; each dominant part is paired with the run that removes it, since under feedback a budget attributes and the counterfactual shows cause.",
+        fmt_value(r.dominant_share_pct, Unit::Pct)
+    )))];
+    for c in Budgeted::ALL {
+        let mine: Vec<&ClaimBudget> = r.budgets.iter().filter(|b| b.claim == c).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let mut header = vec!["part".to_string()];
+        header.extend(mine.iter().map(|b| b.configuration.name().to_string()));
+        let mut rows: Vec<Vec<Text>> = Part::ALL
+            .iter()
+            .map(|&p| {
+                let mut row = vec![Text::plain(p.label())];
+                row.extend(
+                    mine.iter()
+                        .map(|b| Text::plain(b.own_axis().map_or("–".into(), |a| deg(a.of(p))))),
+                );
+                row
+            })
+            .collect();
+        let lines: [(&str, Vec<Option<f64>>); 5] = [
+            (
+                "sum of the parts",
+                mine.iter()
+                    .map(|b| b.own_axis().map(|a| a.sum_deg))
+                    .collect(),
+            ),
+            (
+                "∫ω dt",
+                mine.iter()
+                    .map(|b| b.own_axis().map(|a| a.rate_integral_deg))
+                    .collect(),
+            ),
+            (
+                "closure",
+                mine.iter()
+                    .map(|b| b.own_axis().map(|a| a.closure_deg))
+                    .collect(),
+            ),
+            (
+                "kinematic difference",
+                mine.iter()
+                    .map(|b| Some(b.kinematic_difference_deg))
+                    .collect(),
+            ),
+            (
+                "excursion at its peak",
+                mine.iter().map(|b| Some(b.excursion_deg)).collect(),
+            ),
+        ];
+        for (label, values) in lines {
+            let mut row = vec![Text::plain(label)];
+            row.extend(
+                values
+                    .into_iter()
+                    .map(|v| Text::plain(v.map_or("–".into(), deg))),
+            );
+            rows.push(row);
+        }
+        let mut sub = vec![Block::Table(Table {
+            id: None,
+            caption: None,
+            header,
+            rows,
+        })];
+        sub.extend(mine.iter().map(|b| {
+            Block::Paragraph(Text::plain(format!(
+                "{}: {}",
+                b.configuration.name(),
+                b.mechanism
+            )))
+        }));
+        sub.extend(r.not_budgeted.iter().filter(|n| n.claim == c).map(|n| {
+            Block::Paragraph(Text::plain(format!(
+                "{}: not budgeted, the run diverged at t = {} ({} = {:e}).",
+                n.configuration.name(),
+                fmt_value(n.diverged_at_s, Unit::S),
+                n.component,
+                n.value
+            )))
+        }));
+        if let Some(f) = figures
+            .iter()
+            .find(|f| f.id == crate::audit::figures::budget_figure_id(c))
+        {
+            sub.push(Block::Figure(f.to_doc()));
+        }
+        let t = c.target();
+        blocks.push(Block::Section(Section {
+            id: format!("budget-{}", c.id().to_lowercase()),
+            title: format!(
+                "{}: {} in the {} frame's {}",
+                c.id(),
+                t.angle.symbol(),
+                t.frame.name(),
+                t.scenario.name()
+            ),
+            blocks: sub,
+        }));
+    }
+    Block::Section(Section {
+        id: "moment-budgets".into(),
+        title: "Moment budgets".into(),
+        blocks,
+    })
 }

@@ -186,14 +186,8 @@ fn link_to(text: impl Into<String>, page: Page, anchor: impl Into<String>) -> Sp
     }
 }
 
-pub(super) fn doc_figure(f: &super::report::ReportFigure) -> DocFigure {
-    DocFigure {
-        id: f.id.clone(),
-        file: f.figure.file_name.clone(),
-        title: f.figure.title.clone(),
-        svg: f.svg.clone(),
-        caption: f.figure.caption.clone(),
-    }
+fn doc_figure(f: &ReportFigure) -> DocFigure {
+    f.to_doc()
 }
 
 /// The first page of the report.
