@@ -50,6 +50,8 @@ pub enum FileKind {
     Config,
     /// An input time series (`replay --input`).
     Input,
+    /// A shard of the Monte Carlo study (`merge`).
+    Shard,
 }
 
 impl fmt::Display for FileKind {
@@ -57,6 +59,7 @@ impl fmt::Display for FileKind {
         f.write_str(match self {
             FileKind::Config => "config",
             FileKind::Input => "input",
+            FileKind::Shard => "shard",
         })
     }
 }
@@ -352,6 +355,106 @@ pub enum AuthorityFault {
     },
 }
 
+/// Why a set of shards of the Monte Carlo study cannot be merged
+/// ([`crate::audit::shard`]). Paths are as given on the command line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShardFault {
+    /// Nothing to merge.
+    #[error("no shard files given: pass the folders `quadspec audit --shard K/M --out DIR` wrote")]
+    NoShards,
+    /// A folder without shard files.
+    #[error("`{path}` holds no shard files (shard-K-of-M.jsonl)")]
+    EmptyFolder {
+        /// The folder.
+        path: String,
+    },
+    /// A file that is not a shard of this format.
+    #[error("`{path}`, line {line}: not a quadspec shard: {message}")]
+    Malformed {
+        /// The file.
+        path: String,
+        /// Line, from 1.
+        line: usize,
+        /// What is wrong there.
+        message: String,
+    },
+    /// A shard file with fewer draws than its share (a run that did not finish).
+    #[error(
+        "`{path}` is shard {shard}/{shards} with {found} draws, not the {expected} of its share: the run did not finish; fly it again"
+    )]
+    Incomplete {
+        /// The file.
+        path: String,
+        /// K.
+        shard: usize,
+        /// M.
+        shards: usize,
+        /// Draws in the file.
+        found: usize,
+        /// Draws of its share.
+        expected: usize,
+    },
+    /// A shard of another study (another seed, draw count, shard count,
+    /// configuration or quadspec version).
+    #[error("`{path}` is a foreign shard: its {field} is {found}, but {expected} in {reference}")]
+    Foreign {
+        /// The file.
+        path: String,
+        /// What differs ("seed", "draw count", ...).
+        field: &'static str,
+        /// Its value there.
+        found: String,
+        /// The value it should have.
+        expected: String,
+        /// Where that value comes from (the first shard's path, or this quadspec).
+        reference: String,
+    },
+    /// One share given twice.
+    #[error("shard {shard}/{shards} is doubled: `{first}` and `{second}` (pass each share once)")]
+    Doubled {
+        /// K.
+        shard: usize,
+        /// M.
+        shards: usize,
+        /// The first file holding it.
+        first: String,
+        /// The second.
+        second: String,
+    },
+    /// Shares not given.
+    #[error(
+        "missing shard{} {} of {shards} (draws {draws}, seed {seed}): fly {} with the other shards' flags",
+        if .missing.len() == 1 { "" } else { "s" },
+        list(.missing),
+        .missing.iter().map(|k| format!("`quadspec audit --shard {k}/{shards}`")).collect::<Vec<_>>().join(", ")
+    )]
+    Missing {
+        /// The missing K, increasing.
+        missing: Vec<usize>,
+        /// M.
+        shards: usize,
+        /// N.
+        draws: usize,
+        /// The seed.
+        seed: u64,
+    },
+}
+
+/// `1, 2 and 4`.
+fn list(v: &[usize]) -> String {
+    match v {
+        [] => String::new(),
+        [one] => one.to_string(),
+        [init @ .., last] => format!(
+            "{} and {last}",
+            init.iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
 /// What went wrong, with the fields a person needs to fix it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
@@ -493,6 +596,9 @@ pub enum Error {
         /// What is wrong there.
         fault: InputFault,
     },
+    /// Shards of the Monte Carlo study that do not make one study.
+    #[error("cannot merge the shards: {0}")]
+    Shard(ShardFault),
     /// Writing an output file failed.
     #[error("cannot write `{path}`: {message}")]
     Io {
@@ -555,7 +661,8 @@ impl Error {
             | Error::NotForCommand { .. }
             | Error::EmptyConfig { .. }
             | Error::Config { .. }
-            | Error::Input { .. } => ErrorKind::BadInput,
+            | Error::Input { .. }
+            | Error::Shard(_) => ErrorKind::BadInput,
             Error::Io { .. } | Error::Diverged { .. } | Error::Integration { .. } => {
                 ErrorKind::RunFailed
             }
@@ -855,6 +962,7 @@ mod tests {
                 },
                 ErrorKind::BadInput,
             ),
+            (Error::Shard(ShardFault::NoShards), ErrorKind::BadInput),
         ]
     }
 

@@ -44,6 +44,20 @@ enum Command {
     /// writes OUT/index.html, OUT/audit.md, OUT/audit.json and OUT/figures/*.svg
     /// (what is in them: docs/audit.md).
     Audit(AuditArgs),
+    /// Merge the shards of a Monte Carlo study (`quadspec audit --shard K/M`): checks
+    /// that they make one study, flies the nominal audit and writes the report a
+    /// single `quadspec audit` of the same seed and draws writes, byte for byte.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, Args)]
+struct MergeArgs {
+    /// Folders of shard files (shard-K-of-M.jsonl), or shard files.
+    #[arg(value_name = "DIR", required = true)]
+    shards: Vec<String>,
+    /// Output folder of the report.
+    #[arg(long, value_name = "DIR", default_value = "report")]
+    out: String,
 }
 
 #[derive(Debug, Args)]
@@ -102,11 +116,45 @@ struct AuditArgs {
     /// numbers agree to round-off.
     #[arg(long, value_name = "ENGINE")]
     engine: Option<String>,
+    /// Fly only shard K of M of the Monte Carlo study (the draws k with k mod M =
+    /// K − 1) and write OUT/shard-K-of-M.jsonl instead of the report; `quadspec merge`
+    /// makes the report of all M.
+    #[arg(long, value_name = "K/M")]
+    shard: Option<String>,
+}
+
+/// Progress on stderr: about a hundred updates, whichever thread gets there.
+fn progress_line(what: &'static str) -> impl Fn(usize, usize) + Sync {
+    use std::io::Write as _;
+    let last = std::sync::atomic::AtomicUsize::new(0);
+    move |done: usize, total: usize| {
+        let step = (total / 100).max(1);
+        if done % step == 0 || done == total {
+            let prev = last.fetch_max(done, std::sync::atomic::Ordering::Relaxed);
+            if done > prev {
+                let mut err = std::io::stderr().lock();
+                let _ = write!(err, "\r{what}: {done}/{total} simulations     ");
+                let _ = err.flush();
+            }
+        }
+    }
+}
+
+/// Writes `text` to `dir/name`, creating `dir`.
+fn write_file(dir: &str, name: &str, text: &str) -> Result<std::path::PathBuf> {
+    let io = |path: &std::path::Path, e: std::io::Error| Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let dir = std::path::Path::new(dir);
+    std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+    let path = dir.join(name);
+    std::fs::write(&path, text).map_err(|e| io(&path, e))?;
+    Ok(path)
 }
 
 fn audit(args: &AuditArgs) -> Result<()> {
     use quadspec::audit::{AuditConfig, run_audit, write_outputs};
-    use std::io::Write as _;
     let mut cfg = if args.quick {
         AuditConfig::quick()
     } else {
@@ -126,19 +174,21 @@ fn audit(args: &AuditArgs) -> Result<()> {
         cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
     }
     let start = std::time::Instant::now();
-    let last = std::sync::atomic::AtomicUsize::new(0);
-    let progress = |done: usize, total: usize| {
-        // About a hundred updates per audit, whichever thread gets there.
-        let step = (total / 100).max(1);
-        if done % step == 0 || done == total {
-            let prev = last.fetch_max(done, std::sync::atomic::Ordering::Relaxed);
-            if done > prev {
-                let mut err = std::io::stderr().lock();
-                let _ = write!(err, "\raudit: {done}/{total} simulations     ");
-                let _ = err.flush();
-            }
-        }
-    };
+    if let Some(id) = &args.shard {
+        let id: quadspec::audit::shard::ShardId = id.parse()?;
+        let text = quadspec::audit::shard::fly(&cfg, id, &progress_line("shard"))?;
+        eprintln!();
+        let path = write_file(&args.out, &id.file_name(), &text)?;
+        eprintln!(
+            "audit: shard {id} of {} draws in {:.1} s; wrote {} (merge all {} with `quadspec merge`)",
+            cfg.mc.draws,
+            start.elapsed().as_secs_f64(),
+            path.display(),
+            id.shards
+        );
+        return Ok(());
+    }
+    let progress = progress_line("audit");
     let report = run_audit(&cfg, &progress)?;
     eprintln!();
     let written = write_outputs(&report, std::path::Path::new(&args.out))?;
@@ -147,6 +197,25 @@ fn audit(args: &AuditArgs) -> Result<()> {
         report.runs,
         report.condition_sweeps.grid_runs + report.condition_sweeps.bisection_runs,
         report.uncertainty.as_ref().map_or(0, |u| u.runs),
+        start.elapsed().as_secs_f64(),
+        written.len(),
+        args.out
+    );
+    Ok(())
+}
+
+fn merge(args: &MergeArgs) -> Result<()> {
+    use quadspec::audit::{shard, write_outputs};
+    let start = std::time::Instant::now();
+    let shards = shard::read_paths(&args.shards)?;
+    let count = shards.len();
+    let report = shard::merge(shards, &progress_line("merge"))?;
+    eprintln!();
+    let written = write_outputs(&report, std::path::Path::new(&args.out))?;
+    eprintln!(
+        "merge: {count} shards of {} draws and {} simulations of the nominal audit in {:.1} s; wrote {} files under {}/",
+        report.config.mc.draws,
+        report.runs,
         start.elapsed().as_secs_f64(),
         written.len(),
         args.out
@@ -670,6 +739,7 @@ fn main() -> ExitCode {
         Command::Linearise(args) => linearise(args),
         Command::Authority(args) => authority(args),
         Command::Audit(args) => audit(args),
+        Command::Merge(args) => merge(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

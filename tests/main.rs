@@ -13,4 +13,5 @@ mod kernel;
 mod model;
 mod paper_quotes;
 mod replay;
+mod shard;
 mod standalone;

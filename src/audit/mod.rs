@@ -38,6 +38,7 @@ pub mod printed;
 pub mod report;
 pub mod runs;
 pub mod setup;
+pub mod shard;
 pub mod sweeps;
 pub mod thresholds;
 pub mod uncertainty;
@@ -344,6 +345,18 @@ pub fn run_audit(
     cfg: &AuditConfig,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<AuditReport> {
+    run_audit_with(cfg, progress, &|needs| {
+        uncertainty::run(cfg, &cfg.mc, needs, progress)
+    })
+}
+
+/// The audit with the Monte Carlo study taken from `study(needs)` (called when
+/// `cfg.mc.draws > 0`): [`run_audit`] flies it, a merge of shards ([`shard`]) reads it.
+pub fn run_audit_with(
+    cfg: &AuditConfig,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    study: &dyn Fn(&[RunRequest]) -> Result<uncertainty::UncertaintyReport>,
+) -> Result<AuditReport> {
     cfg.validate()?;
     let needs = needs();
     let named: Vec<(NamedConfig, Setup)> =
@@ -360,7 +373,7 @@ pub fn run_audit(
     let (reproduction, reproduction_scores) = reproduction(&named_outcomes)?;
     let evidence = misprints::evidence(&PaperInputs::paper()?)?;
     let uncertainty = if cfg.mc.draws > 0 {
-        let mut u = uncertainty::run(cfg, &cfg.mc, &needs, progress)?;
+        let mut u = study(&needs)?;
         let ids: Vec<&str> = registry().iter().map(|c| c.id()).collect();
         u.explain(&|claim, config| {
             let (_, outcomes, _) = named_outcomes.iter().find(|(n, _, _)| *n == config)?;

@@ -49,7 +49,7 @@
 //! quite independent, since the physical-body redraw couples them; their pair is
 //! reported with that caveat.)
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::params::{Params, ParamsSpec};
@@ -59,7 +59,7 @@ use super::claims::Verdict;
 use super::setup::NamedConfig;
 
 /// A parameter of Tables 1–2 the Monte Carlo study draws one relative error factor for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Drawn {
     /// m.
@@ -155,7 +155,7 @@ impl Drawn {
 }
 
 /// How one factor is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Distribution {
     /// 1: the table value.
@@ -208,7 +208,7 @@ impl Distribution {
 }
 
 /// The distributions of every drawn factor.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Uncertainty {
     /// Per parameter, in [`Drawn::ALL`] order.
     pub distributions: Vec<(Drawn, Distribution)>,
@@ -743,6 +743,69 @@ impl UncertaintyReport {
     }
 }
 
+/// The label and unit of a claim's deciding number under one configuration, from the
+/// lowest-indexed draw that has the number.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DecidingLabel {
+    /// The draw it was read from.
+    pub index: u64,
+    /// The number's label.
+    pub label: String,
+    /// Its unit.
+    pub unit: super::claims::Unit,
+}
+
+/// What one draw decided: its factors, and per configuration of [`CONFIGURATIONS`] and
+/// claim of the registry (configuration-major) the verdict and the deciding number
+/// (NaN when the outcome has none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrawOutcome {
+    /// The draw's index.
+    pub index: u64,
+    /// Its factors, in [`Drawn::ALL`] order.
+    pub factors: [f64; 9],
+    /// The verdicts, `configuration * claims + claim`.
+    pub verdicts: Vec<Verdict>,
+    /// The deciding numbers, in the order of `verdicts`.
+    pub numbers: Vec<f64>,
+}
+
+/// Some of a study's draws, flown: everything [`aggregate`] needs from them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Flown {
+    /// The draws, in increasing index.
+    pub draws: Vec<DrawOutcome>,
+    /// Per configuration and claim (as [`DrawOutcome::verdicts`]), the label of the
+    /// deciding number from the lowest-indexed of these draws that has it.
+    pub labels: Vec<Option<DecidingLabel>>,
+    /// Simulations run.
+    pub runs: usize,
+}
+
+impl Flown {
+    /// The union of `parts`, whose draws are disjoint: draws sorted by index, each
+    /// label from the lowest-indexed draw, the runs summed.
+    pub fn union(parts: Vec<Flown>) -> Flown {
+        let mut out = Flown::default();
+        for p in parts {
+            out.runs += p.runs;
+            out.draws.extend(p.draws);
+            if out.labels.len() < p.labels.len() {
+                out.labels.resize(p.labels.len(), None);
+            }
+            for (slot, l) in out.labels.iter_mut().zip(p.labels) {
+                if let Some(l) = l
+                    && slot.as_ref().is_none_or(|s| l.index < s.index)
+                {
+                    *slot = Some(l);
+                }
+            }
+        }
+        out.draws.sort_by_key(|d| d.index);
+        out
+    }
+}
+
 /// Runs the study: every claim under every configuration of [`CONFIGURATIONS`] on
 /// `mc.draws` paired draws; `progress(done, total)` after each chunk of runs.
 pub fn run(
@@ -751,6 +814,20 @@ pub fn run(
     needs: &[super::runs::RunRequest],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<UncertaintyReport> {
+    let indices: Vec<u64> = (0..mc.draws as u64).collect();
+    Ok(aggregate(mc, fly(cfg, mc, needs, &indices, progress)?))
+}
+
+/// Flies the draws `indices` (increasing) of the study: what every claim decides under
+/// every configuration of [`CONFIGURATIONS`]. A draw's outcome depends on the seed and
+/// its index only, not on which other draws fly with it.
+pub fn fly(
+    cfg: &super::AuditConfig,
+    mc: &McConfig,
+    needs: &[super::runs::RunRequest],
+    indices: &[u64],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Flown> {
     use super::claims::registry;
     use super::facts::Facts;
     use super::runs::RunPlan;
@@ -760,18 +837,17 @@ pub fn run(
     mc.uncertainty.validate()?;
     let claims = registry();
     let setups: Vec<_> = CONFIGURATIONS.iter().map(|n| n.setup()).collect();
-    // Per configuration and claim: the verdicts and the deciding numbers, in draw order.
-    let mut verdicts =
-        vec![vec![Vec::<Verdict>::with_capacity(mc.draws); claims.len()]; setups.len()];
-    let mut numbers = vec![vec![Vec::<f64>::with_capacity(mc.draws); claims.len()]; setups.len()];
-    let mut factors: Vec<[f64; 9]> = Vec::with_capacity(mc.draws);
-    let mut labels: Vec<Option<(String, super::claims::Unit)>> = vec![None; claims.len()];
-    let mut runs = 0;
-    let total = mc.draws * setups.len() * needs.len();
-    for start in (0..mc.draws).step_by(CHUNK) {
-        let end = (start + CHUNK).min(mc.draws);
-        let draws: Vec<Draw> = (start..end)
-            .map(|k| draw(&mc.uncertainty, mc.seed, k as u64))
+    let slots = setups.len() * claims.len();
+    let mut out = Flown {
+        draws: Vec::with_capacity(indices.len()),
+        labels: vec![None; slots],
+        runs: 0,
+    };
+    let total = indices.len() * setups.len() * needs.len();
+    for chunk in indices.chunks(CHUNK) {
+        let draws: Vec<Draw> = chunk
+            .iter()
+            .map(|&k| draw(&mc.uncertainty, mc.seed, k))
             .collect::<Result<_>>()?;
         let vehicles: Vec<Vehicle> = draws
             .iter()
@@ -789,52 +865,74 @@ pub fn run(
             }
         }
         let planned = plan.len();
-        let offset = runs;
+        let offset = out.runs;
         let store = plan.run(cfg, &|done, _| progress(offset + done, total))?;
-        runs += planned;
+        out.runs += planned;
         let facts: Vec<Facts> = vehicles
             .par_iter()
             .map(|v| Facts::for_vehicle(v, cfg.speed, cfg.duration))
             .collect::<Result<_>>()?;
-        for (si, s) in setups.iter().enumerate() {
-            for (v, f) in vehicles.iter().zip(&facts) {
+        for ((d, v), f) in draws.iter().zip(&vehicles).zip(&facts) {
+            let mut o = DrawOutcome {
+                index: d.index,
+                factors: d.factors,
+                verdicts: Vec::with_capacity(slots),
+                numbers: Vec::with_capacity(slots),
+            };
+            for s in &setups {
                 let r = store.of_vehicle(s, v.tag);
-                for (ci, c) in claims.iter().enumerate() {
-                    let o = c.evaluate(&r, f)?;
-                    verdicts[si][ci].push(o.verdict);
-                    let n = o.number(c.headline());
-                    if labels[ci].is_none() {
-                        labels[ci] = n.map(|n| (n.label.clone(), n.unit));
+                for c in &claims {
+                    let outcome = c.evaluate(&r, f)?;
+                    let n = outcome.number(c.headline());
+                    let slot = &mut out.labels[o.verdicts.len()];
+                    if slot.is_none() {
+                        *slot = n.map(|n| DecidingLabel {
+                            index: d.index,
+                            label: n.label.clone(),
+                            unit: n.unit,
+                        });
                     }
-                    numbers[si][ci].push(n.map_or(f64::NAN, |n| n.value));
+                    o.verdicts.push(outcome.verdict);
+                    o.numbers.push(n.map_or(f64::NAN, |n| n.value));
                 }
             }
+            out.draws.push(o);
         }
-        factors.extend(draws.iter().map(|d| d.factors));
     }
+    Ok(out)
+}
+
+/// The study of the draws `flown` (every index of `mc.draws`, in order): per claim
+/// and configuration the fractions, influences and quantiles. A claim's deciding label
+/// is that of the first configuration whose draws have the number.
+pub fn aggregate(mc: &McConfig, flown: Flown) -> UncertaintyReport {
+    let claims = super::claims::registry();
     let varied = varied(&mc.uncertainty);
+    let factors: Vec<[f64; 9]> = flown.draws.iter().map(|d| d.factors).collect();
     let mut out = Vec::new();
     for (ci, c) in claims.iter().enumerate() {
+        let label = (0..CONFIGURATIONS.len())
+            .find_map(|si| flown.labels.get(si * claims.len() + ci).cloned().flatten());
         for (si, n) in CONFIGURATIONS.iter().enumerate() {
-            let values = std::mem::take(&mut numbers[si][ci]);
+            let slot = si * claims.len() + ci;
+            let values: Vec<f64> = flown.draws.iter().map(|d| d.numbers[slot]).collect();
+            let verdicts: Vec<Verdict> = flown.draws.iter().map(|d| d.verdicts[slot]).collect();
             out.push(ClaimUncertainty {
                 claim: c.id(),
                 configuration: *n,
                 deciding: c.headline(),
-                deciding_label: labels[ci].as_ref().map_or(String::new(), |l| l.0.clone()),
-                unit: labels[ci]
-                    .as_ref()
-                    .map_or(super::claims::Unit::One, |l| l.1),
-                convergence: convergence(&verdicts[si][ci]),
+                deciding_label: label.as_ref().map_or(String::new(), |l| l.label.clone()),
+                unit: label.as_ref().map_or(super::claims::Unit::One, |l| l.unit),
+                convergence: convergence(&verdicts),
                 influential: influential(&varied, &factors, &values),
                 quantiles: quantiles(&values),
                 values,
-                verdicts: std::mem::take(&mut verdicts[si][ci]),
+                verdicts,
                 explanation: None,
             });
         }
     }
-    Ok(UncertaintyReport {
+    UncertaintyReport {
         draws: mc.draws,
         seed: mc.seed,
         confidence_pct: 100.0 * CONFIDENCE,
@@ -844,8 +942,8 @@ pub fn run(
         configurations: CONFIGURATIONS.to_vec(),
         claims: out,
         factors,
-        runs,
-    })
+        runs: flown.runs,
+    }
 }
 
 #[cfg(test)]
