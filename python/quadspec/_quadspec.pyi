@@ -152,6 +152,28 @@ def audit_json(
     """audit.json of ``quadspec audit``; the report files under ``out`` when given.
     Releases the GIL while it runs."""
 
+def audit_shard(
+    shard: int,
+    shards: int,
+    *,
+    quick: bool = False,
+    draws: Optional[int] = None,
+    seed: Optional[int] = None,
+    config: Optional[str] = None,
+    config_text: Optional[str] = None,
+) -> bytes:
+    """The shard file of ``quadspec audit --shard K/M``; ``config_text`` is the text of
+    the ``--config`` file (``config`` names it in errors, or is read when
+    ``config_text`` is None). Releases the GIL while it runs."""
+
+def audit_merge(
+    shards: List[bytes],
+    out: Optional[str] = None,
+    names: Optional[List[str]] = None,
+) -> str:
+    """audit.json of ``quadspec merge`` of the shard files' bytes; the report files
+    under ``out`` when given. Releases the GIL while it runs."""
+
 def authority_support(
     directions: npt.NDArray[np.float64],
     frame: str = "plus",

@@ -528,6 +528,43 @@ fn linearise_json(
     py.detach(go).map_err(|e| py_err(py, e))
 }
 
+/// The audit configuration `quadspec audit` builds from these flags; `config` is the
+/// path of a TOML file whose `[uncertainty]` table sets the distributions, or, with
+/// `config_text`, that file's text (`config` then only names it in errors).
+fn audit_config(
+    quick: bool,
+    draws: Option<usize>,
+    seed: Option<u64>,
+    config: Option<&str>,
+    config_text: Option<&str>,
+) -> quadspec::Result<quadspec::audit::AuditConfig> {
+    use quadspec::audit::AuditConfig;
+    let mut cfg = if quick {
+        AuditConfig::quick()
+    } else {
+        AuditConfig::paper()
+    };
+    if let Some(draws) = draws {
+        cfg.mc.draws = draws;
+    }
+    if let Some(seed) = seed {
+        cfg.mc.seed = seed;
+    }
+    let origin = config.unwrap_or("config");
+    let text = match (config_text, config) {
+        (Some(t), _) => Some(t.to_string()),
+        (None, Some(path)) => Some(quadspec::config::read_text(
+            path,
+            quadspec::error::FileKind::Config,
+        )?),
+        (None, None) => None,
+    };
+    if let Some(text) = text {
+        cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, origin)?;
+    }
+    Ok(cfg)
+}
+
 /// The audit (`quadspec audit`): its JSON, and the report files under `out` when given.
 #[pyfunction]
 #[pyo3(signature = (out=None, *, quick=false, draws=None, seed=None, config=None))]
@@ -539,24 +576,89 @@ fn audit_json(
     seed: Option<u64>,
     config: Option<String>,
 ) -> PyResult<String> {
-    use quadspec::audit::{AuditConfig, render_json, run_audit, write_outputs};
+    use quadspec::audit::{render_json, run_audit, write_outputs};
     let go = || -> quadspec::Result<String> {
-        let mut cfg = if quick {
-            AuditConfig::quick()
-        } else {
-            AuditConfig::paper()
-        };
-        if let Some(draws) = draws {
-            cfg.mc.draws = draws;
-        }
-        if let Some(seed) = seed {
-            cfg.mc.seed = seed;
-        }
-        if let Some(path) = &config {
-            let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;
-            cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
-        }
+        let cfg = audit_config(quick, draws, seed, config.as_deref(), None)?;
         let report = run_audit(&cfg, &|_, _| {})?;
+        if let Some(dir) = &out {
+            write_outputs(&report, std::path::Path::new(dir))?;
+        }
+        render_json(&report)
+    };
+    py.detach(go).map_err(|e| py_err(py, e))
+}
+
+/// Shard `shard` of `shards` of the audit's Monte Carlo study (`quadspec audit --shard
+/// K/M`): the shard file's bytes. `config_text` is the text of a TOML file with an
+/// `[uncertainty]` table (`config` names it in errors).
+#[pyfunction]
+#[pyo3(signature = (shard, shards, *, quick=false, draws=None, seed=None, config=None, config_text=None))]
+#[allow(clippy::too_many_arguments)]
+fn audit_shard<'py>(
+    py: Python<'py>,
+    shard: usize,
+    shards: usize,
+    quick: bool,
+    draws: Option<usize>,
+    seed: Option<u64>,
+    config: Option<String>,
+    config_text: Option<String>,
+) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+    use quadspec::audit::shard::{self, ShardId};
+    let go = || -> quadspec::Result<String> {
+        let cfg = audit_config(
+            quick,
+            draws,
+            seed,
+            config.as_deref(),
+            config_text.as_deref(),
+        )?;
+        let id: ShardId = format!("{shard}/{shards}").parse()?;
+        shard::fly(&cfg, id, &|_, _| {})
+    };
+    let text = py.detach(go).map_err(|e| py_err(py, e))?;
+    Ok(pyo3::types::PyBytes::new(py, text.as_bytes()))
+}
+
+/// Merges shard files given as bytes (`quadspec merge`): checks that they make one
+/// study, flies the nominal audit, writes the report under `out` when given and
+/// returns audit.json. `names` name the shards in errors (default `shards[i]`).
+#[pyfunction]
+#[pyo3(signature = (shards, out=None, names=None))]
+fn audit_merge(
+    py: Python<'_>,
+    shards: Vec<Bound<'_, pyo3::types::PyBytes>>,
+    out: Option<String>,
+    names: Option<Vec<String>>,
+) -> PyResult<String> {
+    use pyo3::types::PyBytesMethods;
+    use quadspec::audit::{render_json, shard, write_outputs};
+    // Copied out of the Python objects (one memcpy each), so that the GIL is released
+    // while they are read and the nominal audit flies.
+    let shards: Vec<Vec<u8>> = shards.iter().map(|b| b.as_bytes().to_vec()).collect();
+    let go = || -> quadspec::Result<String> {
+        let read = shards
+            .iter()
+            .enumerate()
+            .map(|(i, bytes)| {
+                let name = names
+                    .as_ref()
+                    .and_then(|n| n.get(i).cloned())
+                    .unwrap_or_else(|| format!("shards[{i}]"));
+                let text = std::str::from_utf8(bytes).map_err(|e| {
+                    Error::Shard(quadspec::error::ShardFault::Malformed {
+                        path: name.clone(),
+                        line: 1 + bytes[..e.valid_up_to()]
+                            .iter()
+                            .filter(|&&b| b == b'\n')
+                            .count(),
+                        message: "not UTF-8 text".into(),
+                    })
+                })?;
+                shard::read(&name, text)
+            })
+            .collect::<quadspec::Result<Vec<_>>>()?;
+        let report = shard::merge(read, &|_, _| {})?;
         if let Some(dir) = &out {
             write_outputs(&report, std::path::Path::new(dir))?;
         }
@@ -665,6 +767,8 @@ fn _quadspec(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(replay, m)?)?;
     m.add_function(wrap_pyfunction!(linearise_json, m)?)?;
     m.add_function(wrap_pyfunction!(audit_json, m)?)?;
+    m.add_function(wrap_pyfunction!(audit_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(audit_merge, m)?)?;
     m.add_function(wrap_pyfunction!(authority_support, m)?)?;
     m.add_function(wrap_pyfunction!(authority_vertices, m)?)?;
     m.add_function(wrap_pyfunction!(authority_json, m)?)?;
