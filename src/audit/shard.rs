@@ -195,8 +195,9 @@ pub enum Base {
 pub struct StudySpec {
     /// The base configuration.
     pub base: Base,
-    /// The engine's name.
-    pub engine: String,
+    /// The engine (by its name).
+    #[serde(deserialize_with = "engine_by_name")]
+    pub engine: Engine,
     /// The distributions.
     pub uncertainty: Uncertainty,
 }
@@ -212,7 +213,7 @@ impl StudySpec {
         };
         let spec = StudySpec {
             base,
-            engine: cfg.engine.name().into(),
+            engine: cfg.engine,
             uncertainty: cfg.mc.uncertainty.clone(),
         };
         if spec.config(cfg.mc.draws, cfg.mc.seed)? != *cfg {
@@ -235,9 +236,15 @@ impl StudySpec {
         cfg.mc.seed = seed;
         cfg.mc.uncertainty = self.uncertainty.clone();
         cfg.mc.uncertainty.validate()?;
-        cfg.engine = self.engine.parse::<Engine>()?;
+        cfg.engine = self.engine;
         Ok(cfg)
     }
+}
+
+/// An [`Engine`] read from its name.
+fn engine_by_name<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Engine, D::Error> {
+    let name = String::deserialize(d)?;
+    name.parse().map_err(serde::de::Error::custom)
 }
 
 /// The hash of an audit configuration: 64-bit FNV-1a of its compact JSON, in hex. It
