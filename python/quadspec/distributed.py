@@ -90,6 +90,10 @@ def run_study(
         ) from e
     if threads_per_shard < 1:
         raise ValueError(f"threads_per_shard = {threads_per_shard}: must be at least 1")
+    if draws < 1:
+        raise ValueError(f"draws = {draws}: a sharded study needs at least one draw")
+    if shards is not None and not 1 <= shards <= draws:
+        raise ValueError(f"shards = {shards}: must be between 1 and the draws ({draws})")
     if not ray.is_initialized():
         ray.init(address=address)
     if shards is None:

@@ -56,6 +56,13 @@ def test_a_study_in_four_ray_shards_equals_the_single_run_byte_for_byte(local_ra
     assert report["uncertainty"]["seed"] == SEED
 
 
+def test_bad_study_sizes_are_refused_before_any_task(local_ray):
+    with pytest.raises(ValueError, match="between 1 and the draws"):
+        distributed.run_study(draws=2, shards=3, quick=True)
+    with pytest.raises(ValueError, match="at least one draw"):
+        distributed.run_study(draws=0, quick=True)
+
+
 def test_shards_merge_without_ray_and_a_missing_one_is_named(tmp_path):
     parts = [distributed.run_shard(k, 2, draws=4, seed=SEED, quick=True) for k in (1, 2)]
     assert all(isinstance(p, bytes) for p in parts)
