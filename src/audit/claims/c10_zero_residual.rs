@@ -142,22 +142,18 @@ fn outcome(e: &Evidence) -> Outcome {
             }
         }
     }
+    // The yaw step's Ω_r and cross-axis angle, plus then cross.
+    let at = |k: usize, f: fn(&(String, String)) -> &str| yaw.get(k).map_or("", f);
+    let (wp, wc) = (at(0, |y| y.0.as_str()), at(1, |y| y.0.as_str()));
+    let (xp, xc) = (at(0, |y| y.1.as_str()), at(1, |y| y.1.as_str()));
     let m = format!(
-        "Ω_r is also how a quadrotor yaws: at hover ∂Ω_r/∂u4 = {sens} in both frames, so no yaw command leaves it at zero. In yaw45 Ω_r moves by {} (plus) and {} (cross) while the cross-axis angle stays at {} and {}: the gyroscopic moment −ω × J_r Ω_r e_z vanishes for a rotation about z, so it is Ω_r together with a roll or pitch rate, not Ω_r itself, that couples the axes. Runs with Ω_r above {small} and a visible ({vis}) cross-axis excursion that Ω_r causes (at least {cause} of it gone with J_r = 0): {}; without a visible one: {}; with a visible one that stays without Ω_r, so no evidence either way: {}.",
-        yaw.first().map(|y| y.0.as_str()).unwrap_or(""),
-        yaw.get(1).map(|y| y.0.as_str()).unwrap_or(""),
-        yaw.first().map(|y| y.1.as_str()).unwrap_or(""),
-        yaw.get(1).map(|y| y.1.as_str()).unwrap_or(""),
+        "Ω_r is also how a quadrotor yaws: at hover ∂Ω_r/∂u4 = {sens} in both frames, so no yaw command leaves it at zero. In yaw45 Ω_r moves by {wp} (plus) and {wc} (cross) while the cross-axis angle stays at {xp} and {xc}: the gyroscopic moment −ω × J_r Ω_r e_z vanishes for a rotation about z, so it is Ω_r together with a roll or pitch rate, not Ω_r itself, that couples the axes. Runs with Ω_r above {small} and a visible ({vis}) cross-axis excursion that Ω_r causes (at least {cause} of it gone with J_r = 0): {}; without a visible one: {}; with a visible one that stays without Ω_r, so no evidence either way: {}.",
         words(&for_),
         words(&against),
         words(&other.iter().map(String::as_str).collect::<Vec<_>>())
     );
     let summary = format!(
-        "In the yaw step Ω_r moves by {} (plus) and {} (cross) while the cross-axis angle stays at {} and {}; runs in which Ω_r causes a visible excursion: {}.",
-        yaw.first().map(|y| y.0.as_str()).unwrap_or(""),
-        yaw.get(1).map(|y| y.0.as_str()).unwrap_or(""),
-        yaw.first().map(|y| y.1.as_str()).unwrap_or(""),
-        yaw.get(1).map(|y| y.1.as_str()).unwrap_or(""),
+        "In the yaw step Ω_r moves by {wp} (plus) and {wc} (cross) while the cross-axis angle stays at {xp} and {xc}; runs in which Ω_r causes a visible excursion: {}.",
         words(&for_)
     );
     Outcome::new(decide(e), n, m, summary)
