@@ -210,25 +210,24 @@ fn outcome(e: &Evidence) -> Outcome {
         },
         r[2]
     );
-    let (Some(tilt_evidence), Some(omega_evidence)) = (
-        tilt_numbers.into_iter().next(),
-        omega_numbers.into_iter().next(),
-    ) else {
-        unreachable!("the loop over the two manoeuvres adds both numbers")
-    };
     let mut o = Outcome::new(decide(e), n, m, summary);
-    o.descriptions.push(Description {
-        quote: crate::paper::quotes::claims::CROSS_AXIS_TRANSIENT,
-        check: "the plus frame's pitch is visible in roll45 and its roll in pitch45",
-        reproduced: other_tilt.iter().all(|&b| b),
-        evidence: tilt_evidence,
-    });
-    o.descriptions.push(Description {
-        quote: crate::paper::quotes::citations::OMEGA_R_COMPARISON,
-        check: "the plus frame's Ω_r moves more than the cross frame's in roll45 and pitch45",
-        reproduced: omega_r.iter().all(|&b| b),
-        evidence: omega_evidence,
-    });
+    // The roll step's numbers are the evidence (the loop above adds one per manoeuvre).
+    if let Some(evidence) = tilt_numbers.into_iter().next() {
+        o.descriptions.push(Description {
+            quote: crate::paper::quotes::claims::CROSS_AXIS_TRANSIENT,
+            check: "the plus frame's pitch is visible in roll45 and its roll in pitch45",
+            reproduced: other_tilt.iter().all(|&b| b),
+            evidence,
+        });
+    }
+    if let Some(evidence) = omega_numbers.into_iter().next() {
+        o.descriptions.push(Description {
+            quote: crate::paper::quotes::citations::OMEGA_R_COMPARISON,
+            check: "the plus frame's Ω_r moves more than the cross frame's in roll45 and pitch45",
+            reproduced: omega_r.iter().all(|&b| b),
+            evidence,
+        });
+    }
     o
 }
 
