@@ -41,8 +41,9 @@ enum Command {
     Authority(AuthorityArgs),
     /// Audit the paper: its claims C1–C11 under three named configurations, the
     /// Monte Carlo study over its parameters, the misprints and the conventions;
-    /// writes OUT/index.html, OUT/audit.md, OUT/audit.json and OUT/figures/*.svg
-    /// (what is in them: docs/audit.md).
+    /// writes the report's two pages (OUT/index.html and OUT/details.html, the same
+    /// as OUT/audit.md and OUT/details.md), OUT/audit.json and OUT/figures/*.svg (what
+    /// is in them: docs/audit.md).
     Audit(AuditArgs),
     /// Merge the shards of a Monte Carlo study (`quadspec audit --shard K/M`): checks
     /// that they make one study, flies the nominal audit and writes the report a
@@ -193,7 +194,7 @@ fn audit(args: &AuditArgs) -> Result<()> {
     eprintln!();
     let written = write_outputs(&report, std::path::Path::new(&args.out))?;
     eprintln!(
-        "audit: {} simulations, {} of the condition sweeps and {} of the Monte Carlo study in {:.1} s; wrote {} files under {}/ (open index.html; audit.md, audit.json, figures/)",
+        "audit: {} simulations, {} of the condition sweeps and {} of the Monte Carlo study in {:.1} s; wrote {} files under {}/ (open index.html; details.html, audit.md, details.md, audit.json, figures/)",
         report.runs,
         report.condition_sweeps.grid_runs + report.condition_sweeps.bisection_runs,
         report.uncertainty.as_ref().map_or(0, |u| u.runs),
