@@ -251,18 +251,20 @@ pub struct Finding {
 }
 
 impl Finding {
-    /// A finding from its texts `[printed, consistent, check]`, value, verdict, detail
-    /// and class reason, with no quotes.
+    /// A finding from the paper's printed form (a [`Rendering`] of `src/paper/`, never
+    /// typed by the check), its texts `[consistent, check]`, value, verdict, detail and
+    /// class reason, with no quotes.
     pub fn new(
-        texts: [&str; 3],
+        printed: &Rendering,
+        texts: [&str; 2],
         value: f64,
         verdict: Verdict,
         detail: String,
         reason: String,
     ) -> Self {
-        let [printed, consistent, check] = texts;
+        let [consistent, check] = texts;
         Finding {
-            printed: printed.into(),
+            printed: printed.text().into(),
             consistent: consistent.into(),
             check: check.into(),
             value,

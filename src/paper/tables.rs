@@ -6,6 +6,7 @@
 //! own conversions (30 Cm → 0.30 m).
 
 use super::Quote;
+use super::printed::Rendering;
 use super::quotes;
 
 /// One printed number: `mantissa × 10^exponent` in `unit` (as printed), from `quote`.
@@ -110,6 +111,56 @@ pub const EFFECTIVE_AREA_CROSS: Printed =
 /// The Results text: the plus frame's effective area in x or y travel, "0.01356 m^2".
 pub const EFFECTIVE_AREA_PLUS: Printed =
     printed("0.01356", 0, 0.01356, "m2", quotes::EFFECTIVE_AREAS);
+
+/// The 180 W of the Results text, as the misprint list shows it.
+pub fn hover_power_rendering() -> Rendering {
+    Rendering::computed(format!(
+        "hover power of the collective = {} W",
+        HOVER_POWER.value
+    ))
+}
+
+/// Table 1's J_r, as the misprint list shows it.
+pub fn jr_rendering() -> Rendering {
+    Rendering::computed(format!("J_r = {} kg·m²", JR.value))
+}
+
+/// Table 1's K_h over its K_f, as the misprint list shows it.
+pub fn kh_over_kf_rendering() -> Rendering {
+    Rendering::computed(format!("K_h/K_f = {:e}/{:e} m", KH.value, KF.value))
+}
+
+/// Eq 37 with Table 1's K_d and the Results text's areas, as the misprint list shows
+/// them.
+pub fn drag_constant_rendering() -> Rendering {
+    Rendering::computed(format!(
+        "K_d = ½ ρ C_D A (Eq 37), K_d = {} / {} kg/m (Table 1), A = {} / {} m² (Results)",
+        KD_XY_PLUS.mantissa,
+        KD_XY_CROSS.mantissa,
+        EFFECTIVE_AREA_PLUS.mantissa,
+        EFFECTIVE_AREA_CROSS.mantissa
+    ))
+}
+
+/// Table 2, as the misprint list shows it.
+pub fn inertia_rendering() -> Rendering {
+    Rendering::computed(format!(
+        "plus {:?}, cross {:?} kg·m² (Table 2)",
+        INERTIA_PLUS.map(|p| p.value),
+        INERTIA_CROSS.map(|p| p.value)
+    ))
+}
+
+/// The renderings of this module's values.
+pub fn renderings() -> Vec<Rendering> {
+    vec![
+        hover_power_rendering(),
+        jr_rendering(),
+        kh_over_kf_rendering(),
+        drag_constant_rendering(),
+        inertia_rendering(),
+    ]
+}
 
 /// Every printed value of this module.
 pub fn all() -> Vec<Printed> {

@@ -7,6 +7,9 @@ use crate::misprints::{
     euler_rate_matrix_inv_derivative, fmt_vec, max_over_angles, orthogonality_residual,
     residual_verdict, rotation_body_to_world,
 };
+use crate::paper::printed::{
+    EQ2_3_LABELS_RENDERING, EQ3_RENDERING, EQ12_RENDERING, EQ13_ROW3_RENDERING, EQ14_ROW3_RENDERING,
+};
 use nalgebra::Matrix3;
 
 /// The six namings of Eq 3's symbols (φ, θ, ψ) as (roll, pitch, yaw) indices: entry k
@@ -67,8 +70,8 @@ pub(super) fn eq3_orthogonality(_: &Context) -> Finding {
         })
         .collect();
     Finding::new(
+        &EQ3_RENDERING,
         [
-            "R = [[cθ cφ, sφ cψ − cφ sψ, cφ sθ cψ + sφ sψ], [cθ sφ, sφ sθ + cφ sψ, cφ sθ sψ − sφ cψ], [−sθ, sφ cθ, cφ cθ]]",
             "R = Rz(ψ) Ry(θ) Rx(φ) = [[cψ cθ, cψ sθ sφ − sψ cφ, cψ sθ cφ + sψ sφ], [sψ cθ, sψ sθ sφ + cψ cφ, sψ sθ cφ − cψ sφ], [−sθ, cθ sφ, cθ cφ]]",
             "orthogonality residual max|RᵀR − I| over the test angles",
         ],
@@ -104,8 +107,8 @@ pub(super) fn eq13_t(_: &Context) -> Finding {
         (eq13_printed_t(f, t) * eq14_printed_tinv(f, t) - Matrix3::identity()).amax()
     });
     Finding::new(
+        &EQ13_ROW3_RENDERING,
         [
-            "T row 3 = (0, sφ, cφ cθ) (Eq 13)",
             "T row 3 = (0, sφ/cθ, cφ/cθ), fixed by rows 1–2, (1, sφ tθ, cφ tθ) and (0, cφ, −sφ)",
             "max|row 3 of the printed T − row 3 of the Z-Y-X T| over the test angles",
         ],
@@ -131,8 +134,8 @@ pub(super) fn eq14_tinv(_: &Context) -> Finding {
         d[(2, 0)].abs().max(d[(2, 2)].abs())
     });
     Finding::new(
+        &EQ14_ROW3_RENDERING,
         [
-            "T⁻¹ row 3 = (0, sφ, cφ cθ) (Eq 14)",
             "T⁻¹ row 3 = (0, −sφ, cφ cθ), fixed by rows 1–2, (1, 0, −sθ) and (0, cφ, sφ cθ)",
             "max|row 3 of the printed T⁻¹ − row 3 of the Z-Y-X T⁻¹| over the test angles",
         ],
@@ -154,8 +157,8 @@ pub(super) fn eq12_dropped_term(ctx: &Context) -> Finding {
     let missing = euler_rate_matrix_inv_derivative(phi0, theta0, eta_dot[0], eta_dot[1]) * eta_dot;
     let v = missing.amax();
     Finding::new(
+        &EQ12_RENDERING,
         [
-            "(ṗ, q̇, ṙ) = T⁻¹ (φ̈, θ̈, ψ̈)",
             "(ṗ, q̇, ṙ) = T⁻¹ (φ̈, θ̈, ψ̈) + (dT⁻¹/dt) (φ̇, θ̇, ψ̇)",
             "max-abs of the dropped term (dT⁻¹/dt) η̇ at the test state, rad/s²",
         ],
@@ -186,8 +189,8 @@ pub(super) fn rotation_labels(_: &Context) -> Finding {
             .amax()
     });
     Finding::new(
+        &EQ2_3_LABELS_RENDERING,
         [
-            "Eq 3 labelled R_v^b (vehicle → body, Eq 2); Eq 35 rotates the thrust with R_v^b",
             "Eq 3's entries (third row and column) are those of R_b^v (body → vehicle), which Eq 42 uses",
             "max difference of Eq 3's third column from that of Eq 2's R_v^b",
         ],

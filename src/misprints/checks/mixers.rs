@@ -6,8 +6,13 @@ use crate::conventions::{
     EquationId, FrameSearch, LABELLINGS, LabelledFrame, Labelling, Origin, Statement,
 };
 use crate::frame::Frame;
-use crate::misprints::{Context, Finding, Verdict, misprint_if};
+use crate::misprints::{Context, Finding, Rendering, Verdict, misprint_if};
 use crate::paper::Quote;
+use crate::paper::printed::{
+    CROSS_ROLL_RECIPE_RENDERING, EQ18_20_21_RENDERING, EQ19_RENDERING, EQ22_ROLL_PITCH_RENDERING,
+    EQ23_ARTEFACT_READING_RENDERING, EQ23_RENDERING, EQ24_27_RENDERING, EQ29_PITCH_RENDERING,
+    EQ30_RENDERING, PLUS_ROLL_RECIPE_RENDERING, ROTOR_ORDER_RENDERING,
+};
 use EquationId::*;
 use nalgebra::Matrix4;
 
@@ -56,7 +61,8 @@ impl View<'_> {
 fn with_frame(
     ctx: &Context,
     frame: Frame,
-    texts: [&str; 3],
+    printed: &Rendering,
+    texts: [&str; 2],
     f: impl FnOnce(&View) -> Finding,
 ) -> Finding {
     let found = match &ctx.conventions {
@@ -72,6 +78,7 @@ fn with_frame(
             f(&View { f: fs, lf })
         }
         Err(why) => Finding::new(
+            printed,
             texts,
             0.0,
             Verdict::CannotEvaluateAsPrinted,
@@ -95,8 +102,15 @@ fn consistent_if(ok: bool) -> Verdict {
 }
 
 /// A pair of equations that must hold together: misprint when no labelling does.
-fn pair(ctx: &Context, frame: Frame, a: EquationId, b: EquationId, texts: [&str; 3]) -> Finding {
-    with_frame(ctx, frame, texts, |v| {
+fn pair(
+    ctx: &Context,
+    frame: Frame,
+    a: EquationId,
+    b: EquationId,
+    printed: &Rendering,
+    texts: [&str; 2],
+) -> Finding {
+    with_frame(ctx, frame, printed, texts, |v| {
         let both = v.both(a, b);
         let detail = format!(
             "{} alone holds under {} of {LABELLINGS} labellings of the {frame} frame (e.g. {}), {} under {} (the crate's convention: {}), together under {both}.",
@@ -122,18 +136,26 @@ fn pair(ctx: &Context, frame: Frame, a: EquationId, b: EquationId, texts: [&str;
         };
         let mut quotes = v.quote(a);
         quotes.extend(v.quote(b));
-        Finding::new(texts, both as f64, misprint_if_zero(both), detail, reason).quoting(&quotes)
+        Finding::new(
+            printed,
+            texts,
+            both as f64,
+            misprint_if_zero(both),
+            detail,
+            reason,
+        )
+        .quoting(&quotes)
     })
 }
 
 /// E4: Eq 19 prints the cross pitch row equal to Eq 18's roll row.
 pub(super) fn eq19_against_eq18(ctx: &Context) -> Finding {
+    let printed = &EQ19_RENDERING;
     let texts = [
-        "M_θ = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2 (the same row as Eq 18's roll)",
         "M_θ = (Ω2² + Ω3² − Ω1² − Ω4²) L K_f/√2 (Eq 21 row 2)",
         "labellings of the cross frame under which Eqs 18 and 19 both hold",
     ];
-    let mut f = pair(ctx, Frame::Cross, Eq18, Eq19, texts);
+    let mut f = pair(ctx, Frame::Cross, Eq18, Eq19, printed, texts);
     if let Some(fs) = frame_search(ctx, Frame::Cross) {
         f.detail.push_str(&format!(
             " Eq 19 also contradicts Eq 21 ({} common labellings) and agrees with Eq 22's u3 ({}). The extraction prints Eq 19 exactly as Eq 18, the doubled '=' included, so a repetition by the extraction cannot be excluded; Eq 21's row 2 is the consistent pitch row. The sentence above Eq 19 names Eq 18's axis too, a separate printed slip checked on its own (E38).",
@@ -146,12 +168,12 @@ pub(super) fn eq19_against_eq18(ctx: &Context) -> Finding {
 
 /// E5: Eq 22 swaps the roll and pitch rows of Eq 21.
 pub(super) fn eq22_against_eq21(ctx: &Context) -> Finding {
+    let printed = &EQ22_ROLL_PITCH_RENDERING;
     let texts = [
-        "u2 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2 (roll), u3 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2 (pitch)",
         "u2 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2, u3 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2 (Eq 21)",
         "labellings of the cross frame under which Eqs 21 and 22 both hold",
     ];
-    let mut f = pair(ctx, Frame::Cross, Eq21, Eq22, texts);
+    let mut f = pair(ctx, Frame::Cross, Eq21, Eq22, printed, texts);
     if let Some(fs) = frame_search(ctx, Frame::Cross) {
         f.detail.push_str(&format!(
             " Eq 23, printed as Eq 22's mixer, contradicts it too (common labellings under its artefact reading: {}) while it inverts Eq 21 ({}): Eq 22's u2 and u3 are swapped.",
@@ -164,12 +186,12 @@ pub(super) fn eq22_against_eq21(ctx: &Context) -> Finding {
 
 /// E7: Eq 29's pitch row has the opposite sign of Eq 25 (and Eq 27).
 pub(super) fn eq29_against_eq27(ctx: &Context) -> Finding {
+    let printed = &EQ29_PITCH_RENDERING;
     let texts = [
-        "u3 = L K_f (Ω1² − Ω3²); matrix row 3 = (L K_f, 0, −L K_f, 0)",
         "u3 = L K_f (Ω3² − Ω1²) (Eqs 25, 27)",
         "labellings of the plus frame under which Eqs 27 and 29 both hold",
     ];
-    let mut f = pair(ctx, Frame::Plus, Eq27, Eq29, texts);
+    let mut f = pair(ctx, Frame::Plus, Eq27, Eq29, printed, texts);
     if let Some(fs) = frame_search(ctx, Frame::Plus) {
         f.detail.push_str(&format!(
             " Eq 29 agrees with Eq 24's roll row ({} common labellings) and contradicts Eq 25's pitch row ({}): its u3 is Eq 25's with the sign flipped.",
@@ -182,27 +204,33 @@ pub(super) fn eq29_against_eq27(ctx: &Context) -> Finding {
 
 /// E9: the Results text rolls the plus frame with motors 3 and 1; Eq 24 with 4 and 2.
 pub(super) fn plus_roll_recipe(ctx: &Context) -> Finding {
+    let printed = &PLUS_ROLL_RECIPE_RENDERING;
     let texts = [
-        "to roll the plus frame right, increase motor 3 and decrease motor 1",
         "roll right = increase motor 4, decrease motor 2 (Eq 24)",
         "labellings of the plus frame under which the recipe and Eq 24 both hold",
     ];
-    pair(ctx, Frame::Plus, Eq24, RollRecipe, texts)
+    pair(ctx, Frame::Plus, Eq24, RollRecipe, printed, texts)
 }
 
 /// E30: the cross roll recipe against Eq 21 (a control: they agree).
 pub(super) fn cross_roll_recipe(ctx: &Context) -> Finding {
+    let printed = &CROSS_ROLL_RECIPE_RENDERING;
     let texts = [
-        "to roll the cross frame right, raise motors 3 and 4, lower motors 1 and 2",
         "positive roll from u2 = (Ω3² + Ω4² − Ω1² − Ω2²) L K_f/√2 (Eq 21)",
         "labellings of the cross frame under which the recipe and Eq 21 both hold",
     ];
-    pair(ctx, Frame::Cross, Eq21, RollRecipe, texts)
+    pair(ctx, Frame::Cross, Eq21, RollRecipe, printed, texts)
 }
 
 /// The rows of a consistent moment equation hold under the crate's convention.
-fn moment_rows(ctx: &Context, frame: Frame, ids: &[EquationId], texts: [&str; 3]) -> Finding {
-    with_frame(ctx, frame, texts, |v| {
+fn moment_rows(
+    ctx: &Context,
+    frame: Frame,
+    ids: &[EquationId],
+    printed: &Rendering,
+    texts: [&str; 2],
+) -> Finding {
+    with_frame(ctx, frame, printed, texts, |v| {
         let all = ids.iter().all(|&id| v.crate_ok(id));
         let joint = ids
             .iter()
@@ -220,7 +248,15 @@ fn moment_rows(ctx: &Context, frame: Frame, ids: &[EquationId], texts: [&str; 3]
             names.join(", ")
         );
         let quotes: Vec<Quote> = ids.iter().flat_map(|&id| v.quote(id)).collect();
-        Finding::new(texts, joint as f64, consistent_if(all), detail, reason).quoting(&quotes)
+        Finding::new(
+            printed,
+            texts,
+            joint as f64,
+            consistent_if(all),
+            detail,
+            reason,
+        )
+        .quoting(&quotes)
     })
 }
 
@@ -230,8 +266,8 @@ pub(super) fn cross_moment_rows(ctx: &Context) -> Finding {
         ctx,
         Frame::Cross,
         &[Eq18, Eq20, Eq21],
+        &EQ18_20_21_RENDERING,
         [
-            "M_B = ((Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2, (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2, (Ω1² − Ω2² + Ω3² − Ω4²) K_H)",
             "rows 2–4 of B_cross",
             "labellings under which Eqs 18, 20 and 21 hold, the crate's among them",
         ],
@@ -244,8 +280,8 @@ pub(super) fn plus_moment_rows(ctx: &Context) -> Finding {
         ctx,
         Frame::Plus,
         &[Eq24, Eq25, Eq26, Eq27],
+        &EQ24_27_RENDERING,
         [
-            "M_B = ((Ω4² − Ω2²) L K_f, (Ω3² − Ω1²) L K_f, K_H (Ω1² − Ω2² + Ω3² − Ω4²))",
             "rows 2–4 of B_plus",
             "labellings under which Eqs 24–27 hold, the crate's among them",
         ],
@@ -276,13 +312,13 @@ fn readings_text(v: &View, id: EquationId) -> String {
 
 /// E6: Eq 23's five-row shape.
 pub(super) fn eq23_shape(ctx: &Context) -> Finding {
+    let printed = &EQ23_RENDERING;
     let texts = [
-        "(Ω1², ..., Ω4²) = ¼ M (u1, ..., u4) with a 5×4 M whose first row has three entries",
         "(Ω1², ..., Ω4²) = B_cross⁻¹ (u1, ..., u4), a 4×4 matrix",
         "shape of the printed mixer, and the convention search over its artefact readings",
     ];
     let rows = crate::paper::printed::EQ23_PRINTED.len();
-    with_frame(ctx, Frame::Cross, texts, |v| {
+    with_frame(ctx, Frame::Cross, printed, texts, |v| {
         let artefacts = v.f.equation(Eq23).map_or(0, |e| {
             e.readings
                 .iter()
@@ -317,6 +353,7 @@ pub(super) fn eq23_shape(ctx: &Context) -> Finding {
             }
         );
         Finding::new(
+            printed,
             texts,
             rows as f64,
             Verdict::CannotEvaluateAsPrinted,
@@ -329,12 +366,12 @@ pub(super) fn eq23_shape(ctx: &Context) -> Finding {
 
 /// E19: Eq 23's artefact reading is the inverse of the crate's cross B (control).
 pub(super) fn eq23_artefact_reading(ctx: &Context) -> Finding {
+    let printed = &EQ23_ARTEFACT_READING_RENDERING;
     let texts = [
-        "Eq 23 with row 1 completed by −√2/(L K_f) and the printed row 4 dropped",
         "B_cross⁻¹",
         "labellings under which the artefact reading is the exact inverse of the labelled B",
     ];
-    with_frame(ctx, Frame::Cross, texts, |v| {
+    with_frame(ctx, Frame::Cross, printed, texts, |v| {
         let best = v.f.equation(Eq23).and_then(|e| {
             e.readings
                 .iter()
@@ -353,7 +390,14 @@ pub(super) fn eq23_artefact_reading(ctx: &Context) -> Finding {
         let reason = format!(
             "with the artefacts undone Eq 23 is B_cross⁻¹ under the crate's convention ({n} labellings)"
         );
-        Finding::new(texts, n as f64, consistent_if(crate_ok), detail, reason)
+        Finding::new(
+            printed,
+            texts,
+            n as f64,
+            consistent_if(crate_ok),
+            detail,
+            reason,
+        )
     })
 }
 
@@ -375,12 +419,12 @@ fn eq29_times(v: &View, reading: &Statement) -> Option<Matrix4<f64>> {
 
 /// E8 (and E20): Eq 30 is not the inverse of any labelled plus B.
 pub(super) fn eq30_inverse(ctx: &Context) -> Finding {
+    let printed = &EQ30_RENDERING;
     let texts = [
-        "(Ω1², Ω2², Ω4²) = ¼ [[1/k_f, 0, 1/(L k_f), 1/k_H], [0, −1/(L k_f), 0, −1/k_H], [1/k_f, 0, −1/(L k_f), 1/k_H], [1/k_f, 1/(L k_f), 0, −k_H]] u",
         "(Ω1², ..., Ω4²) = B⁻¹ u, B⁻¹ = [[1/(4K_f), 0, −1/(2L K_f), 1/(4K_h)], [1/(4K_f), −1/(2L K_f), 0, −1/(4K_h)], [1/(4K_f), 0, 1/(2L K_f), 1/(4K_h)], [1/(4K_f), 1/(2L K_f), 0, −1/(4K_h)]]",
         "labellings of the plus frame under which some reading of Eq 30 is the exact inverse of B",
     ];
-    with_frame(ctx, Frame::Plus, texts, |v| {
+    with_frame(ctx, Frame::Plus, printed, texts, |v| {
         let n = v.n(Eq30);
         let against_29: Vec<String> = v
             .f
@@ -414,18 +458,26 @@ pub(super) fn eq30_inverse(ctx: &Context) -> Finding {
         let reason = format!(
             "no reading of Eq 30 (as printed, its artefacts undone, or repaired) is the inverse of B under any of the {LABELLINGS} labellings ({n}): an entry no labelling explains is wrong; its sign structure holds under {sign} labellings"
         );
-        Finding::new(texts, n as f64, misprint_if_zero(n), detail, reason).quoting(&v.quote(Eq30))
+        Finding::new(
+            printed,
+            texts,
+            n as f64,
+            misprint_if_zero(n),
+            detail,
+            reason,
+        )
+        .quoting(&v.quote(Eq30))
     })
 }
 
 /// E29: Section 2.1's rotor-order sentence, read as a layout.
 pub(super) fn order_sentence(ctx: &Context) -> Finding {
+    let printed = &ROTOR_ORDER_RENDERING;
     let texts = [
-        "the linear movement of the quadcopter as the actuators from 1 to 4 are forward, backward, left and right, and level",
         "a sentence with five items for four actuators: no layout can be read from it with certainty",
         "full-rank labellings under which a layout reading of the sentence and the spin sentence both hold",
     ];
-    with_frame(ctx, Frame::Plus, texts, |v| {
+    with_frame(ctx, Frame::Plus, printed, texts, |v| {
         let order = v.f.equation(OrderSentence).map(|e| e.set().clone());
         let spins = v.f.equation(SpinSentence).map(|e| e.set().clone());
         let both = match (order, spins) {
@@ -450,6 +502,7 @@ pub(super) fn order_sentence(ctx: &Context) -> Finding {
             "the sentence lists five items for four actuators and speaks of movement, not places; read as a layout either way, it leaves {full_rank} controllable frames with the paper's spins"
         );
         Finding::new(
+            printed,
             texts,
             full_rank as f64,
             misprint_if_zero(full_rank),

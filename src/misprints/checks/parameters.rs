@@ -16,10 +16,10 @@ pub(super) fn hover_power_gap(ctx: &Context) -> Finding {
     let h = &ctx.hover;
     let gap = h.power_table_w - PAPER_HOVER_POWER_W;
     Finding::new(
+        &tables::hover_power_rendering(),
         [
-            &format!("hover power of the collective = {PAPER_HOVER_POWER_W} W"),
             "P_h = 4 K_h Ω_h³ = 4 K_h (m g/4 K_f)^{3/2}",
-            "P_h(Table 1) − 180 W",
+            &format!("P_h(Table 1) − {PAPER_HOVER_POWER_W} W"),
         ],
         gap,
         misprint_if((gap / PAPER_HOVER_POWER_W).abs() > POWER_RELATIVE_TOLERANCE),
@@ -46,8 +46,8 @@ pub(super) fn rotor_inertia(ctx: &Context) -> Finding {
     let estimate = thin_rod_inertia(PROP_MASS_KG, PROP_DIAMETER_M);
     let ratio = i.jr / estimate;
     Finding::new(
+        &tables::jr_rendering(),
         [
-            &format!("J_r = {} kg·m²", i.jr),
             "a propeller-and-rotor inertia of order 1e-5 to 1e-4 kg·m²",
             "J_r / (1/12) m d² of a thin-rod propeller estimate",
         ],
@@ -75,9 +75,12 @@ pub(super) fn kh_over_kf(ctx: &Context) -> Finding {
     let ct_typical = (CT_RANGE[0]..=CT_RANGE[1]).contains(&h.ct);
     let cp_typical = (CP_RANGE[0]..=CP_RANGE[1]).contains(&h.cp);
     Finding::new(
+        &tables::kh_over_kf_rendering(),
         [
-            &format!("K_h/K_f = {:e}/{:e} m", ctx.inputs.kh, ctx.inputs.kf),
-            "K_h/K_f = C_P D/(2π C_T), about 0.01–0.03 m for 8–12-inch propellers; a hover figure of merit of 0.5–0.75",
+            &format!(
+                "K_h/K_f = C_P D/(2π C_T), about 0.01–0.03 m for 8–12-inch propellers; a hover figure of merit of {}–{}",
+                FIGURE_OF_MERIT_RANGE[0], FIGURE_OF_MERIT_RANGE[1]
+            ),
             "K_h/K_f in metres against the typical range",
         ],
         h.kh_over_kf_m,
@@ -129,15 +132,12 @@ pub(super) fn drag_coefficient(_: &Context) -> Finding {
     let kdz = Frame::Plus.paper_params().drag[2];
     let area_z = 2.0 * kdz / (d.air_density * BLUFF_BODY_CD_RANGE[1]);
     Finding::new(
+        &tables::drag_constant_rendering(),
         [
             &format!(
-                "K_d = ½ ρ C_D A (Eq 37), K_d = {} / {} kg/m (Table 1), A = {} / {} m² (Results)",
-                tables::KD_XY_PLUS.mantissa,
-                tables::KD_XY_CROSS.mantissa,
-                tables::EFFECTIVE_AREA_PLUS.mantissa,
-                tables::EFFECTIVE_AREA_CROSS.mantissa
+                "a bluff body's C_D between {} (sphere) and {:.1} (flat plate broadside)",
+                BLUFF_BODY_CD_RANGE[0], BLUFF_BODY_CD_RANGE[1]
             ),
-            "a bluff body's C_D between 0.47 (sphere) and 2.0 (flat plate broadside)",
             "the smaller implied C_D = 2 K_d/(ρ A) of the two frames",
         ],
         smallest,
@@ -166,11 +166,8 @@ pub(super) fn inertia_turn(ctx: &Context) -> Finding {
     let i = ctx.inputs;
     let v = inertia_invariance(i.inertia_plus, i.inertia_cross);
     Finding::new(
+        &tables::inertia_rendering(),
         [
-            &format!(
-                "plus {:?}, cross {:?} kg·m² (Table 2)",
-                i.inertia_plus, i.inertia_cross
-            ),
             "a turn about z keeps I_x + I_y and I_z; a frame with 4-fold symmetry has I_x = I_y",
             "plus minus cross I_x + I_y, kg·m²",
         ],

@@ -7,6 +7,10 @@ use crate::misprints::{
     eq9_printed_gyro, eq39_41_printed_without_l, fmt_vec, gyroscopic_moment, misprint_if,
     residual_verdict, rigid_body_angular_acceleration,
 };
+use crate::paper::printed::{
+    EQ4_38_DRAG_MOMENT_RENDERING, EQ4_RENDERING, EQ9_RENDERING, EQ38_41_INPUTS_RENDERING,
+    EQ38_RENDERING, EQ39_WITHOUT_L_RENDERING, EQ40_41_WITHOUT_L_RENDERING,
+};
 use crate::paper::quotes;
 use crate::units::{self, Dim};
 use nalgebra::Vector3;
@@ -48,8 +52,8 @@ pub(super) fn eq9_units(ctx: &Context) -> Finding {
     let jr = ctx.inputs.jr;
     let (dist, units) = unit_distance("Eq 9");
     Finding::new(
+        &EQ9_RENDERING,
         [
-            "M_G = (0, 0, J_r Ω_r)",
             "M_G = ω × (J_r Ω_r e_z) = J_r Ω_r (q, −p, 0); the yaw reaction is J_r Ω̇_r",
             "unit exponent distance between J_r Ω_r and a moment",
         ],
@@ -75,9 +79,9 @@ pub(super) fn eq38_shape(_: &Context) -> Finding {
     let stray: Dim = rate;
     let lost_cross: Dim = rate * units::KG_M2 * rate;
     Finding::new(
+        &EQ38_RENDERING,
         [
-            "J (φ̈, θ̈, ψ̈, ψ̈) + ω × Jω + [p q r] + (0, 0, J_r Ω) = (l u2, l u3, u1)",
-            "J ω̇ + ω × Jω + ω × (J_r Ω_r e_z) = (u2, u3, u4)",
+                        "J ω̇ + ω × Jω + ω × (J_r Ω_r e_z) = (u2, u3, u4)",
             "rows of the printed angular acceleration, and the units of the stray term read with a lost ×",
         ],
         rows as f64,
@@ -122,9 +126,9 @@ pub(super) fn eq38_right_side(_: &Context) -> Finding {
         .map(|(e, t, d)| format!("{e}: {t} [{d}]"))
         .collect();
     Finding::new(
+        &EQ38_41_INPUTS_RENDERING,
         [
-            "right side of Eq 38 (l u2, l u3, u1); (l/I_x) u2, (l/I_y) u3, (l/I_z) u4 in Eqs 39–41",
-            "(u2, u3, u4) and u_k/I: u2..u4 are moments already (Eqs 22, 29)",
+                        "(u2, u3, u4) and u_k/I: u2..u4 are moments already (Eqs 22, 29)",
             "terms of Eq 38's right side and of Eqs 39–41's input terms whose unit is wrong",
         ],
         bad.len() as f64,
@@ -206,8 +210,8 @@ pub(super) fn eqs39_41(ctx: &Context) -> Finding {
         })
         .collect();
     Finding::new(
+        &EQ40_41_WITHOUT_L_RENDERING,
         [
-            "θ̈ = ψ̇φ̇ (I_y − I_x)/I_z + (J_r/I_x) θ̇ Ω_r + u3/I_y; ψ̈ = φ̇θ̇ (I_y − I_z)/I_x + u4/I_z (l dropped)",
             "q̇ = [p r (I_z − I_x) + J_r p Ω_r + u3]/I_y; ṙ = [p q (I_x − I_y) + u4]/I_z",
             "max difference of θ̈ and ψ̈ at the test state with l dropped (both frames), rad/s²",
         ],
@@ -241,8 +245,8 @@ pub(super) fn eq39_without_l(ctx: &Context) -> Finding {
         .map(|a| (a.without_l[0] - a.rigid_body[0]).abs())
         .fold(0.0, f64::max);
     Finding::new(
+        &EQ39_WITHOUT_L_RENDERING,
         [
-            "φ̈ = ψ̇θ̇ (I_y − I_z)/I_x − (J_r/I_x) θ̇ Ω_r + u2/I_x",
             "ṗ = [q r (I_y − I_z) − J_r q Ω_r + u2]/I_x",
             "max difference at the test state with the factor l removed (both frames), rad/s²",
         ],
@@ -259,9 +263,9 @@ pub(super) fn eq39_without_l(ctx: &Context) -> Finding {
 pub(super) fn eq4_w_dot(_: &Context) -> Finding {
     let (dist, units) = unit_distance("Eq 4");
     Finding::new(
+        &EQ4_RENDERING,
         [
-            "J W + W × J W + M_G = M_B − M_d",
-            "J Ẇ + W × J W + M_G = M_B − M_d",
+                        "J Ẇ + W × J W + M_G = M_B − M_d",
             "unit exponent distance of the term J W from a moment",
         ],
         f64::from(dist),
@@ -280,9 +284,9 @@ pub(super) fn eq4_w_dot(_: &Context) -> Finding {
 pub(super) fn drag_moment_dropped(_: &Context) -> Finding {
     let missing = substituted_terms_missing(&EQ4_TERMS, &EQ38_TERMS);
     Finding::new(
+        &EQ4_38_DRAG_MOMENT_RENDERING,
         [
-            "Eq 4: J Ẇ + W × J W + M_G = M_B − M_d; Eq 38 ('substituting each term'): no M_d",
-            "either M_d modelled (a rotational drag constant, a damping term in Eqs 39–41) or Eq 4 without it",
+                        "either M_d modelled (a rotational drag constant, a damping term in Eqs 39–41) or Eq 4 without it",
             "kinds of Eq 4's terms missing from its substitution, Eq 38",
         ],
         missing.len() as f64,

@@ -11,6 +11,10 @@ use crate::paper::printed::{
     BODY_AXES, EARTH_AXES, EQ3_LEGEND_NAMES, EQUATION_REFERENCES, EquationKind, EquationReference,
     NEWTON_TERM, NOMENCLATURE_NAMES, equation_kind, handedness, printed_equation_units,
 };
+use crate::paper::printed::{
+    EQ3_LEGEND_RENDERING, EQ19_AXIS_RENDERING, EQ31_HEADING_RENDERING, EQUATION_NUMBERS_RENDERING,
+    FIGURE_NUMBERS_RENDERING, FRAME_AXES_RENDERING, RESIDUAL_SPEED_WORDS_RENDERING,
+};
 use crate::paper::quotes::{self, text};
 
 /// E37: the Results text's citations that point at the wrong figure.
@@ -59,9 +63,9 @@ pub(super) fn figure_references(_: &Context) -> Finding {
         .collect();
     quotes.extend(captions.iter().map(|c| c.quote));
     Finding::new(
+        &FIGURE_NUMBERS_RENDERING,
         [
-            "figure numbers cited in the Results text",
-            "each cited figure shows what its sentence says (by its caption)",
+                        "each cited figure shows what its sentence says (by its caption)",
             "citations of the Results text that point at a wrong figure",
         ],
         r.wrong as f64,
@@ -104,9 +108,9 @@ pub(super) fn axis_names(_: &Context) -> Finding {
     let mut quotes: Vec<Quote> = a.wrong.iter().map(|n| n.quote).collect();
     quotes.push(a.axes);
     Finding::new(
+        &EQ19_AXIS_RENDERING,
         [
-            "the pitching moment M_θ about the X-axis (above Eq 19)",
-            "pitch is about Y (the paper's axes: X out of the nose, Y out of the left side; its plus section: 'the pitching moment about Y-axis')",
+                        "pitch is about Y (the paper's axes: X out of the nose, Y out of the left side; its plus section: 'the pitching moment about Y-axis')",
             "sentences naming an axis that is not their moment's",
         ],
         a.wrong.len() as f64,
@@ -138,9 +142,9 @@ pub(super) fn residual_speed_words(ctx: &Context) -> Finding {
         .abs()
         .max(of(Frame::Cross, Motion::Pitch).abs());
     Finding::new(
+        &RESIDUAL_SPEED_WORDS_RENDERING,
         [
-            "Ω_r 'small in the cross quadcopter' (abstract); 'the absence of residual rotational velocity' (conclusion)",
-            "the cross frame's Ω_r is exactly 0 for a pure roll or pitch command and as large as the plus frame's for a yaw command",
+                        "the cross frame's Ω_r is exactly 0 for a pure roll or pitch command and as large as the plus frame's for a yaw command",
             "the cross frame's largest |Ω_r| over the first command of the 45° steps, rad/s",
         ],
         w.cross_largest,
@@ -177,9 +181,9 @@ pub(super) fn angle_names(_: &Context) -> Finding {
         })
         .collect();
     Finding::new(
+        &EQ3_LEGEND_RENDERING,
         [
-            "\"where Φ, Θ, Ψ the pitch, roll, and yaw angles\" (Eq 3's legend)",
-            "Φ roll, Θ pitch, Ψ yaw (the Nomenclature)",
+                        "Φ roll, Θ pitch, Ψ yaw (the Nomenclature)",
             "angle symbols the legend and the Nomenclature name differently",
         ],
         differ.len() as f64,
@@ -208,9 +212,9 @@ pub(super) fn earth_frame_handedness(_: &Context) -> Finding {
     let earth = handedness(&EARTH_AXES);
     let body = handedness(&BODY_AXES);
     Finding::new(
+        &FRAME_AXES_RENDERING,
         [
-            "i, j, k of the Earth frame directed north, east, and upward; the body frame x nose, y left, z top, initially matching it",
-            "a right-handed Earth frame (north, west, up; east, north, up; or north, east, down) that a rotation takes to the body frame",
+                        "a right-handed Earth frame (north, west, up; east, north, up; or north, east, down) that a rotation takes to the body frame",
             "(i × j) · k of the Earth frame times (x × y) · z of the body frame",
         ],
         earth * body,
@@ -257,8 +261,8 @@ pub(super) fn equation_references(_: &Context) -> Finding {
         }
     }
     Finding::new(
+        &EQUATION_NUMBERS_RENDERING,
         [
-            "equation numbers cited in the text",
             "each cited equation is of the kind its sentence speaks of",
             "references to a numbered equation of another kind than the sentence needs",
         ],
@@ -294,9 +298,9 @@ pub(super) fn eq31_heading(_: &Context) -> Finding {
     };
     let wrong = same && !newton;
     Finding::new(
+        &EQ31_HEADING_RENDERING,
         [
-            "Newton's second law ... : F_d = K_d ṙ² (Eq 31)",
-            "F = m r̈, whose F and r̈ the legend below Eq 31 describes",
+                        "F = m r̈, whose F and r̈ the legend below Eq 31 describes",
             "Eq 31 has the terms of Eq 36 and no m r̈ term",
         ],
         f64::from(u8::from(wrong)),

@@ -6,6 +6,10 @@ use crate::misprints::{
     eq43_printed_thrust_direction, eq44_printed, eq45_printed, eq46_printed, fmt_vec,
     max_over_angles, misprint_if, residual_verdict, thrust_direction,
 };
+use crate::paper::printed::{
+    EQ35_36_DRAG_RENDERING, EQ36_42_DRAG_UNITS_RENDERING, EQ43_X_Z_EQ44_RENDERING,
+    EQ43_Y_ROW_RENDERING, EQ45_RENDERING, EQ46_RENDERING,
+};
 use crate::units;
 use nalgebra::Vector3;
 
@@ -76,8 +80,8 @@ pub(super) fn drag_units(_: &Context) -> Finding {
         None => (0, "unit check missing".to_string()),
     };
     Finding::new(
+        &EQ36_42_DRAG_UNITS_RENDERING,
         [
-            "F_d = K_d ṙ² (Eq 36) and m r̈ = ... − K_d ṙ (Eq 42), K_d in kg/m (Table 1)",
             "one drag law: quadratic F_d = −K_d |ṙ| ṙ with K_d in kg/m, or linear −K_d ṙ with K_d in kg/s",
             "unit exponent distance between K_d ṙ (kg/m) and a force",
         ],
@@ -96,8 +100,8 @@ pub(super) fn eq43_y_row(_: &Context) -> Finding {
     let mask = conventions_where(1, y43);
     let e = max_over_angles(|f, t, p| (y43(f, t, p) - thrust_direction(f, t, p)[1]).abs());
     Finding::new(
+        &EQ43_Y_ROW_RENDERING,
         [
-            "y row: (Sφ Sψ − Cφ Sθ Cψ) u1",
             "y row: (Cφ Sθ Sψ − Sφ Cψ) u1",
             "sign conventions (angles' signs, world y) under which the printed y row is (R e_z)_y, of 16",
         ],
@@ -122,8 +126,8 @@ pub(super) fn eq45(_: &Context) -> Finding {
     let both = (m45 & m44).count_ones();
     let e = max_over_angles(|f, t, p| (eq45_row(f, t, p) - thrust_direction(f, t, p)[1]).abs());
     Finding::new(
+        &EQ45_RENDERING,
         [
-            "ÿ = (u1/m)(Cφ Sψ Sθ + Sφ Cψ) − (K_dy/m) ẏ",
             "ÿ = (u1/m)(Cφ Sθ Sψ − Sφ Cψ) − (K_dy/m) ẏ",
             "sign conventions under which Eqs 44 and 45 both hold, of 16",
         ],
@@ -152,8 +156,8 @@ pub(super) fn eq46(ctx: &Context) -> Finding {
         (eq46_printed((f, t, p), u1, m, 0.0, 0.0) - eq45_printed((f, t, p), u1, m, 0.0, 0.0)).abs()
     });
     Finding::new(
+        &EQ46_RENDERING,
         [
-            "ÿ = (u1/m)(Cφ Sψ Sθ + Sφ Cψ) − (K_dy/m) ẏ (again)",
             "z̈ = (u1/m) Cφ Cθ − g − (K_dz/m) ż",
             "max|Eq 46 − z̈| at u1 = m g, zero velocity, over the test angles, m/s²",
         ],
@@ -179,8 +183,8 @@ pub(super) fn eq43_x_z(_: &Context) -> Finding {
             .max((eq44_row(f, t, p) - c[0]).abs())
     });
     Finding::new(
+        &EQ43_X_Z_EQ44_RENDERING,
         [
-            "(Sφ Sψ + Cφ Sθ Cψ) u1, (Cφ Cθ) u1; ẍ = (u1/m)(Sφ Sψ + Cφ Sθ Cψ) − (K_dx/m) ẋ",
             "x and z components of R e_z",
             "max|printed − R e_z| of the x and z rows over the test angles",
         ],
@@ -199,8 +203,8 @@ pub(super) fn drag_square_notation(_: &Context) -> Finding {
     let literal = -eq36_printed_drag(1.0, &v);
     let p = speed_form.dot(&v);
     Finding::new(
+        &EQ35_36_DRAG_RENDERING,
         [
-            "m r̈ = ... − F_d with F_d = K_d ṙ²",
             "F_d = K_d |ṙ| ṙ (speed times velocity, the usual reading of K_d ṙ² for a vector), so that drag never does positive work",
             "drag power −F_d · ṙ per unit K_d at the test velocity, magnitude reading, W per kg/m",
         ],
