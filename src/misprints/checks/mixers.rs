@@ -9,9 +9,11 @@ use crate::frame::Frame;
 use crate::misprints::{Context, Finding, Rendering, Verdict, misprint_if};
 use crate::paper::Quote;
 use crate::paper::printed::{
-    CROSS_ROLL_RECIPE_RENDERING, EQ18_20_21_RENDERING, EQ19_RENDERING, EQ22_ROLL_PITCH_RENDERING,
-    EQ23_ARTEFACT_READING_RENDERING, EQ23_RENDERING, EQ24_27_RENDERING, EQ29_PITCH_RENDERING,
-    EQ30_RENDERING, PLUS_ROLL_RECIPE_RENDERING, ROTOR_ORDER_RENDERING,
+    CROSS_ROLL_RECIPE_RENDERING, EQ18_20_21_RENDERING, EQ19_RENDERING, EQ21_PITCH_ROW_RENDERING,
+    EQ21_ROLL_PITCH_RENDERING, EQ21_ROLL_ROW_RENDERING, EQ22_ROLL_PITCH_RENDERING,
+    EQ23_ARTEFACT_READING_RENDERING, EQ23_RENDERING, EQ24_27_RENDERING, EQ24_ROLL_RENDERING,
+    EQ25_27_PITCH_RENDERING, EQ29_PITCH_RENDERING, EQ30_RENDERING, PLUS_ROLL_RECIPE_RENDERING,
+    ROTOR_ORDER_RENDERING,
 };
 use EquationId::*;
 use nalgebra::Matrix4;
@@ -152,7 +154,7 @@ fn pair(
 pub(super) fn eq19_against_eq18(ctx: &Context) -> Finding {
     let printed = &EQ19_RENDERING;
     let texts = [
-        "M_θ = (Ω2² + Ω3² − Ω1² − Ω4²) L K_f/√2 (Eq 21 row 2)",
+        EQ21_PITCH_ROW_RENDERING.text(),
         "labellings of the cross frame under which Eqs 18 and 19 both hold",
     ];
     let mut f = pair(ctx, Frame::Cross, Eq18, Eq19, printed, texts);
@@ -170,7 +172,7 @@ pub(super) fn eq19_against_eq18(ctx: &Context) -> Finding {
 pub(super) fn eq22_against_eq21(ctx: &Context) -> Finding {
     let printed = &EQ22_ROLL_PITCH_RENDERING;
     let texts = [
-        "u2 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2, u3 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2 (Eq 21)",
+        EQ21_ROLL_PITCH_RENDERING.text(),
         "labellings of the cross frame under which Eqs 21 and 22 both hold",
     ];
     let mut f = pair(ctx, Frame::Cross, Eq21, Eq22, printed, texts);
@@ -188,7 +190,7 @@ pub(super) fn eq22_against_eq21(ctx: &Context) -> Finding {
 pub(super) fn eq29_against_eq27(ctx: &Context) -> Finding {
     let printed = &EQ29_PITCH_RENDERING;
     let texts = [
-        "u3 = L K_f (Ω3² − Ω1²) (Eqs 25, 27)",
+        EQ25_27_PITCH_RENDERING.text(),
         "labellings of the plus frame under which Eqs 27 and 29 both hold",
     ];
     let mut f = pair(ctx, Frame::Plus, Eq27, Eq29, printed, texts);
@@ -206,7 +208,7 @@ pub(super) fn eq29_against_eq27(ctx: &Context) -> Finding {
 pub(super) fn plus_roll_recipe(ctx: &Context) -> Finding {
     let printed = &PLUS_ROLL_RECIPE_RENDERING;
     let texts = [
-        "roll right = increase motor 4, decrease motor 2 (Eq 24)",
+        EQ24_ROLL_RENDERING.text(),
         "labellings of the plus frame under which the recipe and Eq 24 both hold",
     ];
     pair(ctx, Frame::Plus, Eq24, RollRecipe, printed, texts)
@@ -216,7 +218,7 @@ pub(super) fn plus_roll_recipe(ctx: &Context) -> Finding {
 pub(super) fn cross_roll_recipe(ctx: &Context) -> Finding {
     let printed = &CROSS_ROLL_RECIPE_RENDERING;
     let texts = [
-        "positive roll from u2 = (Ω3² + Ω4² − Ω1² − Ω2²) L K_f/√2 (Eq 21)",
+        EQ21_ROLL_ROW_RENDERING.text(),
         "labellings of the cross frame under which the recipe and Eq 21 both hold",
     ];
     pair(ctx, Frame::Cross, Eq21, RollRecipe, printed, texts)

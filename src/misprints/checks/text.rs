@@ -9,7 +9,8 @@ use crate::misprints::{
 use crate::paper::Quote;
 use crate::paper::printed::{
     BODY_AXES, EARTH_AXES, EQ3_LEGEND_NAMES, EQUATION_REFERENCES, EquationKind, EquationReference,
-    NEWTON_TERM, NOMENCLATURE_NAMES, equation_kind, handedness, printed_equation_units,
+    NEWTON_TERM, NOMENCLATURE_NAMES, NOMENCLATURE_RENDERING, PITCH_AXIS_RENDERING, equation_kind,
+    handedness, printed_equation_units,
 };
 use crate::paper::printed::{
     EQ3_LEGEND_RENDERING, EQ19_AXIS_RENDERING, EQ31_HEADING_RENDERING, EQUATION_NUMBERS_RENDERING,
@@ -110,7 +111,7 @@ pub(super) fn axis_names(_: &Context) -> Finding {
     Finding::new(
         &EQ19_AXIS_RENDERING,
         [
-                        "pitch is about Y (the paper's axes: X out of the nose, Y out of the left side; its plus section: 'the pitching moment about Y-axis')",
+                        PITCH_AXIS_RENDERING.text(),
             "sentences naming an axis that is not their moment's",
         ],
         a.wrong.len() as f64,
@@ -183,7 +184,7 @@ pub(super) fn angle_names(_: &Context) -> Finding {
     Finding::new(
         &EQ3_LEGEND_RENDERING,
         [
-                        "Φ roll, Θ pitch, Ψ yaw (the Nomenclature)",
+                        NOMENCLATURE_RENDERING.text(),
             "angle symbols the legend and the Nomenclature name differently",
         ],
         differ.len() as f64,
