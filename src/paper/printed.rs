@@ -87,7 +87,7 @@ pub fn eq2_reconstructed_world_to_body(phi: f64, theta: f64, psi: f64) -> Matrix
     rx * ry * rz
 }
 
-/// The labels of Eqs 2, 3 and 35 as printed, as the misprint list shows it.
+/// The labels of Eqs 2, 3 and 35 as printed: the misprint list's rendering.
 pub static EQ2_3_LABELS_RENDERING: Rendering = Rendering::fixed(
     "Eq 3 labelled R_v^b (vehicle → body, Eq 2); Eq 35 rotates the thrust with R_v^b",
 );
@@ -116,7 +116,7 @@ pub fn eq3_printed(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
     )
 }
 
-/// Eq 3 as printed, as the misprint list shows it.
+/// Eq 3 as printed: the misprint list's rendering.
 pub static EQ3_RENDERING: Rendering = Rendering::fixed(
     "R = [[cθ cφ, sφ cψ − cφ sψ, cφ sθ cψ + sφ sψ], [cθ sφ, sφ sθ + cφ sψ, cφ sθ sψ − sφ cψ], [−sθ, sφ cθ, cφ cθ]]",
 );
@@ -152,7 +152,7 @@ pub fn euler_rate_matrix_inv_derivative(
     d_phi * phi_dot + d_theta * theta_dot
 }
 
-/// Eq 12 as printed, as the misprint list shows it.
+/// Eq 12 as printed: the misprint list's rendering.
 pub static EQ12_RENDERING: Rendering = Rendering::fixed("(ṗ, q̇, ṙ) = T⁻¹ (φ̈, θ̈, ψ̈)");
 
 /// Eq 13 as printed: T = [[1, sin φ tan θ, cos φ tan θ], [0, cos φ, −sin φ],
@@ -163,7 +163,7 @@ pub fn eq13_printed_t(phi: f64, theta: f64) -> Matrix3<f64> {
     Matrix3::new(1.0, sf * tt, cf * tt, 0.0, cf, -sf, 0.0, sf, cf * ct)
 }
 
-/// Eq 13's third row as printed, as the misprint list shows it.
+/// Eq 13's third row as printed: the misprint list's rendering.
 pub static EQ13_ROW3_RENDERING: Rendering = Rendering::fixed("T row 3 = (0, sφ, cφ cθ) (Eq 13)");
 
 /// Eq 14 as printed: T⁻¹ = [[1, 0, −sin θ], [0, cos φ, sin φ cos θ],
@@ -178,7 +178,7 @@ pub fn eq14_printed_tinv(phi: f64, theta: f64) -> Matrix3<f64> {
 // Mixer rows, moments and mixers (Eqs 10, 18–30), as data
 // ---------------------------------------------------------------------------
 
-/// Eq 14's third row as printed, as the misprint list shows it.
+/// Eq 14's third row as printed: the misprint list's rendering.
 pub static EQ14_ROW3_RENDERING: Rendering = Rendering::fixed("T⁻¹ row 3 = (0, sφ, cφ cθ) (Eq 14)");
 
 /// The paper's unit of each wrench row: K_f for thrust, the lever ℓ for roll and pitch
@@ -212,7 +212,7 @@ pub const EQ10_COEFFICIENTS: [i8; 4] = [-1, 1, -1, 1];
 pub const EQ18_ROW: [i8; 4] = [-1, -1, 1, 1];
 /// Eq 19, the cross pitch moment M_θ as printed: the same coefficients as Eq 18.
 pub const EQ19_ROW: [i8; 4] = [-1, -1, 1, 1];
-/// Eq 19 as printed, as the misprint list shows it.
+/// Eq 19 as printed: the misprint list's rendering.
 pub static EQ19_RENDERING: Rendering =
     Rendering::fixed("M_θ = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2 (the same row as Eq 18's roll)");
 
@@ -220,40 +220,40 @@ pub static EQ19_RENDERING: Rendering =
 pub const EQ20_ROW: [i8; 4] = [1, -1, 1, -1];
 /// Eq 21, the cross M_B (roll, pitch, yaw rows).
 pub const EQ21_ROWS: [[i8; 4]; 3] = [[-1, -1, 1, 1], [-1, 1, 1, -1], [1, -1, 1, -1]];
-/// Eqs 18, 20 and 21 as printed (the cross M_B), as the misprint list shows it.
+/// Eqs 18, 20 and 21 as printed (the cross M_B): the misprint list's rendering.
 pub static EQ18_20_21_RENDERING: Rendering = Rendering::fixed(
     "M_B = ((Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2, (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2, (Ω1² − Ω2² + Ω3² − Ω4²) K_H)",
 );
 
-/// Eq 21's pitch row as printed (the consistent one E4 sets against Eq 19), as the misprint list shows it.
+/// Eq 21's pitch row as printed (the consistent one E4 sets against Eq 19): the misprint list's rendering.
 pub static EQ21_PITCH_ROW_RENDERING: Rendering =
     Rendering::fixed("M_θ = (Ω2² + Ω3² − Ω1² − Ω4²) L K_f/√2 (Eq 21 row 2)");
 
-/// Eq 21's roll and pitch rows as printed (the consistent ones E5 sets against Eq 22), as the misprint list shows it.
+/// Eq 21's roll and pitch rows as printed (the consistent ones E5 sets against Eq 22): the misprint list's rendering.
 pub static EQ21_ROLL_PITCH_RENDERING: Rendering = Rendering::fixed(
     "u2 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2, u3 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2 (Eq 21)",
 );
 
-/// Eq 21's roll row as printed, read as a roll recipe, as the misprint list shows it.
+/// Eq 21's roll row as printed, read as a roll recipe: the misprint list's rendering.
 pub static EQ21_ROLL_ROW_RENDERING: Rendering =
     Rendering::fixed("positive roll from u2 = (Ω3² + Ω4² − Ω1² − Ω2²) L K_f/√2 (Eq 21)");
 
 /// Eq 22, the cross inputs (u1 thrust, u2 roll, u3 pitch, u4 yaw).
 pub const EQ22_ROWS: [[i8; 4]; 4] = [[1, 1, 1, 1], [-1, 1, 1, -1], [-1, -1, 1, 1], [1, -1, 1, -1]];
-/// Eq 22's roll and pitch inputs as printed, as the misprint list shows it.
+/// Eq 22's roll and pitch inputs as printed: the misprint list's rendering.
 pub static EQ22_ROLL_PITCH_RENDERING: Rendering = Rendering::fixed(
     "u2 = (Ω3² + Ω2² − Ω1² − Ω4²) L K_f/√2 (roll), u3 = (Ω4² + Ω3² − Ω1² − Ω2²) L K_f/√2 (pitch)",
 );
 
 /// Eq 24, the plus roll moment: (Ω4² − Ω2²) L K_f.
 pub const EQ24_ROW: [i8; 4] = [0, -1, 0, 1];
-/// Eq 24 as printed, read as a roll recipe, as the misprint list shows it.
+/// Eq 24 as printed, read as a roll recipe: the misprint list's rendering.
 pub static EQ24_ROLL_RENDERING: Rendering =
     Rendering::fixed("roll right = increase motor 4, decrease motor 2 (Eq 24)");
 
 /// Eq 25, the plus pitch moment: (Ω3² − Ω1²) L K_f.
 pub const EQ25_ROW: [i8; 4] = [-1, 0, 1, 0];
-/// The pitch row of Eqs 25 and 27 as printed, as the misprint list shows it.
+/// The pitch row of Eqs 25 and 27 as printed: the misprint list's rendering.
 pub static EQ25_27_PITCH_RENDERING: Rendering =
     Rendering::fixed("u3 = L K_f (Ω3² − Ω1²) (Eqs 25, 27)");
 
@@ -261,22 +261,22 @@ pub static EQ25_27_PITCH_RENDERING: Rendering =
 pub const EQ26_ROW: [i8; 4] = [1, -1, 1, -1];
 /// Eq 27, the plus M_B (roll, pitch, yaw rows).
 pub const EQ27_ROWS: [[i8; 4]; 3] = [[0, -1, 0, 1], [-1, 0, 1, 0], [1, -1, 1, -1]];
-/// Eqs 24–27 as printed (the plus M_B), as the misprint list shows it.
+/// Eqs 24–27 as printed (the plus M_B): the misprint list's rendering.
 pub static EQ24_27_RENDERING: Rendering =
     Rendering::fixed("M_B = ((Ω4² − Ω2²) L K_f, (Ω3² − Ω1²) L K_f, K_H (Ω1² − Ω2² + Ω3² − Ω4²))");
 
 /// Eqs 28–29, the plus inputs (u1..u4; the u-lines and the matrix agree).
 pub const EQ29_ROWS: [[i8; 4]; 4] = [[1, 1, 1, 1], [0, -1, 0, 1], [1, 0, -1, 0], [1, -1, 1, -1]];
 
-/// Eq 29's pitch input as printed, as the misprint list shows it.
+/// Eq 29's pitch input as printed: the misprint list's rendering.
 pub static EQ29_PITCH_RENDERING: Rendering =
     Rendering::fixed("u3 = L K_f (Ω1² − Ω3²); matrix row 3 = (L K_f, 0, −L K_f, 0)");
 
-/// The Results text's recipe for rolling the plus frame, as the misprint list shows it.
+/// The Results text's recipe for rolling the plus frame: the misprint list's rendering.
 pub static PLUS_ROLL_RECIPE_RENDERING: Rendering =
     Rendering::fixed("to roll the plus frame right, increase motor 3 and decrease motor 1");
 
-/// The Results text's recipe for rolling the cross frame, as the misprint list shows it.
+/// The Results text's recipe for rolling the cross frame: the misprint list's rendering.
 pub static CROSS_ROLL_RECIPE_RENDERING: Rendering =
     Rendering::fixed("to roll the cross frame right, raise motors 3 and 4, lower motors 1 and 2");
 
@@ -330,7 +330,7 @@ pub const EQ23_PRINTED: [[Entry; 4]; 5] = [
     [F(1), A(1), A(-1), H(-1)],
 ];
 
-/// Eq 23 as printed (its shape), as the misprint list shows it.
+/// Eq 23 as printed (its shape): the misprint list's rendering.
 pub static EQ23_RENDERING: Rendering = Rendering::fixed(
     "(Ω1², ..., Ω4²) = ¼ M (u1, ..., u4) with a 5×4 M whose first row has three entries",
 );
@@ -346,7 +346,7 @@ pub const EQ30_PRINTED: [[Entry; 4]; 4] = [
     [F(1), A(1), O, Kh(-1)],
 ];
 
-/// Eq 30 as printed, as the misprint list shows it.
+/// Eq 30 as printed: the misprint list's rendering.
 pub static EQ30_RENDERING: Rendering = Rendering::fixed(
     "(Ω1², Ω2², Ω4²) = ¼ [[1/k_f, 0, 1/(L k_f), 1/k_H], [0, −1/(L k_f), 0, −1/k_H], [1/k_f, 0, −1/(L k_f), 1/k_H], [1/k_f, 1/(L k_f), 0, −k_H]] u",
 );
@@ -358,7 +358,7 @@ pub const EQ30_PRINTED_LHS: [u8; 3] = [1, 2, 4];
 /// entries, of either sign, next to the printed −√2/(L K_f).
 pub const EQ23_COMPLETIONS: [(Entry, Entry); 3] = [(A(-1), A(-1)), (A(-1), A(1)), (A(1), A(-1))];
 
-/// Eq 23 with its artefacts undone (its printed entries, a lost one restored), as the misprint list shows it.
+/// Eq 23 with its artefacts undone (its printed entries, a lost one restored): the misprint list's rendering.
 pub static EQ23_ARTEFACT_READING_RENDERING: Rendering =
     Rendering::fixed("Eq 23 with row 1 completed by −√2/(L K_f) and the printed row 4 dropped");
 
@@ -378,7 +378,7 @@ pub fn mixer_matrix(rows: &[[Entry; 4]; 4], u: &RowUnits) -> Option<Matrix4<f64>
 // Gyroscopic moment (Eq 9)
 // ---------------------------------------------------------------------------
 
-/// Eq 4 as printed (the angular balance), as the misprint list shows it.
+/// Eq 4 as printed (the angular balance): the misprint list's rendering.
 pub static EQ4_RENDERING: Rendering = Rendering::fixed("J W + W × J W + M_G = M_B − M_d");
 
 /// Eq 9 as printed: M_G = (0, 0, J_r Ω_r) (unit N·m·s, not a moment).
@@ -386,7 +386,7 @@ pub fn eq9_printed_gyro(jr: f64, omega_r: f64) -> Vector3<f64> {
     Vector3::new(0.0, 0.0, jr * omega_r)
 }
 
-/// Eq 9 as printed, as the misprint list shows it.
+/// Eq 9 as printed: the misprint list's rendering.
 pub static EQ9_RENDERING: Rendering = Rendering::fixed("M_G = (0, 0, J_r Ω_r)");
 
 /// Consistent gyroscopic moment ω × (J_r Ω_r e_z) = J_r Ω_r (q, −p, 0), N·m.
@@ -451,11 +451,11 @@ pub fn eq39_41_printed_without_l(
     eq39_41_with_arm_factor(euler_rates, omega_r, moments, inertia, jr, 1.0)
 }
 
-/// Eq 39 as printed, with the factor l dropped, as the misprint list shows it.
+/// Eq 39 as printed, with the factor l dropped: the misprint list's rendering.
 pub static EQ39_WITHOUT_L_RENDERING: Rendering =
     Rendering::fixed("φ̈ = ψ̇θ̇ (I_y − I_z)/I_x − (J_r/I_x) θ̇ Ω_r + u2/I_x");
 
-/// Eqs 40–41 as printed, with the factor l dropped, as the misprint list shows it.
+/// Eqs 40–41 as printed, with the factor l dropped: the misprint list's rendering.
 pub static EQ40_41_WITHOUT_L_RENDERING: Rendering = Rendering::fixed(
     "θ̈ = ψ̇φ̇ (I_y − I_x)/I_z + (J_r/I_x) θ̇ Ω_r + u3/I_y; ψ̈ = φ̇θ̇ (I_y − I_z)/I_x + u4/I_z (l dropped)",
 );
@@ -495,7 +495,7 @@ pub fn eq43_printed_thrust_direction(phi: f64, theta: f64, psi: f64) -> Vector3<
     Vector3::new(sf * sp + cf * st * cp, sf * sp - cf * st * cp, cf * ct)
 }
 
-/// Eq 43's y row as printed, as the misprint list shows it.
+/// Eq 43's y row as printed: the misprint list's rendering.
 pub static EQ43_Y_ROW_RENDERING: Rendering = Rendering::fixed("y row: (Sφ Sψ − Cφ Sθ Cψ) u1");
 
 /// Eq 44 as printed: ẍ = (u1/m)(Sφ Sψ + Cφ Sθ Cψ) − (K_dx/m) ẋ.
@@ -506,7 +506,7 @@ pub fn eq44_printed(angles: (f64, f64, f64), u1: f64, mass: f64, kdx: f64, x_dot
     u1 / mass * (sf * sp + cf * st * cp) - kdx / mass * x_dot
 }
 
-/// Eq 43's x and z rows and Eq 44 as printed, as the misprint list shows it.
+/// Eq 43's x and z rows and Eq 44 as printed: the misprint list's rendering.
 pub static EQ43_X_Z_EQ44_RENDERING: Rendering = Rendering::fixed(
     "(Sφ Sψ + Cφ Sθ Cψ) u1, (Cφ Cθ) u1; ẍ = (u1/m)(Sφ Sψ + Cφ Sθ Cψ) − (K_dx/m) ẋ",
 );
@@ -519,7 +519,7 @@ pub fn eq45_printed(angles: (f64, f64, f64), u1: f64, mass: f64, kdy: f64, y_dot
     u1 / mass * (cf * sp * st + sf * cp) - kdy / mass * y_dot
 }
 
-/// Eq 45 as printed, as the misprint list shows it.
+/// Eq 45 as printed: the misprint list's rendering.
 pub static EQ45_RENDERING: Rendering =
     Rendering::fixed("ÿ = (u1/m)(Cφ Sψ Sθ + Sφ Cψ) − (K_dy/m) ẏ");
 
@@ -529,7 +529,7 @@ pub fn eq46_printed(angles: (f64, f64, f64), u1: f64, mass: f64, kdy: f64, y_dot
     eq45_printed(angles, u1, mass, kdy, y_dot)
 }
 
-/// Eq 46 as printed (Eq 45 again), as the misprint list shows it.
+/// Eq 46 as printed (Eq 45 again): the misprint list's rendering.
 pub static EQ46_RENDERING: Rendering =
     Rendering::fixed("ÿ = (u1/m)(Cφ Sψ Sθ + Sφ Cψ) − (K_dy/m) ẏ (again)");
 
@@ -539,11 +539,11 @@ pub fn eq36_printed_drag(kd: f64, velocity: &Vector3<f64>) -> Vector3<f64> {
     velocity.map(|v| kd * v * v)
 }
 
-/// Eqs 36 and 42 with Table 1's unit of K_d, as printed, as the misprint list shows it.
+/// Eqs 36 and 42 with Table 1's unit of K_d, as printed: the misprint list's rendering.
 pub static EQ36_42_DRAG_UNITS_RENDERING: Rendering =
     Rendering::fixed("F_d = K_d ṙ² (Eq 36) and m r̈ = ... − K_d ṙ (Eq 42), K_d in kg/m (Table 1)");
 
-/// Eqs 35–36's drag as printed, as the misprint list shows it.
+/// Eqs 35–36's drag as printed: the misprint list's rendering.
 pub static EQ35_36_DRAG_RENDERING: Rendering =
     Rendering::fixed("m r̈ = ... − F_d with F_d = K_d ṙ²");
 
@@ -576,19 +576,23 @@ pub fn orthogonality_residual(r: &Matrix3<f64>) -> f64 {
     (r.transpose() * r - Matrix3::identity()).amax()
 }
 
-/// Eq 38 as printed, as the misprint list shows it.
+/// Eq 38 as printed: the misprint list's rendering.
 pub static EQ38_RENDERING: Rendering =
     Rendering::fixed("J (φ̈, θ̈, ψ̈, ψ̈) + ω × Jω + [p q r] + (0, 0, J_r Ω) = (l u2, l u3, u1)");
 
-/// Eq 4's drag moment and its substitution, Eq 38, as printed, as the misprint list shows it.
-pub static EQ4_38_DRAG_MOMENT_RENDERING: Rendering = Rendering::fixed(
-    "Eq 4: J Ẇ + W × J W + M_G = M_B − M_d; Eq 38 ('substituting each term'): no M_d",
-);
+/// Eq 4 with its drag moment, and its substitution, Eq 38, without it, as printed: the
+/// misprint list's rendering (Eq 4 as [`EQ4_RENDERING`] renders it).
+pub fn eq4_38_drag_moment_rendering() -> Rendering {
+    Rendering::computed(format!(
+        "Eq 4: {}; Eq 38 ('substituting each term'): no M_d",
+        EQ4_RENDERING.text()
+    ))
+}
 
 /// Eq 38 as printed: the angular-acceleration vector multiplied by the 3×3 J.
 pub const EQ38_PRINTED_ACCELERATION: [&str; 4] = ["φ̈", "θ̈", "ψ̈", "ψ̈"];
 
-/// The input terms of Eqs 38–41 as printed, as the misprint list shows it.
+/// The input terms of Eqs 38–41 as printed: the misprint list's rendering.
 pub static EQ38_41_INPUTS_RENDERING: Rendering = Rendering::fixed(
     "right side of Eq 38 (l u2, l u3, u1); (l/I_x) u2, (l/I_y) u3, (l/I_z) u4 in Eqs 39–41",
 );
@@ -600,25 +604,25 @@ pub const EQ38_PRINTED_RHS: [&str; 3] = ["l u2", "l u3", "u1"];
 // What the text says about the equations (names, frames, cross-references)
 // ---------------------------------------------------------------------------
 
-/// Section 2.1's rotor-order sentence, as the misprint list shows it.
+/// Section 2.1's rotor-order sentence: the misprint list's rendering.
 pub static ROTOR_ORDER_RENDERING: Rendering = Rendering::fixed(
     "the linear movement of the quadcopter as the actuators from 1 to 4 are forward, backward, left and right, and level",
 );
 
-/// The figure numbers the Results text cites, as the misprint list shows it.
+/// The figure numbers the Results text cites: the misprint list's rendering.
 pub static FIGURE_NUMBERS_RENDERING: Rendering =
     Rendering::fixed("figure numbers cited in the Results text");
 
-/// The axis the sentence above Eq 19 names, as the misprint list shows it.
+/// The axis the sentence above Eq 19 names: the misprint list's rendering.
 pub static EQ19_AXIS_RENDERING: Rendering =
     Rendering::fixed("the pitching moment M_θ about the X-axis (above Eq 19)");
 
-/// The abstract's and the conclusion's words for Ω_r, as the misprint list shows it.
+/// The abstract's and the conclusion's words for Ω_r: the misprint list's rendering.
 pub static RESIDUAL_SPEED_WORDS_RENDERING: Rendering = Rendering::fixed(
     "Ω_r 'small in the cross quadcopter' (abstract); 'the absence of residual rotational velocity' (conclusion)",
 );
 
-/// The paper's own axes and its plus section's pitch axis, as the misprint list shows it.
+/// The paper's own axes and its plus section's pitch axis: the misprint list's rendering.
 pub static PITCH_AXIS_RENDERING: Rendering = Rendering::fixed(
     "pitch is about Y (the paper's axes: X out of the nose, Y out of the left side; its plus section: 'the pitching moment about Y-axis')",
 );
@@ -639,7 +643,7 @@ pub enum AngleName {
 /// (Φ, Θ, Ψ).
 pub const EQ3_LEGEND_NAMES: [AngleName; 3] = [AngleName::Pitch, AngleName::Roll, AngleName::Yaw];
 
-/// Eq 3's legend as printed, as the misprint list shows it.
+/// Eq 3's legend as printed: the misprint list's rendering.
 pub static EQ3_LEGEND_RENDERING: Rendering =
     Rendering::fixed("\"where Φ, Θ, Ψ the pitch, roll, and yaw angles\" (Eq 3's legend)");
 
@@ -647,7 +651,7 @@ pub static EQ3_LEGEND_RENDERING: Rendering =
 /// (Φ, Θ, Ψ).
 pub const NOMENCLATURE_NAMES: [AngleName; 3] = [AngleName::Roll, AngleName::Pitch, AngleName::Yaw];
 
-/// The Nomenclature's angle names as printed, as the misprint list shows it.
+/// The Nomenclature's angle names as printed: the misprint list's rendering.
 pub static NOMENCLATURE_RENDERING: Rendering =
     Rendering::fixed("Φ roll, Θ pitch, Ψ yaw (the Nomenclature)");
 
@@ -691,7 +695,7 @@ pub const BODY_AXES: [AxisDirection; 3] = [
     AxisDirection::Up,
 ];
 
-/// Section 2.1's Earth and body axes as printed, as the misprint list shows it.
+/// Section 2.1's Earth and body axes as printed: the misprint list's rendering.
 pub static FRAME_AXES_RENDERING: Rendering = Rendering::fixed(
     "i, j, k of the Earth frame directed north, east, and upward; the body frame x nose, y left, z top, initially matching it",
 );
@@ -811,7 +815,7 @@ pub const EQUATION_REFERENCES: [EquationReference; 17] = {
     ]
 };
 
-/// The equation numbers the text cites, as the misprint list shows it.
+/// The equation numbers the text cites: the misprint list's rendering.
 pub static EQUATION_NUMBERS_RENDERING: Rendering =
     Rendering::fixed("equation numbers cited in the text");
 
@@ -824,7 +828,7 @@ pub const NEWTON_TERM: (&str, Dim) = ("m r̈", KG.times(M_PER_S2));
 // Units of the printed terms (the unit check's data)
 // ---------------------------------------------------------------------------
 
-/// Eq 31 under its heading as printed, as the misprint list shows it.
+/// Eq 31 under its heading as printed: the misprint list's rendering.
 pub static EQ31_HEADING_RENDERING: Rendering =
     Rendering::fixed("Newton's second law ... : F_d = K_d ṙ² (Eq 31)");
 
@@ -1070,7 +1074,7 @@ pub fn renderings() -> Vec<Rendering> {
         EQ39_WITHOUT_L_RENDERING.clone(),
         EQ40_41_WITHOUT_L_RENDERING.clone(),
         EQ38_RENDERING.clone(),
-        EQ4_38_DRAG_MOMENT_RENDERING.clone(),
+        eq4_38_drag_moment_rendering(),
         EQ38_41_INPUTS_RENDERING.clone(),
         EQ43_Y_ROW_RENDERING.clone(),
         EQ43_X_Z_EQ44_RENDERING.clone(),

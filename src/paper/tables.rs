@@ -112,7 +112,7 @@ pub const EFFECTIVE_AREA_CROSS: Printed =
 pub const EFFECTIVE_AREA_PLUS: Printed =
     printed("0.01356", 0, 0.01356, "m2", quotes::EFFECTIVE_AREAS);
 
-/// The 180 W of the Results text, as the misprint list shows it.
+/// The 180 W of the Results text: the misprint list's rendering.
 pub fn hover_power_rendering() -> Rendering {
     Rendering::computed(format!(
         "hover power of the collective = {} W",
@@ -120,18 +120,18 @@ pub fn hover_power_rendering() -> Rendering {
     ))
 }
 
-/// Table 1's J_r, as the misprint list shows it.
+/// Table 1's J_r: the misprint list's rendering.
 pub fn jr_rendering() -> Rendering {
     Rendering::computed(format!("J_r = {} kg·m²", JR.value))
 }
 
-/// Table 1's K_h over its K_f, as the misprint list shows it.
+/// Table 1's K_h over its K_f: the misprint list's rendering.
 pub fn kh_over_kf_rendering() -> Rendering {
     Rendering::computed(format!("K_h/K_f = {:e}/{:e} m", KH.value, KF.value))
 }
 
-/// Eq 37 with Table 1's K_d and the Results text's areas, as the misprint list shows
-/// them.
+/// Eq 37 with Table 1's K_d and the Results text's areas: the misprint list's
+/// rendering.
 pub fn drag_constant_rendering() -> Rendering {
     Rendering::computed(format!(
         "K_d = ½ ρ C_D A (Eq 37), K_d = {} / {} kg/m (Table 1), A = {} / {} m² (Results)",
@@ -142,7 +142,7 @@ pub fn drag_constant_rendering() -> Rendering {
     ))
 }
 
-/// Table 2, as the misprint list shows it.
+/// Table 2: the misprint list's rendering.
 pub fn inertia_rendering() -> Rendering {
     Rendering::computed(format!(
         "plus {:?}, cross {:?} kg·m² (Table 2)",

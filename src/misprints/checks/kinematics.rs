@@ -159,7 +159,7 @@ pub(super) fn eq12_dropped_term(ctx: &Context) -> Finding {
     Finding::new(
         &EQ12_RENDERING,
         [
-            "(ṗ, q̇, ṙ) = T⁻¹ (φ̈, θ̈, ψ̈) + (dT⁻¹/dt) (φ̇, θ̇, ψ̇)",
+            &format!("{} + (dT⁻¹/dt) (φ̇, θ̇, ψ̇)", EQ12_RENDERING.text()),
             "max-abs of the dropped term (dT⁻¹/dt) η̇ at the test state, rad/s²",
         ],
         v,

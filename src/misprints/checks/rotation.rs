@@ -8,8 +8,8 @@ use crate::misprints::{
     residual_verdict, rigid_body_angular_acceleration,
 };
 use crate::paper::printed::{
-    EQ4_38_DRAG_MOMENT_RENDERING, EQ4_RENDERING, EQ9_RENDERING, EQ38_41_INPUTS_RENDERING,
-    EQ38_RENDERING, EQ39_WITHOUT_L_RENDERING, EQ40_41_WITHOUT_L_RENDERING,
+    EQ4_RENDERING, EQ9_RENDERING, EQ38_41_INPUTS_RENDERING, EQ38_RENDERING,
+    EQ39_WITHOUT_L_RENDERING, EQ40_41_WITHOUT_L_RENDERING, eq4_38_drag_moment_rendering,
 };
 use crate::paper::quotes;
 use crate::units::{self, Dim};
@@ -284,7 +284,7 @@ pub(super) fn eq4_w_dot(_: &Context) -> Finding {
 pub(super) fn drag_moment_dropped(_: &Context) -> Finding {
     let missing = substituted_terms_missing(&EQ4_TERMS, &EQ38_TERMS);
     Finding::new(
-        &EQ4_38_DRAG_MOMENT_RENDERING,
+        &eq4_38_drag_moment_rendering(),
         [
                         "either M_d modelled (a rotational drag constant, a damping term in Eqs 39–41) or Eq 4 without it",
             "kinds of Eq 4's terms missing from its substitution, Eq 38",
