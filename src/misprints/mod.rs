@@ -7,6 +7,9 @@
 //! [`Misprint`] record per row; [`evidence`] adds the typed results the records rest on
 //! (the convention search, the hover power, the drag coefficients, Table 2's
 //! invariance, the figure references). Adding a check is one function and one row.
+//! What the paper prints, a check shows by a [`Rendering`] of [`crate::paper`] (made
+//! only there, beside the equation or table value it renders); the check's own texts
+//! are the consistent form and the name of what it computes.
 //!
 //! # Classes
 //! Every record has a [`Class`]:
@@ -210,7 +213,7 @@ pub struct Misprint {
     pub class: Class,
     /// Why that class, with the numbers.
     pub class_reason: String,
-    /// Short rendering of the equation as printed.
+    /// What the paper prints, short: the text of a [`Rendering`] of `src/paper/`.
     pub printed: String,
     /// The consistent form.
     pub consistent: String,
@@ -232,7 +235,7 @@ pub struct Misprint {
 /// and class from the table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Finding {
-    /// Short rendering of the equation as printed.
+    /// What the paper prints, short: the text of a [`Rendering`] of `src/paper/`.
     pub printed: String,
     /// The consistent form.
     pub consistent: String,

@@ -117,17 +117,169 @@ fn classes_and_verdicts() {
     );
 }
 
+/// The pairs of records that rest on the same evidence: the same place in the paper,
+/// the same printed rendering, the same check, or (where they quote) the same passages.
+/// Merged ids are aliases of one record, so they never pair.
+fn shared_evidence(recs: &[Misprint]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (i, a) in recs.iter().enumerate() {
+        for b in &recs[i + 1..] {
+            let same = [
+                ("equation", a.equation == b.equation),
+                ("printed", a.printed == b.printed),
+                ("check", a.check == b.check),
+                ("quotes", !a.quotes.is_empty() && a.quotes == b.quotes),
+            ];
+            for (what, _) in same.iter().filter(|(_, s)| *s) {
+                out.push(format!("{} and {}: same {what}", a.id, b.id));
+            }
+        }
+    }
+    out
+}
+
 /// No two entries rest on the same printed entry and the same check: their places in
-/// the paper, their checks and (where they quote) their passages all differ.
+/// the paper, their printed renderings, their checks and (where they quote) their
+/// passages all differ. Must-fail: a copy of a record under another id is found.
 #[test]
 fn no_two_entries_rest_on_the_same_evidence() {
     let recs = &paper().misprints;
-    for (i, a) in recs.iter().enumerate() {
-        for b in &recs[i + 1..] {
-            assert_ne!(a.equation, b.equation, "{} and {}", a.id, b.id);
-            assert_ne!(a.check, b.check, "{} and {}", a.id, b.id);
-            if !a.quotes.is_empty() {
-                assert_ne!(a.quotes, b.quotes, "{} and {}", a.id, b.id);
+    assert_eq!(shared_evidence(recs), Vec::<String>::new());
+    let mut doubled = recs.clone();
+    let mut copy = get("E2").clone();
+    copy.id = "E99".into();
+    doubled.push(copy);
+    let found = shared_evidence(&doubled);
+    assert!(
+        found.contains(&"E2 and E99: same printed".to_string())
+            && found.contains(&"E2 and E99: same check".to_string()),
+        "{found:?}"
+    );
+}
+
+/// Every record shows a printed form defined in `src/paper/`, and every rendering there
+/// is shown by a record (as its printed form, or as the consistent form it is checked
+/// against): none is defined twice, none is left over.
+#[test]
+fn every_printed_form_is_a_rendering_of_the_paper_module() {
+    let renderings: Vec<String> = crate::paper::printed::renderings()
+        .iter()
+        .map(|r| r.text().to_string())
+        .collect();
+    let unique: BTreeSet<&String> = renderings.iter().collect();
+    assert_eq!(unique.len(), renderings.len(), "a rendering defined twice");
+    let recs = &paper().misprints;
+    for m in recs {
+        assert!(renderings.contains(&m.printed), "{}: {:?}", m.id, m.printed);
+    }
+    for r in &renderings {
+        assert!(
+            recs.iter().any(|m| &m.printed == r || &m.consistent == r),
+            "unused rendering {r:?}"
+        );
+    }
+}
+
+/// Every record's class follows from its own evidence, computed here again from the
+/// typed results it rests on, not from the table of expected classes above: a match
+/// over every class, so a new class cannot be added without its test.
+#[test]
+fn every_class_rests_on_its_own_evidence() {
+    use crate::conventions::{EquationId, Origin};
+    use crate::paper::{printed, tables};
+    let ev = paper();
+    let table_quotes: Vec<Quote> = tables::all().iter().map(|p| p.quote).collect();
+    let units = printed::printed_equation_units();
+    let unit_terms = |id: &str| -> Vec<String> {
+        units
+            .iter()
+            .find(|c| c.id == id)
+            .map(|c| c.rhs_terms.iter().map(|(t, _)| t.clone()).collect())
+            .unwrap_or_default()
+    };
+    for m in &ev.misprints {
+        let id = m.id.as_str();
+        match m.class {
+            // Wrong under every convention: the check's own verdict says so.
+            Class::Misprint => assert_eq!(m.verdict, Verdict::Misprint, "{id}"),
+            // A control: its check passes.
+            Class::Consistent => assert_eq!(m.verdict, Verdict::Consistent, "{id}"),
+            // A value, not an equation: the record quotes a printed value of the tables.
+            Class::ParameterPlausibility => assert!(
+                m.quotes.iter().any(|q| table_quotes.contains(q)),
+                "{id} quotes no table value"
+            ),
+            // Not evaluable as printed, and evaluable once an artefact is undone.
+            Class::ExtractionArtefact => {
+                assert_eq!(m.verdict, Verdict::CannotEvaluateAsPrinted, "{id}");
+                let undone = match id {
+                    "E6" => ev
+                        .conventions
+                        .frame(Frame::Cross)
+                        .and_then(|f| f.equation(EquationId::Eq23))
+                        .is_some_and(|e| {
+                            e.readings.iter().any(|r| {
+                                matches!(r.origin, Origin::Artefact(_)) && r.shape_problem.is_none()
+                            })
+                        }),
+                    // Eq 38: ψ̈ repeated; with the repeat dropped the acceleration has a
+                    // row per axis.
+                    "E11" => {
+                        let a = printed::EQ38_PRINTED_ACCELERATION;
+                        let distinct: BTreeSet<&str> = a.iter().copied().collect();
+                        a.len() == 4 && distinct.len() == 3
+                    }
+                    other => panic!("no artefact evidence for {other}"),
+                };
+                assert!(
+                    undone,
+                    "{id}: no evaluable reading with the artefact undone"
+                );
+            }
+            // More than one reading, evaluated: the rotor-order sentence's layout
+            // readings, and K_d ṙ² as a magnitude (dissipating) or a component square
+            // (not).
+            Class::AmbiguousNotation => {
+                let readings = match id {
+                    "E29" => ev
+                        .conventions
+                        .frame(Frame::Plus)
+                        .and_then(|f| f.equation(crate::conventions::EquationId::OrderSentence))
+                        .map_or(0, |e| e.readings.len()),
+                    "E32" => {
+                        let v = Vector3::from(TEST_VELOCITY);
+                        let magnitude = (-v * v.norm()).dot(&v);
+                        let literal = (-eq36_printed_drag(1.0, &v)).dot(&v);
+                        usize::from(magnitude <= 0.0) + usize::from(literal > 0.0)
+                    }
+                    other => panic!("no readings for {other}"),
+                };
+                assert!(readings >= 2, "{id}: {readings} readings");
+            }
+            // Introduced and never modelled: Eq 4 has M_d, its substitution Eq 38 and
+            // Eqs 39–41 have no term for it.
+            Class::Omission => {
+                assert!(
+                    !substituted_terms_missing(&evidence::EQ4_TERMS, &evidence::EQ38_TERMS)
+                        .is_empty(),
+                    "{id}"
+                );
+                assert!(unit_terms("Eq 4").iter().any(|t| t == "M_d"), "{id}");
+                for eq in ["Eq 38", "Eq 39", "Eq 40", "Eq 41"] {
+                    assert!(!unit_terms(eq).iter().any(|t| t.contains("M_d")), "{eq}");
+                }
+            }
+            // The paper's words about its own result: the record quotes a claim the
+            // audit tests, and the model's Ω_r disagrees with one of its words (the
+            // cross frame's is not small in yaw).
+            Class::ClaimWording => {
+                assert!(
+                    m.quotes
+                        .contains(&crate::paper::quotes::claims::PLUS_INSTABILITY)
+                );
+                let w = &ev.residual_speed_wording;
+                assert!(w.cross_largest > CONSISTENCY_TOLERANCE, "{id}");
+                assert!(w.cross_largest >= w.plus_tilt_largest, "{id}");
             }
         }
     }
