@@ -363,10 +363,12 @@ pub enum ShardFault {
     #[error("no shard files given: pass the folders `quadspec audit --shard K/M --out DIR` wrote")]
     NoShards,
     /// A folder without shard files.
-    #[error("`{path}` holds no shard files (shard-K-of-M.jsonl)")]
+    #[error("`{path}` holds no shard files ({pattern}K-of-M.jsonl)")]
     EmptyFolder {
         /// The folder.
         path: String,
+        /// How the shard files' names begin.
+        pattern: &'static str,
     },
     /// A file that is not a shard of this format.
     #[error("`{path}`, line {line}: not a quadspec shard: {message}")]
@@ -437,6 +439,23 @@ pub enum ShardFault {
         draws: usize,
         /// The seed.
         seed: u64,
+    },
+    /// Shares of a parameter sweep not given.
+    #[error(
+        "missing shard{} {} of {shards} of the sweep of {points} points in `{sweep}`: fly {} with the other shards' flags",
+        if .missing.len() == 1 { "" } else { "s" },
+        list(.missing),
+        .missing.iter().map(|k| format!("`quadspec sweep --config {sweep} --shard {k}/{shards}`")).collect::<Vec<_>>().join(", ")
+    )]
+    MissingPoints {
+        /// The missing K, increasing.
+        missing: Vec<usize>,
+        /// M.
+        shards: usize,
+        /// N, the sweep's points.
+        points: usize,
+        /// The sweep file the shards were flown from.
+        sweep: String,
     },
 }
 
@@ -599,6 +618,17 @@ pub enum Error {
     /// Shards of the Monte Carlo study that do not make one study.
     #[error("cannot merge the shards: {0}")]
     Shard(ShardFault),
+    /// A point of a parameter sweep whose settings are not a valid run, or whose run
+    /// failed inside quadspec.
+    #[error("sweep point {point} ({values}): {source}")]
+    SweepPoint {
+        /// The point's index.
+        point: u64,
+        /// Its axis values, `key = value, ...`.
+        values: String,
+        /// What is wrong with it.
+        source: Box<Error>,
+    },
     /// Writing an output file failed.
     #[error("cannot write `{path}`: {message}")]
     Io {
@@ -663,6 +693,7 @@ impl Error {
             | Error::Config { .. }
             | Error::Input { .. }
             | Error::Shard(_) => ErrorKind::BadInput,
+            Error::SweepPoint { source, .. } => source.kind(),
             Error::Io { .. } | Error::Diverged { .. } | Error::Integration { .. } => {
                 ErrorKind::RunFailed
             }
@@ -835,6 +866,14 @@ mod tests {
         vec![
             (
                 Error::invalid("dt", 0, "must be greater than 0"),
+                ErrorKind::BadInput,
+            ),
+            (
+                Error::SweepPoint {
+                    point: 3,
+                    values: "params.jr = -1".into(),
+                    source: Box::new(Error::invalid("jr", -1, "must be ≥ 0")),
+                },
                 ErrorKind::BadInput,
             ),
             (

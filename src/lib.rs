@@ -44,6 +44,7 @@ pub mod response;
 pub mod run;
 pub mod scenario;
 pub mod stats;
+pub mod sweep;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -49,6 +49,33 @@ enum Command {
     /// that they make one study, flies the nominal audit and writes the report a
     /// single `quadspec audit` of the same seed and draws writes, byte for byte.
     Merge(MergeArgs),
+    /// Fly a parameter sweep (a grid or a random design over any setting of `simulate
+    /// --config`; docs/sweep.md) and write OUT/sweep.csv and OUT/sweep.json, or one
+    /// shard of it; `--merge DIR...` writes the outputs of its shards.
+    Sweep(SweepArgs),
+}
+
+#[derive(Debug, Args)]
+struct SweepArgs {
+    /// The sweep file (TOML: metrics, [base], [design], [[axis]]; docs/sweep.md).
+    #[arg(
+        long,
+        value_name = "FILE",
+        required_unless_present = "merge",
+        conflicts_with = "merge"
+    )]
+    config: Option<String>,
+    /// Fly only shard K of M (the points k with k mod M = K − 1) and write
+    /// OUT/sweep-shard-K-of-M.jsonl instead of the outputs.
+    #[arg(long, value_name = "K/M", conflicts_with = "merge")]
+    shard: Option<String>,
+    /// Merge the shards in these folders (or files) instead of flying: checks that they
+    /// make one sweep and writes the outputs the unsharded sweep writes, byte for byte.
+    #[arg(long, value_name = "DIR", num_args = 1..)]
+    merge: Option<Vec<String>>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "sweep")]
+    out: String,
 }
 
 #[derive(Debug, Args)]
@@ -220,6 +247,84 @@ fn merge(args: &MergeArgs) -> Result<()> {
         start.elapsed().as_secs_f64(),
         written.len(),
         args.out
+    );
+    Ok(())
+}
+
+/// A progress bar over `total` vehicle-steps on stderr, drawn only when stderr is a
+/// terminal, showing the rate in vehicle-steps per second.
+fn steps_bar(what: &str, total: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(total),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{msg} [{bar:30}] {human_pos}/{human_len} vehicle-steps, {per_sec}, {eta} left",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(what.to_string());
+    bar
+}
+
+fn sweep(args: &SweepArgs) -> Result<()> {
+    use quadspec::sweep::{Sweep, output};
+    let start = std::time::Instant::now();
+    let written = |sweep: &Sweep, rows: &[quadspec::sweep::Row]| -> Result<String> {
+        write_file(&args.out, "sweep.csv", &output::csv(sweep, rows))?;
+        write_file(&args.out, "sweep.json", &output::json(sweep, rows)?)?;
+        Ok(format!("{0}/sweep.csv and {0}/sweep.json", args.out))
+    };
+    if let Some(paths) = &args.merge {
+        let shards = output::read_paths(paths)?;
+        let count = shards.len();
+        let (sweep, rows) = output::assemble(shards)?;
+        let files = written(&sweep, &rows)?;
+        eprintln!(
+            "sweep: merged {count} shards of {} points; wrote {files}",
+            rows.len()
+        );
+        return Ok(());
+    }
+    let path = args
+        .config
+        .as_deref()
+        .ok_or_else(|| Error::invalid("config", "", "give the sweep file with --config FILE"))?;
+    let sweep = Sweep::from_file(path)?;
+    let id = match &args.shard {
+        Some(id) => id.parse()?,
+        None => quadspec::audit::shard::ShardId {
+            shard: 1,
+            shards: 1,
+        },
+    };
+    let indices = sweep.share(id)?;
+    let mut total = 0u64;
+    for &k in &indices {
+        total += Sweep::steps(&sweep.config(k)?);
+    }
+    let bar = steps_bar("sweep", total);
+    let progress = |steps: u64| bar.inc(steps);
+    let (what, files) = if args.shard.is_some() {
+        let text = output::fly_shard(&sweep, id, &progress)?;
+        let file = write_file(&args.out, &id.file_name_with(output::PREFIX), &text)?;
+        (
+            format!("shard {id} ({} points)", indices.len()),
+            format!(
+                "{} (merge all {} with `quadspec sweep --merge`)",
+                file.display(),
+                id.shards
+            ),
+        )
+    } else {
+        let rows = sweep.fly(&indices, &progress)?;
+        (format!("{} points", rows.len()), written(&sweep, &rows)?)
+    };
+    bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
+    eprintln!(
+        "sweep: {what}, {total} vehicle-steps in {seconds:.1} s ({:.3e} vehicle-steps/s); wrote {files}",
+        total as f64 / seconds.max(1e-9)
     );
     Ok(())
 }
@@ -741,6 +846,7 @@ fn main() -> ExitCode {
         Command::Authority(args) => authority(args),
         Command::Audit(args) => audit(args),
         Command::Merge(args) => merge(args),
+        Command::Sweep(args) => sweep(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

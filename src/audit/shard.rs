@@ -156,7 +156,12 @@ impl ShardId {
 
     /// The file name of this shard.
     pub fn file_name(self) -> String {
-        format!("shard-{}-of-{}.jsonl", self.shard, self.shards)
+        self.file_name_with("shard-")
+    }
+
+    /// The file name of this shard, beginning with `prefix`.
+    pub fn file_name_with(self, prefix: &str) -> String {
+        format!("{prefix}{}-of-{}.jsonl", self.shard, self.shards)
     }
 
     /// Checks that every share of `draws` has a draw.
@@ -252,12 +257,17 @@ fn engine_by_name<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result
 pub fn config_hash(cfg: &AuditConfig) -> Result<String> {
     let text =
         serde_json::to_string(cfg).map_err(|e| super::internal(format!("config JSON: {e}")))?;
+    Ok(fnv1a64(&text))
+}
+
+/// 64-bit FNV-1a of `text`, in hex after `fnv1a64:`.
+pub fn fnv1a64(text: &str) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= u64::from(b);
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
-    Ok(format!("fnv1a64:{h:016x}"))
+    format!("fnv1a64:{h:016x}")
 }
 
 /// A deciding number's label in the header.
@@ -423,7 +433,7 @@ pub fn fly(
 }
 
 /// `v` as one compact JSON line.
-fn json_line<T: Serialize>(v: &T) -> Result<String> {
+pub(crate) fn json_line<T: Serialize>(v: &T) -> Result<String> {
     let mut s =
         serde_json::to_string(v).map_err(|e| super::internal(format!("a shard line: {e}")))?;
     s.push('\n');
@@ -589,6 +599,90 @@ fn slots() -> usize {
     uncertainty::CONFIGURATIONS.len() * super::claims::registry().len()
 }
 
+/// What the merge checks of a shard's header, whatever the study it belongs to (the
+/// Monte Carlo study's draws here, a parameter sweep's points in [`crate::sweep`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Share<'a> {
+    /// The file (in errors).
+    pub path: &'a str,
+    /// The version of the quadspec that flew it.
+    pub crate_version: &'a str,
+    /// The seed, if the study has one.
+    pub seed: Option<u64>,
+    /// N, the study's items (draws or points).
+    pub count: usize,
+    /// K of M.
+    pub id: ShardId,
+    /// The hash of what the study flies.
+    pub hash: &'a str,
+}
+
+/// Checks that `shares` make one study: the crate version of this quadspec, the first
+/// share's seed, N (named `count_name` in errors), M and hash in every share, every K
+/// of 1..=M exactly once; the K missing are turned into the error by `missing`.
+pub fn check_shares(
+    shares: &[Share<'_>],
+    count_name: &'static str,
+    missing: impl FnOnce(Vec<usize>) -> ShardFault,
+) -> Result<()> {
+    let first = shares.first().ok_or(Error::Shard(ShardFault::NoShards))?;
+    let version = env!("CARGO_PKG_VERSION");
+    let seed = |s: Option<u64>| s.map_or("none".to_string(), |s| s.to_string());
+    let mut owners: Vec<Option<String>> = vec![None; first.id.shards];
+    for s in shares {
+        let foreign = |field: &'static str, found: String, expected: String, reference: String| {
+            Error::Shard(ShardFault::Foreign {
+                path: s.path.into(),
+                field,
+                found,
+                expected,
+                reference,
+            })
+        };
+        if s.crate_version != version {
+            return Err(foreign(
+                "quadspec version",
+                s.crate_version.into(),
+                version.into(),
+                "this quadspec".into(),
+            ));
+        }
+        let reference = format!("`{}`", first.path);
+        for (field, found, expected) in [
+            ("seed", seed(s.seed), seed(first.seed)),
+            (count_name, s.count.to_string(), first.count.to_string()),
+            (
+                "shard count M",
+                s.id.shards.to_string(),
+                first.id.shards.to_string(),
+            ),
+            ("configuration hash", s.hash.into(), first.hash.into()),
+        ] {
+            if found != expected {
+                return Err(foreign(field, found, expected, reference));
+            }
+        }
+        let slot = &mut owners[s.id.shard - 1];
+        if let Some(other) = slot {
+            return Err(Error::Shard(ShardFault::Doubled {
+                shard: s.id.shard,
+                shards: s.id.shards,
+                first: other.clone(),
+                second: s.path.into(),
+            }));
+        }
+        *slot = Some(s.path.into());
+    }
+    let absent: Vec<usize> = (1..=first.id.shards)
+        .filter(|k| owners[k - 1].is_none())
+        .collect();
+    if absent.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Shard(missing(absent)))
+    }
+}
+
 /// Checks that `shards` make one study (module docs, "What the merge checks") and
 /// returns its configuration and every draw, in index order.
 pub fn assemble(shards: Vec<Shard>) -> Result<(AuditConfig, Flown)> {
@@ -597,64 +691,26 @@ pub fn assemble(shards: Vec<Shard>) -> Result<(AuditConfig, Flown)> {
         .ok_or(Error::Shard(ShardFault::NoShards))?
         .clone();
     let h0 = &first.header;
-    let version = env!("CARGO_PKG_VERSION");
-    let mut owners: Vec<Option<String>> = vec![None; h0.shards];
-    for s in &shards {
-        let h = &s.header;
-        let foreign = |field: &'static str, found: String, expected: String, reference: String| {
-            Error::Shard(ShardFault::Foreign {
-                path: s.path.clone(),
-                field,
-                found,
-                expected,
-                reference,
-            })
-        };
-        if h.crate_version != version {
-            return Err(foreign(
-                "quadspec version",
-                h.crate_version.clone(),
-                version.into(),
-                "this quadspec".into(),
-            ));
-        }
-        let reference = format!("`{}`", first.path);
-        for (field, found, expected) in [
-            ("seed", h.seed.to_string(), h0.seed.to_string()),
-            ("draw count N", h.draws.to_string(), h0.draws.to_string()),
-            ("shard count M", h.shards.to_string(), h0.shards.to_string()),
-            (
-                "configuration hash",
-                h.config_hash.clone(),
-                h0.config_hash.clone(),
-            ),
-        ] {
-            if found != expected {
-                return Err(foreign(field, found, expected, reference));
-            }
-        }
-        let slot = &mut owners[h.shard - 1];
-        if let Some(other) = slot {
-            return Err(Error::Shard(ShardFault::Doubled {
-                shard: h.shard,
-                shards: h.shards,
-                first: other.clone(),
-                second: s.path.clone(),
-            }));
-        }
-        *slot = Some(s.path.clone());
-    }
-    let missing: Vec<usize> = (1..=h0.shards)
-        .filter(|k| owners[k - 1].is_none())
+    let shares: Vec<Share<'_>> = shards
+        .iter()
+        .map(|s| Share {
+            path: &s.path,
+            crate_version: &s.header.crate_version,
+            seed: Some(s.header.seed),
+            count: s.header.draws,
+            id: ShardId {
+                shard: s.header.shard,
+                shards: s.header.shards,
+            },
+            hash: &s.header.config_hash,
+        })
         .collect();
-    if !missing.is_empty() {
-        return Err(Error::Shard(ShardFault::Missing {
-            missing,
-            shards: h0.shards,
-            draws: h0.draws,
-            seed: h0.seed,
-        }));
-    }
+    check_shares(&shares, "draw count N", |missing| ShardFault::Missing {
+        missing,
+        shards: h0.shards,
+        draws: h0.draws,
+        seed: h0.seed,
+    })?;
     let cfg = h0.study.config(h0.draws, h0.seed)?;
     let hash = config_hash(&cfg)?;
     if hash != h0.config_hash {
@@ -685,35 +741,47 @@ pub fn merge(
 /// The shard files of `paths`: a file as it is, a folder's `shard-*-of-*.jsonl` in name
 /// order.
 pub fn read_paths(paths: &[String]) -> Result<Vec<Shard>> {
+    shard_files(paths, "shard-")?
+        .into_iter()
+        .map(|f| {
+            let text = crate::config::read_text(&f, crate::error::FileKind::Shard)?;
+            read(&f, &text)
+        })
+        .collect()
+}
+
+/// The files of `paths`: a file as it is, a folder's `{prefix}*-of-*.jsonl` in name
+/// order (a folder without one is an error).
+pub fn shard_files(paths: &[String], prefix: &'static str) -> Result<Vec<String>> {
     let mut out = Vec::new();
     for p in paths {
         let path = std::path::Path::new(p);
-        let files: Vec<String> = if path.is_dir() {
-            let entries = std::fs::read_dir(path).map_err(|e| Error::Unreadable {
-                kind: crate::error::FileKind::Shard,
+        if !path.is_dir() {
+            out.push(p.clone());
+            continue;
+        }
+        let entries = std::fs::read_dir(path).map_err(|e| Error::Unreadable {
+            kind: crate::error::FileKind::Shard,
+            path: p.clone(),
+            message: e.to_string(),
+        })?;
+        let mut names: Vec<String> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with(prefix) && n.contains("-of-") && n.ends_with(".jsonl"))
+            .collect();
+        names.sort();
+        if names.is_empty() {
+            return Err(Error::Shard(ShardFault::EmptyFolder {
                 path: p.clone(),
-                message: e.to_string(),
-            })?;
-            let mut names: Vec<String> = entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.starts_with("shard-") && n.contains("-of-") && n.ends_with(".jsonl"))
-                .collect();
-            names.sort();
-            if names.is_empty() {
-                return Err(Error::Shard(ShardFault::EmptyFolder { path: p.clone() }));
-            }
+                pattern: prefix,
+            }));
+        }
+        out.extend(
             names
                 .into_iter()
-                .map(|n| path.join(n).display().to_string())
-                .collect()
-        } else {
-            vec![p.clone()]
-        };
-        for f in files {
-            let text = crate::config::read_text(&f, crate::error::FileKind::Shard)?;
-            out.push(read(&f, &text)?);
-        }
+                .map(|n| path.join(n).display().to_string()),
+        );
     }
     Ok(out)
 }
