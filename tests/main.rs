@@ -15,3 +15,4 @@ mod paper_quotes;
 mod replay;
 mod shard;
 mod standalone;
+mod sweep;

@@ -568,3 +568,73 @@ fn axis(a: &AxisTable, design: Design) -> Result<Axis> {
         levels,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sweep(design: &str, axes: &str) -> Sweep {
+        Sweep::from_toml_str(
+            &format!(
+                "metrics = [\"energy_j\"]\n[base]\nduration = 0.1\n[design]\n{design}\n{axes}"
+            ),
+            "<t>",
+        )
+        .expect("sweep")
+    }
+
+    const AXES: &str = "[[axis]]\nkey = \"frame\"\nvalues = [\"plus\", \"cross\"]\n\
+                        [[axis]]\nkey = \"params.jr\"\nvalues = [1e-3, 2e-3, 3e-3]\n\
+                        [[axis]]\nkey = \"speed\"\nvalues = [1.0, 2.0]\n";
+
+    /// A grid's points are the Cartesian product of its axes in row-major order: the
+    /// last axis fastest.
+    #[test]
+    fn a_grids_points_are_the_cartesian_product_last_axis_fastest() {
+        let g = sweep("kind = \"grid\"", AXES);
+        assert_eq!(g.points().expect("N"), 12);
+        let mut k = 0;
+        for frame in ["plus", "cross"] {
+            for jr in [1e-3, 2e-3, 3e-3] {
+                for speed in [1.0, 2.0] {
+                    let expected = vec![
+                        toml::Value::String(frame.into()),
+                        toml::Value::Float(jr),
+                        toml::Value::Float(speed),
+                    ];
+                    assert_eq!(g.values(k), expected, "point {k}");
+                    let cfg = g.config(k).expect("point");
+                    assert_eq!(
+                        (cfg.frame_name(), cfg.params.jr, cfg.speed),
+                        (frame, jr, speed)
+                    );
+                    k += 1;
+                }
+            }
+        }
+    }
+
+    /// A random design's point k depends only on (seed, k): the same in another
+    /// parse and in a design of more points, another for another seed, and inside
+    /// its ranges and lists.
+    #[test]
+    fn a_random_design_is_reproducible_from_its_seed() {
+        let axes = "[[axis]]\nkey = \"frame\"\nvalues = [\"plus\", \"cross\"]\n\
+                    [[axis]]\nkey = \"params.jr\"\nmin = 1e-4\nmax = 1e-2\nlog = true\n\
+                    [[axis]]\nkey = \"speed\"\nmin = 1.0\nmax = 9.0\n";
+        let a = sweep("kind = \"random\"\nseed = 5\npoints = 20", axes);
+        let b = sweep("kind = \"random\"\nseed = 5\npoints = 200", axes);
+        let c = sweep("kind = \"random\"\nseed = 6\npoints = 20", axes);
+        let mut frames = std::collections::BTreeSet::new();
+        for k in 0..20 {
+            let v = a.values(k);
+            assert_eq!(v, b.values(k));
+            assert_ne!(v, c.values(k));
+            frames.insert(v[0].as_str().expect("frame").to_string());
+            let jr = v[1].as_float().expect("jr");
+            let speed = v[2].as_float().expect("speed");
+            assert!((1e-4..=1e-2).contains(&jr) && (1.0..9.0).contains(&speed));
+        }
+        assert_eq!(frames.len(), 2);
+    }
+}
