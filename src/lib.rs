@@ -10,7 +10,8 @@
 //! [`integrate`] → [`closed_loop`] → [`run`] → [`budget`] → [`scenario`] → [`config`] → [`replay`]; the attainable moment sets of
 //! [`authority`] are taken from the [`mixer`]; the paper's printed
 //! equations and their checks are in [`misprints`], with the dimension type of
-//! [`units`].
+//! [`units`]. [`sweep`] flies grids and random designs of [`config`]'s settings, with
+//! the audit's named configurations and shard checks.
 //!
 //! Conventions (stated in full in [`frame`] and [`dynamics`]): world frame right-handed
 //! with z up; body frame x forward, y left, z up; Z-Y-X Euler angles with
