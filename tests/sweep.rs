@@ -264,7 +264,7 @@ fn shards_merge_to_the_unsharded_outputs_and_a_bad_set_writes_nothing() {
             s(&foreign.join("sweep-shard-2-of-3.jsonl")),
             s(&three),
         ],
-        "foreign shard",
+        "foreign shard: its sweep hash",
     );
     // An audit shard folder is not a sweep's.
     refuse(&[s(&single)], "holds no shard files");
@@ -317,7 +317,9 @@ fn bad_sweep_files_are_refused_with_a_message_and_exit_2() {
         assert!(!out.exists(), "case {i}");
     }
     let file = write(&dir, "ok.toml", head);
-    let o = run(&["sweep", "--config", s(&file), "--shard", "2/1"]);
-    assert_eq!(o.status.code(), Some(2));
+    for shard in ["2/1", "1/2", "0/1", "x"] {
+        let o = run(&["sweep", "--config", s(&file), "--shard", shard]);
+        assert_eq!(o.status.code(), Some(2), "{shard}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -617,12 +617,22 @@ pub struct Share<'a> {
     pub hash: &'a str,
 }
 
+/// What a study calls its N and its hash, in the merge's errors.
+#[derive(Debug, Clone, Copy)]
+pub struct ShareNames {
+    /// N: "draw count N", "point count N".
+    pub count: &'static str,
+    /// The hash: "configuration hash", "sweep hash".
+    pub hash: &'static str,
+}
+
 /// Checks that `shares` make one study: the crate version of this quadspec, the first
-/// share's seed, N (named `count_name` in errors), M and hash in every share, every K
-/// of 1..=M exactly once; the K missing are turned into the error by `missing`.
+/// share's seed, N, M and hash in every share (N and the hash called `names` in
+/// errors), every K of 1..=M exactly once; the K missing are turned into the error by
+/// `missing`.
 pub fn check_shares(
     shares: &[Share<'_>],
-    count_name: &'static str,
+    names: ShareNames,
     missing: impl FnOnce(Vec<usize>) -> ShardFault,
 ) -> Result<()> {
     let first = shares.first().ok_or(Error::Shard(ShardFault::NoShards))?;
@@ -650,13 +660,13 @@ pub fn check_shares(
         let reference = format!("`{}`", first.path);
         for (field, found, expected) in [
             ("seed", seed(s.seed), seed(first.seed)),
-            (count_name, s.count.to_string(), first.count.to_string()),
+            (names.count, s.count.to_string(), first.count.to_string()),
             (
                 "shard count M",
                 s.id.shards.to_string(),
                 first.id.shards.to_string(),
             ),
-            ("configuration hash", s.hash.into(), first.hash.into()),
+            (names.hash, s.hash.into(), first.hash.into()),
         ] {
             if found != expected {
                 return Err(foreign(field, found, expected, reference));
@@ -705,7 +715,11 @@ pub fn assemble(shards: Vec<Shard>) -> Result<(AuditConfig, Flown)> {
             hash: &s.header.config_hash,
         })
         .collect();
-    check_shares(&shares, "draw count N", |missing| ShardFault::Missing {
+    let names = ShareNames {
+        count: "draw count N",
+        hash: "configuration hash",
+    };
+    check_shares(&shares, names, |missing| ShardFault::Missing {
         missing,
         shards: h0.shards,
         draws: h0.draws,

@@ -373,15 +373,16 @@ impl Sweep {
         }
     }
 
-    /// The points of shard `id`, checked ([`ShardId::validate`]).
+    /// The points of shard `id` (every shard must have one).
     pub fn share(&self, id: ShardId) -> Result<Vec<u64>> {
         let n = self.points()?;
-        id.validate(n).map_err(|e| match e {
-            Error::InvalidValue { field, value, .. } if field == "draws" => {
-                bad("sweep", value, "a sweep needs at least one point")
-            }
-            e => e,
-        })?;
+        if id.shards > n {
+            return Err(bad(
+                "shard",
+                id,
+                format!("M must not exceed the sweep's points ({n}), so that every shard has one"),
+            ));
+        }
         Ok(id.indices(n))
     }
 

@@ -270,20 +270,22 @@ pub fn assemble(shards: Vec<SweepShard>) -> Result<(Sweep, Vec<Row>)> {
         .collect();
     let first = shards.first().ok_or(Error::Shard(ShardFault::NoShards))?;
     let h0 = &first.header;
-    shard::check_shares(&shares, "point count N", |missing| {
-        ShardFault::MissingPoints {
-            missing,
-            shards: h0.shards,
-            points: h0.points,
-            sweep: h0.sweep_path.clone(),
-        }
+    let names = shard::ShareNames {
+        count: "point count N",
+        hash: "sweep hash",
+    };
+    shard::check_shares(&shares, names, |missing| ShardFault::MissingPoints {
+        missing,
+        shards: h0.shards,
+        points: h0.points,
+        sweep: h0.sweep_path.clone(),
     })?;
     let sweep = Sweep::from_toml_str(&h0.sweep, &h0.sweep_path)?;
     let (hash, n) = (sweep.hash(), sweep.points()?);
     if hash != h0.sweep_hash || n != h0.points || seed(&sweep) != h0.seed {
         return Err(Error::Shard(ShardFault::Foreign {
             path: first.path.clone(),
-            field: "sweep",
+            field: "sweep hash",
             found: format!("{} of {} points", h0.sweep_hash, h0.points),
             expected: format!("{hash} of {n} points"),
             reference: "the sweep file its header carries".into(),
