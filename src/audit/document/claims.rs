@@ -237,8 +237,11 @@ fn claim_section(r: &AuditReport, c: &ClaimReport) -> Block {
         }));
     }
     blocks.push(table(None, None, &header, rows));
-    let budget = format!("budget-chart-{}", c.id.to_lowercase());
-    if let Some(f) = r.figures.iter().find(|f| f.id == budget) {
+    let budget = crate::audit::budget::Budgeted::ALL
+        .into_iter()
+        .find(|b| b.id() == c.id)
+        .map(crate::audit::figures::budget_figure_id);
+    if let Some(f) = r.figures.iter().find(|f| Some(&f.id) == budget.as_ref()) {
         blocks.push(Block::Figure(doc_figure(f)));
     }
     let mine: Vec<&ReportFigure> = r.figures.iter().filter(|f| f.claim == Some(c.id)).collect();
