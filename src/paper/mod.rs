@@ -23,6 +23,7 @@
 
 pub mod printed;
 pub mod quotes;
+pub mod rendering;
 pub mod tables;
 
 use std::path::{Path, PathBuf};

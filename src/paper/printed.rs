@@ -14,40 +14,12 @@ use super::Quote;
 use super::quotes;
 use crate::units::*;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
-use std::borrow::Cow;
 
 // ---------------------------------------------------------------------------
 // Short renderings: what the misprint list shows as "printed"
 // ---------------------------------------------------------------------------
 
-/// A printed equation, sentence or table value as the misprint list shows it: short,
-/// in Unicode, and only what the paper prints (the crate's correction stays with the
-/// check). Each is defined under `src/paper/`, beside what it renders; its text is
-/// private to the paper module, so no check can make one of its own. [`renderings`]
-/// lists them all.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Rendering {
-    text: Cow<'static, str>,
-}
-
-impl Rendering {
-    pub(super) const fn fixed(text: &'static str) -> Self {
-        Rendering {
-            text: Cow::Borrowed(text),
-        }
-    }
-
-    pub(super) fn computed(text: String) -> Self {
-        Rendering {
-            text: Cow::Owned(text),
-        }
-    }
-
-    /// The rendering's text.
-    pub fn text(&self) -> &str {
-        &self.text
-    }
-}
+pub use super::rendering::Rendering;
 
 // ---------------------------------------------------------------------------
 // Rotations (Eqs 2, 3) and Euler-rate matrices (Eqs 12-14)

@@ -6,8 +6,8 @@
 //! own conversions (30 Cm → 0.30 m).
 
 use super::Quote;
-use super::printed::Rendering;
 use super::quotes;
+use super::rendering::Rendering;
 
 /// One printed number: `mantissa × 10^exponent` in `unit` (as printed), from `quote`.
 #[derive(Debug, Clone, Copy, PartialEq)]
