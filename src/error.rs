@@ -647,6 +647,15 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// The Monte Carlo study's step moved some deciding number beyond the accuracy
+    /// check's tolerance (`quadspec accuracy`).
+    #[error("the study's step h = {dt} s is not accurate enough:\n  {}", failures.join("\n  "))]
+    Inaccurate {
+        /// The study's step, s.
+        dt: f64,
+        /// One line per failing claim and configuration.
+        failures: Vec<String>,
+    },
     /// An integrator could not make progress (adaptive step below its floor).
     #[error("integrator {integrator} failed at t = {time:.6} s: {reason}")]
     Integration {
@@ -694,9 +703,10 @@ impl Error {
             | Error::Input { .. }
             | Error::Shard(_) => ErrorKind::BadInput,
             Error::SweepPoint { source, .. } => source.kind(),
-            Error::Io { .. } | Error::Diverged { .. } | Error::Integration { .. } => {
-                ErrorKind::RunFailed
-            }
+            Error::Io { .. }
+            | Error::Diverged { .. }
+            | Error::Integration { .. }
+            | Error::Inaccurate { .. } => ErrorKind::RunFailed,
             Error::Numerical { .. } | Error::Internal { .. } => ErrorKind::Internal,
         }
     }

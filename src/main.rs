@@ -45,6 +45,11 @@ enum Command {
     /// as OUT/audit.md and OUT/details.md), OUT/audit.json and OUT/figures/*.svg (what
     /// is in them: docs/audit.md).
     Audit(AuditArgs),
+    /// Check the Monte Carlo study's step: fly draws at the audit's step and at the
+    /// study's (or at each of `--study-dt`), compare every claim's deciding number,
+    /// censoring and verdict, print the table (docs/audit.md) and fail (exit 1) when
+    /// a number moves by more than a tenth of its threshold.
+    Accuracy(AccuracyArgs),
     /// Merge the shards of a Monte Carlo study (`quadspec audit --shard K/M`): checks
     /// that they make one study, flies the nominal audit and writes the report a
     /// single `quadspec audit` of the same seed and draws writes, byte for byte.
@@ -144,11 +149,74 @@ struct AuditArgs {
     /// numbers agree to round-off.
     #[arg(long, value_name = "ENGINE")]
     engine: Option<String>,
+    /// The RK4 step of the Monte Carlo study's runs, s (the nominal audit keeps its
+    /// own) [default: 0.001, the audit's step; `quadspec accuracy --study-dt` checks
+    /// another].
+    #[arg(long, value_name = "S")]
+    study_dt: Option<f64>,
     /// Fly only shard K of M of the Monte Carlo study (the draws k with k mod M =
     /// K − 1) and write OUT/shard-K-of-M.jsonl instead of the report; `quadspec merge`
     /// makes the report of all M.
     #[arg(long, value_name = "K/M")]
     shard: Option<String>,
+}
+
+#[derive(Debug, Args)]
+struct AccuracyArgs {
+    /// Draws compared per configuration.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    draws: usize,
+    /// Seed of the draws [default: the audit's, 20240601].
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// The study steps to check, s, comma-separated (e.g. 0.002,0.004,0.008 for a
+    /// convergence table) [default: the study's, 0.001].
+    #[arg(long, value_name = "S,...", value_delimiter = ',')]
+    study_dt: Vec<f64>,
+    /// A TOML file whose `[uncertainty]` table overrides the distributions (as
+    /// `audit --config`).
+    #[arg(long, value_name = "FILE")]
+    config: Option<String>,
+    /// Short scenarios (2 s at 2 ms), as `audit --quick`.
+    #[arg(long)]
+    quick: bool,
+}
+
+fn accuracy(args: &AccuracyArgs) -> Result<()> {
+    use quadspec::audit::{AuditConfig, accuracy};
+    let mut cfg = if args.quick {
+        AuditConfig::quick()
+    } else {
+        AuditConfig::paper()
+    };
+    if let Some(seed) = args.seed {
+        cfg.mc.seed = seed;
+    }
+    if let Some(path) = &args.config {
+        let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;
+        cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
+    }
+    let steps = if args.study_dt.is_empty() {
+        vec![cfg.mc.dt]
+    } else {
+        args.study_dt.clone()
+    };
+    let start = std::time::Instant::now();
+    let report = accuracy::check(&cfg, &cfg.mc, args.draws, &steps)?;
+    print!("{}", report.markdown());
+    eprintln!(
+        "accuracy: {} draws per configuration at {} steps in {:.1} s",
+        args.draws,
+        steps.len() + 1,
+        start.elapsed().as_secs_f64()
+    );
+    match report.steps.iter().find(|s| !s.passed()) {
+        Some(s) => Err(Error::Inaccurate {
+            dt: s.dt,
+            failures: s.failures(),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Progress on stderr: about a hundred updates, whichever thread gets there.
@@ -200,6 +268,9 @@ fn audit(args: &AuditArgs) -> Result<()> {
     if let Some(path) = &args.config {
         let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;
         cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
+    }
+    if let Some(dt) = args.study_dt {
+        cfg.mc.dt = dt;
     }
     let start = std::time::Instant::now();
     if let Some(id) = &args.shard {
@@ -845,6 +916,7 @@ fn main() -> ExitCode {
         Command::Linearise(args) => linearise(args),
         Command::Authority(args) => authority(args),
         Command::Audit(args) => audit(args),
+        Command::Accuracy(args) => accuracy(args),
         Command::Merge(args) => merge(args),
         Command::Sweep(args) => sweep(args),
     };

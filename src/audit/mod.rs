@@ -25,6 +25,7 @@
 //! 5. Thresholds are derived from one yardstick, the resolution of the paper's plots
 //!    ([`thresholds`]).
 
+pub mod accuracy;
 pub mod admissibility;
 pub mod budget;
 pub mod claims;
@@ -148,6 +149,7 @@ impl AuditConfig {
                 draws: DEFAULT_DRAWS,
                 seed: uncertainty::DEFAULT_SEED,
                 uncertainty: uncertainty::Uncertainty::paper(),
+                dt: uncertainty::STUDY_DT,
             },
             engine: Engine::Kernel,
         }

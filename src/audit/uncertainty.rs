@@ -687,7 +687,20 @@ pub struct McConfig {
     pub seed: u64,
     /// The distributions.
     pub uncertainty: Uncertainty,
+    /// The RK4 step of the study's runs, s ([`STUDY_DT`] by default, the audit's own;
+    /// another is checked by [`super::accuracy`]).
+    pub dt: f64,
 }
+
+/// The study's default RK4 step, s: the audit's own ([`crate::run::DEFAULT_DT`]), so
+/// that every draw is flown as the nominal runs are. A larger step is no cheaper
+/// route to the same fractions here: the accuracy check ([`super::accuracy`]; its
+/// convergence table is in the docs) finds deciding numbers of both configurations
+/// that move by more than a tenth of their threshold at 2 ms already (the
+/// paper-faithful runs' settling times and cross-axis angles, the physical runs'
+/// largest change of Ω_r through the motor limits). `--study-dt` flies another step,
+/// and `quadspec accuracy --study-dt` checks it first.
+pub const STUDY_DT: f64 = crate::run::DEFAULT_DT;
 
 /// The seed of the default study (fixed, so that reruns give the same report).
 pub const DEFAULT_SEED: u64 = 20_240_601;
@@ -831,6 +844,50 @@ pub fn fly(
     indices: &[u64],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Flown> {
+    let slots = CONFIGURATIONS.len() * super::claims::registry().len();
+    let mut out = Flown {
+        draws: Vec::with_capacity(indices.len()),
+        labels: vec![None; slots],
+        runs: 0,
+    };
+    out.runs = visit(cfg, mc, needs, indices, progress, &mut |d, _, outcomes| {
+        let mut o = DrawOutcome {
+            index: d.index,
+            factors: d.factors,
+            verdicts: Vec::with_capacity(slots),
+            numbers: Vec::with_capacity(slots),
+        };
+        for (slot, (c, outcome)) in out.labels.iter_mut().zip(outcomes) {
+            let n = outcome.number(c.headline());
+            if slot.is_none() {
+                *slot = n.map(|n| DecidingLabel {
+                    index: d.index,
+                    label: n.label.clone(),
+                    unit: n.unit,
+                });
+            }
+            o.verdicts.push(outcome.verdict);
+            o.numbers.push(n.map_or(f64::NAN, |n| n.value));
+        }
+        out.draws.push(o);
+    })?;
+    Ok(out)
+}
+
+/// A claim and what it decided.
+pub(crate) type ClaimOutcome = (&'static dyn super::claims::Claim, super::claims::Outcome);
+
+/// Flies the draws `indices` at the study's step [`McConfig::dt`] and hands every draw
+/// with its facts and its outcomes (configuration-major, claims in registry order) to `each`, in
+/// increasing index; returns the number of runs flown.
+pub(crate) fn visit(
+    cfg: &super::AuditConfig,
+    mc: &McConfig,
+    needs: &[super::runs::RunRequest],
+    indices: &[u64],
+    progress: &(dyn Fn(usize, usize) + Sync),
+    each: &mut dyn FnMut(&Draw, &super::facts::Facts, Vec<ClaimOutcome>),
+) -> Result<usize> {
     use super::claims::registry;
     use super::facts::Facts;
     use super::runs::RunPlan;
@@ -838,15 +895,15 @@ pub fn fly(
     use rayon::prelude::*;
 
     mc.uncertainty.validate()?;
+    crate::error::ensure_positive("study dt", mc.dt)?;
+    let cfg = &super::AuditConfig {
+        dt: mc.dt,
+        ..cfg.clone()
+    };
     let claims = registry();
     let setups: Vec<_> = CONFIGURATIONS.iter().map(|n| n.setup()).collect();
-    let slots = setups.len() * claims.len();
-    let mut out = Flown {
-        draws: Vec::with_capacity(indices.len()),
-        labels: vec![None; slots],
-        runs: 0,
-    };
     let total = indices.len() * setups.len() * needs.len();
+    let mut runs = 0;
     for chunk in indices.chunks(CHUNK) {
         let draws: Vec<Draw> = chunk
             .iter()
@@ -868,41 +925,29 @@ pub fn fly(
             }
         }
         let planned = plan.len();
-        let offset = out.runs;
+        let offset = runs;
         let store = plan.run(cfg, &|done, _| progress(offset + done, total))?;
-        out.runs += planned;
-        let facts: Vec<Facts> = vehicles
+        runs += planned;
+        // Facts and claims per draw on all threads; handed on in draw order.
+        let decided = vehicles
             .par_iter()
-            .map(|v| Facts::for_vehicle(v, cfg.speed, cfg.duration))
-            .collect::<Result<_>>()?;
-        for ((d, v), f) in draws.iter().zip(&vehicles).zip(&facts) {
-            let mut o = DrawOutcome {
-                index: d.index,
-                factors: d.factors,
-                verdicts: Vec::with_capacity(slots),
-                numbers: Vec::with_capacity(slots),
-            };
-            for s in &setups {
-                let r = store.of_vehicle(s, v.tag);
-                for c in &claims {
-                    let outcome = c.evaluate(&r, f)?;
-                    let n = outcome.number(c.headline());
-                    let slot = &mut out.labels[o.verdicts.len()];
-                    if slot.is_none() {
-                        *slot = n.map(|n| DecidingLabel {
-                            index: d.index,
-                            label: n.label.clone(),
-                            unit: n.unit,
-                        });
+            .map(|v| {
+                let f = Facts::for_vehicle(v, cfg.speed, cfg.duration)?;
+                let mut outcomes = Vec::with_capacity(setups.len() * claims.len());
+                for s in &setups {
+                    let r = store.of_vehicle(s, v.tag);
+                    for c in claims {
+                        outcomes.push((c, c.evaluate(&r, &f)?));
                     }
-                    o.verdicts.push(outcome.verdict);
-                    o.numbers.push(n.map_or(f64::NAN, |n| n.value));
                 }
-            }
-            out.draws.push(o);
+                Ok((f, outcomes))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for (d, (f, outcomes)) in draws.iter().zip(decided) {
+            each(d, &f, outcomes);
         }
     }
-    Ok(out)
+    Ok(runs)
 }
 
 /// The study of the draws `flown` (every index of `mc.draws`, in order): per claim

@@ -1,6 +1,6 @@
 //! C1: the plus frame turns roll and pitch commands into yaw; the cross frame does not.
 
-use super::{Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Description, Numbers, Outcome, Threshold, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::VISIBLE_FRACTION;
@@ -194,6 +194,11 @@ impl Claim for YawCoupling {
             .iter()
             .flat_map(|&s| RunRequest::both(s))
             .collect()
+    }
+    fn threshold(&self, o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // The plus frame's yaw is "shown" from the visible angle on.
+        o.number("visible_angle_deg")
+            .map(|v| Threshold::at(v.value))
     }
     fn headline(&self) -> &'static str {
         "plus_max_abs_yaw_deg"

@@ -1,7 +1,7 @@
 //! C2: the plus frame shows a cross-axis transient ("instability") in roll and pitch,
 //! caused by Ω_r, which is small in the cross frame.
 
-use super::{Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Description, Numbers, Outcome, Threshold, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::{CAUSE_FRACTION, OMEGA_R_SMALL_RATIO, VISIBLE_FRACTION};
@@ -296,6 +296,11 @@ impl Claim for Instability {
                 v
             })
             .collect()
+    }
+    fn threshold(&self, o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // The plus frame's cross-axis angle "shows" from the visible angle on.
+        o.number("visible_angle_deg")
+            .map(|v| Threshold::at(v.value))
     }
     fn headline(&self) -> &'static str {
         "plus_max_cross_axis_deg"

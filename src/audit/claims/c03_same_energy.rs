@@ -1,7 +1,9 @@
 //! C3: both frames consume the same energy, in every kind of movement ("as a
 //! theoretical ideal").
 
-use super::{BarChart, Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict, words};
+use super::{
+    BarChart, Claim, ClaimFigure, Description, Numbers, Outcome, Threshold, Unit, Verdict, words,
+};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
@@ -195,6 +197,10 @@ impl Claim for SameEnergy {
                 v
             })
             .collect()
+    }
+    fn threshold(&self, _o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // Two energies are the same within ENERGY_EQUAL_RELATIVE, in per cent.
+        Some(Threshold::at(100.0 * ENERGY_EQUAL_RELATIVE))
     }
     fn headline(&self) -> &'static str {
         "max_energy_difference_equal_drag_pct"

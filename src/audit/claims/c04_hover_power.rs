@@ -1,6 +1,8 @@
 //! C4: at hover both frames draw 180 W.
 
-use super::{BarChart, Claim, ClaimFigure, Description, Numbers, Outcome, Unit, Verdict};
+use super::{
+    BarChart, Claim, ClaimFigure, Description, Numbers, Outcome, Threshold, Unit, Verdict,
+};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::{ENERGY_EQUAL_RELATIVE, ROUND_FIGURE_RELATIVE};
@@ -145,6 +147,13 @@ impl Claim for HoverPower {
     }
     fn needs(&self) -> Vec<RunRequest> {
         RunRequest::both(ScenarioKind::Hover).to_vec()
+    }
+    fn threshold(&self, _o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // Close to the paper's figure within its round-off band.
+        Some(Threshold::band(
+            PAPER_HOVER_POWER_W,
+            ROUND_FIGURE_RELATIVE * PAPER_HOVER_POWER_W,
+        ))
     }
     fn headline(&self) -> &'static str {
         "plus_hover_mean_power_w"

@@ -1,7 +1,7 @@
 //! C5: vertical drag equal; horizontal drag larger for the plus frame, which then needs
 //! more energy to overcome it.
 
-use super::{Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict};
+use super::{Claim, ClaimFigure, Numbers, Outcome, Threshold, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
@@ -182,6 +182,10 @@ impl Claim for Drag {
     }
     fn needs(&self) -> Vec<RunRequest> {
         needs()
+    }
+    fn threshold(&self, _o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // Extra energy counts above ENERGY_EQUAL_RELATIVE, in per cent.
+        Some(Threshold::at(100.0 * ENERGY_EQUAL_RELATIVE))
     }
     fn headline(&self) -> &'static str {
         "plus_forward_drag_extra_energy_pct"

@@ -1,6 +1,8 @@
 //! C6: the same PID serves both frames, since only the mixer differs.
 
-use super::{Claim, ClaimFigure, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict, words};
+use super::{
+    Claim, ClaimFigure, Decided, NotEvaluable, Numbers, Outcome, Threshold, Unit, Verdict, words,
+};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::RESPONSE_ALIKE_FRACTION;
@@ -244,6 +246,10 @@ impl Claim for SamePid {
     }
     fn needs(&self) -> Vec<RunRequest> {
         STEPS.iter().flat_map(|&s| RunRequest::both(s)).collect()
+    }
+    fn threshold(&self, _o: &Outcome, facts: &Facts) -> Option<Threshold> {
+        // Settling times are alike within a fraction of the runs' duration.
+        Some(Threshold::at(RESPONSE_ALIKE_FRACTION * facts.duration_s))
     }
     fn headline(&self) -> &'static str {
         "max_settling_time_difference_s"

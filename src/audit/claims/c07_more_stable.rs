@@ -1,7 +1,7 @@
 //! C7: the cross frame is more stable in manoeuvres, "due to the absence of residual
 //! rotational velocity".
 
-use super::{BarChart, Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict, words};
+use super::{BarChart, Claim, ClaimFigure, Numbers, Outcome, Threshold, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::{OMEGA_R_AT_TRIM_OF_HOVER, VISIBLE_FRACTION};
@@ -230,6 +230,11 @@ impl Claim for MoreStable {
             .iter()
             .flat_map(|&s| RunRequest::both(s))
             .collect()
+    }
+    fn threshold(&self, o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // A frame is calmer when its margin leaves ±(the visible angle).
+        o.number("visible_angle_deg")
+            .map(|v| Threshold::band(0.0, v.value))
     }
     fn headline(&self) -> &'static str {
         "min_cross_axis_margin_deg"

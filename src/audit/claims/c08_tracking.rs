@@ -1,7 +1,8 @@
 //! C8: the tuned PID gives "output signals that were identical to the input signals".
 
 use super::{
-    Claim, ClaimFigure, Decided, Description, NotEvaluable, Numbers, Outcome, Unit, Verdict, words,
+    Claim, ClaimFigure, Decided, Description, NotEvaluable, Numbers, Outcome, Threshold, Unit,
+    Verdict, words,
 };
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
@@ -239,6 +240,10 @@ impl Claim for Tracking {
     }
     fn needs(&self) -> Vec<RunRequest> {
         STEPS.iter().flat_map(|&s| RunRequest::both(s)).collect()
+    }
+    fn threshold(&self, _o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // A final error tracks "identically" up to TRACKING_FRACTION, in per cent.
+        Some(Threshold::at(100.0 * TRACKING_FRACTION))
     }
     fn headline(&self) -> &'static str {
         "worst_final_error_pct"

@@ -1,7 +1,7 @@
 //! C9: the plus frame's larger effective area "caused confusion and instability" (the
 //! conclusion's "aerobic swing").
 
-use super::{BarChart, Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict};
+use super::{BarChart, Claim, ClaimFigure, Numbers, Outcome, Threshold, Unit, Verdict};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::VISIBLE_ANGLE_DEG;
@@ -124,6 +124,12 @@ impl Claim for DragInstability {
             .iter()
             .flat_map(|&s| RunRequest::both(s))
             .collect()
+    }
+    fn threshold(&self, o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // The plus frame is less damped when its slowest pole lies above the cross
+        // frame's.
+        o.number("cross_slowest_translational_pole")
+            .map(|c| Threshold::at(c.value))
     }
     fn headline(&self) -> &'static str {
         "plus_slowest_translational_pole"

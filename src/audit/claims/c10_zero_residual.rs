@@ -1,6 +1,6 @@
 //! C10: "the most stable quadcopter has to have zero or very small residual speed".
 
-use super::{Claim, ClaimFigure, Numbers, Outcome, Unit, Verdict, words};
+use super::{Claim, ClaimFigure, Numbers, Outcome, Threshold, Unit, Verdict, words};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{Counterfactual, RunRequest, SetupRuns};
 use crate::audit::thresholds::{CAUSE_FRACTION, OMEGA_R_SMALL_OF_HOVER, VISIBLE_FRACTION};
@@ -192,6 +192,10 @@ impl Claim for ZeroResidual {
                 v
             })
             .collect()
+    }
+    fn threshold(&self, _o: &Outcome, facts: &Facts) -> Option<Threshold> {
+        // Ω_r bears on the claim from a fraction of the hover rotor speed on.
+        Some(Threshold::at(OMEGA_R_SMALL_OF_HOVER * facts.omega_h))
     }
     fn headline(&self) -> &'static str {
         "plus_yaw45_max_omega_r_change"

@@ -1,7 +1,9 @@
 //! C11: the drag and its energy cost are "the reason behind the cross quadcopter's
 //! supremacy and popularity".
 
-use super::{BarChart, Claim, ClaimFigure, Decided, NotEvaluable, Numbers, Outcome, Unit, Verdict};
+use super::{
+    BarChart, Claim, ClaimFigure, Decided, NotEvaluable, Numbers, Outcome, Threshold, Unit, Verdict,
+};
 use crate::audit::facts::Facts;
 use crate::audit::runs::{RunRequest, SetupRuns};
 use crate::audit::thresholds::ENERGY_EQUAL_RELATIVE;
@@ -147,6 +149,10 @@ impl Claim for Popularity {
     }
     fn needs(&self) -> Vec<RunRequest> {
         super::c05_drag::needs()
+    }
+    fn threshold(&self, _o: &Outcome, _facts: &Facts) -> Option<Threshold> {
+        // The extra energy counts above ENERGY_EQUAL_RELATIVE, in per cent.
+        Some(Threshold::at(100.0 * ENERGY_EQUAL_RELATIVE))
     }
     fn headline(&self) -> &'static str {
         "plus_drag_energy_penalty_pct"

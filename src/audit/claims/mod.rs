@@ -68,6 +68,9 @@ pub trait Claim: Sync {
     fn headline(&self) -> &'static str;
     /// The verdict on the runs of one setup.
     fn evaluate(&self, runs: &SetupRuns<'_>, facts: &Facts) -> Result<Outcome>;
+    /// What the deciding number ([`Claim::headline`]) of `outcome` is compared with
+    /// (`None` when the outcome has no such number).
+    fn threshold(&self, outcome: &Outcome, facts: &Facts) -> Option<Threshold>;
     /// The one figure of the claim's section: what it plots of the claim's runs, or a
     /// bar chart of the values each outcome charts ([`Outcome::charted`]).
     fn figure(&self) -> ClaimFigure;
@@ -480,6 +483,45 @@ impl Numbers {
     /// The numbers.
     pub fn into_vec(self) -> Vec<Number> {
         self.0
+    }
+}
+
+/// Where a claim's decision on its deciding number flips, and the number's distance
+/// scale: the accuracy check of the Monte Carlo study's step
+/// ([`crate::audit::accuracy`]) asks a change of the number to stay within a tenth of
+/// that scale, and forgives a changed verdict only within that tolerance of a flip.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Threshold {
+    /// The values at which the decision flips.
+    pub at: Vec<f64>,
+    /// The distance scale, in the number's unit: the threshold's size, or the
+    /// half-width of a band.
+    pub scale: f64,
+}
+
+impl Threshold {
+    /// A number compared with `value` (its scale is |value|).
+    pub fn at(value: f64) -> Threshold {
+        Threshold {
+            at: vec![value],
+            scale: value.abs(),
+        }
+    }
+
+    /// A number compared with the band `center ± half` (its scale is `half`).
+    pub fn band(center: f64, half: f64) -> Threshold {
+        Threshold {
+            at: vec![center - half, center + half],
+            scale: half,
+        }
+    }
+
+    /// The distance from `x` to the nearest flip.
+    pub fn distance(&self, x: f64) -> f64 {
+        self.at
+            .iter()
+            .map(|a| (x - a).abs())
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
