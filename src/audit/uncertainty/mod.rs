@@ -25,7 +25,7 @@
 //! # Paired draws
 //! Draw k's factors multiply both frames' table values, so every shared parameter is
 //! the same number in both frames, bit for bit. A draw's numbers come from
-//! [`Stream::new`]`(seed, k)`: they depend on the seed and the draw's index only, not
+//! [`crate::stats::Stream::new`]`(seed, k)`: they depend on the seed and the draw's index only, not
 //! on the thread count, nor on which draws fly beside it: the study is [`fly`] (the
 //! per-draw outcomes of any set of indices) then [`aggregate`] (the statistics of all
 //! of them in index order), which is what lets shards of it fly apart and merge into
