@@ -7,7 +7,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use quadspec::config::{ControllerPatch, OptionsPatch, Settings};
-use quadspec::error::{Error, Result};
+use quadspec::error::{Error, ErrorKind, Result};
 use quadspec::params::{ParamsPatch, UpperLimit};
 use quadspec::run::{Run, run_any};
 use std::process::ExitCode;
@@ -924,7 +924,29 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("{}", e.report());
-            ExitCode::from(e.exit_code())
+            ExitCode::from(exit_status(e.kind()))
         }
+    }
+}
+
+/// The exit status of a failure of kind `kind`: 2 when the user fixes it by changing
+/// the input, 1 for a valid input whose run failed and for a bug (whose message asks
+/// for a report).
+fn exit_status(kind: ErrorKind) -> u8 {
+    match kind {
+        ErrorKind::BadInput => 2,
+        ErrorKind::RunFailed | ErrorKind::Internal => 1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_input_exits_2_and_every_other_failure_1() {
+        assert_eq!(exit_status(ErrorKind::BadInput), 2);
+        assert_eq!(exit_status(ErrorKind::RunFailed), 1);
+        assert_eq!(exit_status(ErrorKind::Internal), 1);
     }
 }

@@ -19,6 +19,16 @@
 
 use std::fmt;
 
+mod authority;
+mod input;
+mod layout;
+mod shard;
+
+pub use authority::AuthorityFault;
+pub use input::InputFault;
+pub use layout::LayoutFault;
+pub use shard::ShardFault;
+
 /// The result type of every fallible function in the crate.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -31,16 +41,6 @@ pub enum ErrorKind {
     RunFailed,
     /// A bug in quadspec (exit status 1, with a request for a report).
     Internal,
-}
-
-impl ErrorKind {
-    /// The CLI's exit status for this kind.
-    pub fn exit_code(self) -> u8 {
-        match self {
-            ErrorKind::BadInput => 2,
-            ErrorKind::RunFailed | ErrorKind::Internal => 1,
-        }
-    }
 }
 
 /// The kind of file an error is about, as its messages name it.
@@ -95,382 +95,6 @@ impl fmt::Display for WrenchAxis {
             WrenchAxis::Pitch => "pitch moment",
             WrenchAxis::Yaw => "yaw moment",
         })
-    }
-}
-
-/// Why a rotor layout cannot be flown (rotors are numbered from 1).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum LayoutFault {
-    /// A layout without rotors.
-    #[error("a frame needs at least one rotor")]
-    NoRotors,
-    /// A hub position that is not a finite number.
-    #[error("rotor {rotor} position ({x}, {y}) must be finite")]
-    NonFinitePosition {
-        /// The rotor.
-        rotor: usize,
-        /// Its x, m.
-        x: f64,
-        /// Its y, m.
-        y: f64,
-    },
-    /// A rotor at the centre (within the coincidence tolerance of the frame's reach).
-    #[error("rotor {rotor} sits at the centre ({x}, {y}): it gives no roll or pitch moment")]
-    AtCentre {
-        /// The rotor.
-        rotor: usize,
-        /// Its x, m.
-        x: f64,
-        /// Its y, m.
-        y: f64,
-    },
-    /// Two rotors at one place.
-    #[error("rotors {first} and {second} coincide at ({x}, {y})")]
-    Coincident {
-        /// The first rotor.
-        first: usize,
-        /// The second rotor.
-        second: usize,
-        /// The first one's x, m.
-        x: f64,
-        /// The first one's y, m.
-        y: f64,
-    },
-    /// A row of the effectiveness matrix overflowed.
-    #[error(
-        "the {axis} row of the effectiveness matrix is not finite (norm {norm}): K_f, K_h or a rotor position is too large"
-    )]
-    NonFiniteEffectiveness {
-        /// The row.
-        axis: WrenchAxis,
-        /// Its norm.
-        norm: f64,
-    },
-    /// A wrench component no rotor produces (a zero row of the effectiveness matrix).
-    #[error("no rotor produces a {axis}: rank below 4")]
-    NoAuthority {
-        /// The component.
-        axis: WrenchAxis,
-    },
-    /// Every rotor spins the same way: the yaw moment is tied to the thrust.
-    #[error(
-        "all {rotors} rotors spin {}: the yaw moment is tied to the thrust (rank-deficient effectiveness matrix, yaw uncontrollable); make half of them spin the other way",
-        if *.clockwise { "clockwise" } else { "counter-clockwise" }
-    )]
-    OneSpin {
-        /// Number of rotors.
-        rotors: usize,
-        /// True when they all spin clockwise (seen from above).
-        clockwise: bool,
-    },
-    /// Fewer than four rotors cannot command four wrench components.
-    #[error(
-        "{rotors} rotors give rank below 4: thrust, roll, pitch and yaw cannot all be commanded independently"
-    )]
-    TooFewRotors {
-        /// Number of rotors.
-        rotors: usize,
-    },
-    /// The row-scaled effectiveness matrix is (numerically) rank-deficient.
-    #[error(
-        "effectiveness matrix is rank-deficient or badly conditioned (condition number {condition:.3e} > {limit:e}): thrust, roll, pitch and yaw cannot all be commanded independently"
-    )]
-    RankDeficient {
-        /// Its condition number (infinite for an exactly singular matrix).
-        condition: f64,
-        /// The largest accepted.
-        limit: f64,
-    },
-    /// The hover command of a rotor lies outside the motor limits.
-    #[error(
-        "cannot hover inside the motor limits: rotor {rotor} needs Ω² = {w:.6e} outside [{w_min:.6e}, {w_max:.6e}] rad²/s² ({})",
-        hover_fix(*.w, *.w_min, *.w_max)
-    )]
-    CannotHover {
-        /// The rotor.
-        rotor: usize,
-        /// Its hover command Ω², rad²/s².
-        w: f64,
-        /// The lower limit Ω_min², rad²/s².
-        w_min: f64,
-        /// The upper limit Ω_max², rad²/s².
-        w_max: f64,
-    },
-}
-
-/// What to change when a rotor's hover command `w` lies outside [w_min, w_max].
-fn hover_fix(w: f64, w_min: f64, w_max: f64) -> &'static str {
-    if !w.is_finite() {
-        "the parameters are out of range"
-    } else if w < 0.0 {
-        "it would need negative thrust: the centre of mass must lie inside the rotors"
-    } else if w < w_min {
-        "lower `omega_min`"
-    } else if w > w_max {
-        "raise `thrust_to_weight`"
-    } else {
-        "inside the limits"
-    }
-}
-
-/// What is wrong at one place of an input CSV.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum InputFault {
-    /// Nothing but blanks.
-    #[error("the file is empty: expected a header line naming `t_s` and {expected}")]
-    Empty {
-        /// The value columns expected, comma-separated.
-        expected: String,
-    },
-    /// A header field without a name.
-    #[error("empty column name")]
-    EmptyColumnName,
-    /// A column named twice.
-    #[error("column `{name}` appears twice")]
-    DuplicateColumn {
-        /// Its name.
-        name: String,
-    },
-    /// No time column.
-    #[error("missing time column `t_s` (the header has: {header})")]
-    MissingTime {
-        /// The header's columns, comma-separated.
-        header: String,
-    },
-    /// A value column the input kind needs is missing.
-    #[error("missing column `{name}` for input kind {kind} (the header has: {header})")]
-    MissingColumn {
-        /// The missing column.
-        name: String,
-        /// The input kind.
-        kind: &'static str,
-        /// The header's columns, comma-separated.
-        header: String,
-    },
-    /// A blank line before the last data row.
-    #[error("empty line among the data rows")]
-    EmptyLine,
-    /// A row with a different number of fields than the header.
-    #[error("{found} fields, the header has {expected}")]
-    FieldCount {
-        /// Fields in the row.
-        found: usize,
-        /// Fields in the header.
-        expected: usize,
-    },
-    /// A cell that does not parse as a number.
-    #[error("`{column}`: `{text}` is not a number")]
-    NotANumber {
-        /// The column's name.
-        column: String,
-        /// The cell as written.
-        text: String,
-    },
-    /// A cell that parses to NaN or an infinity.
-    #[error("`{column}`: `{text}` is not a finite number")]
-    NotFinite {
-        /// The column's name.
-        column: String,
-        /// The cell as written.
-        text: String,
-    },
-    /// The first row is after t = 0, so the input is undefined at the start.
-    #[error(
-        "`{column}`: the first row is at {time} s; it must be at or before 0 s so that the input is defined from the start (shift the times)"
-    )]
-    LateStart {
-        /// The time column's name.
-        column: String,
-        /// The first row's time, s.
-        time: f64,
-    },
-    /// A time not after the previous row's.
-    #[error(
-        "`{column}`: time {time} s is not after the previous row's {previous} s (times must increase strictly)"
-    )]
-    NotIncreasing {
-        /// The time column's name.
-        column: String,
-        /// This row's time, s.
-        time: f64,
-        /// The previous row's time, s.
-        previous: f64,
-    },
-    /// A header without data rows.
-    #[error("no data rows after the header")]
-    NoRows,
-}
-
-/// Why an attainable moment set cannot be taken as asked ([`crate::authority`]).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum AuthorityFault {
-    /// A collective thrust outside what the rotors can give together.
-    #[error(
-        "collective thrust {} N is outside the range the motor limits allow, [{}, {}] N (every rotor at Ω²_min, every rotor at Ω²_max): give a collective inside it",
-        num(*.collective), num(*.min), num(*.max)
-    )]
-    CollectiveOutside {
-        /// The collective asked for, N.
-        collective: f64,
-        /// Σ K_f Ω²_min, N.
-        min: f64,
-        /// Σ K_f Ω²_max, N.
-        max: f64,
-    },
-    /// No upper motor limit: the set is unbounded.
-    #[error(
-        "without an upper motor limit the attainable moment set is unbounded: give a thrust-to-weight ratio (e.g. 2)"
-    )]
-    Unbounded,
-    /// A direction that is not a finite non-zero vector.
-    #[error(
-        "moment direction ({}, {}, {}) must be finite and non-zero",
-        num(*.roll), num(*.pitch), num(*.yaw)
-    )]
-    Direction {
-        /// Roll component.
-        roll: f64,
-        /// Pitch component.
-        pitch: f64,
-        /// Yaw component.
-        yaw: f64,
-    },
-    /// A pure moment needs the zero moment inside the set, which this collective
-    /// cannot hold.
-    #[error(
-        "at collective thrust {} N the rotors cannot hold a zero moment, so no pure moment is defined: give a collective nearer the middle of the motor range",
-        num(*.collective)
-    )]
-    ZeroMomentOutside {
-        /// The collective, N.
-        collective: f64,
-    },
-    /// More rotors than the exact enumeration is sized for.
-    #[error("{rotors} rotors: the attainable moment set is computed for at most {max} rotors")]
-    TooManyRotors {
-        /// Rotors given.
-        rotors: usize,
-        /// The largest number handled.
-        max: usize,
-    },
-}
-
-/// Why a set of shards of the Monte Carlo study cannot be merged
-/// ([`crate::audit::shard`]). Paths are as given on the command line.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ShardFault {
-    /// Nothing to merge.
-    #[error("no shard files given: pass the folders `quadspec audit --shard K/M --out DIR` wrote")]
-    NoShards,
-    /// A folder without shard files.
-    #[error("`{path}` holds no shard files ({pattern}K-of-M.jsonl)")]
-    EmptyFolder {
-        /// The folder.
-        path: String,
-        /// How the shard files' names begin.
-        pattern: &'static str,
-    },
-    /// A file that is not a shard of this format.
-    #[error("`{path}`, line {line}: not a quadspec shard: {message}")]
-    Malformed {
-        /// The file.
-        path: String,
-        /// Line, from 1.
-        line: usize,
-        /// What is wrong there.
-        message: String,
-    },
-    /// A shard file with fewer draws than its share (a run that did not finish).
-    #[error(
-        "`{path}` is shard {shard}/{shards} with {found} draws, not the {expected} of its share: the run did not finish; fly it again"
-    )]
-    Incomplete {
-        /// The file.
-        path: String,
-        /// K.
-        shard: usize,
-        /// M.
-        shards: usize,
-        /// Draws in the file.
-        found: usize,
-        /// Draws of its share.
-        expected: usize,
-    },
-    /// A shard of another study (another seed, draw count, shard count,
-    /// configuration or quadspec version).
-    #[error("`{path}` is a foreign shard: its {field} is {found}, but {expected} in {reference}")]
-    Foreign {
-        /// The file.
-        path: String,
-        /// What differs ("seed", "draw count", ...).
-        field: &'static str,
-        /// Its value there.
-        found: String,
-        /// The value it should have.
-        expected: String,
-        /// Where that value comes from (the first shard's path, or this quadspec).
-        reference: String,
-    },
-    /// One share given twice.
-    #[error("shard {shard}/{shards} is doubled: `{first}` and `{second}` (pass each share once)")]
-    Doubled {
-        /// K.
-        shard: usize,
-        /// M.
-        shards: usize,
-        /// The first file holding it.
-        first: String,
-        /// The second.
-        second: String,
-    },
-    /// Shares not given.
-    #[error(
-        "missing shard{} {} of {shards} (draws {draws}, seed {seed}): fly {} with the other shards' flags",
-        if .missing.len() == 1 { "" } else { "s" },
-        list(.missing),
-        .missing.iter().map(|k| format!("`quadspec audit --shard {k}/{shards}`")).collect::<Vec<_>>().join(", ")
-    )]
-    Missing {
-        /// The missing K, increasing.
-        missing: Vec<usize>,
-        /// M.
-        shards: usize,
-        /// N.
-        draws: usize,
-        /// The seed.
-        seed: u64,
-    },
-    /// Shares of a parameter sweep not given.
-    #[error(
-        "missing shard{} {} of {shards} of the sweep of {points} points in `{sweep}`: fly {} with the other shards' flags",
-        if .missing.len() == 1 { "" } else { "s" },
-        list(.missing),
-        .missing.iter().map(|k| format!("`quadspec sweep --config {sweep} --shard {k}/{shards}`")).collect::<Vec<_>>().join(", ")
-    )]
-    MissingPoints {
-        /// The missing K, increasing.
-        missing: Vec<usize>,
-        /// M.
-        shards: usize,
-        /// N, the sweep's points.
-        points: usize,
-        /// The sweep file the shards were flown from.
-        sweep: String,
-    },
-}
-
-/// `1, 2 and 4`.
-fn list(v: &[usize]) -> String {
-    match v {
-        [] => String::new(),
-        [one] => one.to_string(),
-        [init @ .., last] => format!(
-            "{} and {last}",
-            init.iter()
-                .map(usize::to_string)
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
     }
 }
 
@@ -714,11 +338,6 @@ impl Error {
     /// True for errors the user fixes by changing the input (CLI exit status 2).
     pub fn is_bad_input(&self) -> bool {
         self.kind() == ErrorKind::BadInput
-    }
-
-    /// The CLI's exit status: 2 for bad input, 1 otherwise.
-    pub fn exit_code(&self) -> u8 {
-        self.kind().exit_code()
     }
 
     /// Shorthand for [`Error::InvalidValue`].
@@ -1016,16 +635,10 @@ mod tests {
     }
 
     #[test]
-    fn every_variant_has_its_kind_and_exit_code() {
+    fn every_variant_has_its_kind() {
         for (e, kind) in every_variant() {
             assert_eq!(e.kind(), kind, "{e:?}");
             assert_eq!(e.is_bad_input(), kind == ErrorKind::BadInput, "{e:?}");
-            let code = e.exit_code();
-            assert_eq!(
-                code,
-                if kind == ErrorKind::BadInput { 2 } else { 1 },
-                "{e:?}"
-            );
         }
     }
 

@@ -1,0 +1,58 @@
+//! Why an attainable moment set cannot be taken as asked ([`crate::authority`]),
+//! behind [`super::Error::Authority`].
+
+use super::num;
+
+/// Why an attainable moment set cannot be taken as asked ([`crate::authority`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AuthorityFault {
+    /// A collective thrust outside what the rotors can give together.
+    #[error(
+        "collective thrust {} N is outside the range the motor limits allow, [{}, {}] N (every rotor at Ω²_min, every rotor at Ω²_max): give a collective inside it",
+        num(*.collective), num(*.min), num(*.max)
+    )]
+    CollectiveOutside {
+        /// The collective asked for, N.
+        collective: f64,
+        /// Σ K_f Ω²_min, N.
+        min: f64,
+        /// Σ K_f Ω²_max, N.
+        max: f64,
+    },
+    /// No upper motor limit: the set is unbounded.
+    #[error(
+        "without an upper motor limit the attainable moment set is unbounded: give a thrust-to-weight ratio (e.g. 2)"
+    )]
+    Unbounded,
+    /// A direction that is not a finite non-zero vector.
+    #[error(
+        "moment direction ({}, {}, {}) must be finite and non-zero",
+        num(*.roll), num(*.pitch), num(*.yaw)
+    )]
+    Direction {
+        /// Roll component.
+        roll: f64,
+        /// Pitch component.
+        pitch: f64,
+        /// Yaw component.
+        yaw: f64,
+    },
+    /// A pure moment needs the zero moment inside the set, which this collective
+    /// cannot hold.
+    #[error(
+        "at collective thrust {} N the rotors cannot hold a zero moment, so no pure moment is defined: give a collective nearer the middle of the motor range",
+        num(*.collective)
+    )]
+    ZeroMomentOutside {
+        /// The collective, N.
+        collective: f64,
+    },
+    /// More rotors than the exact enumeration is sized for.
+    #[error("{rotors} rotors: the attainable moment set is computed for at most {max} rotors")]
+    TooManyRotors {
+        /// Rotors given.
+        rotors: usize,
+        /// The largest number handled.
+        max: usize,
+    },
+}
