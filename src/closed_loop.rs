@@ -70,6 +70,16 @@ pub fn motors<const R: usize>(
 }
 
 /// Plant + mixer + controller.
+///
+/// ```
+/// use quadspec::{Frame, Model, ScenarioKind, SimConfig, integrate::rk4};
+/// let cfg = SimConfig::new(Frame::Plus, Model::Reference, ScenarioKind::Hover);
+/// let (sys, x0) = quadspec::scenario::build::<4>(&cfg)?; // the loop and its trim
+/// let x1 = rk4(&sys, 0.0, &x0, 1e-3);
+/// // At the hover trim one RK4 step leaves the vehicle where it was.
+/// assert!((x1.position - x0.position).norm() < 1e-9);
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClosedLoop<const R: usize> {
     plant: Plant<R>,

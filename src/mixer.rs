@@ -79,6 +79,17 @@ pub struct Mixer<const R: usize> {
 impl<const R: usize> Mixer<R> {
     /// Builds B from the geometry and the parameters, inverts it and checks that the
     /// vehicle can hover inside its limits.
+    ///
+    /// ```
+    /// use quadspec::{Frame, Mixer, Params};
+    /// let p = Params::paper_cross();
+    /// let mixer = Mixer::new(&Frame::Cross.geometry::<4>(p.arm_length)?, &p)?;
+    /// // The hover speeds give the weight and no moment.
+    /// let u = mixer.wrench(&mixer.hover());
+    /// assert!((u[0] - p.weight()).abs() < 1e-9 * p.weight());
+    /// assert!(u[1].abs() < 1e-9 && u[2].abs() < 1e-9 && u[3].abs() < 1e-9);
+    /// # Ok::<(), quadspec::Error>(())
+    /// ```
     pub fn new(geometry: &Geometry<R>, params: &Params) -> Result<Self> {
         let frame = geometry.name().to_string();
         let b = geometry.effectiveness(params.kf, params.kh);

@@ -556,6 +556,14 @@ impl ParamsSpec {
 /// Validated parameters. Every number obeys its parameter's [`Rule`] (see
 /// [`ParamsSpec`]); the weight m g is finite; the inertias obey the triangle
 /// inequality (a physical body).
+///
+/// ```
+/// use quadspec::Params;
+/// let p = Params::paper_plus(); // Tables 1–2, plus frame
+/// assert!(p.weight() > 0.0 && p.arm_length > 0.0);
+/// // Every number is checked: a negative mass is an error, not a panic.
+/// assert!(p.with(|s| s.mass = -1.0).is_err());
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
 pub struct Params(ParamsSpec);

@@ -159,6 +159,17 @@ impl ScenarioKind {
 crate::error::name_enum!(ScenarioKind, "scenario");
 
 /// Everything one run needs: the user's choices, as plain data.
+///
+/// ```
+/// use quadspec::{Engine, Frame, Model, ScenarioKind, SimConfig, simulate_any};
+/// let mut cfg = SimConfig::new(Frame::Plus, Model::Paper, ScenarioKind::Roll45);
+/// cfg.duration = 2.0; // the paper's 45° roll step, 2 s at 1 ms with RK4
+/// let summary = simulate_any(&cfg, Engine::Kernel, None)?;
+/// // It rolls towards the step (the defaults' motor limits slow it) and hardly pitches.
+/// assert!(summary.max_abs_roll_deg > 10.0 && summary.max_abs_pitch_deg < 0.1);
+/// assert_eq!(summary.engine, Engine::Kernel);
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
     /// Frame preset.

@@ -343,6 +343,15 @@ fn unit_reports() -> Vec<UnitReport> {
 }
 
 /// Runs the whole audit; `progress(done, total)` after each simulation (any thread).
+///
+/// ```
+/// use quadspec::audit::{AuditConfig, run_audit};
+/// let mut cfg = AuditConfig::quick(); // 2-s runs: a smoke test, not the paper's verdicts
+/// cfg.mc.draws = 0; // no Monte Carlo study
+/// let report = run_audit(&cfg, &|_, _| {})?;
+/// assert_eq!(report.claims.len(), 11);
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 pub fn run_audit(
     cfg: &AuditConfig,
     progress: &(dyn Fn(usize, usize) + Sync),

@@ -581,6 +581,21 @@ impl Packs {
 /// Many quadrotors of one closed loop (same parameters, options and set-point),
 /// different states; see the module docs for the layout. For vehicles that differ in
 /// their numbers too, see [`Fleet`].
+///
+/// ```
+/// use quadspec::{Batch, FastQuad, Frame, Model, ScenarioKind, SimConfig};
+/// let cfg = SimConfig::new(Frame::Cross, Model::Reference, ScenarioKind::Roll45);
+/// let (sys, x0) = quadspec::scenario::build::<4>(&cfg)?;
+/// let mut batch = Batch::new(FastQuad::new(&sys), &vec![x0; 6]);
+/// for _ in 0..100 {
+///     batch.sample(); // the held command of a sampled controller (a no-op otherwise)
+///     batch.step(1e-3);
+/// }
+/// assert_eq!(batch.len(), 6);
+/// // Identical vehicles stay identical, lane for lane.
+/// assert_eq!(batch.get(0), batch.get(5));
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Batch {
     kernel: FastQuad,

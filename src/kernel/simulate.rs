@@ -96,6 +96,17 @@ pub fn simulate(cfg: &SimConfig, observer: &mut dyn Observer<4>) -> Result<Summa
 /// the readable model otherwise, writing the CSV trajectory to `csv` when given (on a
 /// second thread, as [`crate::scenario::simulate_any`] does); the summary names the
 /// engine that flew the run.
+///
+/// ```
+/// use quadspec::{Engine, Frame, Model, ScenarioKind, SimConfig, simulate_any};
+/// let mut cfg = SimConfig::new(Frame::Cross, Model::Reference, ScenarioKind::Pitch45);
+/// cfg.duration = 1.0;
+/// let fast = simulate_any(&cfg, Engine::Kernel, None)?;
+/// let readable = simulate_any(&cfg, Engine::Readable, None)?;
+/// // The two engines agree to round-off on a well-conditioned run.
+/// assert!((fast.max_abs_pitch_deg - readable.max_abs_pitch_deg).abs() < 1e-9);
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 pub fn simulate_any(
     cfg: &SimConfig,
     engine: Engine,

@@ -306,6 +306,16 @@ pub struct Linearisation {
 }
 
 /// The linear model of `spec` (any preset frame).
+///
+/// ```
+/// use quadspec::{Frame, LinSpec, Model, linearise};
+/// let mut spec = LinSpec::new(Frame::Plus, Model::Paper);
+/// spec.closed_loop = true; // the PID's states appended, set-points as inputs
+/// let lin = linearise(&spec)?;
+/// assert_eq!(lin.a.nrows(), lin.states.len());
+/// assert_eq!(lin.b.ncols(), lin.inputs.len());
+/// # Ok::<(), quadspec::Error>(())
+/// ```
 pub fn linearise(spec: &LinSpec) -> Result<Linearisation> {
     match spec.frame.rotor_count() {
         4 => LinearModel::<4>::new(spec)?.linearise(spec),

@@ -4,7 +4,7 @@
 //! Cross Quadcopter Configurations" (FME Transactions); "Eq N" is its equation number.
 //! [`CHECKS`] is the table: one row per check (id, the ids it absorbed as aliases, the
 //! equation, the class rule, the function). [`audit_misprints`] runs it and returns one
-//! [`Misprint`] record per row; [`evidence`] adds the typed results the records rest on
+//! [`Misprint`] record per row; [`evidence()`] adds the typed results the records rest on
 //! (the convention search, the hover power, the drag coefficients, Table 2's
 //! invariance, the figure references). Adding a check is one function and one row.
 //! What the paper prints, a check shows by a [`Rendering`] of [`crate::paper`] (made
