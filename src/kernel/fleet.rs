@@ -56,7 +56,7 @@ pub fn refusal(cfg: &SimConfig) -> Option<Error> {
 impl Span {
     /// The grid of `cfg` (checked by [`SimConfig::grid`] and [`SimConfig::stride`]); a
     /// run the kernel does not fly ([`refusal`]) is refused.
-    pub fn of(cfg: &SimConfig) -> crate::Result<Span> {
+    pub fn of(cfg: &SimConfig) -> crate::error::Result<Span> {
         let grid = cfg.grid()?;
         let stride = cfg.stride(&grid)?;
         if let Some(e) = refusal(cfg) {
@@ -1021,7 +1021,7 @@ pub trait LaneObserver {
 
     /// One sample. An error stops the lane with that error (as an observer's error
     /// stops a [`crate::scenario::simulate`] run).
-    fn observe(&mut self, sample: &LaneSample<'_>) -> crate::Result<()>;
+    fn observe(&mut self, sample: &LaneSample<'_>) -> crate::error::Result<()>;
 
     /// The samples of one block's lanes: `observers[l]` is lane `l`'s. For every lane
     /// whose observer fails, its error goes to `failure[l]` and bit `l` of the result
@@ -1051,14 +1051,14 @@ pub trait LaneObserver {
 /// No observation: the fleet builds no samples.
 impl LaneObserver for () {
     const SAMPLES: bool = false;
-    fn observe(&mut self, _sample: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, _sample: &LaneSample<'_>) -> crate::error::Result<()> {
         Ok(())
     }
 }
 
 /// The run's maxima, as [`crate::scenario::simulate`] folds them.
 impl LaneObserver for Maxima {
-    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::error::Result<()> {
         let e = s.euler();
         for (m, v) in self.euler.iter_mut().zip(e) {
             *m = m.max(v.abs());
@@ -1073,7 +1073,7 @@ impl LaneObserver for Maxima {
 /// Both observers, in order.
 impl<A: LaneObserver, B: LaneObserver> LaneObserver for (A, B) {
     const SAMPLES: bool = A::SAMPLES || B::SAMPLES;
-    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::error::Result<()> {
         self.0.observe(s)?;
         self.1.observe(s)
     }
@@ -1085,7 +1085,7 @@ impl<A: LaneObserver, B: LaneObserver> LaneObserver for (A, B) {
 pub struct Readable<O>(pub O);
 
 impl<O: Observer<4>> LaneObserver for Readable<O> {
-    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::error::Result<()> {
         self.0.observe(s.t(), &s.state(), &s.outputs())
     }
 }

@@ -3,9 +3,9 @@
 //! span and its clock. The integration suite (`tests/kernel/fleet.rs`) flies the fleet
 //! against `scenario::simulate` on every variant the audit flies.
 
-use crate::Error;
 use crate::controller::Timing;
 use crate::dynamics::Model;
+use crate::error::Error;
 use crate::frame::Frame;
 use crate::integrate::Integrator;
 use crate::kernel::fleet::bad_lanes;
@@ -106,7 +106,7 @@ fn runs_that_cannot_share_a_fleet_are_refused_or_grouped() {
 struct FailsAt(usize);
 
 impl LaneObserver for FailsAt {
-    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::error::Result<()> {
         self.0 += 1;
         if self.0 == 11 && s.index() == 1 {
             return Err(Error::invalid("observer", s.t(), "stops lane 1"));
@@ -123,7 +123,7 @@ struct BlockMax {
 }
 
 impl LaneObserver for BlockMax {
-    fn observe(&mut self, _: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, _: &LaneSample<'_>) -> crate::error::Result<()> {
         unreachable!("observe_block is overridden")
     }
     fn observe_block(
@@ -307,7 +307,7 @@ struct Named {
 }
 
 impl LaneObserver for Named {
-    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::error::Result<()> {
         assert_eq!(
             s.index(),
             self.lane,
@@ -325,7 +325,7 @@ impl LaneObserver for Named {
 struct Blocks(Vec<(f64, usize, usize)>);
 
 impl LaneObserver for Blocks {
-    fn observe(&mut self, _: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, _: &LaneSample<'_>) -> crate::error::Result<()> {
         unreachable!("observe_block is overridden")
     }
     fn observe_block(
@@ -508,7 +508,7 @@ pub(super) struct Reads {
 }
 
 impl LaneObserver for Reads {
-    fn observe(&mut self, s: &LaneSample<'_>) -> crate::Result<()> {
+    fn observe(&mut self, s: &LaneSample<'_>) -> crate::error::Result<()> {
         let (x, o) = (s.state(), s.outputs());
         assert_eq!(s.body_rates(), <[f64; 3]>::from(x.body_rates));
         assert_eq!(s.quaternion(), <[f64; 4]>::from(x.quaternion));
