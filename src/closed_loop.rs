@@ -53,20 +53,15 @@ impl<const R: usize> Outputs<R> {
     }
 }
 
-/// The actual rotor speeds and their rates in state `x` for the mixer result `mix`:
-/// first-order lags Ω̇_i = (Ω_cmd,i − Ω_i)/τ_m toward the commanded speeds, or the
-/// commanded speeds themselves (rates zero) for instantaneous motors (τ_m = 0).
+/// The actual rotor speeds and their rates in state `x` for the mixer result `mix`
+/// ([`crate::mixer::motor_response`]: first-order lags Ω̇_i = (Ω_cmd,i − Ω_i)/τ_m toward
+/// the commanded speeds, or the commanded speeds themselves for τ_m = 0).
 pub fn motors<const R: usize>(
     tau_m: f64,
     x: &State<R>,
     mix: &Mix<R>,
 ) -> (SVector<f64, R>, SVector<f64, R>) {
-    let cmd = mix.speeds();
-    if tau_m > 0.0 {
-        (x.rotor_speeds, (cmd - x.rotor_speeds) / tau_m)
-    } else {
-        (cmd, SVector::zeros())
-    }
+    crate::mixer::motor_response(tau_m, &x.rotor_speeds, &mix.speeds())
 }
 
 /// Plant + mixer + controller.

@@ -203,8 +203,16 @@ impl<const R: usize> Mixer<R> {
 
     /// B⁺ u, clipped to the limits when `limits_on`.
     pub fn mix(&self, u: &Vector4<f64>, limits_on: bool) -> Mix<R> {
-        let requested = self.m * u;
-        if !limits_on {
+        self.limits.clip(self.m * u, limits_on)
+    }
+}
+
+impl Limits {
+    /// The squared speeds `requested` through these limits (`on`; unchanged when off),
+    /// with the record of what was clipped: every command path (the PID's mixer, an
+    /// input table, the printed mixer) clips here.
+    pub fn clip<const R: usize>(&self, requested: SVector<f64, R>, on: bool) -> Mix<R> {
+        if !on {
             return Mix {
                 requested,
                 applied: requested,
@@ -212,7 +220,7 @@ impl<const R: usize> Mixer<R> {
                 clipped: 0.0,
             };
         }
-        let applied = requested.map(|w| w.clamp(self.limits.w_min, self.limits.w_max));
+        let applied = requested.map(|w| w.clamp(self.w_min, self.w_max));
         // The largest clipping, NaN when a requested speed is NaN (`amax` alone would
         // keep or skip a NaN by its position).
         let clipped = if requested.iter().any(|w| w.is_nan()) {
@@ -226,6 +234,22 @@ impl<const R: usize> Mixer<R> {
             saturated: clipped > 0.0,
             clipped,
         }
+    }
+}
+
+/// The motors' response to the commanded speeds `commanded`: the actual speeds and
+/// their rates. With a lag (τ_m > 0) the actual speeds are the state's `actual`, moving
+/// as Ω̇ = (Ω_cmd − Ω) / τ_m; instantaneous motors (τ_m = 0) spin at the command. Every
+/// loop (the PID's, replay's, the printed equations') takes its rotors from here.
+pub fn motor_response<const R: usize>(
+    tau_m: f64,
+    actual: &SVector<f64, R>,
+    commanded: &SVector<f64, R>,
+) -> (SVector<f64, R>, SVector<f64, R>) {
+    if tau_m > 0.0 {
+        (*actual, (commanded - actual) / tau_m)
+    } else {
+        (*commanded, SVector::zeros())
     }
 }
 

@@ -25,7 +25,7 @@ use crate::dynamics::{Model, ModelOptions, State, quaternion_from_euler};
 use crate::error::{Error, Result};
 use crate::frame::Frame;
 use crate::integrate::System;
-use crate::mixer::{Mix, signed_sqrt};
+use crate::mixer::{Limits, Mix, signed_sqrt};
 use crate::paper::printed::{
     EQ22_ROWS, EQ23_PRINTED, EQ29_ROWS, EQ30_PRINTED, Entry, RowUnits, eq39_41_printed,
     eq43_printed_thrust_direction, eq44_printed, eq45_printed, mixer_matrix, residual_rotor_speed,
@@ -99,8 +99,8 @@ pub struct PrintedLoop {
     trim: CollectiveTrim,
     mixer: Matrix4<f64>,
     wrench: Matrix4<f64>,
-    /// Ω² limits when the limits are on.
-    limits: Option<(f64, f64)>,
+    /// The Ω² limits, and whether they are on.
+    limits: (Limits, bool),
     gyroscopic: bool,
 }
 
@@ -118,7 +118,7 @@ impl PrintedLoop {
             trim: *reference.trim(),
             mixer: printed_mixer(frame, &params)?,
             wrench: printed_wrench(frame, &params)?,
-            limits: o.limits.then_some((lim.w_min, lim.w_max)),
+            limits: (lim, o.limits),
             gyroscopic: o.gyroscopic,
         })
     }
@@ -147,18 +147,8 @@ impl PrintedLoop {
     }
 
     fn mix(&self, u: &Vector4<f64>) -> Mix<4> {
-        let requested = self.mixer * u;
-        let applied = match self.limits {
-            Some((lo, hi)) => requested.map(|w| w.clamp(lo, hi)),
-            None => requested,
-        };
-        let clipped = (requested - applied).amax();
-        Mix {
-            requested,
-            applied,
-            saturated: clipped > 0.0,
-            clipped,
-        }
+        let (limits, on) = self.limits;
+        limits.clip(self.mixer * u, on)
     }
 
     fn signals(&self, x: &State<4>) -> (Outputs<4>, Vector3<f64>, Vector3<f64>) {

@@ -319,38 +319,19 @@ impl<const R: usize> Replay<R> {
     fn command(&self, t: f64, from_left: bool) -> (Vector4<f64>, Mix<R>, SVector<f64, R>) {
         let v = self.values(t, from_left);
         let limits_on = self.plant.options().limits;
-        let sq = |w: f64| w * w.abs();
-        let record = |requested: SVector<f64, R>, applied: SVector<f64, R>| {
-            let clipped = (requested - applied).amax();
-            Mix {
-                requested,
-                applied,
-                saturated: clipped > 0.0,
-                clipped,
-            }
-        };
+        let limits = self.mixer.limits();
         match self.input.kind {
             InputKind::RotorSpeeds => {
-                let want = SVector::<f64, R>::from_fn(|i, _| v[i]);
-                let speeds = if limits_on {
-                    want.map(|w| w.clamp(self.omega_min, self.omega_max))
-                } else {
-                    want
-                };
-                let requested = want.map(sq);
-                let mix = record(requested, speeds.map(sq));
-                (self.mixer.wrench(&requested), mix, speeds)
+                // Speeds as their signed squares Ω|Ω| through the limits on Ω²: the
+                // square root of a rounded square gives the speed back exactly.
+                let requested = SVector::<f64, R>::from_fn(|i, _| v[i] * v[i].abs());
+                let mix = limits.clip(requested, limits_on);
+                (self.mixer.wrench(&requested), mix, mix.speeds())
             }
             InputKind::OmegaSquared => {
                 let requested = SVector::<f64, R>::from_fn(|i, _| v[i]);
-                let l = self.mixer.limits();
-                let applied = if limits_on {
-                    requested.map(|w| w.clamp(l.w_min, l.w_max))
-                } else {
-                    requested
-                };
-                let mix = record(requested, applied);
-                (self.mixer.wrench(&requested), mix, applied.map(signed_sqrt))
+                let mix = limits.clip(requested, limits_on);
+                (self.mixer.wrench(&requested), mix, mix.speeds())
             }
             InputKind::Wrench => {
                 let u = Vector4::new(v[0], v[1], v[2], v[3]);
@@ -362,12 +343,7 @@ impl<const R: usize> Replay<R> {
 
     /// Actual rotor speeds and their rates for the commanded speeds `cmd`.
     fn rotors(&self, x: &State<R>, cmd: &SVector<f64, R>) -> (SVector<f64, R>, SVector<f64, R>) {
-        let tau = self.plant.params().tau_m;
-        if tau > 0.0 {
-            (x.rotor_speeds, (cmd - x.rotor_speeds) / tau)
-        } else {
-            (*cmd, SVector::zeros())
-        }
+        crate::mixer::motor_response(self.plant.params().tau_m, &x.rotor_speeds, cmd)
     }
 
     /// True when the derivative at t belongs to the end of the current step (where the
