@@ -41,8 +41,8 @@ fn baseline() {
         .flag("-std=c++17")
         .flag("-O3")
         .flag("-march=native")
+        // sqrt as the instruction alone, without the branch that sets errno for a
+        // negative argument (the kernel's sqrt has none either).
+        .flag("-fno-math-errno")
         .compile("quadspec_baseline");
-    // glibc's vector math library (atan2 and asin of the 4- and 8-wide batches).
-    println!("cargo:rustc-link-lib=mvec");
-    println!("cargo:rustc-link-lib=m");
 }

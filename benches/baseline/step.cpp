@@ -9,20 +9,26 @@
 // and the Euler-axis PID with the derivative on the measured body rate, sampled every
 // step (zero-order hold) with a constant collective; RK4.
 //
-// "Plain" means written as a C++ programmer would write it from the equations, with no
-// trick of the Rust kernel: the state derivative of the textbook formulation
-// (world-frame velocity, R^T v for the drag, R F back), the classic RK4 update, the
-// quaternion normalised after the step, the Euler angles from the libm functions
-// (atan2, asin), the products and sums as written (GCC contracts a*b+c into fused
-// multiply-adds at -O3 -march=native). Two details a careful C++ programmer also
-// writes: 1/m and 1/I are computed once (a product instead of a division), and with
-// a held command and instantaneous motors the rotor speeds are computed once per step
-// (they are the step's input).
+// "Plain" means written as a C++ programmer would write it from the equations: the
+// state derivative of the textbook formulation (world-frame velocity, R^T v for the
+// drag, R F back), the classic RK4 update, the quaternion normalised after the step,
+// the products and sums as written (GCC contracts a*b+c into fused multiply-adds at
+// -O3 -march=native). 1/m and 1/I are computed once (a product instead of a
+// division), and with a held command and instantaneous motors the rotor speeds are
+// computed once per step (they are the step's input).
+//
+// "Equal work" means it does what the kernel does, no less: the Euler angles of the
+// controller sample from a branch-free polynomial atan2 (asin as an atan2), the
+// kernel's method, instead of libm's atan2 and asin (whose calls cost more than the
+// rest of the sample); the mixer, the wrench and Omega_r as dense 4 x 4 and 4-vector
+// products of runtime data, whatever zeros the frame's matrices hold; the clamp that
+// keeps a NaN, the signed square root, Omega |Omega| and |Omega|^3; the guarded
+// normalisation. For one vehicle the three atan2 and the four square roots each run
+// in the lanes of one 4-wide vector, as the kernel's single-vehicle path runs them.
 //
 // The batches fly W vehicles at once as GCC vector extensions (a struct of W-wide
-// vectors, one per state component): W = 4 (AVX2) and W = 8 (AVX-512). Their atan2
-// and asin are glibc's vector math library (libmvec, <= 4 ulp), the vectorised libm
-// a C++ programmer reaches for; sqrt is the vector instruction.
+// vectors, one per state component): W = 4 (AVX2) and W = 8 (AVX-512), with the same
+// functions lane by lane; sqrt is the vector instruction.
 
 // GCC 12 warns inside its own AVX-512 headers (`_mm512_undefined_pd`).
 #pragma GCC diagnostic ignored "-Wuninitialized"
@@ -31,6 +37,11 @@
 #include <cmath>
 #include <cstddef>
 #include <immintrin.h>
+
+// Every function of the step inlined into the loop over blocks, as the kernel's are
+// (`#[inline(always)]`): GCC would otherwise call the derivative four times a step
+// with its state returned through memory.
+#define QS_INLINE inline __attribute__((always_inline))
 
 extern "C" {
 
@@ -80,16 +91,6 @@ typedef double v8d __attribute__((vector_size(64)));
 
 }  // namespace
 
-// glibc's libmvec (the variants for AVX2, "d", and AVX-512, "e").
-extern "C" {
-__m256d _ZGVdN4vv_atan2(__m256d, __m256d);
-__m256d _ZGVdN4v_asin(__m256d);
-#ifdef __AVX512F__
-__m512d _ZGVeN8vv_atan2(__m512d, __m512d);
-__m512d _ZGVeN8v_asin(__m512d);
-#endif
-}
-
 namespace {
 
 template <class T>
@@ -97,24 +98,33 @@ inline T splat(double s) {
     return T() + s;
 }
 
+// Lane-wise IEEE operations on double and on the vectors: square root, minimum,
+// maximum, floor, absolute value, copysign and the two selections the polynomial
+// atan2 needs (lane-wise blends: `c ? x : y` with a vector condition picks per lane).
+typedef long long v4i __attribute__((vector_size(32)));
+typedef long long v8i __attribute__((vector_size(64)));
+const long long SIGN_BIT = (long long)0x8000000000000000ULL;
+
 inline double vsqrt(double x) { return std::sqrt(x); }
-inline double vatan2(double y, double x) { return std::atan2(y, x); }
-inline double vasin(double x) { return std::asin(x); }
 inline double vmin(double a, double b) { return a < b ? a : b; }
 inline double vmax(double a, double b) { return a > b ? a : b; }
 inline double vfloor(double a) { return std::floor(a); }
+inline double vabs(double a) { return std::fabs(a); }
+inline double vcopysign(double m, double s) { return std::copysign(m, s); }
+inline double if_gt(double a, double b, double x, double y) { return a > b ? x : y; }
+inline double if_eq(double a, double b, double x, double y) { return a == b ? x : y; }
 
 inline v4d vsqrt(v4d x) { return (v4d)_mm256_sqrt_pd((__m256d)x); }
-inline v4d vatan2(v4d y, v4d x) { return (v4d)_ZGVdN4vv_atan2((__m256d)y, (__m256d)x); }
-inline v4d vasin(v4d x) { return (v4d)_ZGVdN4v_asin((__m256d)x); }
 inline v4d vmin(v4d a, v4d b) { return a < b ? a : b; }
 inline v4d vmax(v4d a, v4d b) { return a > b ? a : b; }
 inline v4d vfloor(v4d a) { return (v4d)_mm256_floor_pd((__m256d)a); }
+inline v4d vabs(v4d a) { return (v4d)((v4i)a & ~SIGN_BIT); }
+inline v4d vcopysign(v4d m, v4d s) { return (v4d)(((v4i)m & ~SIGN_BIT) | ((v4i)s & SIGN_BIT)); }
+inline v4d if_gt(v4d a, v4d b, v4d x, v4d y) { return a > b ? x : y; }
+inline v4d if_eq(v4d a, v4d b, v4d x, v4d y) { return a == b ? x : y; }
 
 #ifdef __AVX512F__
 inline v8d vsqrt(v8d x) { return (v8d)_mm512_sqrt_pd((__m512d)x); }
-inline v8d vatan2(v8d y, v8d x) { return (v8d)_ZGVeN8vv_atan2((__m512d)y, (__m512d)x); }
-inline v8d vasin(v8d x) { return (v8d)_ZGVeN8v_asin((__m512d)x); }
 inline v8d vfloor(v8d a) {
     return (v8d)_mm512_roundscale_pd((__m512d)a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 }
@@ -124,12 +134,83 @@ inline v8d join(v4d a, v4d b) { return v8d{a[0], a[1], a[2], a[3], b[0], b[1], b
 inline v4d lo(v8d a) { return v4d{a[0], a[1], a[2], a[3]}; }
 inline v4d hi(v8d a) { return v4d{a[4], a[5], a[6], a[7]}; }
 inline v8d vsqrt(v8d x) { return join(vsqrt(lo(x)), vsqrt(hi(x))); }
-inline v8d vatan2(v8d y, v8d x) { return join(vatan2(lo(y), lo(x)), vatan2(hi(y), hi(x))); }
-inline v8d vasin(v8d x) { return join(vasin(lo(x)), vasin(hi(x))); }
 inline v8d vfloor(v8d a) { return join(vfloor(lo(a)), vfloor(hi(a))); }
 #endif
 inline v8d vmin(v8d a, v8d b) { return a < b ? a : b; }
 inline v8d vmax(v8d a, v8d b) { return a > b ? a : b; }
+inline v8d vabs(v8d a) { return (v8d)((v8i)a & ~SIGN_BIT); }
+inline v8d vcopysign(v8d m, v8d s) { return (v8d)(((v8i)m & ~SIGN_BIT) | ((v8i)s & SIGN_BIT)); }
+inline v8d if_gt(v8d a, v8d b, v8d x, v8d y) { return a > b ? x : y; }
+inline v8d if_eq(v8d a, v8d b, v8d x, v8d y) { return a == b ? x : y; }
+
+// ---------------------------------------------------------------------------------
+// atan2 and asin without branches, so that they vectorise: the kernel's functions
+// (src/kernel/lane.rs), written here from the same published method. The argument is
+// reduced to |t| <= 0.66 by choosing (by selection, one division) between |y|/|x|,
+// (|y| - |x|)/(|y| + |x|) (an offset of pi/4) and -|x|/|y| (an offset of pi/2); then
+// Cephes' rational approximation atan t = t + t z P(z)/Q(z), z = t^2, with P and Q of
+// degree 4 and 5; the quadrant from the signs of x and y. About 1 ulp.
+
+const double ATAN_P0 = -8.750608600031904122785e-01;
+const double ATAN_P1 = -1.615753718733365076637e+01;
+const double ATAN_P2 = -7.500855792314704667340e+01;
+const double ATAN_P3 = -1.228866684490136173410e+02;
+const double ATAN_P4 = -6.485021904942025371773e+01;
+const double ATAN_Q0 = 2.485846490142306297962e+01;
+const double ATAN_Q1 = 1.650270098316988542046e+02;
+const double ATAN_Q2 = 4.328810604912902668951e+02;
+const double ATAN_Q3 = 4.853903996359136964868e+02;
+const double ATAN_Q4 = 1.945506571482613964425e+02;
+const double TAN_3PI_8 = 2.414213562373095;
+const double PI_2_LOW = 6.123233995736765886130e-17;  // pi/2 - (double)(pi/2)
+
+template <class T>
+QS_INLINE T atan2p(T y, T x) {
+    const T zero = splat<T>(0.0);
+    T ax = vabs(x), ay = vabs(y);
+    T steep = ax * TAN_3PI_8;  // |y| > |x| tan(3 pi/8): the angle is above 3 pi/8
+    T half = ax * 0.66;        // |y| > 0.66 |x|: the angle is above atan 0.66
+    T num = if_gt(ay, steep, -ax, if_gt(ay, half, ay - ax, ay));
+    T den = if_gt(ay, steep, ay, if_gt(ay, half, ay + ax, ax));
+    T offset = if_gt(ay, steep, splat<T>(PI / 2), if_gt(ay, half, splat<T>(PI / 4), zero));
+    T low = if_gt(ay, steep, splat<T>(PI_2_LOW), if_gt(ay, half, splat<T>(0.5 * PI_2_LOW), zero));
+    T t = if_eq(ay, zero, zero, num / den);
+    T z = t * t;
+    T pz = (((ATAN_P0 * z + ATAN_P1) * z + ATAN_P2) * z + ATAN_P3) * z + ATAN_P4;
+    T qz = ((((z + ATAN_Q0) * z + ATAN_Q1) * z + ATAN_Q2) * z + ATAN_Q3) * z + ATAN_Q4;
+    T a = (offset + (t * (z * pz / qz) + t)) + low;
+    a = if_gt(zero, x, PI - a, a);  // x < 0: the left half-plane
+    return vcopysign(a, y);
+}
+
+// asin s = atan2(s, sqrt((1 - s)(1 + s))) for s in [-1, 1].
+template <class T>
+QS_INLINE T sqrt_one_minus_square(T s) {
+    return vsqrt((1.0 - s) * (1.0 + s));
+}
+
+// The three atan2 of the Euler angles, and the four square roots of the rotor speeds.
+// A block computes them lane by lane; one vehicle puts them in the lanes of one 4-wide
+// vector instead, as the kernel's single-vehicle path does.
+template <class T>
+QS_INLINE void atan2_3(const T y[3], const T x[3], T out[3]) {
+    for (int k = 0; k < 3; k++) out[k] = atan2p(y[k], x[k]);
+}
+
+QS_INLINE void atan2_3(const double y[3], const double x[3], double out[3]) {
+    v4d a = atan2p(v4d{y[0], y[1], y[2], 0.0}, v4d{x[0], x[1], x[2], 1.0});
+    for (int k = 0; k < 3; k++) out[k] = a[k];
+}
+
+template <class T>
+QS_INLINE void sqrt_4(const T in[4], T out[4]) {
+    for (int k = 0; k < 4; k++) out[k] = vsqrt(in[k]);
+}
+
+QS_INLINE void sqrt_4(const double in[4], double out[4]) {
+    v4d r = vsqrt(v4d{in[0], in[1], in[2], in[3]});
+    for (int k = 0; k < 4; k++) out[k] = r[k];
+}
 
 // ---------------------------------------------------------------------------------
 // The model, generic over the number type T.
@@ -149,7 +230,7 @@ struct Rotors {
 };
 
 template <class T>
-void rotation(const T q[4], T R[3][3]) {
+QS_INLINE void rotation(const T q[4], T R[3][3]) {
     T w = q[0], x = q[1], y = q[2], z = q[3];
     R[0][0] = 1.0 - 2.0 * (y * y + z * z);
     R[0][1] = 2.0 * (x * y - w * z);
@@ -163,7 +244,7 @@ void rotation(const T q[4], T R[3][3]) {
 }
 
 template <class T>
-State<T> derivative(const QsParams& p, const State<T>& s, const Rotors<T>& rot) {
+QS_INLINE State<T> derivative(const QsParams& p, const State<T>& s, const Rotors<T>& rot) {
     State<T> d;
     T R[3][3];
     rotation(s.q, R);
@@ -201,7 +282,7 @@ State<T> derivative(const QsParams& p, const State<T>& s, const Rotors<T>& rot) 
 }
 
 template <class T>
-State<T> add(const State<T>& s, double a, const State<T>& d) {
+QS_INLINE State<T> add(const State<T>& s, double a, const State<T>& d) {
     State<T> o;
     for (int k = 0; k < 3; k++) {
         o.r[k] = s.r[k] + a * d.r[k];
@@ -213,16 +294,29 @@ State<T> add(const State<T>& s, double a, const State<T>& d) {
     return o;
 }
 
-// Rotor speeds of the held command, and what they deliver.
+// Rotor speeds of the held command, and what they deliver: Omega^2 = B+ u clipped to
+// the limits (a NaN command stays NaN, as the kernel's clamp keeps it for the
+// divergence check), Omega = sign * sqrt|Omega^2|, the wrench B (Omega |Omega|),
+// Omega_r = s . Omega and the power kh sum |Omega|^3, every product of the dense 4 x 4
+// matrices computed from the runtime data whatever zeros they hold (as the kernel
+// does for any rotor layout).
 template <class T>
-Rotors<T> mix(const QsParams& p, const T u[4], T om[4]) {
+QS_INLINE Rotors<T> mix(const QsParams& p, const T u[4], T om[4]) {
     Rotors<T> rot;
-    T sq[4];
+    T w2[4], mag[4];
     for (int i = 0; i < 4; i++) {
         T w = p.m[i][0] * u[0] + p.m[i][1] * u[1] + p.m[i][2] * u[2] + p.m[i][3] * u[3];
-        w = vmin(vmax(w, splat<T>(p.w_min)), splat<T>(p.w_max));
-        om[i] = vsqrt(w);
-        sq[i] = w;  // Omega^2 of the clipped command
+        T clipped = vmin(vmax(w, splat<T>(p.w_min)), splat<T>(p.w_max));
+        w2[i] = if_eq(w, w, clipped, w);
+        mag[i] = vabs(w2[i]);
+    }
+    sqrt_4(mag, om);
+    T sq[4], cube[4];
+    for (int i = 0; i < 4; i++) {
+        om[i] = vcopysign(om[i], w2[i]);
+        T a = vabs(om[i]);
+        sq[i] = om[i] * a;
+        cube[i] = a * a * a;
     }
     T f[4];
     for (int k = 0; k < 4; k++)
@@ -232,14 +326,14 @@ Rotors<T> mix(const QsParams& p, const T u[4], T om[4]) {
     rot.moment[1] = f[2];
     rot.moment[2] = f[3];
     rot.omega_r = p.spin[0] * om[0] + p.spin[1] * om[1] + p.spin[2] * om[2] + p.spin[3] * om[3];
-    rot.power = p.kh * (om[0] * sq[0] + om[1] * sq[1] + om[2] * sq[2] + om[3] * sq[3]);
+    rot.power = p.kh * (cube[0] + cube[1] + cube[2] + cube[3]);
     return rot;
 }
 
 // One RK4 step with the held command, the quaternion normalised, then the controller
 // sample: Euler angles from the quaternion, PID on measurement, new held command.
 template <class T>
-void step(const QsParams& p, State<T>& s, T integral[3], T u[4], T om[4], double h) {
+QS_INLINE void step(const QsParams& p, State<T>& s, T integral[3], T u[4], T om[4], double h) {
     Rotors<T> rot = mix(p, u, om);
     State<T> k1 = derivative(p, s, rot);
     State<T> k2 = derivative(p, add(s, h / 2, k1), rot);
@@ -255,6 +349,9 @@ void step(const QsParams& p, State<T>& s, T integral[3], T u[4], T om[4], double
         n.q[k] = s.q[k] + h / 6 * (k1.q[k] + 2.0 * k2.q[k] + 2.0 * k3.q[k] + k4.q[k]);
     n.e = s.e + h / 6 * (k1.e + 2.0 * k2.e + 2.0 * k3.e + k4.e);
     T norm = vsqrt(n.q[0] * n.q[0] + n.q[1] * n.q[1] + n.q[2] * n.q[2] + n.q[3] * n.q[3]);
+    // The guard of the normalisation: a norm that is 0, infinite or NaN leaves q as it is.
+    norm = if_gt(norm, splat<T>(0.0), if_gt(splat<T>(HUGE_VAL), norm, norm, splat<T>(1.0)),
+                 splat<T>(1.0));
     T inv = 1.0 / norm;
     for (int k = 0; k < 4; k++) n.q[k] = n.q[k] * inv;
     s = n;
@@ -262,11 +359,11 @@ void step(const QsParams& p, State<T>& s, T integral[3], T u[4], T om[4], double
     T w = s.q[0], x = s.q[1], y = s.q[2], z = s.q[3];
     T sp = 2.0 * (w * y - z * x);
     sp = vmin(vmax(sp, splat<T>(-1.0)), splat<T>(1.0));
-    T euler[3] = {
-        vatan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y)),
-        vasin(sp),
-        vatan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)),
-    };
+    // Roll, pitch (asin sp as an atan2) and yaw, the three atan2 at once.
+    T ys[3] = {2.0 * (w * x + y * z), sp, 2.0 * (w * z + x * y)};
+    T xs[3] = {1.0 - 2.0 * (x * x + y * y), sqrt_one_minus_square(sp), 1.0 - 2.0 * (y * y + z * z)};
+    T euler[3];
+    atan2_3(ys, xs, euler);
     u[0] = splat<T>(p.trim_u1);
     for (int k = 0; k < 3; k++) {
         T e = p.setpoint[k] - euler[k];

@@ -1,12 +1,12 @@
 //! The plain C++ step (`--features cpp-baseline`) gives the kernel's numbers, so that
 //! the benches compare the same computation.
 //!
-//! Tolerance: the C++ step sums in the textbook order (RK4's weighted sum at the end,
-//! products as written, GCC's own fused multiply-adds) and takes its Euler angles from
-//! libm (one vehicle) or libmvec (≤ 4 ulp, the blocks); the kernel's differ by a few
-//! ulp. Over 100 steps of the bench's closed loop (stable, sampled every step) such
-//! differences stay at the round-off of the state, ≈ 1e-14 relative; 1e-9 keeps a
-//! factor 10⁵ above that and is far below any modelling difference (≥ 1e-4).
+//! Tolerance: the C++ step does the kernel's operations (the same polynomial atan2, the
+//! same dense products) but sums in the textbook order (RK4's weighted sum at the end,
+//! products as written, GCC's own fused multiply-adds), so single results differ by
+//! an ulp or two. Over 100 steps of the bench's closed loop (stable, sampled every
+//! step) such differences stay at the round-off of the state, ≈ 1e-14 relative; 1e-9
+//! keeps a factor 10⁵ above that and is far below any modelling difference (≥ 1e-4).
 
 use nalgebra::Vector3;
 use quadspec::controller::Timing;
