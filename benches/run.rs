@@ -12,10 +12,13 @@
 //!   (`kernel::simulate_any(cfg, Engine::Kernel, _)`, what `quadspec simulate` and
 //!   `--csv` run by default); the others are on the readable model;
 //!
-//! `run_10s_ratio/<model>/plus/thread_over_none`, the two runs alternated (`thread`,
-//! `none`, `thread`, ...) so that both see the same load on a shared machine, whose
+//! `run_10s_ratio/<model>/plus/thread_over_none` and `.../kernel_thread_over_none`
+//! (the same on the kernel), the two runs alternated (`thread`, `none`, `thread`, ...)
+//! so that both see the same load on a shared machine, whose
 //! reported "time" is the ratio of their totals in milliseconds (1 ms = a ratio of 1);
-//! and `csv_rows_10s/<model>/plus`, the formatting of the 10 001 rows alone.
+//! and `csv_rows_10s/<model>/plus`, the formatting of the 10 001 rows alone
+//! (`.../copy_calls`: the same with a copy call per number, the formatter before its
+//! fixed-size copies; `.../copy_calls_over_pieces`: the two alternated, their ratio).
 //!
 //! The configurations are those of `benches/step.rs`: the `roll45` scenario (a 45° roll
 //! step, so the mixer clips) on the paper model with the continuous controller, and on
@@ -131,31 +134,36 @@ fn runs(c: &mut Criterion) {
     g.finish();
 
     // The paired ratio: each sample alternates the two runs, so a change of the load
-    // during the measurement reaches both.
+    // during the measurement reaches both; on the readable model and on the kernel.
     let mut g = c.benchmark_group("run_10s_ratio");
     g.sample_size(20);
     for model in Model::ALL {
         let cfg = config(model);
-        g.bench_function(format!("{}/plus/thread_over_none", model.name()), |b| {
-            b.iter_custom(|iters| {
-                let (mut thread, mut none) = (0.0, 0.0);
-                for _ in 0..iters {
-                    let start = std::time::Instant::now();
-                    let mut sink = std::io::sink();
-                    black_box(scenario::simulate_any(
-                        black_box(&cfg),
-                        Some((&mut sink, "sink")),
-                    ))
-                    .expect("run");
-                    thread += start.elapsed().as_secs_f64();
-                    let start = std::time::Instant::now();
-                    black_box(scenario::simulate_any(black_box(&cfg), None)).expect("run");
-                    none += start.elapsed().as_secs_f64();
-                }
-                // The ratio, as milliseconds per iteration.
-                std::time::Duration::from_secs_f64(thread / none * 1e-3 * iters as f64)
-            })
-        });
+        for engine in [Engine::Readable, Engine::Kernel] {
+            // `kernel::simulate_any` with `Engine::Readable` is `scenario::simulate_any`.
+            let run = |csv: bool| {
+                let mut sink = std::io::sink();
+                let out = csv.then_some((&mut sink as &mut dyn std::io::Write, "sink"));
+                kernel::simulate_any(black_box(&cfg), engine, out)
+            };
+            let prefix = if engine == Engine::Kernel { "kernel_" } else { "" };
+            let id = format!("{}/plus/{prefix}thread_over_none", model.name());
+            g.bench_function(id, |b| {
+                b.iter_custom(|iters| {
+                    let (mut thread, mut none) = (0.0, 0.0);
+                    for _ in 0..iters {
+                        let start = std::time::Instant::now();
+                        black_box(run(true)).expect("run");
+                        thread += start.elapsed().as_secs_f64();
+                        let start = std::time::Instant::now();
+                        black_box(run(false)).expect("run");
+                        none += start.elapsed().as_secs_f64();
+                    }
+                    // The ratio, as milliseconds per iteration.
+                    std::time::Duration::from_secs_f64(thread / none * 1e-3 * iters as f64)
+                })
+            });
+        }
     }
     g.finish();
 
@@ -179,8 +187,55 @@ fn runs(c: &mut Criterion) {
                 assert!(text.len() > 10_001 * 100);
             })
         });
+        // The same rows with a copy call per number, as `format_rows` wrote them
+        // before it copied each text in fixed-size pieces: the same bytes.
+        let mut calls = Vec::with_capacity(4 << 20);
+        format_rows_with_calls(&numbers, row_width(4), &mut calls);
+        text.clear();
+        format_rows(&numbers, row_width(4), &mut text);
+        assert!(calls == text, "the same CSV either way");
+        g.bench_function(format!("{}/plus/copy_calls", model.name()), |b| {
+            b.iter(|| {
+                calls.clear();
+                format_rows_with_calls(black_box(&numbers), row_width(4), &mut calls);
+            })
+        });
+        // The two alternated, as `run_10s_ratio`: the ratio of their totals (copy
+        // calls over fixed-size pieces) as milliseconds per iteration.
+        g.bench_function(format!("{}/plus/copy_calls_over_pieces", model.name()), |b| {
+            b.iter_custom(|iters| {
+                let (mut with_calls, mut pieces) = (0.0, 0.0);
+                for _ in 0..iters {
+                    let start = std::time::Instant::now();
+                    calls.clear();
+                    format_rows_with_calls(black_box(&numbers), row_width(4), &mut calls);
+                    with_calls += start.elapsed().as_secs_f64();
+                    let start = std::time::Instant::now();
+                    text.clear();
+                    format_rows(black_box(&numbers), row_width(4), &mut text);
+                    pieces += start.elapsed().as_secs_f64();
+                }
+                std::time::Duration::from_secs_f64(with_calls / pieces * 1e-3 * iters as f64)
+            })
+        });
     }
     g.finish();
+}
+
+/// [`format_rows`] as it was written before its fixed-size copies: each number's text
+/// appended with `extend_from_slice` (a `memcpy` call of a length known at run time).
+fn format_rows_with_calls(values: &[f64], width: usize, text: &mut Vec<u8>) {
+    let mut buf = zmij::Buffer::new();
+    for row in values.chunks_exact(width) {
+        let (flag, numbers) = row.split_last().unwrap_or((&0.0, &[]));
+        for (i, v) in numbers.iter().enumerate() {
+            if i > 0 {
+                text.push(b',');
+            }
+            text.extend_from_slice(buf.format(*v).as_bytes());
+        }
+        text.extend_from_slice(if *flag != 0.0 { b",1\n" } else { b",0\n" });
+    }
 }
 
 /// Where criterion writes its results (as criterion finds it).
@@ -246,15 +301,30 @@ fn ratios(start: SystemTime) {
                 verdict(k_thread / k_none),
             );
         }
-        if let Some(p) = median("run_10s_ratio", &id("thread_over_none"), start) {
-            let r = p / 1e6;
-            println!(
-                "run_10s_ratio/{name}/plus: thread / none alternated {r:.3} (goal ≤ 1.2, {})",
-                verdict(r)
-            );
+        for engine in ["", "kernel_"] {
+            if let Some(p) = median("run_10s_ratio", &id(&format!("{engine}thread_over_none")), start) {
+                let r = p / 1e6;
+                println!(
+                    "run_10s_ratio/{name}/plus/{engine}thread_over_none: thread / none alternated {r:.3} (goal ≤ 1.2, {})",
+                    verdict(r)
+                );
+            }
         }
         if let Some(r) = median("csv_rows_10s", &format!("{name}/plus"), start) {
             println!("csv_rows_10s/{name}/plus: {:.3} ms", r / 1e6);
+            if let Some(c) = median("csv_rows_10s", &format!("{name}/plus/copy_calls"), start) {
+                println!(
+                    "csv_rows_10s/{name}/plus/copy_calls: {:.3} ms ({:.3}× the fixed-size copies)",
+                    c / 1e6,
+                    c / r
+                );
+            }
+            if let Some(p) = median("csv_rows_10s", &format!("{name}/plus/copy_calls_over_pieces"), start) {
+                println!(
+                    "csv_rows_10s/{name}/plus/copy_calls_over_pieces: {:.3} alternated",
+                    p / 1e6
+                );
+            }
         }
     }
 }

@@ -68,20 +68,76 @@ pub fn push_row<const R: usize>(row: &mut Vec<f64>, t: f64, x: &State<R>, out: &
     row.push(if out.mix.saturated { 1.0 } else { 0.0 });
 }
 
+/// The longest text of one number: zmij's (a sign, 17 digits, the point and an
+/// exponent such as `e-308` fit in its 24-byte buffer).
+const NUMBER_MAX: usize = 24;
+
 /// Formats whole rows of `width` numbers each (the last the `limit_active` flag) into
-/// `text`, one line per row.
+/// `text`, one line per row: each number in zmij's shortest round-trip form, the
+/// numbers separated by commas.
+///
+/// Each row is written into room reserved for its longest text and cut to its length
+/// after, each number's text copied in fixed-size pieces ([`put`]), and only once the
+/// next number has been formatted (into a second buffer): zmij writes a text with
+/// stores of several widths, and a load that reads them back at once waits for them
+/// to reach the cache (they cannot be forwarded to it). Copying each text at once
+/// with a call (`extend_from_slice`) cost a quarter of the formatting.
 pub fn format_rows(values: &[f64], width: usize, text: &mut Vec<u8>) {
-    let mut buf = zmij::Buffer::new();
+    let (mut even, mut odd) = (zmij::Buffer::new(), zmij::Buffer::new());
+    // Every number and its comma, then the flag and the newline.
+    let room = width * (NUMBER_MAX + 1) + 1;
     for row in values.chunks_exact(width) {
         let (flag, numbers) = row.split_last().unwrap_or((&0.0, &[]));
-        for (i, v) in numbers.iter().enumerate() {
-            if i > 0 {
-                text.push(b',');
+        let start = text.len();
+        text.resize(start + room, 0);
+        let line = &mut text[start..];
+        let mut at = 0;
+        let mut field = |line: &mut [u8], s: &str| {
+            at = put(line, at, s.as_bytes());
+            line[at] = b',';
+            at += 1;
+        };
+        // Numbers 0, 2, 4, ... in `even`, 1, 3, 5, ... in `odd`: each copied after
+        // the next one is formatted.
+        let mut rest = numbers.iter();
+        let mut pending = rest.next().map(|v| even.format(*v));
+        while let Some(p) = pending {
+            let next = rest.next().map(|v| odd.format(*v));
+            field(line, p);
+            pending = rest.next().map(|v| even.format(*v));
+            if let Some(q) = next {
+                field(line, q);
             }
-            text.extend_from_slice(buf.format(*v).as_bytes());
         }
-        text.extend_from_slice(if *flag != 0.0 { b",1\n" } else { b",0\n" });
+        line[at] = if *flag != 0.0 { b'1' } else { b'0' };
+        line[at + 1] = b'\n';
+        text.truncate(start + at + 2);
     }
+}
+
+/// Copies `s` (at most [`NUMBER_MAX`] bytes) into `line` at `at`, which has room for
+/// [`NUMBER_MAX`] bytes there, and returns the end: in two or three pieces of 8 bytes
+/// (the last overlapping the one before) or two of 4, so that no copy has a length
+/// known only at run time; shorter texts byte by byte.
+#[inline(always)]
+fn put(line: &mut [u8], at: usize, s: &[u8]) -> usize {
+    let n = s.len();
+    let end = at + n;
+    if n >= 8 {
+        line[at..at + 8].copy_from_slice(&s[..8]);
+        if n > 16 {
+            line[at + 8..at + 16].copy_from_slice(&s[8..16]);
+        }
+        line[end - 8..end].copy_from_slice(&s[n - 8..]);
+    } else if n >= 4 {
+        line[at..at + 4].copy_from_slice(&s[..4]);
+        line[end - 4..end].copy_from_slice(&s[n - 4..]);
+    } else {
+        for (d, c) in line[at..end].iter_mut().zip(s) {
+            *d = *c;
+        }
+    }
+    end
 }
 
 fn io_error(path: &str, e: &std::io::Error) -> Error {
@@ -153,12 +209,13 @@ struct Block {
 
 impl Block {
     /// An empty block with room for [`BLOCK_ROWS`] rows of `width` numbers and their
-    /// text (about 20 bytes a number).
+    /// text (about 20 bytes a number, and the room [`format_rows`] reserves for the
+    /// last row).
     fn with_room(width: usize) -> Self {
         Block {
             seq: 0,
             numbers: Vec::with_capacity(BLOCK_ROWS * width),
-            text: Vec::with_capacity(BLOCK_ROWS * width * 20),
+            text: Vec::with_capacity(BLOCK_ROWS * width * 20 + width * (NUMBER_MAX + 1) + 1),
         }
     }
 
@@ -494,6 +551,63 @@ mod tests {
             assert_eq!(fields[2], if row[2] != 0.0 { "1" } else { "0" }, "{line}");
         }
         assert!(text.ends_with('\n'));
+    }
+
+    #[test]
+    fn every_number_is_zmijs_text_whatever_its_length() {
+        // `put` copies a number's text in pieces chosen by its length: numbers whose
+        // texts have every length zmij writes (3 to 24 bytes: "0.0" to a negative
+        // 17-digit mantissa with a three-digit exponent), the non-finite ones and
+        // both zeros, in rows of three and the flag, are each zmij's text,
+        // comma-separated, byte for byte.
+        let mut numbers = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            5e-324,
+            -f64::MAX,
+            f64::MIN_POSITIVE,
+        ];
+        let mut x: f64 = -1.234_567_890_123_456_7e-300;
+        while x.abs() < 1e300 {
+            numbers.extend([x, x.round(), 1.0 / x]);
+            x *= -37.0;
+        }
+        let mut m = 0.0;
+        for d in 1..=17 {
+            m = m * 10.0 + (d % 10) as f64;
+            numbers.extend([m, -m, m / 1e8]);
+        }
+        let mut buf = zmij::Buffer::new();
+        let mut lengths = std::collections::BTreeSet::new();
+        let (mut values, mut want) = (Vec::new(), String::new());
+        for (k, row) in numbers.chunks(3).enumerate() {
+            let flag = k % 2;
+            for v in row {
+                let t = buf.format(*v);
+                lengths.insert(t.len());
+                want.push_str(t);
+                want.push(',');
+            }
+            // A short last row is padded with zeros.
+            for _ in row.len()..3 {
+                want.push_str("0.0,");
+            }
+            want.push_str(&format!("{flag}\n"));
+            values.extend_from_slice(row);
+            values.resize(values.len() + 3 - row.len(), 0.0);
+            values.push(flag as f64);
+        }
+        assert_eq!(
+            lengths,
+            (3..=NUMBER_MAX).collect(),
+            "not every length of text is tried"
+        );
+        let mut text = Vec::new();
+        format_rows(&values, 4, &mut text);
+        assert_eq!(String::from_utf8(text).unwrap(), want);
     }
 
     #[test]
