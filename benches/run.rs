@@ -146,7 +146,11 @@ fn runs(c: &mut Criterion) {
                 let out = csv.then_some((&mut sink as &mut dyn std::io::Write, "sink"));
                 kernel::simulate_any(black_box(&cfg), engine, out)
             };
-            let prefix = if engine == Engine::Kernel { "kernel_" } else { "" };
+            let prefix = if engine == Engine::Kernel {
+                "kernel_"
+            } else {
+                ""
+            };
             let id = format!("{}/plus/{prefix}thread_over_none", model.name());
             g.bench_function(id, |b| {
                 b.iter_custom(|iters| {
@@ -202,22 +206,25 @@ fn runs(c: &mut Criterion) {
         });
         // The two alternated, as `run_10s_ratio`: the ratio of their totals (copy
         // calls over fixed-size pieces) as milliseconds per iteration.
-        g.bench_function(format!("{}/plus/copy_calls_over_pieces", model.name()), |b| {
-            b.iter_custom(|iters| {
-                let (mut with_calls, mut pieces) = (0.0, 0.0);
-                for _ in 0..iters {
-                    let start = std::time::Instant::now();
-                    calls.clear();
-                    format_rows_with_calls(black_box(&numbers), row_width(4), &mut calls);
-                    with_calls += start.elapsed().as_secs_f64();
-                    let start = std::time::Instant::now();
-                    text.clear();
-                    format_rows(black_box(&numbers), row_width(4), &mut text);
-                    pieces += start.elapsed().as_secs_f64();
-                }
-                std::time::Duration::from_secs_f64(with_calls / pieces * 1e-3 * iters as f64)
-            })
-        });
+        g.bench_function(
+            format!("{}/plus/copy_calls_over_pieces", model.name()),
+            |b| {
+                b.iter_custom(|iters| {
+                    let (mut with_calls, mut pieces) = (0.0, 0.0);
+                    for _ in 0..iters {
+                        let start = std::time::Instant::now();
+                        calls.clear();
+                        format_rows_with_calls(black_box(&numbers), row_width(4), &mut calls);
+                        with_calls += start.elapsed().as_secs_f64();
+                        let start = std::time::Instant::now();
+                        text.clear();
+                        format_rows(black_box(&numbers), row_width(4), &mut text);
+                        pieces += start.elapsed().as_secs_f64();
+                    }
+                    std::time::Duration::from_secs_f64(with_calls / pieces * 1e-3 * iters as f64)
+                })
+            },
+        );
     }
     g.finish();
 }
@@ -302,7 +309,11 @@ fn ratios(start: SystemTime) {
             );
         }
         for engine in ["", "kernel_"] {
-            if let Some(p) = median("run_10s_ratio", &id(&format!("{engine}thread_over_none")), start) {
+            if let Some(p) = median(
+                "run_10s_ratio",
+                &id(&format!("{engine}thread_over_none")),
+                start,
+            ) {
                 let r = p / 1e6;
                 println!(
                     "run_10s_ratio/{name}/plus/{engine}thread_over_none: thread / none alternated {r:.3} (goal ≤ 1.2, {})",
@@ -319,7 +330,11 @@ fn ratios(start: SystemTime) {
                     c / r
                 );
             }
-            if let Some(p) = median("csv_rows_10s", &format!("{name}/plus/copy_calls_over_pieces"), start) {
+            if let Some(p) = median(
+                "csv_rows_10s",
+                &format!("{name}/plus/copy_calls_over_pieces"),
+                start,
+            ) {
                 println!(
                     "csv_rows_10s/{name}/plus/copy_calls_over_pieces: {:.3} alternated",
                     p / 1e6

@@ -77,7 +77,7 @@ const NUMBER_MAX: usize = 24;
 /// numbers separated by commas.
 ///
 /// Each row is written into room reserved for its longest text and cut to its length
-/// after, each number's text copied in fixed-size pieces ([`put`]), and only once the
+/// after, each number's text copied in fixed-size pieces (`put`), and only once the
 /// next number has been formatted (into a second buffer): zmij writes a text with
 /// stores of several widths, and a load that reads them back at once waits for them
 /// to reach the cache (they cannot be forwarded to it). Copying each text at once
