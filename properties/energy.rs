@@ -181,7 +181,19 @@ proptest! {
     #![proptest_config(cases(12))]
 
     #[test]
-    fn hover_energy_is_hover_power_times_time(p in strategies::params(), (frame, integrator, model) in frame_and_integrator(), duration in 0.2..2.0f64, dt in 1e-3..1e-2f64) {
+    fn hover_energy_is_hover_power_times_time(p in strategies::params(), (frame, integrator, model) in frame_and_integrator(), duration in 0.2..2.0f64, dt_fraction in 0.1..1.0f64) {
+        // The hover is an equilibrium, but round-off seeds every mode, and explicit
+        // Euler grows the body-rate mode ω̇ = −(k_d/I) ω once h > 2 I/k_d (RK4 once
+        // h > 2.78 I/k_d): beyond that the run leaves the hover it is meant to hold. The
+        // law is one of the flown equilibrium, so the step is drawn below half the
+        // tightest bound, I/k_d over the three axes (and below 10 ms).
+        let g = &p.gains;
+        let rate_time = [g.roll.kd, g.pitch.kd, g.yaw.kd]
+            .iter()
+            .zip(p.inertia)
+            .map(|(kd, i)| i / kd)
+            .fold(f64::INFINITY, f64::min);
+        let dt = dt_fraction * rate_time.min(1e-2);
         let mut cfg = SimConfig::new(frame, model, ScenarioKind::Hover);
         cfg.params = p;
         cfg.integrator = integrator;
