@@ -182,20 +182,32 @@ struct AccuracyArgs {
     quick: bool,
 }
 
-fn accuracy(args: &AccuracyArgs) -> Result<()> {
-    use quadspec::audit::{AuditConfig, accuracy};
-    let mut cfg = if args.quick {
+/// The audit's configuration as `audit` and `accuracy` take it: the full or the quick
+/// audit, the study's seed and the distributions of a TOML `[uncertainty]` table.
+fn audit_config(
+    quick: bool,
+    seed: Option<u64>,
+    config: Option<&str>,
+) -> Result<quadspec::audit::AuditConfig> {
+    use quadspec::audit::AuditConfig;
+    let mut cfg = if quick {
         AuditConfig::quick()
     } else {
         AuditConfig::paper()
     };
-    if let Some(seed) = args.seed {
+    if let Some(seed) = seed {
         cfg.mc.seed = seed;
     }
-    if let Some(path) = &args.config {
+    if let Some(path) = config {
         let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;
         cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
     }
+    Ok(cfg)
+}
+
+fn accuracy(args: &AccuracyArgs) -> Result<()> {
+    use quadspec::audit::accuracy;
+    let cfg = audit_config(args.quick, args.seed, args.config.as_deref())?;
     let steps = if args.study_dt.is_empty() {
         vec![cfg.mc.dt]
     } else {
@@ -250,24 +262,13 @@ fn write_file(dir: &str, name: &str, text: &str) -> Result<std::path::PathBuf> {
 }
 
 fn audit(args: &AuditArgs) -> Result<()> {
-    use quadspec::audit::{AuditConfig, run_audit, write_outputs};
-    let mut cfg = if args.quick {
-        AuditConfig::quick()
-    } else {
-        AuditConfig::paper()
-    };
+    use quadspec::audit::{run_audit, write_outputs};
+    let mut cfg = audit_config(args.quick, args.seed, args.config.as_deref())?;
     if let Some(draws) = args.draws {
         cfg.mc.draws = draws;
     }
-    if let Some(seed) = args.seed {
-        cfg.mc.seed = seed;
-    }
     if let Some(engine) = &args.engine {
         cfg.engine = engine.parse()?;
-    }
-    if let Some(path) = &args.config {
-        let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;
-        cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
     }
     if let Some(dt) = args.study_dt {
         cfg.mc.dt = dt;

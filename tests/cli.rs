@@ -437,3 +437,24 @@ fn authority_bad_input_exits_2_with_one_line() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+/// `accuracy`: the study's default step passes on a few quick draws (exit 0, the table
+/// on stdout); a step RK4 cannot hold (50 ms against the derivative filter's 100 1/s)
+/// fails with exit 1 naming the step; no draws is bad input (exit 2, one line).
+#[test]
+fn accuracy_passes_the_default_step_and_fails_a_coarse_one() {
+    let o = quadspec(&["accuracy", "--quick", "--draws", "2"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout);
+    assert!(table.contains("| C1 | paper-faithful |"), "{table}");
+    assert!(table.contains("passes"), "{table}");
+    let o = quadspec(&["accuracy", "--quick", "--draws", "2", "--study-dt", "0.05"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("h = 0.05 s is not accurate enough"), "{err}");
+    let o = quadspec(&["accuracy", "--draws", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("at least 1"), "{err}");
+}

@@ -398,6 +398,13 @@ mod tests {
     }
 
     #[test]
+    fn each_audit_flies_its_study_at_its_own_step() {
+        for cfg in [AuditConfig::paper(), AuditConfig::quick()] {
+            assert_eq!(cfg.mc.dt, cfg.dt, "{}", cfg.name);
+        }
+    }
+
+    #[test]
     fn the_default_study_flies_the_audits_runs_and_a_coarse_step_fails() {
         let cfg = AuditConfig::paper();
         let r = check(&cfg, &cfg.mc, 3, &[STUDY_DT, 0.05]).unwrap();

@@ -159,16 +159,19 @@ impl AuditConfig {
     /// Its verdicts are those of 2-s runs, not the paper's 10 s.
     pub fn quick() -> Self {
         let full = AuditConfig::paper();
+        let dt = full.dt * 2.0;
         AuditConfig {
             name: "quick".into(),
             duration: full.duration / 5.0,
-            dt: full.dt * 2.0,
+            dt,
             speed: full.speed,
             jr_sweep: log_grid(-5, -3, 1),
             n_sweep: log_grid(1, 3, 1),
             tau_sweep: vec![0.0, 0.03, 0.1],
+            // The study flies the quick audit's own step, as the full one does its own.
             mc: uncertainty::McConfig {
                 draws: QUICK_DRAWS,
+                dt,
                 ..full.mc
             },
             engine: full.engine,
