@@ -182,27 +182,18 @@ struct AccuracyArgs {
     quick: bool,
 }
 
-/// The audit's configuration as `audit` and `accuracy` take it: the full or the quick
-/// audit, the study's seed and the distributions of a TOML `[uncertainty]` table.
+/// The audit's configuration as `audit` and `accuracy` take it
+/// ([`quadspec::audit::AuditConfig::chosen`], with the `--config` file read).
 fn audit_config(
     quick: bool,
     seed: Option<u64>,
     config: Option<&str>,
 ) -> Result<quadspec::audit::AuditConfig> {
-    use quadspec::audit::AuditConfig;
-    let mut cfg = if quick {
-        AuditConfig::quick()
-    } else {
-        AuditConfig::paper()
-    };
-    if let Some(seed) = seed {
-        cfg.mc.seed = seed;
-    }
-    if let Some(path) = config {
-        let text = quadspec::config::read_text(path, quadspec::error::FileKind::Config)?;
-        cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, path)?;
-    }
-    Ok(cfg)
+    let text = config
+        .map(|path| quadspec::config::read_text(path, quadspec::error::FileKind::Config))
+        .transpose()?;
+    let uncertainty = text.as_deref().zip(config);
+    quadspec::audit::AuditConfig::chosen(quick, seed, uncertainty)
 }
 
 fn accuracy(args: &AccuracyArgs) -> Result<()> {

@@ -538,18 +538,6 @@ fn audit_config(
     config: Option<&str>,
     config_text: Option<&str>,
 ) -> quadspec::Result<quadspec::audit::AuditConfig> {
-    use quadspec::audit::AuditConfig;
-    let mut cfg = if quick {
-        AuditConfig::quick()
-    } else {
-        AuditConfig::paper()
-    };
-    if let Some(draws) = draws {
-        cfg.mc.draws = draws;
-    }
-    if let Some(seed) = seed {
-        cfg.mc.seed = seed;
-    }
     let origin = config.unwrap_or("config");
     let text = match (config_text, config) {
         (Some(t), _) => Some(t.to_string()),
@@ -559,8 +547,10 @@ fn audit_config(
         )?),
         (None, None) => None,
     };
-    if let Some(text) = text {
-        cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(&text, origin)?;
+    let mut cfg =
+        quadspec::audit::AuditConfig::chosen(quick, seed, text.as_deref().map(|t| (t, origin)))?;
+    if let Some(draws) = draws {
+        cfg.mc.draws = draws;
     }
     Ok(cfg)
 }

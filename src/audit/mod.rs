@@ -178,6 +178,37 @@ impl AuditConfig {
         }
     }
 
+    /// The audit `quadspec audit` runs for these choices: the full or the quick audit,
+    /// the study's seed (its default when `None`) and the distributions of the
+    /// `[uncertainty]` table of a TOML file's `text` (`origin` names the file in errors).
+    ///
+    /// ```
+    /// use quadspec::audit::AuditConfig;
+    /// let toml = "[uncertainty]\nmass = { relative = 0.05 }\n";
+    /// let cfg = AuditConfig::chosen(true, Some(7), Some((toml, "spread.toml")))?;
+    /// assert_eq!((cfg.name.as_str(), cfg.mc.seed), ("quick", 7));
+    /// assert!(AuditConfig::chosen(false, None, Some(("[uncertainty]\nmass = 3", "bad.toml"))).is_err());
+    /// # Ok::<(), quadspec::Error>(())
+    /// ```
+    pub fn chosen(
+        quick: bool,
+        seed: Option<u64>,
+        uncertainty: Option<(&str, &str)>,
+    ) -> Result<Self> {
+        let mut cfg = if quick {
+            AuditConfig::quick()
+        } else {
+            AuditConfig::paper()
+        };
+        if let Some(seed) = seed {
+            cfg.mc.seed = seed;
+        }
+        if let Some((text, origin)) = uncertainty {
+            cfg.mc.uncertainty = cfg.mc.uncertainty.with_toml(text, origin)?;
+        }
+        Ok(cfg)
+    }
+
     fn validate(&self) -> Result<()> {
         crate::error::ensure_positive("audit duration", self.duration)?;
         crate::error::ensure_positive("audit dt", self.dt)?;
