@@ -1,10 +1,11 @@
 //! Is the Monte Carlo study's step small enough? The same draws flown at the study's
 //! step and at the audit's, claim by claim.
 //!
-//! The study ([`super::uncertainty`]) flies its runs at [`McConfig::dt`], a larger RK4
-//! step than the nominal audit's (the runs are continuous systems, so a larger step
-//! is a smaller accuracy, not another system). What has to hold is that every
-//! fraction it reports is the one the audit's step would give. For each claim,
+//! The study ([`super::uncertainty`]) flies its runs at [`McConfig::dt`]: the audit's
+//! own step by default, or a larger one, four times cheaper at four times the step
+//! (the runs are continuous systems, so a larger step is a smaller accuracy, not
+//! another system). What has to hold is that every fraction it reports is the one the
+//! audit's step would give. For each claim,
 //! configuration and draw, with x the deciding number ([`Claim::headline`]) at the
 //! audit's step, x̂ the study's, and s the scale of the threshold x is compared with
 //! ([`Claim::threshold`]):
